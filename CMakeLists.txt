@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.10)
+project(active_yoke)
+
+# Builds unchanged standalone on Debian 12 (Debian's ROS 1 packages) and in a catkin workspace on
+# Ubuntu 20.04 + ROS Noetic. Keep to CMake 3.16 / Eigen 3.3 features.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp std_msgs std_srvs sensor_msgs rosgraph_msgs geometry_msgs diagnostic_msgs diagnostic_updater
+  dynamic_reconfigure nodelet tf2_ros message_generation)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(NLopt QUIET)
+if(NOT NLopt_FOUND AND NOT NLOPT_LIBRARIES)
+  find_library(NLOPT_LIBRARIES NAMES nlopt_cxx nlopt REQUIRED)
+  find_path(NLOPT_INCLUDE_DIRS nlopt.hpp REQUIRED)
+endif()
+if(NOT YAML_CPP_LIBRARIES)
+  set(YAML_CPP_LIBRARIES yaml-cpp)
+endif()
+
+add_message_files(FILES
+  YokeState.msg MotorCommand.msg ControllerState.msg CouplingTorque.msg CouplingState.msg SafetyState.msg)
+add_service_files(FILES SetPriority.srv)
+generate_messages(DEPENDENCIES std_msgs)
+generate_dynamic_reconfigure_options(cfg/Controller.cfg cfg/Coupling.cfg)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES active_yoke_core active_yoke_robust
+  CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs rosgraph_msgs geometry_msgs diagnostic_msgs
+                 diagnostic_updater dynamic_reconfigure nodelet tf2_ros message_runtime
+  DEPENDS EIGEN3)
+
+# Each part of the build lives in its own file; the core ones never see a ROS include directory.
+include(cmake/core.cmake)       # active_yoke_core, active_yoke_robust: ROS-free C++17 + Eigen
+include(cmake/tools.cmake)      # yoke_sim, yoke_analysis command-line tools (no ROS master)
+include(cmake/nodes.cmake)      # nodes and nodelets (roscpp)
+include(cmake/tests.cmake)      # gtest unit tests, rostests, launch-file checks
+include(cmake/benchmarks.cmake) # Google Benchmark programs (not run by the tests)
+
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,1 @@
+# Nodes and nodelets: thin roscpp wrappers around the core (filled in by the node-suite work).

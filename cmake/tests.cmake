@@ -1,0 +1,11 @@
+if(CATKIN_ENABLE_TESTING)
+  # Core unit tests: one gtest binary per test/core/test_*.cpp, no ROS master.
+  file(GLOB ACTIVE_YOKE_CORE_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/core/test_*.cpp)
+  foreach(test_src ${ACTIVE_YOKE_CORE_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    catkin_add_gtest(${test_name} ${test_src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${test_name} active_yoke_robust active_yoke_core)
+    target_compile_definitions(${test_name} PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
+  include(${PROJECT_SOURCE_DIR}/cmake/rostests.cmake OPTIONAL)
+endif()

@@ -1,0 +1,12 @@
+# Command-line tools on the core library; they need no ROS master.
+if(EXISTS ${PROJECT_SOURCE_DIR}/src/tools/yoke_sim.cpp)
+  add_executable(yoke_sim src/tools/yoke_sim.cpp)
+  target_link_libraries(yoke_sim active_yoke_core CLI11::CLI11)
+  install(TARGETS yoke_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+file(GLOB YOKE_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/yoke_analysis*.cpp)
+if(YOKE_ANALYSIS_SOURCES)
+  add_executable(yoke_analysis ${YOKE_ANALYSIS_SOURCES})
+  target_link_libraries(yoke_analysis active_yoke_robust active_yoke_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+  install(TARGETS yoke_analysis RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()

@@ -1,0 +1,65 @@
+// The reference admittance Yref(s) = 1 / (Ja s^2 + Da s + Ka) of the outer loop.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace active_yoke {
+
+struct AdmittanceParams {
+  double Ja = 1.0;   // apparent inertia [kg.m^2], > 0
+  double Da = 0.44;  // apparent damping [N.m.s/rad], >= 0
+  double Ka = 1.0;   // apparent stiffness [N.m/rad], >= 0 (0: pure inertia and damping)
+};
+
+// Why a parameter set is not physical (non-finite, Ja <= 0, Da < 0, Ka < 0), naming the parameter, its value
+// and the allowed range; std::nullopt when it is valid.
+std::optional<std::string> checkAdmittance(const AdmittanceParams& p);
+
+enum class AdmittanceMode {
+  kNormal,   // theta_ref = Yref * torque
+  kMinimal,  // Yref = 0: theta_ref held where it was when the mode was entered, omega_ref = 0
+};
+
+// Tustin (trapezoidal) discretization of the state-space form x = (theta_ref, omega_ref),
+// x' = [[0, 1], [-Ka/Ja, -Da/Ja]] x + [0, 1/Ja] u, which is exactly the Tustin transform of Yref(s) while
+// keeping the state in physical coordinates. Changing Ja, Da or Ka therefore leaves theta_ref and omega_ref
+// continuous (bumpless). All storage is fixed-size: every call is allocation-free and real-time safe.
+class AdmittanceModel {
+ public:
+  // sample_time [s] > 0; throws std::invalid_argument on a bad period or parameters.
+  explicit AdmittanceModel(double sample_time, const AdmittanceParams& params = {});
+
+  // Bumpless change of parameters. Returns false and keeps the old ones when checkAdmittance() fails.
+  bool setParams(const AdmittanceParams& params);
+  const AdmittanceParams& params() const { return params_; }
+
+  void setMode(AdmittanceMode mode);
+  AdmittanceMode mode() const { return mode_; }
+
+  // Restarts at (theta [rad], omega [rad/s]) with the previous input taken as `torque` [N.m].
+  void reset(double theta = 0.0, double omega = 0.0, double torque = 0.0);
+
+  // Advances one sample with input torque u[k] [N.m] and returns theta_ref[k] [rad].
+  // A non-finite input is treated as 0 (the caller should flag it).
+  double step(double torque);
+
+  double theta() const { return x_(0); }
+  double omega() const { return x_(1); }
+  double sampleTime() const { return T_; }
+
+ private:
+  void recompute();
+
+  double T_;
+  AdmittanceParams params_;
+  AdmittanceMode mode_ = AdmittanceMode::kNormal;
+  Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d Phi_ = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d Gamma_ = Eigen::Vector2d::Zero();
+  double u_prev_ = 0.0;
+};
+
+}  // namespace active_yoke

@@ -1,0 +1,42 @@
+// The inner position servo loop C_theta: one interface, several laws chosen by configuration.
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace active_yoke {
+
+// The three measurements the paper's controllers may use (sec. 4: theta_ref - theta_y, theta_m, C_mes).
+struct PositionControllerInput {
+  double tracking_error = 0.0;   // theta_ref - theta_y [rad]
+  double theta_m = 0.0;          // motor angle at the gear output [rad]
+  double torque_measured = 0.0;  // C_mes [N.m]
+};
+
+class PositionController {
+ public:
+  virtual ~PositionController() = default;
+  // One sample at the loop rate; returns the unsaturated motor torque C_m [N.m]. Real-time safe.
+  virtual double update(const PositionControllerInput& in) = 0;
+  // Clears the internal state (as if the loop had been at rest with zero inputs).
+  virtual void reset() = 0;
+  // Sets the internal state to the equilibrium for constant inputs `in` (bumpless enable), where defined.
+  virtual void seed(const PositionControllerInput& in) = 0;
+  virtual const std::string& name() const = 0;
+  virtual double sampleTime() const = 0;
+  virtual std::unique_ptr<PositionController> clone() const = 0;
+};
+
+// Symmetric clamp of the motor torque.
+class TorqueLimit {
+ public:
+  explicit TorqueLimit(double limit_nm);  // limit [N.m] > 0; throws std::invalid_argument otherwise
+  // Returns the clamped torque; `saturated` tells whether the clamp was active. NaN maps to 0 (saturated).
+  double apply(double torque, bool* saturated = nullptr) const;
+  double limit() const { return limit_; }
+
+ private:
+  double limit_;
+};
+
+}  // namespace active_yoke

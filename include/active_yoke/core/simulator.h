@@ -1,0 +1,68 @@
+// Closed-loop simulation at the loop rate: YokePlantSim + YokeControlLaw, in lockstep.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "active_yoke/core/control_law.h"
+#include "active_yoke/core/yoke_plant_sim.h"
+
+namespace active_yoke {
+
+struct SimSample {
+  double t = 0.0;                // [s]
+  std::uint64_t cycle = 0;
+  double theta_y = 0.0;          // measured yoke angle [rad]
+  double theta_m = 0.0;          // measured motor angle [rad]
+  double theta_ref = 0.0;        // admittance output [rad]
+  double torque_measured = 0.0;  // C_mes [N.m]
+  double torque_command = 0.0;   // C_m computed this sample (after the limit) [N.m]
+  double torque_applied = 0.0;   // C_m acting on the plant this period [N.m]
+  double motor_current = 0.0;    // from torque_applied [A]
+  double pilot_torque = 0.0;     // pilot's intended torque [N.m]
+  bool saturated = false;
+};
+
+struct SimSummary {
+  double peak_abs_theta_y = 0.0;     // [rad]
+  double rise_time = -1.0;           // 10 % -> 90 % of the final theta_y [s]; -1 if undefined
+  double final_theta_y = 0.0;        // mean over the last 5 % of the run [rad]
+  double steady_state_error = 0.0;   // final theta_y - expected (if an expectation was given) [rad]
+  double peak_abs_current = 0.0;     // [A]
+  bool diverged = false;             // non-finite state, or |theta_y| beyond the divergence bound
+};
+
+struct SimulatorConfig {
+  PlantSimConfig plant;
+  ControlLawConfig control;           // control.sample_time must equal 1 / plant.rate_hz
+  double divergence_bound_rad = 3.0;  // |theta_y| beyond this counts as diverged and stops the run [rad]
+};
+
+class Simulator {
+ public:
+  Simulator(const SimulatorConfig& config, const PilotModel& pilot, std::unique_ptr<PositionController> inner,
+            const AdmittanceParams& admittance);
+
+  // One cycle: measure, control, command, advance. Returns the sample taken at the start of the cycle.
+  SimSample step();
+  // Runs for `duration` [s] (stops early on divergence).
+  std::vector<SimSample> run(double duration);
+
+  // Torque added to the admittance input (sec. 3.2: "a step function is added to the torque measurement").
+  void setExternalTorque(const PilotTorqueProfile& profile) { external_ = profile; }
+
+  YokePlantSim& plant() { return plant_; }
+  YokeControlLaw& control() { return law_; }
+
+ private:
+  SimulatorConfig config_;
+  YokePlantSim plant_;
+  YokeControlLaw law_;
+  PilotTorqueProfile external_;
+};
+
+// Summary of a run; `expected_final` [rad], when finite, gives the steady-state error.
+SimSummary summarize(const std::vector<SimSample>& samples, double expected_final, double divergence_bound_rad);
+
+}  // namespace active_yoke

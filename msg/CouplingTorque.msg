@@ -1,0 +1,5 @@
+# Torque the coupling node adds to one yoke's admittance input.
+std_msgs/Header header
+uint64 cycle             # YokeState.cycle of the states it was computed from
+float64 torque           # added to C_mes at the admittance input [N.m]
+uint8 mode               # CouplingState mode constant in force

@@ -1,0 +1,2 @@
+<library path="lib/libactive_yoke_nodelets">
+</library>

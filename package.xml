@@ -1,0 +1,51 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>active_yoke</name>
+  <version>0.1.0</version>
+  <description>
+    Active force-feedback aircraft yoke bench: admittance control (apparent inertia Ja, damping Da,
+    stiffness Ka) around an inner position servo (PD or structured H-infinity), pilot/copilot coupling,
+    a current and stability monitor, mock hardware for simulation and rostest, and robustness analysis
+    (exact real mu, discrete-time margins). ROS-free numerical core plus thin roscpp/nodelet wrappers.
+  </description>
+  <maintainer email="active-yoke@example.org">active_yoke developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>roscpp</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>nodelet</depend>
+  <depend>tf2_ros</depend>
+  <depend>geometry_msgs</depend>
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+  <depend>nlohmann-json-dev</depend>
+  <depend>libnlopt-cxx-dev</depend>
+  <build_depend>cli11</build_depend>
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>rosunit</test_depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>google-mock</test_depend>
+  <test_depend>roslaunch</test_depend>
+  <test_depend>benchmark</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
+</package>
