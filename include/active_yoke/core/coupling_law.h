@@ -1,0 +1,120 @@
+// Pilot/copilot coupling: the torque each yoke's admittance input receives from the other yoke.
+// Modes (values of msg/CouplingState.msg MODE_*): independent, rigid (force reflection + a position-sync
+// spring), spring (virtual spring-damper), priority (master/follower with takeover). Dual-input detection
+// and a link-loss fallback to independent. update() is real-time safe: no allocation, no exceptions.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace active_yoke {
+
+enum class CouplingMode : std::uint8_t { kIndependent = 0, kRigid = 1, kSpring = 2, kPriority = 3 };
+enum class Priority : std::uint8_t { kNone = 0, kPilot = 1, kCopilot = 2 };
+
+const char* couplingModeName(CouplingMode mode);  // "independent", "rigid", "spring", "priority"
+const char* priorityName(Priority p);             // "pilot", "copilot", "" for none (CouplingState.priority)
+// "pilot", "copilot", "none" (SetPriority.srv) -> Priority; std::nullopt for anything else.
+std::optional<Priority> parsePriority(const std::string& name);
+// Mode from an integer (Coupling.cfg `mode`); std::nullopt outside 0..3.
+std::optional<CouplingMode> couplingModeFromInt(int value);
+
+// Live-tunable gains (cfg/Coupling.cfg). All finite and >= 0, dual_input_threshold > 0.
+struct CouplingGains {
+  double sync_stiffness = 50.0;     // rigid mode position-sync spring [N.m/rad]
+  double sync_damping = 1.0;        // rigid mode position-sync damping [N.m.s/rad]
+  double Kc = 20.0;                 // spring mode stiffness [N.m/rad]
+  double Dc = 1.0;                  // spring mode damping [N.m.s/rad]
+  double follow_stiffness = 20.0;   // priority mode: follower pulled to the master's angle [N.m/rad]
+  double follow_torque_max = 5.0;   // priority mode: bound on the follower's coupling torque [N.m]
+  double dual_input_threshold = 2.0;  // both |C_mes| beyond this, opposite signs -> dual input [N.m]
+};
+// Why `g` is refused, naming the field, the value and the range; std::nullopt when valid.
+std::optional<std::string> checkCouplingGains(const CouplingGains& g);
+
+struct CouplingLawConfig {
+  double sample_time = 0.001;          // update period [s], > 0
+  CouplingGains gains;
+  double dual_input_time = 0.1;        // condition must hold (set) / be absent (clear) this long [s], >= 0
+  double dual_input_release_ratio = 0.5;  // clears below ratio * threshold (hysteresis) [-], in (0, 1]
+  double takeover_threshold = 8.0;     // |C_mes| that claims priority [N.m], > 0
+  double takeover_time = 0.5;          // held this long while the other yoke stays below it [s], >= 0
+  double link_recovery_time = 0.2;     // both states fresh this long before the requested mode returns [s], >= 0
+  double engage_time = 0.5;            // coupling torque fades in over this after a mode (re)engages [s], >= 0
+};
+
+struct CouplingYokeInput {
+  double theta_y = 0.0;          // [rad]
+  double omega_y = 0.0;          // [rad/s]
+  double torque_measured = 0.0;  // C_mes [N.m]
+  bool fresh = false;            // the state is recent (the caller's staleness test) and finite
+};
+
+struct CouplingOutput {
+  static constexpr std::size_t kAlertSize = 128;
+  double torque_pilot = 0.0;    // added to the pilot admittance input [N.m]
+  double torque_copilot = 0.0;  // added to the copilot admittance input [N.m]
+  CouplingMode mode = CouplingMode::kIndependent;            // in force
+  CouplingMode requested_mode = CouplingMode::kIndependent;
+  Priority priority = Priority::kNone;
+  bool dual_input = false;
+  bool link_healthy = false;
+  std::array<char, kAlertSize> alert{};  // NUL-terminated, "" when none
+};
+
+class CouplingLaw {
+ public:
+  // Throws std::invalid_argument naming the field, its value and the allowed range.
+  explicit CouplingLaw(const CouplingLawConfig& config);
+
+  // Laws (C1, C2 measured torques, th/w angles/rates; index 1 = pilot, 2 = copilot):
+  //  independent: 0, 0.
+  //  rigid:    tau1 = C2 + s, tau2 = C1 - s, s = sync_stiffness (th2 - th1) + sync_damping (w2 - w1).
+  //  spring:   tau1 = Kc (th2 - th1) + Dc (w2 - w1), tau2 = -tau1.
+  //  priority: master 0; follower clamp(follow_stiffness (th_master - th_follower), +-follow_torque_max);
+  //            no master -> 0, 0. Takeover (priority mode only): a yoke with |C| > takeover_threshold for
+  //            takeover_time while the other stays <= threshold takes priority; it stays until setPriority()
+  //            or another takeover.
+  // The coupling torque is scaled by a ramp 0 -> 1 over engage_time whenever a coupled mode comes into force.
+  // Link loss (either input not fresh or non-finite): mode in force independent, zero torques, alert
+  // "link lost: <yoke> state stale"; the requested mode returns after link_recovery_time of both fresh.
+  CouplingOutput update(const CouplingYokeInput& pilot, const CouplingYokeInput& copilot);
+
+  void setMode(CouplingMode mode);
+  CouplingMode requestedMode() const { return requested_; }
+  CouplingMode modeInForce() const { return in_force_; }
+  // Returns false (and keeps the old gains) when checkCouplingGains() refuses them; `why` gets the reason.
+  bool setGains(const CouplingGains& gains, std::string* why = nullptr);
+  const CouplingGains& gains() const { return config_.gains; }
+  void setPriority(Priority p);
+  Priority priority() const { return priority_; }
+  bool dualInput() const { return dual_input_; }
+  bool linkHealthy() const { return link_healthy_; }
+  const CouplingLawConfig& config() const { return config_; }
+
+ private:
+  void updateDualInput(double c1, double c2);
+  void updateTakeover(double c1, double c2);
+
+  CouplingLawConfig config_;
+  CouplingMode requested_ = CouplingMode::kIndependent;
+  CouplingMode in_force_ = CouplingMode::kIndependent;
+  Priority priority_ = Priority::kNone;
+  bool link_healthy_ = false;
+  bool link_ever_healthy_ = false;
+  std::size_t fresh_samples_ = 0;
+  std::size_t recovery_samples_ = 0;
+  std::size_t dual_samples_ = 0;
+  std::size_t dual_on_samples_ = 0;
+  bool dual_input_ = false;
+  std::size_t takeover_pilot_ = 0;
+  std::size_t takeover_copilot_ = 0;
+  std::size_t takeover_samples_ = 0;
+  std::size_t engage_count_ = 0;
+  std::size_t engage_samples_ = 0;
+};
+
+}  // namespace active_yoke
