@@ -3,6 +3,7 @@
 // Jp very uncertain (the paper's worst cases are 0.028 and 0.06 kg.m^2).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,8 @@ struct ImpedanceEvent {
 class PilotImpedanceProfile {
  public:
   PilotImpedanceProfile() = default;
-  // Events are sorted by t_start; throws std::invalid_argument on negative impedances, rise times or times.
+  // Events are sorted by t_start (stable: of two events at the same instant the later one wins); throws
+  // std::invalid_argument naming the event field on negative impedances, rise times or times.
   PilotImpedanceProfile(const PilotImpedance& initial, std::vector<ImpedanceEvent> events);
   // A "clench" at t: stiffness and inertia rise to the given values over rise_time (default 0.2 s).
   static ImpedanceEvent clench(double t, const PilotImpedance& clenched, double rise_time = 0.2);
@@ -30,10 +32,16 @@ class PilotImpedanceProfile {
   // True when the impedance is not constant on [t0, t1] (the simulator then sub-steps that period).
   bool changesWithin(double t0, double t1) const;
   bool attached() const;  // any non-zero impedance at any time
+  const PilotImpedance& initial() const { return initial_; }
+  const std::vector<ImpedanceEvent>& events() const { return events_; }  // sorted by t_start
 
  private:
+  // Value at t [s] produced by the first n_events (sorted) events only.
+  PilotImpedance evaluate(std::size_t n_events, double t) const;
+
   PilotImpedance initial_;
   std::vector<ImpedanceEvent> events_;
+  std::vector<PilotImpedance> start_values_;  // value at each event's t_start, where its blend begins
 };
 
 enum class TorqueShape {
@@ -42,7 +50,7 @@ enum class TorqueShape {
   kRampHold,   // linear 0 -> amplitude over ramp_time, then held (until the end of duration when > 0)
   kSine,       // amplitude sin(2 pi f (t - t_start))
   kChirp,      // linear chirp from frequency_hz to frequency_end_hz over duration
-  kBursts,     // sine bursts of burst_on seconds every period seconds
+  kBursts,     // sine bursts of burst_on seconds every period seconds (carrier restarts at phase 0 each burst)
 };
 
 struct TorqueComponent {

@@ -42,14 +42,21 @@ class YokePlantSim {
   // Throws std::invalid_argument naming the field on a bad configuration.
   YokePlantSim(const PlantSimConfig& config, const PilotModel& pilot);
 
-  // Sensors at the current sample k (call once per cycle; noise advances per call).
+  // Sensors at the current sample k (call once per cycle; noise advances per call). torque_applied is the
+  // command that will act during [k, k + 1) as known now: with d >= 1 that is the one sent at k - d; with
+  // d = 0 it is only decided by the command() that follows, so measure() reports the held previous one.
   PlantMeasurement measure();
   // The command computed from sample k; it acts during [k + d, k + d + 1). A non-finite command is
-  // replaced by 0 (the caller flags it).
+  // replaced by 0 (the caller flags it). A cycle without command() holds the latest command, like a drive.
   void command(double motor_torque);
-  // Integrates the plant exactly (ZOH) over one period to sample k + 1; sub-steps when the pilot
-  // impedance changes within the period. Allocation-free while the pilot impedance is constant.
+  // Integrates the plant exactly (ZOH) over one period to sample k + 1 with u = (C_p(t_k), C_m) held over
+  // the period: the pilot torque is sampled at the period start, as a ZOH of the pilot's intent. Sub-steps
+  // (config.substeps, impedance at each sub-step midpoint) when the pilot impedance changes within the
+  // period; those periods re-discretize and allocate. Allocation-free while the pilot impedance is constant
+  // (the ZOH of the last constant impedance is cached; a new constant value is discretized once).
   void advance();
+  // The motor torque advance() would apply now, over [k, k + 1) [N.m].
+  double torqueApplied() const { return delay_line_[delay_head_]; }
 
   void setState(const Eigen::Vector4d& x);
   const Eigen::Vector4d& state() const { return x_; }
@@ -71,7 +78,8 @@ class YokePlantSim {
   std::uint64_t k_ = 0;
   Eigen::Vector4d x_ = Eigen::Vector4d::Zero();
   std::vector<double> delay_line_;  // pending commands, size d + 1
-  std::size_t delay_head_ = 0;
+  std::size_t delay_head_ = 0;       // slot of the command acting over [k, k + 1)
+  double last_command_ = 0.0;        // latest command(), held when a cycle sends none [N.m]
   // Cached ZOH for the impedance of the last full period.
   PilotImpedance cached_imp_{-1.0, -1.0, -1.0};
   Eigen::Matrix4d Ad_ = Eigen::Matrix4d::Identity();
