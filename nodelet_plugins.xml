@@ -1,2 +1,14 @@
 <library path="lib/libactive_yoke_nodelets">
+  <class name="active_yoke/MockHardware" type="active_yoke::MockHardwareNodelet" base_class_type="nodelet::Nodelet">
+    <description>Simulated yoke (core plant simulator) behind the hardware topics, services and tf; real-time or lockstep clock.</description>
+  </class>
+  <class name="active_yoke/Controller" type="active_yoke::ControllerNodelet" base_class_type="nodelet::Nodelet">
+    <description>Inner position loop and outer admittance loop of one yoke, live-tunable impedance.</description>
+  </class>
+  <class name="active_yoke/Monitor" type="active_yoke::MonitorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Current (peak, I2t), sensor, position, velocity, staleness, deadline and instability monitor of one yoke.</description>
+  </class>
+  <class name="active_yoke/Coupling" type="active_yoke::CouplingNodelet" base_class_type="nodelet::Nodelet">
+    <description>Pilot/copilot coupling laws: independent, rigid, spring, priority; dual-input detection; link-loss fallback.</description>
+  </class>
 </library>

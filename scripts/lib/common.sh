@@ -1,0 +1,83 @@
+# Shared by the top-level scripts: environment, dependency installation and the build. Source it, do not run it.
+# shellcheck shell=bash
+
+AY_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+AY_BUILD="${AY_BUILD:-$AY_ROOT/build}"
+# Debian's python3 has catkin_pkg/rospkg; another python3 first on PATH (pyenv, conda) does not.
+export PATH="/usr/bin:$PATH"
+
+ay_log() { printf '\033[1m[active_yoke]\033[0m %s\n' "$*"; }
+ay_die() { printf '[active_yoke] ERROR: %s\n' "$*" >&2; exit 1; }
+
+ay_os() { . /etc/os-release; echo "${ID}:${VERSION_CODENAME:-$VERSION_ID}"; }
+
+# Packages by platform. Debian 12 ships ROS 1 itself; Ubuntu 20.04 takes ROS Noetic from the ROS apt repository.
+ay_packages() {
+  case "$(ay_os)" in
+    debian:bookworm|debian:*)
+      echo ros-base-dev catkin libroscpp-dev libtf2-ros-dev libdynamic-reconfigure-config-init-mutex-dev \
+        python3-dynamic-reconfigure libnodeletlib-dev libnodeletlib-tools libnodelet-dev python3-nodelet \
+        libdiagnostic-updater-dev python3-rostest librostest-dev rosbash python3-rosbag librosbag-dev \
+        ros-robot-state-publisher libstd-srvs-dev python3-std-srvs libsensor-msgs-dev python3-sensor-msgs \
+        libdiagnostic-msgs-dev python3-diagnostic-msgs python3-tf2-ros python3-rospy python3-roslaunch \
+        python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-catkin-pkg \
+        libeigen3-dev libgtest-dev libgmock-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
+        libbenchmark-dev python3-matplotlib python3-numpy python3-yaml cmake g++ make
+      ;;
+    ubuntu:focal)
+      echo ros-noetic-ros-base ros-noetic-dynamic-reconfigure ros-noetic-nodelet ros-noetic-diagnostic-updater \
+        ros-noetic-tf2-ros ros-noetic-robot-state-publisher ros-noetic-rostest ros-noetic-rosbag \
+        ros-noetic-std-srvs ros-noetic-sensor-msgs ros-noetic-diagnostic-msgs \
+        libeigen3-dev libgtest-dev libgmock-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
+        libbenchmark-dev python3-matplotlib python3-numpy python3-yaml cmake g++ make
+      ;;
+    *) ay_die "unsupported platform $(ay_os): use Debian 12 or Ubuntu 20.04 + ROS Noetic (see README)";;
+  esac
+}
+
+# Installs only what is missing, so a machine that has everything needs no network and no root.
+ay_install_deps() {
+  local missing=()
+  for p in $(ay_packages); do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then ay_log "all system packages present"; return 0; fi
+  if [ "$(ay_os)" = "ubuntu:focal" ] && ! ls /etc/apt/sources.list.d/ 2>/dev/null | grep -qi ros; then
+    ay_die "ROS Noetic apt repository not configured: follow http://wiki.ros.org/noetic/Installation/Ubuntu step 1.2-1.3, then rerun"
+  fi
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  ay_log "installing ${#missing[@]} packages: ${missing[*]}"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+ay_ros_env() {
+  # Ubuntu + Noetic: /opt/ros/noetic; Debian: ROS is in /usr and needs no setup file.
+  if [ -f /opt/ros/noetic/setup.bash ]; then
+    # shellcheck disable=SC1091
+    set +u; source /opt/ros/noetic/setup.bash; set -u 2>/dev/null || true
+  fi
+}
+
+ay_build() {
+  ay_ros_env
+  local cache="$AY_BUILD/CMakeCache.txt"
+  # A cache configured with another interpreter must be deleted, not patched.
+  if [ -f "$cache" ] && ! grep -q '^PYTHON_EXECUTABLE:[A-Z]*=/usr/bin/python3$' "$cache"; then
+    ay_log "removing $AY_BUILD (configured with another python)"; rm -rf "$AY_BUILD"
+  fi
+  ay_log "configuring and building in $AY_BUILD"
+  cmake -S "$AY_ROOT" -B "$AY_BUILD" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  local log="$AY_BUILD/build.log"
+  if ! make -C "$AY_BUILD" -j"$(nproc)" --no-print-directory all tests >"$log" 2>&1; then
+    grep -E 'error|Error' "$log" | head -40 >&2
+    ay_die "build failed (full log: $log)"
+  fi
+  ay_log "build done ($(grep -c 'warning:' "$log" || true) compiler warnings, log: $log)"
+}
+
+ay_devel_env() {
+  # shellcheck disable=SC1091
+  set +u; source "$AY_BUILD/devel/setup.bash"; set -u 2>/dev/null || true
+}

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The README's run command: installs what is missing, builds, then runs the main job:
+#   1. the scenario through the core simulator (`yoke_sim`, no ROS master): CSV + PNG + summary;
+#   2. the simulated two-yoke bench (`roslaunch active_yoke sim.launch`, mock hardware, real-time clock) with the
+#      same pilot session on the pilot yoke, recorded to a bag, then a session report (PNG figures + text).
+# Usage: scripts/sim.sh [SCENARIO] [roslaunch args...]     e.g. scripts/sim.sh fig7_clench_pd controller:=pd Ja:=0.1
+# Output goes to ./output (or $AY_OUTPUT).
+set -eo pipefail
+source "$(dirname "$0")/lib/common.sh"
+
+scenario="${1:-fig15_pilot_session}"
+[ $# -gt 0 ] && shift
+out="${AY_OUTPUT:-$AY_ROOT/output}"
+scenario_file="$AY_ROOT/config/scenarios/$scenario.yaml"
+[ -f "$scenario_file" ] || ay_die "no scenario $scenario_file (see config/scenarios/)"
+
+ay_install_deps
+ay_build
+ay_devel_env
+mkdir -p "$out"
+
+ay_log "1/2 core simulation of $scenario (yoke_sim)"
+"$AY_BUILD/devel/lib/active_yoke/yoke_sim" "$scenario_file" --csv "$out/$scenario.csv" | tee "$out/$scenario.summary.txt"
+python3 "$AY_ROOT/scripts/plot_csv.py" "$out/$scenario.csv" -o "$out/$scenario.png" --title "$scenario (yoke_sim)"
+ay_log "wrote $out/$scenario.csv, $out/$scenario.png, $out/$scenario.summary.txt"
+
+if [ "${AY_SKIP_ROS:-0}" = "1" ]; then exit 0; fi
+duration=$(python3 -c "import yaml,sys; print(yaml.safe_load(open(sys.argv[1])).get('duration', 15))" "$scenario_file")
+bag="$out/${scenario}_session.bag"
+ay_log "2/2 simulated two-yoke bench: roslaunch active_yoke sim.launch scenario:=$scenario ($duration s, recording $bag)"
+rm -f "$bag" "$bag.active"
+roslaunch --wait active_yoke sim.launch scenario:="$scenario" record:=true bag:="$bag" duration:="$duration" "$@" \
+  >"$out/${scenario}_roslaunch.log" 2>&1 &
+launch_pid=$!
+# A roscore may be needed: roslaunch --wait waits for one, so start one if none is running.
+if ! rosnode list >/dev/null 2>&1; then
+  roscore >"$out/roscore.log" 2>&1 &
+  core_pid=$!
+fi
+wait $launch_pid || { tail -30 "$out/${scenario}_roslaunch.log" >&2; [ -n "${core_pid:-}" ] && kill $core_pid; ay_die "sim.launch failed (log: $out/${scenario}_roslaunch.log)"; }
+[ -n "${core_pid:-}" ] && { kill -INT $core_pid; wait $core_pid 2>/dev/null || true; }
+for _ in $(seq 50); do [ -f "$bag" ] && break; sleep 0.2; done
+[ -f "$bag" ] || ay_die "no bag was written (log: $out/${scenario}_roslaunch.log)"
+python3 "$AY_ROOT/scripts/session_report.py" "$bag" -o "$out/${scenario}_report"
+ay_log "session report: $out/${scenario}_report/"
