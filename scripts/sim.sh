@@ -29,16 +29,12 @@ duration=$(python3 -c "import yaml,sys; print(yaml.safe_load(open(sys.argv[1])).
 bag="$out/${scenario}_session.bag"
 ay_log "2/2 simulated two-yoke bench: roslaunch active_yoke sim.launch scenario:=$scenario ($duration s, recording $bag)"
 rm -f "$bag" "$bag.active"
-roslaunch --wait active_yoke sim.launch scenario:="$scenario" record:=true bag:="$bag" duration:="$duration" "$@" \
-  >"$out/${scenario}_roslaunch.log" 2>&1 &
-launch_pid=$!
-# A roscore may be needed: roslaunch --wait waits for one, so start one if none is running.
-if ! rosnode list >/dev/null 2>&1; then
-  roscore >"$out/roscore.log" 2>&1 &
-  core_pid=$!
+# roslaunch starts its own master when none runs; the launch ends by itself after `duration` (a required node).
+if ! roslaunch active_yoke sim.launch scenario:="$scenario" record:=true bag:="$bag" duration:="$duration" "$@" \
+    >"$out/${scenario}_roslaunch.log" 2>&1; then
+  tail -30 "$out/${scenario}_roslaunch.log" >&2
+  ay_die "sim.launch failed (log: $out/${scenario}_roslaunch.log)"
 fi
-wait $launch_pid || { tail -30 "$out/${scenario}_roslaunch.log" >&2; [ -n "${core_pid:-}" ] && kill $core_pid; ay_die "sim.launch failed (log: $out/${scenario}_roslaunch.log)"; }
-[ -n "${core_pid:-}" ] && { kill -INT $core_pid; wait $core_pid 2>/dev/null || true; }
 for _ in $(seq 50); do [ -f "$bag" ] && break; sleep 0.2; done
 [ -f "$bag" ] || ay_die "no bag was written (log: $out/${scenario}_roslaunch.log)"
 python3 "$AY_ROOT/scripts/session_report.py" "$bag" -o "$out/${scenario}_report"
