@@ -45,7 +45,9 @@ class YokeControlLaw {
                  const ControlLawConfig& config);
 
   // Bumpless enable: theta_ref and omega_ref seeded from the measured theta_y (omega 0), inner controller
-  // seeded, torque offset tared (if configured), fade-in restarted.
+  // seeded with zero tracking error, torque offset tared (if configured), fade-in restarted, target impedance
+  // put in force at once (the states are re-seeded, so there is nothing to smooth). A non-finite measurement
+  // refuses the start: the law stays inactive (check active()).
   void start(double theta_y, double theta_m, double torque_measured);
   // Hold: states reset, command 0 until the next start().
   void stop();
@@ -76,8 +78,11 @@ class YokeControlLaw {
   double smoothing_alpha_ = 1.0;
   double tare_ = 0.0;
   double fade_ = 0.0;
-  double fade_step_ = 1.0;
+  double fade_step_ = 1.0;          // fade increment per sample [-]
+  unsigned long long fade_count_ = 0;  // samples since start(): fade = min(1, count * fade_step_), no drift
   bool active_ = false;
+
+  void smoothTowardTarget();
 };
 
 }  // namespace active_yoke
