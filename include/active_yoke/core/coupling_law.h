@@ -100,21 +100,18 @@ class CouplingLaw {
   void updateTakeover(double c1, double c2);
 
   CouplingLawConfig config_;
+  // Durations converted to sample counts once (>= 1 where a count must be reached).
+  std::size_t recovery_needed_ = 1, dual_needed_ = 1, takeover_needed_ = 1, engage_needed_ = 0;
   CouplingMode requested_ = CouplingMode::kIndependent;
   CouplingMode in_force_ = CouplingMode::kIndependent;
   Priority priority_ = Priority::kNone;
   bool link_healthy_ = false;
-  bool link_ever_healthy_ = false;
-  std::size_t fresh_samples_ = 0;
-  std::size_t recovery_samples_ = 0;
-  std::size_t dual_samples_ = 0;
-  std::size_t dual_on_samples_ = 0;
+  std::size_t fresh_count_ = 0;     // consecutive samples with both inputs fresh
   bool dual_input_ = false;
-  std::size_t takeover_pilot_ = 0;
+  std::size_t dual_count_ = 0;      // consecutive samples of the set (or, when set, of the clear) condition
+  std::size_t takeover_pilot_ = 0;  // consecutive samples the pilot alone is beyond takeover_threshold
   std::size_t takeover_copilot_ = 0;
-  std::size_t takeover_samples_ = 0;
-  std::size_t engage_count_ = 0;
-  std::size_t engage_samples_ = 0;
+  std::size_t engage_count_ = 0;    // samples since the coupled mode in force engaged
 };
 
 }  // namespace active_yoke

@@ -66,6 +66,7 @@ class OscillationDetector {
   double level_ = 0.0;
   double growth_ = 0.0;
   double y_last_ = 0.0;
+  std::size_t samples_ = 0;  // since clear(), saturating at 2 windows (growth needs one window of history)
   std::size_t growth_samples_ = 0;
   std::size_t growth_confirm_samples_ = 0;
   bool growth_tripped_ = false;
