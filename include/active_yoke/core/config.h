@@ -63,7 +63,8 @@ struct PilotEnvelope {
   double margin_factor = 1.2;  // required robust margin safety factor [-], >= 1
 };
 
-// config/yoke.yaml
+// config/yoke.yaml. Required keys: plant.{k, f, Jm, Jy, gear_ratio}, rate_hz, motor_kt (the identified bench
+// itself must never silently fall back to defaults); everything else is optional.
 struct YokeConfig {
   YokePlantParams plant;
   double rate_hz = 1000.0;                 // [Hz]
@@ -72,6 +73,7 @@ struct YokeConfig {
   double torque_limit = 20.0;              // controller clamp on C_m [N.m]
   double smoothing_time = 0.2;             // [s]
   double fade_in_time = 0.5;               // [s]
+  bool tare_on_start = false;              // subtract the torque reading taken at start-up from C_mes
   AdmittanceParams admittance;             // start-up impedance
   AdmittanceLimits admittance_limits;
   SafetyLimits safety;
@@ -79,7 +81,8 @@ struct YokeConfig {
   double samplePeriod() const { return 1.0 / rate_hz; }
 };
 
-// config/controllers/*.yaml: `type: pd` with `pd: {Kp, Kv, tau_v}`, or `type: state_space` with
+// config/controllers/*.yaml (required: type, and its section: pd.{Kp, Kv} or state_space.{A, B, C, D, domain},
+// plus state_space.sample_time when the domain is discrete): `type: pd` with `pd: {Kp, Kv, tau_v}`, or `type: state_space` with
 // `state_space: {A, B, C, D, domain: continuous|discrete, sample_time, input_scale, output_scale, prewarp_rad_s}`.
 struct ControllerConfig {
   enum class Type { kPd, kStateSpace };
@@ -90,7 +93,16 @@ struct ControllerConfig {
   StateSpaceControllerSpec state_space;
 };
 
-// config/scenarios/*.yaml
+// Yoke-config items a scenario may override (scenario key `yoke_overrides`); unset = keep the yoke config's.
+struct YokeOverrides {
+  std::optional<double> rate_hz;         // [Hz]
+  std::optional<int> command_delay;      // [samples]
+  std::optional<double> torque_limit;    // [N.m]
+  std::optional<double> smoothing_time;  // [s]
+  std::optional<double> fade_in_time;    // [s]
+};
+
+// config/scenarios/*.yaml. Required keys: name, controller, duration; everything else is optional.
 struct ScenarioConfig {
   std::string name;
   std::string description;
@@ -102,7 +114,16 @@ struct ScenarioConfig {
   PilotTorqueProfile external_torque;  // added at the admittance input (sec. 3.2 step test)
   SensorModelSpec sensors;
   double expected_final_theta_y = std::numeric_limits<double>::quiet_NaN();  // [rad], for the summary
+  ControllerConfig controller;        // the file at controller_file, loaded and checked with the scenario
+  YokeOverrides yoke_overrides;
 };
+
+// `yoke` with the scenario's overrides applied; re-checks the cross-field rules (throws ConfigError).
+YokeConfig applyOverrides(const YokeConfig& yoke, const YokeOverrides& overrides, const std::string& source);
+
+// The nearest directory at or above `start` (a file or a directory) that holds config/yoke.yaml: the package
+// root used to resolve controller references and to find the default yoke config.
+std::optional<std::string> findPackageRoot(const std::string& start);
 
 YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source);
 YokeConfig loadYokeConfig(const std::string& path);
