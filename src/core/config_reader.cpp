@@ -59,16 +59,18 @@ bool readDouble(const YAML::Node& n, double* out) {
     return false;
   }
 }
+
+// An absent key yields an invalid yaml-cpp node that cannot even be assigned to: replace it by an empty map.
+YAML::Node mapOrEmpty(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return YAML::Node(YAML::NodeType::Map);
+  return n;
+}
 }  // namespace
 
 Section::Section(const YAML::Node& node, std::string source, std::string path, std::vector<std::string> allowed)
-    : node_(node), source_(std::move(source)), path_(std::move(path)), allowed_(std::move(allowed)) {
-  if (!node_.IsDefined() || node_.IsNull()) {
-    node_ = YAML::Node(YAML::NodeType::Map);
-    return;
-  }
+    : node_(mapOrEmpty(node)), source_(std::move(source)), path_(std::move(path)), allowed_(std::move(allowed)) {
   if (!node_.IsMap()) {
-    fail((path_.empty() ? std::string("the document") : path_) + " = " + show(node_) +
+    fail((path_.empty() ? std::string("the document") : path_) + " = " + show(node) +
          ": must be a mapping with keys: " + joined(allowed_));
   }
   for (auto it = node_.begin(); it != node_.end(); ++it) {
