@@ -1,0 +1,60 @@
+// ROS side of the hardware defence in depth, shared by the mock hardware and (later) the real CAN node:
+// the authorized-publisher check and the thread hand-off around the ROS-free core CommandGuard
+// (clamp, NaN/Inf rejection, watchdog: include/active_yoke/core/command_guard.h).
+//
+// Threads: onCommand() runs in a subscriber callback (any thread); step()/arm() in the ONE thread that
+// owns the drive cycle (realtime loop thread, or the lockstep callback thread). The hand-off is a
+// wait-free RealtimeBox plus atomics, so step() never blocks.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include <ros/message_event.h>
+
+#include "active_yoke/MotorCommand.h"
+#include "active_yoke/core/command_guard.h"
+#include "active_yoke/ros/realtime_box.h"
+
+namespace active_yoke {
+
+class HardwareGuard {
+ public:
+  // `authorized_publisher`: fully resolved node name (e.g. "/pilot/manager" for a controller nodelet in
+  // that manager, "/pilot/controller" for the plain node); "" accepts every publisher (the caller warns).
+  // Throws std::invalid_argument on a bad CommandGuardConfig.
+  HardwareGuard(const CommandGuardConfig& config, const std::string& authorized_publisher);
+
+  // Subscriber callback side. Returns false if the command was ignored (unauthorized publisher): it is
+  // counted and flagged FAULT_UNAUTHORIZED_COMMAND on the next step(); the caller warns (throttled).
+  // A non-finite torque is accepted as a zero-torque command and flagged FAULT_NONFINITE_COMMAND.
+  bool onCommand(const ros::MessageEvent<const MotorCommand>& event);
+
+  // Cycle-owner side, once per drive cycle (wait-free, no allocation): the torque to apply when advancing
+  // from sample `cycle`, and the fault bits of this cycle.
+  GuardOutput step(std::uint64_t cycle, bool drive_enabled);
+  void arm(std::uint64_t cycle) { guard_.arm(cycle); }
+
+  // Any thread.
+  std::int64_t latestCommandCycle() const { return latest_cycle_.load(std::memory_order_acquire); }
+  std::uint64_t unauthorizedCount() const { return unauthorized_.load(std::memory_order_relaxed); }
+  std::uint64_t nonfiniteCount() const { return nonfinite_.load(std::memory_order_relaxed); }
+  std::uint64_t timeoutCycles() const { return timeout_cycles_.load(std::memory_order_relaxed); }
+  std::uint64_t clampedCycles() const { return clamped_cycles_.load(std::memory_order_relaxed); }
+  const std::string& authorizedPublisher() const { return authorized_; }
+  const CommandGuardConfig& config() const { return guard_.config(); }
+
+ private:
+  CommandGuard guard_;
+  const std::string authorized_;
+  RealtimeBox<CommandSample> latest_;
+  std::atomic<std::uint32_t> pending_faults_{0};
+  std::atomic<std::int64_t> latest_cycle_{-1};
+  std::atomic<std::uint64_t> unauthorized_{0};
+  std::atomic<std::uint64_t> nonfinite_{0};
+  std::atomic<std::uint64_t> timeout_cycles_{0};  // mirrors of the core counters, readable from any thread
+  std::atomic<std::uint64_t> clamped_cycles_{0};
+};
+
+}  // namespace active_yoke
