@@ -61,10 +61,8 @@ OscillationDetector::OscillationDetector(const OscillationDetectorConfig& c) : c
     refuse("growth_ratio", c.growth_ratio, "0 (off) or finite and > 1 [-]");
   if (!std::isfinite(c.growth_min_level) || c.growth_min_level <= 0.0 || c.growth_min_level >= 1.0)
     refuse("growth_min_level", c.growth_min_level, "in (0, 1) [-]");
-  if (!std::isfinite(c.growth_confirm_time) || c.growth_confirm_time < 0.0)
-    refuse("growth_confirm_time", c.growth_confirm_time, "finite and >= 0 [s]");
+  if (c.growth_blocks < 1) refuse("growth_blocks", c.growth_blocks, ">= 1 [-]");
   window_ = static_cast<std::size_t>(window);
-  growth_confirm_samples_ = static_cast<std::size_t>(std::floor(c.growth_confirm_time / c.sample_time + 1e-9));
 
   // 4th-order Butterworth high-pass = two sections with Q = 1 / (2 cos(pi/8)), 1 / (2 cos(3 pi/8)).
   const double q_hp[2] = {1.0 / (2.0 * std::cos(kPi / 8.0)), 1.0 / (2.0 * std::cos(3.0 * kPi / 8.0))};
@@ -83,9 +81,9 @@ OscillationDetector::OscillationDetector(const OscillationDetectorConfig& c) : c
 void OscillationDetector::clear() {
   for (auto& s : sections_) s.clear();
   sq_.fill(0.0);
-  energy_.fill(0.0);
-  head_ = filled_ = samples_ = growth_samples_ = 0;
-  sum_sq_ = mean_sq_ = level_ = growth_ = y_last_ = 0.0;
+  head_ = filled_ = blocks_ = 0;
+  growing_blocks_ = 0;
+  sum_sq_ = mean_sq_ = level_ = growth_ = y_last_ = previous_block_ = 0.0;
   growth_tripped_ = false;
 }
 
@@ -106,22 +104,23 @@ bool OscillationDetector::update(double x) {
   mean_sq_ = sum_sq_ > 0.0 ? sum_sq_ / static_cast<double>(window_) : 0.0;
   level_ = mean_sq_ / (config_.rms_threshold * config_.rms_threshold);
 
-  const double energy_before = energy_[head_];  // mean square exactly one window ago
-  energy_[head_] = mean_sq_;
-  if (samples_ < 2 * window_) ++samples_;
   head_ = (head_ + 1) % window_;
-  if (head_ == 0) {  // exact re-sum once per window bounds round-off drift of the running sum
-    double s = 0.0;
-    for (std::size_t i = 0; i < filled_; ++i) s += sq_[i];
-    sum_sq_ = s;
-  }
+  if (head_ != 0) return tripped();
 
-  const double tiny = 1e-12 * config_.rms_threshold * config_.rms_threshold;
-  growth_ = (samples_ >= 2 * window_ && energy_before > tiny) ? mean_sq_ / energy_before : 0.0;
-  const bool growing =
-      config_.growth_ratio > 0.0 && level_ >= config_.growth_min_level && growth_ >= config_.growth_ratio;
-  growth_samples_ = growing ? growth_samples_ + 1 : 0;
-  growth_tripped_ = growing && growth_samples_ > growth_confirm_samples_;
+  // A block (one whole window, non-overlapping with the previous one) is complete. Re-sum exactly: this
+  // bounds the round-off drift of the running sum and gives the block energy.
+  double s = 0.0;
+  for (std::size_t i = 0; i < window_; ++i) s += sq_[i];
+  sum_sq_ = s;
+  const double block = s / static_cast<double>(window_);
+  const double thr2 = config_.rms_threshold * config_.rms_threshold;
+  growth_ = (blocks_ >= 1 && previous_block_ > 1e-12 * thr2) ? block / previous_block_ : 0.0;
+  const bool growing = config_.growth_ratio > 0.0 && blocks_ >= 1 && growth_ >= config_.growth_ratio &&
+                       block >= config_.growth_min_level * thr2 && previous_block_ >= config_.growth_min_level * thr2;
+  growing_blocks_ = growing ? growing_blocks_ + 1 : 0;
+  growth_tripped_ = growing_blocks_ >= config_.growth_blocks;
+  previous_block_ = block;
+  if (blocks_ < 2) ++blocks_;
   return tripped();
 }
 

@@ -17,9 +17,12 @@ struct OscillationDetectorConfig {
   double band_high_hz = 40.0;        // low-pass corner [Hz], < 0.45 / sample_time
   double window = 0.1;               // mean-square window [s], 2..kMaxWindowSamples samples
   double rms_threshold = 2.0;        // band-passed signal RMS at the trip level [signal unit, rad/s], > 0
-  double growth_ratio = 1.5;         // window energy / energy one window earlier counted as growth [-]; 0 = off, else > 1
-  double growth_min_level = 0.2;     // growth only counts above this level [-], in (0, 1)
-  double growth_confirm_time = 0.3;  // growth must persist this long to trip [s], >= 0
+  // Growth criterion on consecutive, non-overlapping blocks of one window: it trips when the block mean
+  // square grew by >= growth_ratio for growth_blocks blocks in a row, every block at or above growth_min_level.
+  // The onset of one decaying transient spans at most two blocks, so growth_blocks >= 3 ignores it.
+  double growth_ratio = 1.5;         // block energy / previous block energy counted as growth [-]; 0 = off, else > 1
+  double growth_min_level = 0.05;    // growth only counts for blocks at or above this level [-], in (0, 1)
+  int growth_blocks = 3;             // consecutive growing blocks to trip [-], >= 1
 };
 
 class OscillationDetector {
@@ -36,13 +39,14 @@ class OscillationDetector {
 
   // Window mean square / rms_threshold^2: 1.0 = trip level [-].
   double level() const { return level_; }
-  // level() >= 1, or the energy grew by >= growth_ratio per window, above growth_min_level, for
-  // growth_confirm_time. Not latched (SafetyMonitor latches).
+  // level() >= 1 or the growth criterion holds (since the last completed block). Not latched (SafetyMonitor
+  // latches).
   bool tripped() const { return level_ >= 1.0 || growth_tripped_; }
   bool levelTripped() const { return level_ >= 1.0; }
   bool growthTripped() const { return growth_tripped_; }
   double bandRms() const;             // RMS of the band-passed signal over the window [signal unit]
-  double growthRatio() const { return growth_; }  // window energy / energy one window earlier [-]
+  double growthRatio() const { return growth_; }  // last block energy / the block before [-], 0 if undefined
+  int growingBlocks() const { return growing_blocks_; }
   double lastFiltered() const { return y_last_; }
   const OscillationDetectorConfig& config() const { return config_; }
 
@@ -57,18 +61,17 @@ class OscillationDetector {
   OscillationDetectorConfig config_;
   std::array<Biquad, 3> sections_{};  // high-pass, high-pass, low-pass
   std::array<double, kMaxWindowSamples> sq_{};     // y^2 ring buffer
-  std::array<double, kMaxWindowSamples> energy_{};  // window mean square history (one window back)
   std::size_t window_ = 2;
   std::size_t head_ = 0;
   std::size_t filled_ = 0;
   double sum_sq_ = 0.0;
   double mean_sq_ = 0.0;
   double level_ = 0.0;
-  double growth_ = 0.0;
   double y_last_ = 0.0;
-  std::size_t samples_ = 0;  // since clear(), saturating at 2 windows (growth needs one window of history)
-  std::size_t growth_samples_ = 0;
-  std::size_t growth_confirm_samples_ = 0;
+  std::size_t blocks_ = 0;           // completed blocks since clear(), saturating at 2
+  double previous_block_ = 0.0;      // mean square of the last completed block
+  double growth_ = 0.0;
+  int growing_blocks_ = 0;
   bool growth_tripped_ = false;
 };
 
