@@ -1,0 +1,58 @@
+<?xml version="1.0"?>
+<!-- Both yokes on the REAL bench: the same stacks as sim.launch with hardware:=can.
+     The CAN hardware interface (can_hardware) is not implemented yet: this launch fails loudly at start
+     ("active_yoke: the CAN hardware interface is not implemented yet (see README)") instead of pretending.
+     Real time only (no lockstep on real hardware). -->
+<launch>
+  <arg name="controller" default="pd" doc="inner position controller: pd | hinf_paper | hinf (config/controllers/CONTROLLER.yaml)"/>
+  <arg name="config_file" default="$(find active_yoke)/config/yoke.yaml" doc="yoke configuration of the bench"/>
+  <arg name="Ja" default="" doc="start-up apparent inertia [kg.m^2]; empty = config_file value"/>
+  <arg name="Da" default="" doc="start-up apparent damping [N.m.s/rad]; empty = config_file value"/>
+  <arg name="Ka" default="" doc="start-up apparent stiffness [N.m/rad]; empty = config_file value"/>
+  <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
+  <arg name="record" default="false" doc="record every suite topic with rosbag (record.launch)"/>
+  <arg name="bag" default="/tmp/active_yoke_bench.bag" doc="bag file path for record:=true"/>
+  <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
+  <arg name="auto_enable" default="false" doc="the drives start enabled; on the real bench enable explicitly with hw/enable"/>
+
+  <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
+  <param name="/use_sim_time" value="false"/>
+  <param name="/active_yoke/lockstep" value="false"/>
+
+  <include file="$(find active_yoke)/launch/yoke.launch">
+    <arg name="yoke" value="pilot"/>
+    <arg name="hardware" value="can"/>
+    <arg name="config_file" value="$(arg config_file)"/>
+    <arg name="controller_file" value="$(arg _controller_file)"/>
+    <arg name="Ja" value="$(arg Ja)"/>
+    <arg name="Da" value="$(arg Da)"/>
+    <arg name="Ka" value="$(arg Ka)"/>
+    <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="auto_enable" value="$(arg auto_enable)"/>
+  </include>
+  <include file="$(find active_yoke)/launch/yoke.launch">
+    <arg name="yoke" value="copilot"/>
+    <arg name="hardware" value="can"/>
+    <arg name="config_file" value="$(arg config_file)"/>
+    <arg name="controller_file" value="$(arg _controller_file)"/>
+    <arg name="Ja" value="$(arg Ja)"/>
+    <arg name="Da" value="$(arg Da)"/>
+    <arg name="Ka" value="$(arg Ka)"/>
+    <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="auto_enable" value="$(arg auto_enable)"/>
+  </include>
+
+  <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="screen">
+    <param name="config_file" value="$(arg config_file)"/>
+    <param name="mode" value="$(arg coupling)"/>
+  </node>
+
+  <param name="robot_description" textfile="$(find active_yoke)/urdf/yokes.urdf"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <param name="publish_frequency" value="50.0"/>
+  </node>
+
+  <include if="$(arg record)" file="$(find active_yoke)/launch/record.launch">
+    <arg name="bag" value="$(arg bag)"/>
+  </include>
+</launch>

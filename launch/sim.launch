@@ -1,0 +1,88 @@
+<?xml version="1.0"?>
+<!-- Both yokes on mock hardware, the coupling node, robot_state_publisher, optional bag recording.
+     Examples:
+       roslaunch active_yoke sim.launch                                   # real-time, PD, independent yokes
+       roslaunch active_yoke sim.launch lockstep:=true duration:=10 coupling:=spring record:=true
+     Contract: docs/interfaces.md. -->
+<launch>
+  <arg name="controller" default="pd" doc="inner position controller: pd | hinf_paper | hinf (config/controllers/CONTROLLER.yaml)"/>
+  <arg name="config_file" default="$(find active_yoke)/config/yoke.yaml" doc="yoke configuration shared by both yokes"/>
+  <arg name="Ja" default="" doc="start-up apparent inertia of both yokes [kg.m^2]; empty = config_file value"/>
+  <arg name="Da" default="" doc="start-up apparent damping of both yokes [N.m.s/rad]; empty = config_file value"/>
+  <arg name="Ka" default="" doc="start-up apparent stiffness of both yokes [N.m/rad]; empty = config_file value"/>
+  <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
+  <arg name="scenario" default="" doc="pilot scenario for the pilot yoke: file name under config/scenarios (e.g. fig7_clench_pd.yaml), empty = free yoke"/>
+  <arg name="copilot_scenario" default="" doc="scenario for the copilot yoke (same form), empty = free yoke"/>
+  <arg name="lockstep" default="false" doc="true: deterministic lockstep on /clock from /lockstep_clock (use_sim_time); false: real time"/>
+  <arg name="gate_coupling" default="$(eval lockstep and coupling != 'independent')"
+       doc="lockstep only: the clock also waits for both coupling torques of each cycle"/>
+  <arg name="duration" default="0" doc="run time [s] (sim seconds in lockstep, wall seconds in real time); 0 = until interrupted"/>
+  <arg name="record" default="false" doc="record every suite topic with rosbag (record.launch)"/>
+  <arg name="bag" default="/tmp/active_yoke_sim.bag" doc="bag file path for record:=true"/>
+  <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
+  <arg name="output" default="screen" doc="roslaunch output of the suite nodes: screen | log"/>
+
+  <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
+  <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else find('active_yoke') + '/config/scenarios/' + scenario)"/>
+  <arg name="_copilot_scenario_file" value="$(eval '' if copilot_scenario == '' else find('active_yoke') + '/config/scenarios/' + copilot_scenario)"/>
+  <arg name="_wait_for_coupling" value="$(eval lockstep and coupling != 'independent')"/>
+
+  <param name="/use_sim_time" value="$(arg lockstep)"/>
+  <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
+
+  <node if="$(arg lockstep)" pkg="active_yoke" type="lockstep_clock" name="lockstep_clock" required="true" output="$(arg output)">
+    <param name="config_file" value="$(arg config_file)"/>
+    <rosparam param="yokes">[pilot, copilot]</rosparam>
+    <param name="gate_coupling" value="$(arg gate_coupling)"/>
+    <param name="duration" value="$(arg duration)"/>
+  </node>
+  <!-- Real time with a duration: the same executable as a plain wall-clock timer that ends the launch. -->
+  <node if="$(eval not lockstep and float(duration) > 0)" pkg="active_yoke" type="lockstep_clock" name="sim_duration"
+        required="true" output="$(arg output)">
+    <param name="publish_clock" value="false"/>
+    <param name="rate_hz" value="1000.0"/>
+    <param name="duration" value="$(arg duration)"/>
+  </node>
+
+  <include file="$(find active_yoke)/launch/yoke.launch">
+    <arg name="yoke" value="pilot"/>
+    <arg name="config_file" value="$(arg config_file)"/>
+    <arg name="controller_file" value="$(arg _controller_file)"/>
+    <arg name="Ja" value="$(arg Ja)"/>
+    <arg name="Da" value="$(arg Da)"/>
+    <arg name="Ka" value="$(arg Ka)"/>
+    <arg name="scenario_file" value="$(arg _pilot_scenario_file)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
+    <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find active_yoke)/launch/yoke.launch">
+    <arg name="yoke" value="copilot"/>
+    <arg name="config_file" value="$(arg config_file)"/>
+    <arg name="controller_file" value="$(arg _controller_file)"/>
+    <arg name="Ja" value="$(arg Ja)"/>
+    <arg name="Da" value="$(arg Da)"/>
+    <arg name="Ka" value="$(arg Ka)"/>
+    <arg name="scenario_file" value="$(arg _copilot_scenario_file)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
+    <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">
+    <param name="config_file" value="$(arg config_file)"/>
+    <param name="mode" value="$(arg coupling)"/>
+  </node>
+
+  <param name="robot_description" textfile="$(find active_yoke)/urdf/yokes.urdf"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <param name="publish_frequency" value="50.0"/>
+  </node>
+
+  <include if="$(arg record)" file="$(find active_yoke)/launch/record.launch">
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+  </include>
+</launch>
