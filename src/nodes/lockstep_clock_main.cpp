@@ -1,0 +1,165 @@
+// The single /clock publisher of the lockstep simulation (node /lockstep_clock).
+//
+// Cycle k: publish t_k = k T; tick k + 1 once every yoke's hw/command with cycle k (and, with
+// ~gate_coupling, every yoke's coupling/torque with cycle k) has arrived, or after ~timeout wall seconds
+// (throttled warning). At k = 0 it never times out forward: it re-sends t_0 every ~timeout until every yoke
+// has answered, so nodes that start late still catch the first cycle. The suite is therefore deterministic
+// whatever the CPU load. Everything runs in ros::spin()'s single thread.
+//
+// Params: ~yokes [list of namespaces, default [pilot, copilot]], ~rate_hz [Hz, default: rate_hz of
+// ~config_file], ~gate_coupling [bool, false], ~timeout [s wall, 0.5], ~duration [s sim, 0 = forever:
+// when reached it stops ticking and shuts down; launch it required="true" to end the launch],
+// ~publish_clock [bool, true; false = only end the process after ~duration WALL seconds, the realtime
+// form of sim.launch's duration].
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+
+#include "active_yoke/CouplingTorque.h"
+#include "active_yoke/MotorCommand.h"
+#include "active_yoke/ros/param_helpers.h"
+
+namespace active_yoke {
+namespace {
+
+class LockstepClock {
+ public:
+  explicit LockstepClock(ros::NodeHandle& pnh) {
+    ros::NodeHandle nh;
+    if (!pnh.getParam("yokes", yokes_)) {
+      if (pnh.hasParam("yokes")) throw params::ParamError(pnh.resolveName("yokes") + ": must be a list of strings");
+      yokes_ = {"pilot", "copilot"};
+    }
+    if (yokes_.empty()) throw params::ParamError(pnh.resolveName("yokes") + ": must not be empty");
+    double default_rate = 1000.0;
+    if (!pnh.hasParam("rate_hz")) default_rate = params::loadYokeConfigParam(pnh).rate_hz;
+    const double rate = params::getDouble(pnh, "rate_hz", default_rate, 1.0, 100000.0, "Hz");
+    period_ns_ = static_cast<std::uint64_t>(std::llround(1e9 / rate));
+    gate_coupling_ = params::getBool(pnh, "gate_coupling", false);
+    timeout_ = params::getDouble(pnh, "timeout", 0.5, 1e-3, 3600.0, "s");
+    duration_ = params::getDouble(pnh, "duration", 0.0, 0.0, 1e9, "s");
+    publish_clock_ = params::getBool(pnh, "publish_clock", true);
+
+    if (!publish_clock_) {
+      if (duration_ > 0.0)
+        end_timer_ = nh.createWallTimer(ros::WallDuration(duration_), [this](const ros::WallTimerEvent&) {
+          ROS_INFO("lockstep_clock: duration %.3f s (wall) reached: shutting down", duration_);
+          ros::shutdown();
+        }, true);
+      return;
+    }
+
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    have_command_.assign(yokes_.size(), false);
+    have_coupling_.assign(yokes_.size(), false);
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    for (std::size_t i = 0; i < yokes_.size(); ++i) {
+      subs_.push_back(nh.subscribe<MotorCommand>(
+          ros::names::append(yokes_[i], "hw/command"), 8,
+          [this, i](const MotorCommand::ConstPtr& m) { mark(have_command_, i, m->cycle); }, ros::VoidConstPtr(), hints));
+      if (gate_coupling_)
+        subs_.push_back(nh.subscribe<CouplingTorque>(
+            ros::names::append(yokes_[i], "coupling/torque"), 8,
+            [this, i](const CouplingTorque::ConstPtr& m) { mark(have_coupling_, i, m->cycle); }, ros::VoidConstPtr(),
+            hints));
+    }
+    check_timer_ = nh.createWallTimer(ros::WallDuration(std::min(0.01, timeout_ / 4.0)),
+                                      [this](const ros::WallTimerEvent&) { checkTimeout(); });
+    std::string list;
+    for (const auto& y : yokes_) list += " " + y;
+    ROS_INFO("lockstep_clock: T = %.6f s, yokes:%s, gate_coupling %s, timeout %.3f s, duration %.3f s",
+             period_ns_ * 1e-9, list.c_str(), gate_coupling_ ? "on" : "off", timeout_, duration_);
+    publishTick();
+  }
+
+ private:
+  void mark(std::vector<bool>& flags, std::size_t i, std::uint64_t cycle) {
+    if (cycle < k_) return;  // an answer to an earlier tick (e.g. a repeated t_0)
+    flags[i] = true;
+    if (complete()) advance();
+  }
+
+  bool complete() const {
+    for (std::size_t i = 0; i < yokes_.size(); ++i)
+      if (!have_command_[i] || (gate_coupling_ && !have_coupling_[i])) return false;
+    return true;
+  }
+
+  void advance() {
+    if (duration_ > 0.0 && static_cast<double>((k_ + 1) * period_ns_) * 1e-9 > duration_ + 0.5e-9 * period_ns_) {
+      if (!finished_) {
+        finished_ = true;
+        ROS_INFO("lockstep_clock: duration %.3f s (sim) reached after %llu cycles (%llu timeouts): shutting down",
+                 duration_, static_cast<unsigned long long>(k_), static_cast<unsigned long long>(timeouts_));
+        ros::shutdown();
+      }
+      return;
+    }
+    ++k_;
+    publishTick();
+  }
+
+  void publishTick() {
+    std::fill(have_command_.begin(), have_command_.end(), false);
+    std::fill(have_coupling_.begin(), have_coupling_.end(), false);
+    rosgraph_msgs::Clock msg;
+    msg.clock.fromNSec(k_ * period_ns_);
+    clock_pub_.publish(msg);
+    deadline_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_));
+  }
+
+  void checkTimeout() {
+    if (finished_ || std::chrono::steady_clock::now() < deadline_) return;
+    std::string missing;
+    for (std::size_t i = 0; i < yokes_.size(); ++i) {
+      if (!have_command_[i]) missing += " /" + yokes_[i] + "/hw/command";
+      if (gate_coupling_ && !have_coupling_[i]) missing += " /" + yokes_[i] + "/coupling/torque";
+    }
+    if (k_ == 0) {
+      ROS_INFO_THROTTLE(5.0, "lockstep_clock: waiting for the first cycle from:%s", missing.c_str());
+      const auto saved_command = have_command_, saved_coupling = have_coupling_;
+      publishTick();  // re-send t_0, keep what already answered
+      have_command_ = saved_command;
+      have_coupling_ = saved_coupling;
+      return;
+    }
+    ++timeouts_;
+    ROS_WARN_THROTTLE(2.0, "lockstep_clock: cycle %llu timed out after %.3f s (wall) waiting for:%s (%llu timeouts)",
+                      static_cast<unsigned long long>(k_), timeout_, missing.c_str(),
+                      static_cast<unsigned long long>(timeouts_));
+    advance();
+  }
+
+  std::vector<std::string> yokes_;
+  std::uint64_t period_ns_ = 1000000;
+  bool gate_coupling_ = false, publish_clock_ = true, finished_ = false;
+  double timeout_ = 0.5, duration_ = 0.0;
+  std::uint64_t k_ = 0, timeouts_ = 0;
+  std::vector<bool> have_command_, have_coupling_;
+  std::chrono::steady_clock::time_point deadline_;
+  ros::Publisher clock_pub_;
+  std::vector<ros::Subscriber> subs_;
+  ros::WallTimer check_timer_, end_timer_;
+};
+
+}  // namespace
+}  // namespace active_yoke
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "lockstep_clock");
+  ros::NodeHandle pnh("~");
+  try {
+    active_yoke::LockstepClock clock(pnh);
+    ros::spin();
+  } catch (const std::exception& e) {
+    active_yoke::params::reportFatal(ros::this_node::getName(), e);
+    ros::shutdown();
+    return 1;
+  }
+  return 0;
+}
