@@ -1,0 +1,412 @@
+// The complete yoke control law: fade-in, tare, impedance smoothing, input rejection, activity, saturation,
+// closed-loop statics and allocation-freeness of step().
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+#include <new>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "active_yoke/core/control_law.h"
+#include "active_yoke/core/discretization.h"
+#include "active_yoke/core/pd_controller.h"
+#include "active_yoke/core/state_space_controller.h"
+#include "active_yoke/core/yoke_plant.h"
+
+// ---- Allocation counter: global operator new replaced in this test binary only. On glibc, malloc is also
+// interposed because Eigen allocates dynamic matrices through malloc, not through operator new.
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+void note() {
+  if (g_counting) ++g_allocations;
+}
+}  // namespace
+
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 11
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // malloc-backed new, free-backed delete: consistent
+#endif
+void* operator new(std::size_t n) {
+  note();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  note();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  note();
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  note();
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+#if defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
+  note();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) {
+  note();
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) {
+  note();
+  return __libc_realloc(p, n);
+}
+}
+#endif
+
+namespace active_yoke {
+namespace {
+
+constexpr double kT = 1e-3;
+const AdmittanceParams kPaper{0.1, 0.44, 1.0};
+
+ControlLawConfig config(double T = kT) {
+  ControlLawConfig c;
+  c.sample_time = T;
+  return c;
+}
+
+std::unique_ptr<YokeControlLaw> pdLaw(const ControlLawConfig& c, const AdmittanceParams& p = kPaper) {
+  return std::make_unique<YokeControlLaw>(std::make_unique<PdController>(PdGains{}, c.sample_time), p, c);
+}
+
+ControlLawInput measured(double theta_y, double theta_m, double torque, double external = 0.0) {
+  ControlLawInput in;
+  in.theta_y = theta_y;
+  in.theta_m = theta_m;
+  in.torque_measured = torque;
+  in.external_torque = external;
+  return in;
+}
+
+TEST(ControlLaw, FadeInRampsLinearly) {
+  ControlLawConfig c = config();
+  c.fade_in_time = 0.1;
+  auto law = pdLaw(c);
+  law->start(0.0, 0.0, 2.0);
+  for (int k = 0; k < 150; ++k) {
+    const ControlLawOutput out = law->step(measured(0.0, 0.0, 2.0));
+    const double expected = std::min(1.0, k * kT / 0.1);
+    EXPECT_NEAR(out.fade, expected, 1e-12) << k;
+    EXPECT_NEAR(out.torque_input, expected * 2.0, 1e-12) << k;
+  }
+  // A restart begins the ramp again; without fade-in the input is there from the first cycle.
+  law->start(0.0, 0.0, 2.0);
+  EXPECT_EQ(law->step(measured(0.0, 0.0, 2.0)).fade, 0.0);
+  auto instant = pdLaw(config());
+  instant->start(0.0, 0.0, 2.0);
+  const ControlLawOutput out = instant->step(measured(0.0, 0.0, 2.0));
+  EXPECT_EQ(out.fade, 1.0);
+  EXPECT_EQ(out.torque_input, 2.0);
+}
+
+TEST(ControlLaw, TareRemovesTheTorqueReadAtStart) {
+  ControlLawConfig c = config();
+  c.tare_on_start = true;
+  auto law = pdLaw(c);
+  law->start(0.0, 0.0, 1.5);
+  EXPECT_EQ(law->tare(), 1.5);
+  EXPECT_EQ(law->step(measured(0.0, 0.0, 1.5)).torque_input, 0.0);
+  EXPECT_DOUBLE_EQ(law->step(measured(0.0, 0.0, 2.5, 0.25)).torque_input, 1.0 + 0.25);
+  auto plain = pdLaw(config());
+  plain->start(0.0, 0.0, 1.5);
+  EXPECT_EQ(plain->tare(), 0.0);
+  EXPECT_EQ(plain->step(measured(0.0, 0.0, 1.5)).torque_input, 1.5);
+}
+
+TEST(ControlLaw, StartIsBumpless) {
+  auto law = pdLaw(config());
+  law->start(0.3, 0.29, 0.0);
+  const ControlLawOutput out = law->step(measured(0.3, 0.29, 0.0));
+  EXPECT_TRUE(out.active);
+  EXPECT_NEAR(out.theta_ref, 0.3, 1e-5);   // only the spring's pull over one sample
+  EXPECT_NEAR(out.torque_command, 0.0, 1e-2);  // no derivative kick from theta_m, no error step
+  EXPECT_FALSE(out.saturated);
+}
+
+// Time for the in-force Ja to cover 1 - 1/e of a 1.0 -> 0.2 step, at a given loop rate.
+double measuredTimeConstant(double T, double smoothing) {
+  ControlLawConfig c = config(T);
+  c.smoothing_time = smoothing;
+  auto law = pdLaw(c, {1.0, 0.44, 1.0});
+  law->start(0.0, 0.0, 0.0);
+  AdmittanceParams target{0.2, 0.44, 1.0};
+  EXPECT_TRUE(law->setTarget(target));
+  EXPECT_EQ(law->target().Ja, 0.2);
+  const double gap0 = 0.8;
+  double prev_t = 0.0, prev_gap = gap0;
+  for (int k = 1; k < 100000; ++k) {
+    law->step(measured(0.0, 0.0, 0.0));
+    const double t = k * T, gap = law->inForce().Ja - 0.2;
+    EXPECT_NEAR(gap / gap0, std::exp(-t / smoothing), 1e-9) << "T = " << T << " k = " << k;
+    if (gap <= gap0 / M_E) return prev_t + (prev_gap - gap0 / M_E) / (prev_gap - gap) * T;  // interpolated
+    prev_t = t;
+    prev_gap = gap;
+  }
+  return -1.0;
+}
+
+TEST(ControlLaw, SmoothingIsRateIndependent) {
+  const double tau = 0.05;
+  const double t500 = measuredTimeConstant(2e-3, tau), t2000 = measuredTimeConstant(0.5e-3, tau);
+  // An exponential sampled exactly, interpolated linearly inside one sample: error far below a sample.
+  EXPECT_NEAR(t500, tau, 0.1 * 2e-3);
+  EXPECT_NEAR(t2000, tau, 0.1 * 0.5e-3);
+  EXPECT_NEAR(t500, t2000, 0.1 * 2e-3);
+}
+
+TEST(ControlLaw, SmoothingSnapsOntoTargetAndZeroIsImmediate) {
+  ControlLawConfig c = config();
+  c.smoothing_time = 0.01;
+  auto law = pdLaw(c);
+  law->start(0.0, 0.0, 0.0);
+  const AdmittanceParams target{0.3, 1.0, 0.0};  // Ka -> 0 exercises the absolute floor
+  ASSERT_TRUE(law->setTarget(target));
+  for (int k = 0; k < 2000; ++k) law->step(measured(0.0, 0.0, 0.0));
+  EXPECT_EQ(law->inForce().Ja, 0.3);
+  EXPECT_EQ(law->inForce().Da, 1.0);
+  EXPECT_EQ(law->inForce().Ka, 0.0);
+  ASSERT_TRUE(law->setSmoothingTime(0.0));
+  ASSERT_TRUE(law->setTarget(kPaper));
+  law->step(measured(0.0, 0.0, 0.0));
+  EXPECT_EQ(law->inForce().Ja, kPaper.Ja);
+  EXPECT_EQ(law->inForce().Ka, kPaper.Ka);
+  EXPECT_FALSE(law->setSmoothingTime(-1.0));
+  EXPECT_FALSE(law->setSmoothingTime(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(law->config().smoothing_time, 0.0);
+}
+
+TEST(ControlLaw, SetTargetRefusesBadValues) {
+  auto law = pdLaw(config());
+  law->start(0.0, 0.0, 0.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const AdmittanceParams& bad : {AdmittanceParams{0.0, 0.44, 1.0}, AdmittanceParams{-1.0, 0.44, 1.0},
+                                      AdmittanceParams{0.1, -0.1, 1.0}, AdmittanceParams{0.1, 0.44, -2.0},
+                                      AdmittanceParams{nan, 0.44, 1.0}}) {
+    EXPECT_FALSE(law->setTarget(bad));
+    EXPECT_EQ(law->target().Ja, kPaper.Ja);
+    EXPECT_EQ(law->target().Da, kPaper.Da);
+    EXPECT_EQ(law->target().Ka, kPaper.Ka);
+    law->step(measured(0.0, 0.0, 0.0));
+    EXPECT_EQ(law->inForce().Ja, kPaper.Ja);
+  }
+}
+
+TEST(ControlLaw, NonFiniteMeasurementGivesZeroTorqueAndHoldsState) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ControlLawConfig c = config();
+  c.fade_in_time = 0.05;
+  auto law = pdLaw(c), twin = pdLaw(c);
+  law->start(0.0, 0.0, 0.0);
+  twin->start(0.0, 0.0, 0.0);
+  auto input = [](int k) { return measured(0.001 * std::sin(0.01 * k), 0.0011 * std::sin(0.01 * k), 1.0); };
+  for (int k = 0; k < 30; ++k) {
+    law->step(input(k));
+    twin->step(input(k));
+  }
+  for (int field = 0; field < 3; ++field) {
+    ControlLawInput bad = input(30);
+    (field == 0 ? bad.theta_y : field == 1 ? bad.theta_m : bad.torque_measured) = nan;
+    const ControlLawOutput out = law->step(bad);
+    EXPECT_EQ(out.torque_command, 0.0);
+    EXPECT_TRUE(out.input_rejected);
+    EXPECT_TRUE(out.active);
+  }
+  ControlLawInput inf = input(30);
+  inf.theta_y = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(law->step(inf).input_rejected);
+  // Same subsequent outputs as a twin that never saw the bad samples: nothing moved.
+  for (int k = 30; k < 200; ++k) {
+    const ControlLawOutput a = law->step(input(k)), b = twin->step(input(k));
+    EXPECT_EQ(a.torque_command, b.torque_command) << k;
+    EXPECT_EQ(a.theta_ref, b.theta_ref) << k;
+    EXPECT_EQ(a.fade, b.fade) << k;
+    EXPECT_FALSE(a.input_rejected);
+  }
+}
+
+TEST(ControlLaw, NonFiniteExternalTorqueCountsAsZeroButIsFlagged) {
+  auto law = pdLaw(config()), twin = pdLaw(config());
+  law->start(0.0, 0.0, 0.5);
+  twin->start(0.0, 0.0, 0.5);
+  for (int k = 0; k < 50; ++k) {
+    const ControlLawOutput a = law->step(measured(0.0, 0.0, 0.5, std::numeric_limits<double>::quiet_NaN()));
+    const ControlLawOutput b = twin->step(measured(0.0, 0.0, 0.5, 0.0));
+    EXPECT_TRUE(a.input_rejected);
+    EXPECT_FALSE(b.input_rejected);
+    EXPECT_EQ(a.torque_command, b.torque_command);
+    EXPECT_EQ(a.theta_ref, b.theta_ref);
+  }
+  EXPECT_NE(law->step(measured(0.0, 0.0, 0.5)).torque_command, 0.0);  // the cycle kept running
+}
+
+TEST(ControlLaw, InactiveCommandsNothing) {
+  auto law = pdLaw(config());
+  EXPECT_FALSE(law->active());
+  ControlLawOutput out = law->step(measured(1.0, -1.0, 10.0, 5.0));
+  EXPECT_EQ(out.torque_command, 0.0);
+  EXPECT_FALSE(out.active);
+  law->start(0.0, 0.0, 0.0);
+  EXPECT_TRUE(law->active());
+  out = law->step(measured(0.1, 0.0, 0.0));
+  EXPECT_NE(out.torque_command, 0.0);
+  law->stop();
+  EXPECT_FALSE(law->active());
+  out = law->step(measured(0.1, 0.0, 0.0));
+  EXPECT_EQ(out.torque_command, 0.0);
+  EXPECT_FALSE(out.active);
+  // A start with a non-finite reading is refused.
+  law->start(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  EXPECT_FALSE(law->active());
+}
+
+TEST(ControlLaw, SaturationIsFlagged) {
+  ControlLawConfig c = config();
+  c.torque_limit = 20.0;
+  auto law = pdLaw(c);
+  law->start(0.0, 0.0, 0.0);
+  ControlLawOutput out = law->step(measured(1.0, 1.0, 0.0));  // Kp * (-1 rad) = -150 N.m
+  EXPECT_EQ(out.torque_command, -20.0);
+  EXPECT_TRUE(out.saturated);
+  out = law->step(measured(-1.0, -1.0, 0.0));
+  EXPECT_EQ(out.torque_command, 20.0);
+  EXPECT_TRUE(out.saturated);
+  law->start(0.0, 0.0, 0.0);
+  out = law->step(measured(0.01, 0.0, 0.0));  // theta_m unchanged: no derivative kick
+  EXPECT_FALSE(out.saturated);
+  EXPECT_NEAR(out.torque_command, 150.0 * (out.theta_ref - 0.01), 1e-12);
+}
+
+TEST(ControlLaw, MinimalModeHoldsReference) {
+  auto law = pdLaw(config());
+  law->start(0.2, 0.2, 0.0);
+  law->setAdmittanceMode(AdmittanceMode::kMinimal);
+  for (int k = 0; k < 100; ++k) EXPECT_EQ(law->step(measured(0.2, 0.2, 5.0)).theta_ref, 0.2);
+}
+
+TEST(ControlLaw, ClosedLoopSettlesOnReferencePlusServoCompliance) {
+  // Pilot pushes with a constant Cp on the ZOH plant, 1-sample command delay. Statics: C_mes = Cp,
+  // theta_ref = Cp/Ka, motor torque -Cp = Kp (theta_ref - theta_y)  =>  theta_y = Cp/Ka + Cp/Kp.
+  using namespace plant_index;
+  const StateSpace plant = discretizeZoh(yokePlantModel(YokePlantParams{}), kT);
+  auto law = pdLaw(config());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(4);
+  law->start(0.0, 0.0, 0.0);
+  const double Cp = 0.5;
+  double delayed = 0.0, th = 0.0;
+  for (int k = 0; k < 25000; ++k) {
+    const Eigen::VectorXd y = plant.C * x;
+    th = y(kOutThetaY);
+    const ControlLawOutput out = law->step(measured(y(kOutThetaY), y(kOutThetaM), y(kOutTorque)));
+    ASSERT_FALSE(out.saturated);
+    x = plant.A * x + plant.B.col(kMotorTorque) * delayed + plant.B.col(kPilotTorque) * Cp;
+    delayed = out.torque_command;
+  }
+  EXPECT_NEAR(th, Cp / kPaper.Ka + Cp / 150.0, 1e-6);
+}
+
+TEST(ControlLaw, ConstructorRejectsBadConfiguration) {
+  auto pd = [] { return std::make_unique<PdController>(PdGains{}, kT); };
+  ControlLawConfig c = config();
+  c.torque_limit = 0.0;
+  EXPECT_THROW(YokeControlLaw(pd(), kPaper, c), std::invalid_argument);
+  c = config();
+  c.fade_in_time = -1.0;
+  EXPECT_THROW(YokeControlLaw(pd(), kPaper, c), std::invalid_argument);
+  c = config();
+  c.smoothing_time = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(YokeControlLaw(pd(), kPaper, c), std::invalid_argument);
+  EXPECT_THROW(YokeControlLaw(std::make_unique<PdController>(PdGains{}, 2e-3), kPaper, config()),
+               std::invalid_argument);
+  EXPECT_THROW(YokeControlLaw(nullptr, kPaper, config()), std::invalid_argument);
+  try {
+    YokeControlLaw(pd(), AdmittanceParams{0.1, -1.0, 1.0}, config());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("Da"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ControlLaw, CounterSeesAllocations) {  // the allocation check below can fail
+  g_allocations = 0;
+  g_counting = true;
+  auto* v = new std::vector<double>(100);
+  g_counting = false;
+  delete v;
+  EXPECT_GE(g_allocations, 1);
+#if defined(__GLIBC__)
+  g_allocations = 0;
+  g_counting = true;
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(50);  // Eigen goes through malloc, not operator new
+  g_counting = false;
+  EXPECT_GE(g_allocations, 1);
+  EXPECT_EQ(e.size(), 50);
+#endif
+}
+
+void expectAllocationFree(YokeControlLaw& law) {
+  std::vector<ControlLawOutput> outs(3000);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const AdmittanceParams next{0.3, 0.6, 2.0};
+  law.start(0.01, 0.01, 0.2);
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 3000; ++k) {
+    if (k == 500) law.setTarget(next);
+    if (k == 1500) law.setAdmittanceMode(AdmittanceMode::kMinimal);
+    if (k == 1600) law.setAdmittanceMode(AdmittanceMode::kNormal);
+    ControlLawInput in = measured(0.01 * std::sin(0.003 * k), 0.0101 * std::sin(0.003 * k), 0.2 + std::cos(0.002 * k),
+                                  k % 97 == 0 ? nan : 0.1);
+    if (k % 211 == 0) in.theta_m = nan;
+    outs[k] = law.step(in);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(law.inForce().Ja, next.Ja);  // the smoothing did run inside the counted region
+  EXPECT_TRUE(outs[211].input_rejected);
+}
+
+TEST(ControlLaw, StepDoesNotAllocatePd) {
+  ControlLawConfig c = config();
+  c.fade_in_time = 0.2;
+  c.smoothing_time = 0.05;
+  c.tare_on_start = true;
+  auto law = pdLaw(c);
+  expectAllocationFree(*law);
+}
+
+TEST(ControlLaw, StepDoesNotAllocateStateSpace) {
+  StateSpaceControllerSpec spec;
+  Eigen::MatrixXd A(2, 2), B(2, 3), C(1, 2), D(1, 3);
+  A << -14.85, 388.1, -1.099, -120.8;
+  B << -1854, -29.4, 20.79, 471, 12.31, 2.032;
+  C << -0.03916, 3.374;
+  D << 0.3516, -0.3053, -0.02547;
+  spec.system = StateSpace(A, B, C, D);
+  ControlLawConfig c = config();
+  c.fade_in_time = 0.2;
+  c.smoothing_time = 0.05;
+  YokeControlLaw law(std::make_unique<StateSpaceController>(spec, kT), kPaper, c);
+  expectAllocationFree(law);
+}
+
+}  // namespace
+}  // namespace active_yoke
