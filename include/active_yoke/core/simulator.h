@@ -41,13 +41,19 @@ struct SimulatorConfig {
 
 class Simulator {
  public:
+  // Throws std::invalid_argument on a bad configuration (naming the field), including a control sample
+  // time that differs from 1 / plant.rate_hz. Starts the control law with a first measurement, so the
+  // loop is enabled from sample 0 (that measurement draws sensor noise once before the first step()).
   Simulator(const SimulatorConfig& config, const PilotModel& pilot, std::unique_ptr<PositionController> inner,
             const AdmittanceParams& admittance);
 
   // One cycle: measure, control, command, advance. Returns the sample taken at the start of the cycle.
   SimSample step();
-  // Runs for `duration` [s] (stops early on divergence).
+  // Runs for `duration` [s] >= 0, i.e. round(duration * rate) cycles; stops after the first diverged sample
+  // (non-finite measurement or command, or |theta_y| > divergence_bound_rad), which is the last one returned.
   std::vector<SimSample> run(double duration);
+  // Re-seeds the control law from a fresh measurement (bumpless), e.g. after plant().setState().
+  void restartControl();
 
   // Torque added to the admittance input (sec. 3.2: "a step function is added to the torque measurement").
   void setExternalTorque(const PilotTorqueProfile& profile) { external_ = profile; }
@@ -62,7 +68,13 @@ class Simulator {
   PilotTorqueProfile external_;
 };
 
-// Summary of a run; `expected_final` [rad], when finite, gives the steady-state error.
+// True when a sample shows divergence: a non-finite value or |theta_y| > bound [rad].
+bool isDiverged(const SimSample& s, double divergence_bound_rad);
+
+// Summary of a run; `expected_final` [rad], when finite, gives the steady-state error. The rise time runs
+// from the first sample's theta_y toward the final value; the 10 % and 90 % crossings are interpolated
+// linearly between samples. It is -1 when the response does not move (|final - initial| <= 1e-12 rad) or
+// never reaches 90 %.
 SimSummary summarize(const std::vector<SimSample>& samples, double expected_final, double divergence_bound_rad);
 
 }  // namespace active_yoke
