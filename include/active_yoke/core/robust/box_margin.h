@@ -15,6 +15,8 @@ struct BoxSearchOptions {
   int directions_per_side = 16; // ray directions per face side of the unit cube (2 params: 8 x this) [-]
   double scan_step = 0.01;      // ray scan step, relative: t_{k+1} = t_k + scan_step * max(t_k, 0.05) [-]
   double tol = 1e-5;            // absolute accuracy of the margin [-]
+  double stop_below = 0.0;      // stop as soon as some crossing below this is found (a yes/no check) [-]
+  int refine_candidates = 3;    // best grid directions refined by the local pattern search [-]
 };
 
 struct BoxMarginResult {

@@ -43,6 +43,11 @@ struct ContinuousYokeLoop {
   Eigen::VectorXd b_pilot;      // d x / d C_p divided by p1 (C_p enters omega_y' as p1 C_p)
   Eigen::RowVectorXd c_theta_y; // theta_y = c_theta_y x
   int n_plant = 4, n_ctrl = 0, n_yref = 0, n_hold = 0, n_delay = 0;
+  // Precomputed for fast M(s): A_nom = T diag(lambda) T^-1, L = P0 V^T T, Rt = T^-1 U (used when T is
+  // well conditioned; otherwise M(s) falls back to an LU solve).
+  Eigen::VectorXcd lambda;
+  Eigen::MatrixXcd L, Rt;
+  bool use_modal = false;
 
   Eigen::MatrixXd A(double dJp, double dJa) const;
   // M(s) = -(I + P0 V^T (sI - A_nom)^-1 U), so that det(sI - A(d)) = 0 <=> det(I - M diag(dJp, dJa)) = 0
@@ -68,6 +73,11 @@ class DiscreteYokeLoop {
   std::complex<double> dominantEigenvalue(double dJp, double dJa);
   // C_p -> theta_y at (dJp, dJa) (C_p held over the period like the motor torque), discrete at T.
   StateSpace pilotToYoke(double dJp, double dJa);
+
+  // Change the fixed pilot stiffness/damping [N.m/rad, N.m.s/rad] or the nominal admittance without
+  // rebuilding the controller (invalidates the cached plant / Yref discretizations).
+  void setPilot(double Kp, double Dp);
+  void setAdmittance(const AdmittanceParams& admittance);
 
   int states() const { return n_; }
   const YokeLoopSpec& spec() const { return spec_; }
