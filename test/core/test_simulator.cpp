@@ -2,6 +2,8 @@
 // energy conservation, exact sample shifts for the command delay, the closed-form second-order step
 // response of Yref (Fig. 5/6 of the paper) and the static equilibrium with a pilot attached.
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -14,6 +16,62 @@
 #include "active_yoke/core/pd_controller.h"
 #include "active_yoke/core/simulator.h"
 #include "active_yoke/core/yoke_plant.h"
+
+// ---- Allocation counter: global operator new (and, on glibc, malloc, which Eigen uses for dynamic
+// matrices) replaced in this test binary only, to check the real-time claims.
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+void note() {
+  if (g_counting) ++g_allocations;
+}
+}  // namespace
+
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 11
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // malloc-backed new, free-backed delete: consistent
+#endif
+void* operator new(std::size_t n) {
+  note();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  note();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  note();
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  note();
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+#if defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
+  note();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) {
+  note();
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) {
+  note();
+  return __libc_realloc(p, n);
+}
+}
+#endif
 
 using namespace active_yoke;
 using Eigen::Vector2d;
@@ -224,6 +282,39 @@ TEST(YokePlantSim, MeasurementCurrentAndHeldCommand) {
   EXPECT_EQ(sim.torqueApplied(), 0.0);
 }
 
+TEST(YokePlantSim, AllocationFreeWhileTheImpedanceIsConstant) {
+  TorqueComponent sine;
+  sine.shape = TorqueShape::kSine;
+  sine.amplitude = 0.5;
+  sine.frequency_hz = 2.0;
+  // Clench over [0.1, 0.3) s, constant before and after.
+  const PilotModel pilot = pilotWith({0.02, 5.5, 2.0}, {PilotImpedanceProfile::clench(0.1, {0.06, 5.5, 400.0})}, {sine});
+  PlantSimConfig cfg;
+  cfg.sensors.torque.noise_std = 0.01;
+  YokePlantSim sim(cfg, pilot);
+  auto cycles = [&](int n) {
+    for (int k = 0; k < n; ++k) {
+      const PlantMeasurement m = sim.measure();
+      sim.command(-0.1 * m.theta_y);
+      sim.advance();
+    }
+  };
+  g_allocations = 0;
+  g_counting = true;
+  cycles(100);  // [0, 0.1) s: relaxed, cached ZOH
+  g_counting = false;
+  EXPECT_EQ(g_allocations, 0);
+  // Through the clench and a few periods beyond (t = k T may round either side of its end); the first
+  // constant period after it discretizes once.
+  cycles(205);
+  g_allocations = 0;
+  g_counting = true;
+  cycles(1000);
+  g_counting = false;
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(sim.cycle(), 1305u);
+}
+
 TEST(YokePlantSim, RejectsBadConfigNamingTheField) {
   auto message = [](PlantSimConfig c) {
     try {
@@ -379,6 +470,19 @@ TEST(Simulator, PilotAttachedStaysBoundedAndSettlesAtStaticEquilibrium) {
     for (const SimSample& x : s) p = std::max(p, std::abs(x.torque_applied));
     return p / n_kt;
   }(), 1e-12);
+}
+
+TEST(Simulator, StepIsAllocationFree) {
+  auto sim = pdSim({1.0, 0.44, 1.0}, 1, pilotWith({0.02, 5.5, 10.0}));
+  sim->setExternalTorque(PilotTorqueProfile({step(0.0, 1.0)}));
+  sim->step();
+  g_allocations = 0;
+  g_counting = true;
+  double sum = 0.0;
+  for (int k = 0; k < 1000; ++k) sum += sim->step().theta_y;
+  g_counting = false;
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_GT(sum, 0.0);  // it moved
 }
 
 TEST(Simulator, RejectsMismatchedSampleTime) {
