@@ -1,0 +1,40 @@
+# rostest suite of the node suite (included by cmake/tests.cmake inside if(CATKIN_ENABLE_TESTING)).
+# Every test runs the nodes in lockstep with use_sim_time, so what it asserts (cycles, sim time) does not depend on
+# the CPU load; wall-clock limits only bound the wait. Run one:
+#   make -C build run_tests_active_yoke_rostest_test_ros_<name>.test   or   rostest active_yoke <name>.test
+find_package(rostest REQUIRED)
+find_package(roslaunch REQUIRED)
+
+# Everything a suite launch starts: nodelet library (also loaded by the plain nodes), node executables.
+set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets mock_hardware controller monitor coupling lockstep_clock)
+
+# gtest rostest: test/ros/<name>.test starts the stack and the C++ test node rostest_<name> (test/ros/<name>.cpp).
+function(active_yoke_add_rostest_gtest name)
+  set(target rostest_${name})
+  add_rostest_gtest(${target} test/ros/${name}.test test/ros/${name}.cpp)
+  if(NOT TARGET ${target})
+    return()  # gtest not found: add_rostest_gtest did nothing
+  endif()
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include ${CATKIN_DEVEL_PREFIX}/include
+                             ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${target} ${catkin_LIBRARIES})
+  add_dependencies(${target} ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg ${ACTIVE_YOKE_ROSTEST_RUNTIME})
+endfunction()
+
+active_yoke_add_rostest_gtest(free_step)     # 1. free-yoke torque step settles at C/Ka
+active_yoke_add_rostest_gtest(reconfigure)   # 2. live Ja change, refused requests
+active_yoke_add_rostest_gtest(coupling)      # 3. rigid, spring, priority, dual input, link loss
+active_yoke_add_rostest_gtest(monitor)       # 4. peak, I2t, short peak, stale, reset
+active_yoke_add_rostest_gtest(controller_kill)  # 5. hardware watchdog after the controller dies
+active_yoke_add_rostest_gtest(command_guard)    # 6. NaN command, unauthorized publisher
+active_yoke_add_rostest_gtest(fig7_clench)      # 8. PD, Ja = 0.1, clench -> trip
+
+# 7 and 9 (Python): complete sim.launch sessions run by the test node itself (own master per run), recorded bag
+# read back with the rosbag API; the runs need every node executable.
+add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)
+
+# Static checks of every shipped launch file. yoke.launch has the required arg `yoke` (no default).
+roslaunch_add_file_check(launch/sim.launch)
+roslaunch_add_file_check(launch/bench.launch)
+roslaunch_add_file_check(launch/record.launch)
+roslaunch_add_file_check(launch/yoke.launch IGNORE_UNSET_ARGS)

@@ -1,0 +1,167 @@
+// Test 4: the safety monitor on injected faults (see monitor.test). Limits from config/yoke.yaml: peak 12 A for
+// peak_tolerance_time 0.02 s (20 samples: the 21st consecutive sample above trips), continuous 5 A, I2t
+// E[k] = max(0, E[k-1] + (i^2 - Ic^2) T) trips at E >= (Ipeak^2 - Ic^2) tau, state_timeout 0.02 s.
+#include "suite_fixture.h"
+
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+
+#include "active_yoke/ControllerState.h"
+#include "active_yoke/SafetyState.h"
+#include "active_yoke/YokeState.h"
+
+using namespace active_yoke;
+using namespace active_yoke::rostest;
+
+namespace {
+constexpr std::uint64_t kEnd = 1600;
+
+struct Yoke {
+  Yoke(ros::NodeHandle& nh, const std::string& ns)
+      : ns(ns), hw(nh, "/" + ns + "/hw/state"), safety(nh, "/" + ns + "/safety/state"),
+        ctl(nh, "/" + ns + "/controller/state") {}
+  bool connected() const { return hw.connected() && safety.connected() && ctl.connected(); }
+  SafetyState::ConstPtr firstTrip() const {
+    for (const auto& s : safety.snapshot())
+      if (s->tripped) return s;
+    return nullptr;
+  }
+  std::string ns;
+  Recorder<YokeState> hw;
+  Recorder<SafetyState> safety;
+  Recorder<ControllerState> ctl;
+};
+
+bool callTrigger(const std::string& name, std::string& message) {
+  std_srvs::Trigger srv;
+  if (!ros::service::waitForService(name, ros::Duration(10.0)) || !ros::service::call(name, srv)) {
+    ADD_FAILURE() << "cannot call " << name;
+    return false;
+  }
+  message = srv.response.message;
+  return srv.response.success;
+}
+bool callEnable(const std::string& name, bool on, std::string& message) {
+  std_srvs::SetBool srv;
+  srv.request.data = on;
+  if (!ros::service::waitForService(name, ros::Duration(10.0)) || !ros::service::call(name, srv)) {
+    ADD_FAILURE() << "cannot call " << name;
+    return false;
+  }
+  message = srv.response.message;
+  return srv.response.success;
+}
+}  // namespace
+
+class Monitor : public ::testing::Test {
+ protected:
+  static void SetUpTestCase() {
+    nh_ = new ros::NodeHandle;
+    for (const char* ns : {"spike", "spike_hold", "i2t", "peak_ok", "stale"}) yokes_[ns] = new Yoke(*nh_, ns);
+    gate_ = new LockstepGate(*nh_, [] {
+      for (const auto& y : yokes_) if (!y.second->connected()) return false;
+      return true;
+    });
+    ran_ = true;
+    for (const auto& y : yokes_) ran_ = ran_ && waitCycle(y.second->hw, kEnd, simBudget(2.0));
+  }
+  void SetUp() override { ASSERT_TRUE(ran_) << "the simulation did not reach cycle " << kEnd; }
+  static Yoke& y(const std::string& ns) { return *yokes_.at(ns); }
+  static ros::NodeHandle* nh_;
+  static std::map<std::string, Yoke*> yokes_;
+  static LockstepGate* gate_;
+  static bool ran_;
+};
+ros::NodeHandle* Monitor::nh_ = nullptr;
+std::map<std::string, Yoke*> Monitor::yokes_;
+LockstepGate* Monitor::gate_ = nullptr;
+bool Monitor::ran_ = false;
+
+TEST_F(Monitor, CurrentSpikeTripsWithinToleranceAndZeroesTorque) {
+  auto trip = y("spike").firstTrip();
+  ASSERT_TRUE(trip) << "no trip on a 20 A spike";
+  EXPECT_EQ(trip->reason, SafetyState::REASON_PEAK_CURRENT) << trip->detail;
+  // Spike from cycle 1000: 20 tolerated samples (1000..1019), the 21st trips.
+  EXPECT_GE(trip->cycle, 1020u);
+  EXPECT_LE(trip->cycle, 1021u) << "trip later than peak_tolerance_time";
+
+  const auto hw = byCycle(y("spike").hw.snapshot());
+  for (std::uint64_t k = 900; k < 1000; ++k)
+    ASSERT_GT(std::fabs(hw.at(k)->torque_applied), 0.5) << "the push should need motor torque (cycle " << k << ")";
+  // The hardware sees the latched trip at most a cycle later (two in lockstep: it arrives with the command).
+  for (std::uint64_t k = trip->cycle + 2; k <= 1300; ++k) {
+    ASSERT_EQ(hw.at(k)->torque_applied, 0.0) << "torque after the trip, cycle " << k;
+    ASSERT_EQ(hw.at(k)->drive_state, YokeState::DRIVE_DISABLED) << k;
+    ASSERT_TRUE(hw.at(k)->fault_bits & YokeState::FAULT_SAFETY_TRIP) << k;
+  }
+
+  // The spike ended at 1.1 s: reset re-arms, the drive can be enabled again and the controller restarts.
+  std::string msg;
+  EXPECT_TRUE(callTrigger("/spike/safety/reset", msg)) << msg;
+  EXPECT_TRUE(callEnable("/spike/hw/enable", true, msg)) << msg;
+  const std::uint64_t k0 = y("spike").hw.last()->cycle;
+  ASSERT_TRUE(waitCycle(y("spike").hw, k0 + 300, simBudget(0.3)));
+  const auto after = y("spike").hw.last();
+  EXPECT_EQ(after->drive_state, YokeState::DRIVE_ENABLED);
+  EXPECT_FALSE(after->fault_bits & YokeState::FAULT_SAFETY_TRIP);
+  EXPECT_TRUE(y("spike").ctl.last()->enabled);
+  EXPECT_FALSE(y("spike").safety.last()->tripped);
+}
+
+TEST_F(Monitor, ResetRefusedWhileTheCauseIsPresent) {
+  auto trip = y("spike_hold").firstTrip();
+  ASSERT_TRUE(trip);
+  EXPECT_EQ(trip->reason, SafetyState::REASON_PEAK_CURRENT);
+  std::string msg;
+  EXPECT_FALSE(callTrigger("/spike_hold/safety/reset", msg)) << "re-armed with the 20 A spike still present: " << msg;
+  EXPECT_FALSE(callEnable("/spike_hold/hw/enable", true, msg)) << "enabled while tripped: " << msg;
+  const std::uint64_t k0 = y("spike_hold").hw.last()->cycle;
+  ASSERT_TRUE(waitCycle(y("spike_hold").hw, k0 + 100, simBudget(0.1)));
+  EXPECT_TRUE(y("spike_hold").safety.last()->tripped);
+  EXPECT_EQ(y("spike_hold").hw.last()->drive_state, YokeState::DRIVE_DISABLED);
+}
+
+TEST_F(Monitor, SustainedOverCurrentTripsByI2tAtTheThermalTime) {
+  auto trip = y("i2t").firstTrip();
+  ASSERT_TRUE(trip) << "no trip on a sustained 11 A (continuous limit 5 A)";
+  EXPECT_EQ(trip->reason, SafetyState::REASON_I2T) << trip->detail;
+  // Closed form with the currents actually reported (the fault adds 11 A to the real, ~0 A, current).
+  const auto hw = byCycle(y("i2t").hw.snapshot());
+  const double Ic = 5.0, Ip = 12.0, tau = 0.25, T = 1e-3;
+  double E = 0.0;
+  std::uint64_t k_pred = 0;
+  for (std::uint64_t k = 1; k <= kEnd && !k_pred; ++k) {
+    const double i = hw.at(k)->motor_current;
+    E = std::max(0.0, E + (i * i - Ic * Ic) * T);
+    if (E >= (Ip * Ip - Ic * Ic) * tau) k_pred = k;
+  }
+  ASSERT_GT(k_pred, 0u);
+  EXPECT_NEAR(static_cast<double>(trip->cycle), static_cast<double>(k_pred), 2.0);
+  EXPECT_NEAR(static_cast<double>(k_pred), 800.0 + 310.0, 3.0);  // 29.75 A^2.s / (96 A^2 * 1 ms)
+}
+
+TEST_F(Monitor, ShortPeakBelowToleranceDoesNotTrip) {
+  const auto hw = byCycle(y("peak_ok").hw.snapshot());
+  int above = 0;
+  for (std::uint64_t k = 790; k <= 820; ++k) above += std::fabs(hw.at(k)->motor_current) > 12.0;
+  EXPECT_EQ(above, 10) << "the 15 A, 10-cycle spike was not injected as configured";
+  EXPECT_FALSE(y("peak_ok").firstTrip()) << y("peak_ok").firstTrip()->detail;
+  for (std::uint64_t k = 1; k <= kEnd; ++k) ASSERT_FALSE(hw.at(k)->fault_bits & YokeState::FAULT_SAFETY_TRIP) << k;
+}
+
+TEST_F(Monitor, StaleStateTrips) {
+  auto trip = y("stale").firstTrip();
+  ASSERT_TRUE(trip) << "no trip while hw/state was not published for 35 cycles (state_timeout 20)";
+  EXPECT_EQ(trip->reason, SafetyState::REASON_STALE_STATE) << trip->detail;
+  const double t = trip->header.stamp.toSec();
+  EXPECT_GE(t, 0.8 + 0.02 - 1e-9) << "stale trip before state_timeout";
+  EXPECT_LE(t, 0.8 + 0.02 + 0.01) << "stale trip much later than state_timeout";
+  const auto hw = byCycle(y("stale").hw.snapshot());
+  for (std::uint64_t k = 800; k < 835; ++k) EXPECT_FALSE(hw.count(k)) << "published during the stale window: " << k;
+  for (std::uint64_t k = 840; k <= kEnd; ++k) {
+    ASSERT_EQ(hw.at(k)->drive_state, YokeState::DRIVE_DISABLED) << k;
+    ASSERT_EQ(hw.at(k)->torque_applied, 0.0) << k;
+  }
+}
+
+ACTIVE_YOKE_ROSTEST_MAIN("monitor_test")

@@ -1,0 +1,137 @@
+// Shared helpers of the rostest nodes: record every message of a topic, wait (wall-clock timeout) for a
+// condition on the recorded data, look samples up by cycle. The suites run in lockstep, so the asserted
+// quantities are cycles and sim time; wall time only bounds how long a test waits before it gives up.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+
+#include <atomic>
+#include <cmath>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "active_yoke/CouplingTorque.h"
+#include "active_yoke/MotorCommand.h"
+
+namespace active_yoke {
+namespace rostest {
+
+// Generous for a loaded 2-core machine: lockstep may run far slower than real time there.
+constexpr double kStartTimeout = 60.0;  // wall [s]: launch to the first message
+
+template <class M>
+class Recorder {
+ public:
+  using Ptr = typename M::ConstPtr;
+  Recorder(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue = 100000) : topic_(topic) {
+    sub_ = nh.subscribe<M>(topic, queue, [this](const Ptr& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      msgs_.push_back(m);
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  }
+  std::vector<Ptr> snapshot() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return msgs_;
+  }
+  std::size_t size() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return msgs_.size();
+  }
+  Ptr last() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return msgs_.empty() ? Ptr() : msgs_.back();
+  }
+  const std::string& topic() const { return topic_; }
+  bool connected() const { return sub_.getNumPublishers() > 0; }
+
+ private:
+  std::string topic_;
+  ros::Subscriber sub_;
+  mutable std::mutex mutex_;
+  std::vector<Ptr> msgs_;
+};
+
+// Polls `done` every 5 ms (wall) until it holds or `timeout` wall seconds passed.
+inline bool waitUntil(const std::function<bool()>& done, double timeout) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    if (done()) return true;
+    ros::WallDuration(0.005).sleep();
+  }
+  return done();
+}
+
+// Waits until the recorder holds a message with cycle >= k (messages with a `cycle` field).
+template <class M>
+bool waitCycle(const Recorder<M>& r, std::uint64_t k, double timeout) {
+  return waitUntil([&] {
+    auto m = r.last();
+    return m && m->cycle >= k;
+  }, timeout);
+}
+
+// cycle -> message (the latest of duplicates, e.g. a re-sent t_0 state).
+template <class Ptr>
+std::map<std::uint64_t, Ptr> byCycle(const std::vector<Ptr>& v) {
+  std::map<std::uint64_t, Ptr> m;
+  for (const auto& p : v) m[p->cycle] = p;
+  return m;
+}
+
+// Makes the test node one of the lockstep clock's "yokes" (list it in ~yokes as `rostest_gate`): it answers
+// every /clock tick t_k with <ns>/hw/command cycle k once `ready()` holds (e.g. every recorder is connected),
+// so the simulation cannot run ahead of the test's subscriptions and no sample is missed at start-up.
+class LockstepGate {
+ public:
+  LockstepGate(ros::NodeHandle& nh, std::function<bool()> ready, const std::string& ns = "/rostest_gate",
+               double period = 1e-3)
+      : ready_(std::move(ready)), period_(period) {
+    pub_ = nh.advertise<active_yoke::MotorCommand>(ns + "/hw/command", 16);
+    coupling_pub_ = nh.advertise<active_yoke::CouplingTorque>(ns + "/coupling/torque", 16);  // ~gate_coupling
+    sub_ = nh.subscribe<rosgraph_msgs::Clock>("/clock", 16, [this](const rosgraph_msgs::Clock::ConstPtr& c) {
+      const long long k = std::llround(c->clock.toSec() / period_);
+      if (k < 0 || (!open_ && !(open_ = ready_()))) return;
+      active_yoke::MotorCommand m;
+      m.cycle = static_cast<std::uint64_t>(k);
+      active_yoke::CouplingTorque t;
+      t.cycle = m.cycle;
+      coupling_pub_.publish(t);
+      pub_.publish(m);
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  }
+  bool open() const { return open_; }
+
+ private:
+  std::function<bool()> ready_;
+  double period_;
+  std::atomic<bool> open_{false};
+  ros::Publisher pub_, coupling_pub_;
+  ros::Subscriber sub_;
+};
+
+// Rough wall budget for `sim_seconds` of lockstep at a conservative 100 cycles per wall second.
+inline double simBudget(double sim_seconds) { return 30.0 + sim_seconds * 10.0; }
+
+}  // namespace rostest
+}  // namespace active_yoke
+
+// rostest gtest main: ros::init with the test node's name, callbacks on a background spinner.
+#define ACTIVE_YOKE_ROSTEST_MAIN(node_name)                   \
+  int main(int argc, char** argv) {                           \
+    testing::InitGoogleTest(&argc, argv);                     \
+    ros::init(argc, argv, node_name);                         \
+    ros::NodeHandle nh;                                       \
+    ros::AsyncSpinner spinner(2);                             \
+    spinner.start();                                          \
+    const int rc = RUN_ALL_TESTS();                           \
+    spinner.stop();                                           \
+    ros::shutdown();                                          \
+    return rc;                                                \
+  }
