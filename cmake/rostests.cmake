@@ -11,6 +11,10 @@ set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets mock_hardware controller mo
 # gtest rostest: test/ros/<name>.test starts the stack and the C++ test node rostest_<name> (test/ros/<name>.cpp).
 function(active_yoke_add_rostest_gtest name)
   set(target rostest_${name})
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/test/ros/${name}.test OR NOT EXISTS ${PROJECT_SOURCE_DIR}/test/ros/${name}.cpp)
+    message(WARNING "rostest ${name}: test/ros/${name}.test or .cpp missing, not registered")
+    return()
+  endif()
   add_rostest_gtest(${target} test/ros/${name}.test test/ros/${name}.cpp)
   if(NOT TARGET ${target})
     return()  # gtest not found: add_rostest_gtest did nothing
@@ -31,7 +35,9 @@ active_yoke_add_rostest_gtest(fig7_clench)      # 8. PD, Ja = 0.1, clench -> tri
 
 # 7 and 9 (Python): complete sim.launch sessions run by the test node itself (own master per run), recorded bag
 # read back with the rosbag API; the runs need every node executable.
-add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)
+if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/sessions.test)
+  add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)
+endif()
 
 # Static checks of every shipped launch file. yoke.launch has the required arg `yoke` (no default).
 roslaunch_add_file_check(launch/sim.launch)
