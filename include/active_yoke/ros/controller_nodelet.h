@@ -1,0 +1,105 @@
+// Controller nodelet of one yoke (namespace <yoke>, nodelet name `controller`): the core YokeControlLaw driven
+// by hw/state, one hw/command per state, live impedance through dynamic_reconfigure, diagnostics.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include "active_yoke/ControllerReconfigureConfig.h"
+#include "active_yoke/ControllerState.h"
+#include "active_yoke/CouplingTorque.h"
+#include "active_yoke/MotorCommand.h"
+#include "active_yoke/SafetyState.h"
+#include "active_yoke/YokeState.h"
+#include "active_yoke/core/config.h"
+#include "active_yoke/core/control_law.h"
+#include "active_yoke/core/impedance_request.h"
+#include "active_yoke/ros/realtime_box.h"
+
+namespace active_yoke {
+
+class ControllerNodelet : public nodelet::Nodelet {
+ public:
+  ControllerNodelet() = default;
+  ~ControllerNodelet() override;
+
+  // Hook for the "safe live impedance" feature (robust margin check): an extra veto on every live request that
+  // passed the physical and admittance_limits checks. Runs in the reconfigure callback, never in the loop.
+  // Empty (no extra check) by default. Thread-safe.
+  void setAdditionalImpedanceCheck(AdditionalImpedanceCheck additionalImpedanceCheck);
+
+ private:
+  // Coupling torque received for one cycle (lockstep needs exactly cycle k-1, so keep a few).
+  struct CouplingSample {
+    std::uint64_t cycle = 0;
+    double torque = 0.0;
+    bool valid = false;
+  };
+  static constexpr std::size_t kCouplingRing = 8;
+
+  void onInit() override;
+  void loadConfiguration();  // throws std::runtime_error with the loader's message
+
+  // Control thread (dedicated callback queue).
+  void onState(const YokeState::ConstPtr& state);
+  void onCoupling(const CouplingTorque::ConstPtr& msg);
+  void onSafety(const SafetyState::ConstPtr& msg);
+  void onDeferralTimer(const ros::WallTimerEvent&);
+  bool couplingFor(std::uint64_t cycle, double& torque) const;  // lockstep: exactly cycle, realtime: fresh
+  void process(const YokeState& state, double coupling_torque);
+
+  // Non-real-time side.
+  void onReconfigure(ControllerReconfigureConfig& config, uint32_t level);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  // Configuration.
+  YokeConfig yoke_;
+  std::string controller_name_;
+  std::unique_ptr<YokeControlLaw> law_;
+  bool wait_for_coupling_ = false;
+  double coupling_timeout_ = 0.1;  // wall [s]
+
+  // Control-thread state (only ever touched from the control queue's single thread).
+  ros::CallbackQueue control_queue_;
+  std::unique_ptr<ros::AsyncSpinner> control_spinner_;
+  ros::Subscriber state_sub_, coupling_sub_, safety_sub_;
+  ros::Publisher command_pub_, state_pub_;
+  ros::WallTimer deferral_timer_;
+  std::array<CouplingSample, kCouplingRing> coupling_{};
+  CouplingSample latest_coupling_;
+  YokeState::ConstPtr pending_;  // state waiting for its coupling torque (lockstep)
+  std::chrono::steady_clock::time_point pending_since_;
+  bool tripped_ = false;
+  ControllerState state_msg_;  // pre-built; published by const reference (serialized only if subscribed)
+
+  // Reconfigure -> loop hand-off (non-blocking for the loop).
+  RealtimeBox<ImpedanceSettings> target_box_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<ControllerReconfigureConfig>> reconfigure_;
+  ImpedanceSettings requested_;  // last accepted values (reconfigure side, under reconfigure_mutex_)
+  std::mutex check_mutex_;
+  AdditionalImpedanceCheck additional_impedance_check_;
+
+  // Loop -> diagnostics (relaxed atomics: each value is coherent on its own, which is all diagnostics need).
+  std::atomic<double> in_force_Ja_{0.0}, in_force_Da_{0.0}, in_force_Ka_{0.0};
+  std::atomic<std::uint64_t> cycles_{0}, saturations_{0}, rejected_inputs_{0}, coupling_timeouts_{0};
+  std::atomic<std::uint64_t> rejected_requests_{0};
+  std::atomic<bool> active_{false};
+  std::uint64_t diag_last_rejected_ = 0, diag_last_timeouts_ = 0;  // diagnostics thread only
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::WallTimer diagnostics_timer_;
+};
+
+}  // namespace active_yoke

@@ -1,0 +1,103 @@
+// Coupling nodelet (root namespace, nodelet name `coupling`): the core CouplingLaw between /pilot and /copilot.
+// Lockstep: computes once both yokes' hw/state of the same cycle k are in and publishes both coupling torques
+// with cycle k. Realtime: computes on each state of the driving yoke (pilot, or copilot while the pilot is
+// stale) from the latest states; a state older than ~stale_timeout is not fresh (link loss -> independent).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include "active_yoke/CouplingConfig.h"
+#include "active_yoke/CouplingState.h"
+#include "active_yoke/CouplingTorque.h"
+#include "active_yoke/SetPriority.h"
+#include "active_yoke/YokeState.h"
+#include "active_yoke/core/coupling_law.h"
+#include "active_yoke/ros/realtime_box.h"
+
+namespace active_yoke {
+
+class CouplingNodelet : public nodelet::Nodelet {
+ public:
+  CouplingNodelet() = default;
+  ~CouplingNodelet() override;
+
+ private:
+  static constexpr int kPilot = 0, kCopilot = 1;
+
+  // Requests from reconfigure / the service to the loop (trivially copyable for RealtimeBox).
+  struct Request {
+    CouplingMode mode = CouplingMode::kIndependent;
+    CouplingGains gains;
+  };
+  struct PriorityRequest {
+    Priority priority = Priority::kNone;
+    std::uint64_t sequence = 0;  // every service call is applied, even when it repeats the last value
+  };
+  struct YokeSlot {
+    bool have = false;
+    std::uint64_t cycle = 0;
+    double stamp = 0.0;  // header.stamp [s]
+    CouplingYokeInput input;
+  };
+
+  void onInit() override;
+
+  // Loop thread (dedicated queue).
+  void onState(int yoke, const YokeState::ConstPtr& state);
+  void onWatchdog(const ros::WallTimerEvent&);
+  void compute(bool pilot_fresh, bool copilot_fresh);
+
+  // Non-real-time side.
+  void onReconfigure(CouplingConfig& config, uint32_t level);
+  bool onSetPriority(SetPriority::Request& req, SetPriority::Response& res);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  std::unique_ptr<CouplingLaw> law_;
+  bool lockstep_ = false;
+  double stale_timeout_ = 0.02;      // realtime: state older than this is stale [s]
+  double lockstep_timeout_ = 0.05;   // lockstep: wall time to wait for the other yoke's state of a cycle [s]
+
+  ros::CallbackQueue loop_queue_;
+  std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
+  std::array<ros::Subscriber, 2> state_subs_;
+  std::array<ros::Publisher, 2> torque_pubs_;
+  ros::Publisher state_pub_;
+  ros::ServiceServer priority_srv_;
+  ros::WallTimer watchdog_;
+  std::array<YokeSlot, 2> slots_{};
+  bool computed_any_ = false;
+  std::uint64_t last_computed_cycle_ = 0;       // lockstep
+  bool waiting_for_pair_ = false;               // lockstep: one state of a cycle is in
+  std::chrono::steady_clock::time_point pair_since_;
+  std::chrono::steady_clock::time_point last_compute_;
+  bool was_healthy_ = false, was_dual_ = false;
+  std::uint64_t applied_priority_sequence_ = 0;
+  CouplingState state_msg_;
+
+  RealtimeBox<Request> request_box_;
+  RealtimeBox<PriorityRequest> priority_box_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<CouplingConfig>> reconfigure_;
+  Request requested_;                 // last accepted (reconfigure side)
+  std::uint64_t priority_sequence_ = 0;  // service side
+
+  std::atomic<std::uint8_t> mode_in_force_{0}, priority_in_force_{0};
+  std::atomic<bool> healthy_{false}, dual_{false};
+  std::atomic<std::uint64_t> updates_{0}, link_losses_{0}, dual_events_{0}, lockstep_timeouts_{0};
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::WallTimer diagnostics_timer_;
+};
+
+}  // namespace active_yoke

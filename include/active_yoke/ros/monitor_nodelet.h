@@ -1,0 +1,63 @@
+// Monitor nodelet of one yoke (namespace <yoke>, nodelet name `monitor`): the core SafetyMonitor fed by
+// hw/state and hw/command, a sim-time stale watchdog, latched safety/state, safety/reset, diagnostics.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+
+#include "active_yoke/MotorCommand.h"
+#include "active_yoke/SafetyState.h"
+#include "active_yoke/YokeState.h"
+#include "active_yoke/core/config.h"
+#include "active_yoke/core/safety_monitor.h"
+
+namespace active_yoke {
+
+// Every callback (subscriptions, timers, service, diagnostics) runs on the nodelet's single-threaded queue,
+// so the SafetyMonitor is only ever touched by one thread at a time and needs no locking.
+class MonitorNodelet : public nodelet::Nodelet {
+ public:
+  MonitorNodelet() = default;
+
+ private:
+  void onInit() override;
+
+  void onState(const YokeState::ConstPtr& state);
+  void onCommand(const MotorCommand::ConstPtr& command);
+  void onStaleTimer(const ros::TimerEvent&);
+  void onHeartbeat(const ros::TimerEvent&);
+  bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  void publishState();       // fills state_msg_ from the monitor and publishes it
+  void publishIfChanged();   // immediately on trip or re-arm
+
+  YokeConfig yoke_;
+  std::unique_ptr<SafetyMonitor> monitor_;
+  double startup_grace_ = 2.0;  // [s] before a never-seen hardware counts as stale
+  ros::Time start_time_;
+  bool grace_over_ = false;
+
+  bool have_state_ = false;
+  std::uint64_t last_state_cycle_ = 0;
+  bool have_command_ = false;
+  std::uint64_t last_command_cycle_ = 0;
+  std::uint64_t states_ = 0, missed_commands_total_ = 0;
+
+  bool published_tripped_ = false;
+  SafetyState state_msg_;
+
+  ros::Subscriber state_sub_, command_sub_;
+  ros::Publisher safety_pub_;
+  ros::ServiceServer reset_srv_;
+  ros::Timer stale_timer_, heartbeat_timer_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::WallTimer diagnostics_timer_;
+};
+
+}  // namespace active_yoke

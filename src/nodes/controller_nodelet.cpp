@@ -1,0 +1,326 @@
+// Controller nodelet: see include/active_yoke/ros/controller_nodelet.h and notes/ros_design.md.
+//
+// Threads: hw/state, coupling/torque and safety/state are served by one dedicated thread on control_queue_,
+// so all loop state is single-threaded. Reconfigure, diagnostics and timers other than the deferral one run
+// on the nodelet's own queue; they talk to the loop only through target_box_ (to it) and atomics (from it).
+// Messages: hw/command is a fresh boost::shared_ptr per cycle (zero copy into a mock/real hardware nodelet in
+// the same manager); controller/state is a pre-built member published by const reference, which roscpp only
+// serializes when someone subscribes.
+#include "active_yoke/ros/controller_nodelet.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <pluginlib/class_list_macros.hpp>
+
+#include "active_yoke/ros/param_helpers.h"
+
+namespace active_yoke {
+
+namespace {
+constexpr std::uint64_t kRealtimeCouplingMaxAge = 3;  // cycles, ros_design.md
+constexpr double kDeferralCheckPeriod = 0.005;        // wall [s]
+
+ImpedanceSettings settingsFrom(const ControllerReconfigureConfig& c) {
+  return ImpedanceSettings{AdmittanceParams{c.Ja, c.Da, c.Ka}, c.smoothing_time};
+}
+void writeSettings(const ImpedanceSettings& s, ControllerReconfigureConfig& c) {
+  c.Ja = s.impedance.Ja;
+  c.Da = s.impedance.Da;
+  c.Ka = s.impedance.Ka;
+  c.smoothing_time = s.smoothing_time;
+}
+}  // namespace
+
+ControllerNodelet::~ControllerNodelet() {
+  // The control thread must be gone before the members it uses.
+  if (control_spinner_) control_spinner_->stop();
+  deferral_timer_.stop();
+  diagnostics_timer_.stop();
+  state_sub_.shutdown();
+  coupling_sub_.shutdown();
+  safety_sub_.shutdown();
+}
+
+void ControllerNodelet::setAdditionalImpedanceCheck(AdditionalImpedanceCheck check) {
+  std::lock_guard<std::mutex> lock(check_mutex_);
+  additional_impedance_check_ = std::move(check);
+}
+
+void ControllerNodelet::loadConfiguration() {
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  // ~config_file through the core loader; the launch overrides ~Ja ~Da ~Ka are applied and checked against
+  // admittance_limits there (a bad start-up value is fatal).
+  yoke_ = params::loadYokeConfigParam(pnh);
+  const ControllerConfig controller = params::loadControllerConfigParam(pnh);  // ~controller_file
+  controller_name_ = controller.name;
+  const AdmittanceParams start = yoke_.admittance;
+
+  const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
+  wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
+  coupling_timeout_ = params::getDouble(pnh, "coupling_timeout", 0.1, 1e-3, 10.0, "s, wall clock");
+
+  ControlLawConfig law_config = makeControlLawConfig(yoke_);
+  law_config.smoothing_time = smoothing;
+  try {
+    law_ = std::make_unique<YokeControlLaw>(makeController(controller, law_config.sample_time), start, law_config);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("controller '") + controller.name + "': " + e.what());
+  }
+  requested_ = ImpedanceSettings{start, smoothing};
+}
+
+void ControllerNodelet::onInit() {
+  try {
+    loadConfiguration();
+  } catch (const std::exception& e) {
+    params::reportFatal(getName(), e);
+    throw;  // the node (main) or the launch file (required nodelet) stops the suite
+  }
+
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+  const AdmittanceParams& start = requested_.impedance;
+  in_force_Ja_ = start.Ja;
+  in_force_Da_ = start.Da;
+  in_force_Ka_ = start.Ka;
+  target_box_.write(requested_);
+
+  state_msg_.controller = controller_name_;
+  state_msg_.Ja = start.Ja;
+  state_msg_.Da = start.Da;
+  state_msg_.Ka = start.Ka;
+
+  command_pub_ = nh.advertise<MotorCommand>("hw/command", 4);
+  state_pub_ = nh.advertise<ControllerState>("controller/state", 4);
+
+  // Reconfigure server in the private namespace (/<yoke>/controller), seeded with the values in force so rqt
+  // shows the truth; the first callback (from setCallback) then just re-confirms them.
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<ControllerReconfigureConfig>>(reconfigure_mutex_, pnh);
+  {
+    ControllerReconfigureConfig initial;
+    {
+      boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
+      reconfigure_->getConfigDefault(initial);
+    }
+    writeSettings(requested_, initial);
+    reconfigure_->updateConfig(initial);
+  }
+  reconfigure_->setCallback([this](ControllerReconfigureConfig& c, uint32_t level) { onReconfigure(c, level); });
+
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  updater_->setHardwareID(nh.getNamespace() + " yoke");
+  updater_->add("controller", this, &ControllerNodelet::diagnose);
+  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    updater_->force_update();
+  });
+
+  // Control path: own queue and thread, no Nagle batching, small queues.
+  ros::NodeHandle control_nh(nh);
+  control_nh.setCallbackQueue(&control_queue_);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  safety_sub_ = control_nh.subscribe("safety/state", 2, &ControllerNodelet::onSafety, this, hints);
+  coupling_sub_ = control_nh.subscribe("coupling/torque", 4, &ControllerNodelet::onCoupling, this, hints);
+  state_sub_ = control_nh.subscribe("hw/state", 4, &ControllerNodelet::onState, this, hints);
+  if (wait_for_coupling_) {
+    deferral_timer_ = control_nh.createWallTimer(ros::WallDuration(kDeferralCheckPeriod),
+                                                 &ControllerNodelet::onDeferralTimer, this);
+  }
+  control_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &control_queue_);
+  control_spinner_->start();
+
+  NODELET_INFO_STREAM(getName() << ": controller '" << controller_name_ << "' at " << yoke_.rate_hz
+                                << " Hz, start-up Ja = " << start.Ja << " kg.m^2, Da = " << start.Da
+                                << " N.m.s/rad, Ka = " << start.Ka << " N.m/rad, smoothing_time = "
+                                << requested_.smoothing_time << " s, wait_for_coupling = "
+                                << (wait_for_coupling_ ? "true" : "false"));
+}
+
+// ---------------------------------------------------------------- control thread
+
+void ControllerNodelet::onSafety(const SafetyState::ConstPtr& msg) { tripped_ = msg->tripped; }
+
+void ControllerNodelet::onCoupling(const CouplingTorque::ConstPtr& msg) {
+  CouplingSample s;
+  s.cycle = msg->cycle;
+  s.torque = msg->torque;
+  s.valid = true;
+  coupling_[s.cycle % kCouplingRing] = s;
+  latest_coupling_ = s;
+  if (pending_ && pending_->cycle > 0 && s.cycle == pending_->cycle - 1) {
+    YokeState::ConstPtr state;
+    state.swap(pending_);
+    process(*state, s.torque);
+  }
+}
+
+bool ControllerNodelet::couplingFor(std::uint64_t cycle, double& torque) const {
+  if (wait_for_coupling_) {
+    // Lockstep: state k uses exactly the coupling torque of cycle k-1.
+    if (cycle == 0) {
+      torque = 0.0;
+      return true;
+    }
+    const CouplingSample& s = coupling_[(cycle - 1) % kCouplingRing];
+    if (!s.valid || s.cycle != cycle - 1) return false;
+    torque = s.torque;
+    return true;
+  }
+  // Realtime: the latest torque if it is at most kRealtimeCouplingMaxAge cycles old, else none.
+  const CouplingSample& s = latest_coupling_;
+  torque = (s.valid && s.cycle <= cycle && cycle - s.cycle <= kRealtimeCouplingMaxAge) ? s.torque : 0.0;
+  return true;
+}
+
+void ControllerNodelet::onState(const YokeState::ConstPtr& state) {
+  if (pending_) {
+    // The hardware moved on without our answer (its own timeout): answer the old state now, uncoupled.
+    YokeState::ConstPtr old;
+    old.swap(pending_);
+    coupling_timeouts_.fetch_add(1, std::memory_order_relaxed);
+    process(*old, 0.0);
+  }
+  double coupling = 0.0;
+  if (!couplingFor(state->cycle, coupling)) {
+    pending_ = state;
+    pending_since_ = std::chrono::steady_clock::now();
+    return;
+  }
+  process(*state, coupling);
+}
+
+void ControllerNodelet::onDeferralTimer(const ros::WallTimerEvent&) {
+  if (!pending_) return;
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - pending_since_).count();
+  if (waited < coupling_timeout_) return;
+  YokeState::ConstPtr state;
+  state.swap(pending_);
+  coupling_timeouts_.fetch_add(1, std::memory_order_relaxed);
+  NODELET_WARN_THROTTLE(1.0, "%s: no coupling torque for cycle %llu after %.3f s (wall): using 0 N.m",
+                        getName().c_str(), static_cast<unsigned long long>(state->cycle - 1), waited);
+  process(*state, 0.0);
+}
+
+void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
+  ImpedanceSettings target;
+  if (target_box_.read(target)) {
+    // Already validated by the reconfigure callback; the law re-checks physicality itself.
+    law_->setTarget(target.impedance);
+    law_->setSmoothingTime(target.smoothing_time);
+  }
+
+  const bool enabled = s.drive_state == YokeState::DRIVE_ENABLED && !tripped_ &&
+                       (s.fault_bits & YokeState::FAULT_SAFETY_TRIP) == 0;
+  if (enabled && !law_->active()) {
+    law_->start(s.theta_y, s.theta_m, s.torque_measured);  // stays inactive on non-finite data: retried
+  } else if (!enabled && law_->active()) {
+    law_->stop();
+  }
+
+  ControlLawInput in;
+  in.theta_y = s.theta_y;
+  in.theta_m = s.theta_m;
+  in.torque_measured = s.torque_measured;
+  in.external_torque = coupling_torque;
+  const ControlLawOutput out = law_->step(in);
+
+  MotorCommand::Ptr cmd = boost::make_shared<MotorCommand>();
+  cmd->header.stamp = s.header.stamp;
+  cmd->cycle = s.cycle;
+  cmd->torque = out.active ? out.torque_command : 0.0;
+  command_pub_.publish(cmd);
+
+  const AdmittanceParams& p = law_->inForce();
+  state_msg_.header.stamp = s.header.stamp;
+  state_msg_.cycle = s.cycle;
+  state_msg_.enabled = out.active;
+  state_msg_.fade = out.fade;
+  state_msg_.theta_ref = out.theta_ref;
+  state_msg_.omega_ref = out.omega_ref;
+  state_msg_.tracking_error = out.tracking_error;
+  state_msg_.torque_command = cmd->torque;
+  state_msg_.saturated = out.saturated;
+  state_msg_.torque_input = out.torque_input;
+  state_msg_.external_torque = out.active ? coupling_torque : 0.0;
+  state_msg_.Ja = p.Ja;
+  state_msg_.Da = p.Da;
+  state_msg_.Ka = p.Ka;
+  state_pub_.publish(state_msg_);
+
+  cycles_.fetch_add(1, std::memory_order_relaxed);
+  if (out.saturated) saturations_.fetch_add(1, std::memory_order_relaxed);
+  if (out.input_rejected) rejected_inputs_.fetch_add(1, std::memory_order_relaxed);
+  in_force_Ja_.store(p.Ja, std::memory_order_relaxed);
+  in_force_Da_.store(p.Da, std::memory_order_relaxed);
+  in_force_Ka_.store(p.Ka, std::memory_order_relaxed);
+  active_.store(out.active, std::memory_order_relaxed);
+}
+
+// ---------------------------------------------------------------- non-real-time side
+
+void ControllerNodelet::onReconfigure(ControllerReconfigureConfig& config, uint32_t /*level*/) {
+  // Called with reconfigure_mutex_ held; `config` was already clamped to the .cfg bounds (+-1000), which are
+  // wider than admittance_limits, so a clamped value is refused here rather than silently accepted.
+  AdditionalImpedanceCheck check;
+  {
+    std::lock_guard<std::mutex> lock(check_mutex_);
+    check = additional_impedance_check_;
+  }
+  const ImpedanceDecision d =
+      decideImpedanceRequest(requested_, settingsFrom(config), yoke_.admittance_limits, check);
+  if (!d.accepted()) {
+    rejected_requests_.fetch_add(1, std::memory_order_relaxed);
+    NODELET_ERROR_STREAM(getName() << ": reconfigure request refused, old values kept: " << d.message);
+  }
+  const bool changed = d.values.impedance.Ja != requested_.impedance.Ja ||
+                       d.values.impedance.Da != requested_.impedance.Da ||
+                       d.values.impedance.Ka != requested_.impedance.Ka ||
+                       d.values.smoothing_time != requested_.smoothing_time;
+  requested_ = d.values;
+  writeSettings(requested_, config);  // the server publishes (and rqt shows) what is really requested
+  if (changed) {
+    target_box_.write(requested_);
+    NODELET_INFO_STREAM(getName() << ": impedance target Ja = " << requested_.impedance.Ja
+                                  << " kg.m^2, Da = " << requested_.impedance.Da << " N.m.s/rad, Ka = "
+                                  << requested_.impedance.Ka << " N.m/rad, smoothing_time = "
+                                  << requested_.smoothing_time << " s");
+  }
+}
+
+void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  // Warn when something went wrong since the previous report (counters only ever grow).
+  const std::uint64_t rejected = rejected_inputs_.load(), timeouts = coupling_timeouts_.load();
+  const bool active = active_.load();
+  if (rejected != diag_last_rejected_ || timeouts != diag_last_timeouts_) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   rejected != diag_last_rejected_ ? "non-finite measurements rejected" : "coupling torque timeouts");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, active ? "active" : "holding (drive disabled or tripped)");
+  }
+  diag_last_rejected_ = rejected;
+  diag_last_timeouts_ = timeouts;
+  status.add("controller", controller_name_);
+  status.add("active", active);
+  status.add("Ja in force [kg.m^2]", in_force_Ja_.load());
+  status.add("Da in force [N.m.s/rad]", in_force_Da_.load());
+  status.add("Ka in force [N.m/rad]", in_force_Ka_.load());
+  {
+    boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
+    status.add("Ja requested [kg.m^2]", requested_.impedance.Ja);
+    status.add("Da requested [N.m.s/rad]", requested_.impedance.Da);
+    status.add("Ka requested [N.m/rad]", requested_.impedance.Ka);
+    status.add("smoothing_time [s]", requested_.smoothing_time);
+  }
+  status.add("cycles", cycles_.load());
+  status.add("saturated cycles", saturations_.load());
+  status.add("rejected inputs (non-finite)", rejected);
+  status.add("coupling timeouts", timeouts);
+  status.add("refused reconfigure requests", rejected_requests_.load());
+}
+
+}  // namespace active_yoke
+
+PLUGINLIB_EXPORT_CLASS(active_yoke::ControllerNodelet, nodelet::Nodelet)

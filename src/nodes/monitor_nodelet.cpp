@@ -1,0 +1,167 @@
+// Monitor nodelet: see include/active_yoke/ros/monitor_nodelet.h and notes/ros_design.md (safety chain).
+//
+// Deadline bookkeeping: state k+1 tells whether command k arrived in time (a state whose command has not
+// arrived when the next state arrives is a miss), so sample k+1 carries command_received for cycle k.
+// Staleness uses ros::Timer and ros::Time::now(), i.e. sim time in lockstep and wall time in realtime, the same
+// clock as the hardware's header stamps.
+#include "active_yoke/ros/monitor_nodelet.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <pluginlib/class_list_macros.hpp>
+
+#include "active_yoke/ros/param_helpers.h"
+
+namespace active_yoke {
+
+namespace {
+constexpr double kHeartbeatPeriod = 0.1;  // [s], ~10 Hz
+}
+
+void MonitorNodelet::onInit() {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  try {
+    yoke_ = params::loadYokeConfigParam(pnh);
+    monitor_ = std::make_unique<SafetyMonitor>(makeSafetyMonitorConfig(yoke_.safety, yoke_.samplePeriod()));
+    startup_grace_ = params::getDouble(pnh, "startup_grace", 2.0, 0.0, 3600.0, "s");
+  } catch (const std::exception& e) {
+    params::reportFatal(getName(), e);
+    throw;
+  }
+
+  safety_pub_ = nh.advertise<SafetyState>("safety/state", 1, /*latch=*/true);
+  publishState();  // latched "not tripped" so the hardware and the controller have a verdict from the start
+
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  state_sub_ = nh.subscribe("hw/state", 8, &MonitorNodelet::onState, this, hints);
+  command_sub_ = nh.subscribe("hw/command", 8, &MonitorNodelet::onCommand, this, hints);
+  reset_srv_ = nh.advertiseService("safety/reset", &MonitorNodelet::onReset, this);
+
+  start_time_ = ros::Time::now();
+  const double stale_period = std::max(yoke_.safety.state_timeout / 4.0, yoke_.samplePeriod());
+  stale_timer_ = nh.createTimer(ros::Duration(stale_period), &MonitorNodelet::onStaleTimer, this);
+  heartbeat_timer_ = nh.createTimer(ros::Duration(kHeartbeatPeriod), &MonitorNodelet::onHeartbeat, this);
+
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  updater_->setHardwareID(nh.getNamespace() + " yoke");
+  updater_->add("safety monitor", this, &MonitorNodelet::diagnose);
+  diagnostics_timer_ =
+      nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->force_update(); });
+
+  const SafetyLimits& s = yoke_.safety;
+  NODELET_INFO_STREAM(getName() << ": peak " << s.peak_current << " A for " << s.peak_tolerance_time
+                                << " s, continuous " << s.continuous_current << " A, state_timeout "
+                                << s.state_timeout << " s, deadline_miss_cycles " << s.deadline_miss_cycles
+                                << ", startup_grace " << startup_grace_ << " s");
+}
+
+void MonitorNodelet::onCommand(const MotorCommand::ConstPtr& command) {
+  if (!have_command_ || command->cycle > last_command_cycle_) last_command_cycle_ = command->cycle;
+  have_command_ = true;
+}
+
+void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
+  YokeSample s;
+  s.t = state->header.stamp.toSec();
+  s.cycle = state->cycle;
+  s.theta_y = state->theta_y;
+  s.omega_y = state->omega_y;
+  s.torque_measured = state->torque_measured;
+  s.motor_current = state->motor_current;
+  s.drive_fault = state->drive_state == YokeState::DRIVE_FAULT;
+  // Command for the previous state: missing if none arrived, or the newest one answers an older cycle.
+  s.command_received = !have_state_ || (have_command_ && last_command_cycle_ >= last_state_cycle_);
+  if (!s.command_received) ++missed_commands_total_;
+  have_state_ = true;
+  last_state_cycle_ = state->cycle;
+  ++states_;
+
+  monitor_->update(s);
+  publishIfChanged();
+}
+
+void MonitorNodelet::onStaleTimer(const ros::TimerEvent&) {
+  const ros::Time now = ros::Time::now();
+  // A hardware never seen is only judged after the start-up grace (nodes start in any order); checkStale()
+  // starts its clock at its first call.
+  if (!monitor_->hasSample() && !grace_over_) {
+    if ((now - start_time_).toSec() < startup_grace_) return;
+    grace_over_ = true;
+  }
+  monitor_->checkStale(now.toSec());
+  publishIfChanged();
+}
+
+void MonitorNodelet::onHeartbeat(const ros::TimerEvent&) { publishState(); }
+
+void MonitorNodelet::publishIfChanged() {
+  if (monitor_->tripped() == published_tripped_) return;
+  publishState();
+  if (monitor_->tripped()) {
+    NODELET_ERROR_STREAM(getName() << ": TRIPPED (" << tripReasonName(monitor_->reason()) << ") at cycle "
+                                   << monitor_->tripCycle() << ": " << monitor_->detail());
+  }
+}
+
+void MonitorNodelet::publishState() {
+  const bool tripped = monitor_->tripped();
+  state_msg_.header.stamp = ros::Time::now();
+  state_msg_.tripped = tripped;
+  state_msg_.reason = static_cast<std::uint8_t>(monitor_->reason());
+  state_msg_.detail = monitor_->detail();
+  state_msg_.cycle = tripped ? monitor_->tripCycle() : 0;
+  state_msg_.current_rms = monitor_->currentRms();
+  state_msg_.i2t_fraction = monitor_->i2tFraction();
+  state_msg_.oscillation_energy = monitor_->oscillationLevel();
+  safety_pub_.publish(state_msg_);
+  published_tripped_ = tripped;
+}
+
+bool MonitorNodelet::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  if (!monitor_->tripped()) {
+    res.success = true;
+    res.message = "not tripped: nothing to re-arm";
+    return true;
+  }
+  const std::string reason = tripReasonName(monitor_->reason());
+  if (monitor_->reset(ros::Time::now().toSec())) {
+    res.success = true;
+    res.message = "re-armed after " + reason + "; re-enable the drive with hw/enable";
+    NODELET_WARN_STREAM(getName() << ": " << res.message);
+  } else {
+    res.success = false;
+    res.message = "still tripped (" + reason + "): " + monitor_->resetRefusal();
+  }
+  publishIfChanged();
+  return true;
+}
+
+void MonitorNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  const SafetyLimits& lim = yoke_.safety;
+  if (monitor_->tripped()) {
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "tripped: %s", tripReasonName(monitor_->reason()));
+  } else if (monitor_->currentRms() > lim.continuous_current || monitor_->i2tFraction() > 0.5) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "current above the continuous limit");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "armed");
+  }
+  status.add("trip reason", tripReasonName(monitor_->reason()));
+  status.add("trip detail", monitor_->detail());
+  status.add("trip cycle", monitor_->tripCycle());
+  status.add("current RMS [A]", monitor_->currentRms());
+  status.add("continuous current limit [A]", lim.continuous_current);
+  status.add("peak current limit [A]", lim.peak_current);
+  status.add("I2t fraction [-] (1 = trip)", monitor_->i2tFraction());
+  status.add("oscillation level [-] (1 = trip)", monitor_->oscillationLevel());
+  status.add("consecutive cycles without command", monitor_->missedCommandCycles());
+  status.add("missed commands (total)", missed_commands_total_);
+  status.add("states received", states_);
+}
+
+}  // namespace active_yoke
+
+PLUGINLIB_EXPORT_CLASS(active_yoke::MonitorNodelet, nodelet::Nodelet)
