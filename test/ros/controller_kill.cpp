@@ -1,0 +1,75 @@
+// Test 5: kill the controller process (XML-RPC shutdown at the URI the master's lookupNode gives) while the
+// pilot pushes 2 N.m (so the motor holds a non-zero torque). With the last command answering cycle c, the
+// guard zeroes the torque once the command is watchdog_cycles = 5 cycles old (cycle c + 5), which the state of
+// the next cycle reports (torque_applied is the torque of the coming period) plus one drive-pipeline sample
+// (command_delay 1): torque_applied must be 0 with FAULT_COMMAND_TIMEOUT from state c + 7 at the latest -
+// before the monitor's own deadline-miss trip (10 cycles), so this is the hardware's defence alone.
+#include "suite_fixture.h"
+
+#include <ros/master.h>
+#include <xmlrpcpp/XmlRpc.h>
+
+#include "active_yoke/MotorCommand.h"
+#include "active_yoke/YokeState.h"
+
+using namespace active_yoke;
+using namespace active_yoke::rostest;
+
+namespace {
+bool killNode(const std::string& node, std::string& why) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = node;
+  if (!ros::master::execute("lookupNode", args, result, payload, false)) {
+    why = "lookupNode failed";
+    return false;
+  }
+  const std::string uri = payload;  // http://host:port/
+  const auto host_begin = uri.find("://") + 3, colon = uri.rfind(':'), slash = uri.find('/', colon);
+  const std::string host = uri.substr(host_begin, colon - host_begin);
+  const int port = std::stoi(uri.substr(colon + 1, slash - colon - 1));
+  XmlRpc::XmlRpcClient client(host.c_str(), port, "/");
+  XmlRpc::XmlRpcValue params, reply;
+  params[0] = ros::this_node::getName();
+  params[1] = "rostest: controller killed on purpose";
+  if (!client.execute("shutdown", params, reply)) {
+    why = "shutdown call to " + uri + " failed";
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+TEST(ControllerKill, HardwareWatchdogZeroesTheTorque) {
+  ros::NodeHandle nh;
+  Recorder<YokeState> hw(nh, "/pilot/hw/state");
+  Recorder<MotorCommand> cmd(nh, "/pilot/hw/command");
+  LockstepGate gate(nh, [&] { return hw.connected() && cmd.connected(); });
+
+  ASSERT_TRUE(waitCycle(hw, 1200, simBudget(1.2)));
+  std::string why;
+  ASSERT_TRUE(killNode("/pilot/controller", why)) << why;
+
+  // Wait until the commands stopped for good and the hardware ran 30 cycles past the last one.
+  std::uint64_t c = 0;
+  ASSERT_TRUE(waitUntil([&] {
+    auto last_cmd = cmd.last();
+    auto last_state = hw.last();
+    c = last_cmd->cycle;
+    return last_state->cycle >= c + 30;
+  }, 120.0)) << "the hardware stopped advancing after the controller died";
+  const auto states = byCycle(hw.snapshot());
+
+  ASSERT_GT(c, 1200u - 1) << "the controller answered no state after the kill request";
+  EXPECT_GT(std::fabs(states.at(c)->torque_applied), 0.5) << "no torque to cut: the test would prove nothing";
+  for (std::uint64_t k = c + 7; k <= c + 30; ++k) {
+    ASSERT_TRUE(states.count(k)) << "hw/state " << k << " missing";
+    EXPECT_EQ(states.at(k)->torque_applied, 0.0) << "torque still applied " << k - c << " cycles after the last command";
+  }
+  EXPECT_TRUE(states.at(c + 7)->fault_bits & YokeState::FAULT_COMMAND_TIMEOUT)
+      << "fault_bits " << states.at(c + 7)->fault_bits;
+  // The cut came from the watchdog, not from the monitor (its deadline-miss trip needs 10 cycles).
+  EXPECT_FALSE(states.at(c + 7)->fault_bits & YokeState::FAULT_SAFETY_TRIP);
+}
+
+ACTIVE_YOKE_ROSTEST_MAIN("controller_kill_test")

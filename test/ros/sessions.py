@@ -1,0 +1,117 @@
+#!/usr/bin/python3
+"""Tests 7 and 9: complete recorded lockstep sessions of sim.launch, each under its own master.
+
+Run A: 10 s (sim) of both yokes, spring coupling, the Fig. 15 pilot session on the pilot yoke (seeded sensor
+noise), recorded by record.launch. Run B: the same scenario, 4 s. Test 7: bag A holds every cycle of every
+yoke (hw/state and hw/command, no gap in `cycle`, from cycle 0 to the end). Test 9: the lockstep suite is
+deterministic, so A and B give identical /pilot/hw/state and /copilot/hw/state sequences, field by field, over
+the cycles both recorded (the simulation is causal: B is a prefix of A)."""
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import tempfile
+import unittest
+
+import rosbag
+
+PKG = 'active_yoke'
+YOKE_TOPICS = ['/pilot/hw/state', '/copilot/hw/state']
+FIELDS = ['cycle', 'theta_y', 'theta_m', 'omega_y', 'omega_m', 'torque_measured', 'torque_applied',
+          'motor_current', 'drive_state', 'fault_bits']
+WALL_LIMIT = 300.0  # [s] per session; lockstep on a loaded 2-core machine may run well below real time
+
+
+def free_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(('localhost', 0))
+        return s.getsockname()[1]
+
+
+def run_session(bag, duration, log):
+    """One sim.launch under its own master on a free port; returns roslaunch's exit code."""
+    port = free_port()
+    env = dict(os.environ)
+    env['ROS_MASTER_URI'] = 'http://localhost:%d' % port
+    env.pop('ROS_NAMESPACE', None)
+    cmd = ['roslaunch', '-p', str(port), PKG, 'sim.launch', 'lockstep:=true', 'coupling:=spring',
+           'scenario:=fig15_pilot_session.yaml', 'record:=true', 'bag:=' + bag, 'duration:=%g' % duration,
+           'output:=log']
+    with open(log, 'w') as out:
+        proc = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            return proc.wait(timeout=WALL_LIMIT)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGINT)
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+            return None
+
+
+def read_bag(path, topics):
+    seqs = {t: [] for t in topics}
+    with rosbag.Bag(path) as b:
+        for topic, msg, _ in b.read_messages(topics=topics):
+            seqs[topic].append(msg)
+    return seqs
+
+
+class Sessions(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix='active_yoke_sessions_')
+        cls.bags, cls.codes = {}, {}
+        for name, duration in (('A', 10.0), ('B', 4.0)):
+            bag = os.path.join(cls.dir, name + '.bag')
+            cls.codes[name] = run_session(bag, duration, os.path.join(cls.dir, name + '.log'))
+            cls.bags[name] = bag
+
+    @classmethod
+    def tearDownClass(cls):
+        if all(c == 0 for c in cls.codes.values()):
+            shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def session(self, name):
+        code = self.codes[name]
+        self.assertIsNotNone(code, 'session %s did not end within %g s (wall); log in %s' % (name, WALL_LIMIT, self.dir))
+        self.assertTrue(os.path.exists(self.bags[name]),
+                        'no bag %s (exit code %s; an unclosed bag stays .active); log in %s' % (self.bags[name], code, self.dir))
+        return read_bag(self.bags[name], YOKE_TOPICS + ['/pilot/hw/command', '/copilot/hw/command'])
+
+    def test_bag_holds_every_cycle(self):
+        seqs = self.session('A')
+        for topic, msgs in seqs.items():
+            cycles = [m.cycle for m in msgs]
+            self.assertTrue(cycles, 'nothing recorded on ' + topic)
+            # Recorded in order, each cycle once (a re-sent t_0 state may repeat cycle 0).
+            distinct = sorted(set(cycles))
+            self.assertEqual(distinct[0], 0, '%s: the bag starts at cycle %d, cycles before it were lost' % (topic, distinct[0]))
+            gaps = [(a, b) for a, b in zip(distinct, distinct[1:]) if b != a + 1]
+            self.assertEqual(gaps, [], '%s: gaps in cycle (first few): %s' % (topic, gaps[:5]))
+            self.assertGreaterEqual(distinct[-1], 9900, '%s: the 10 s session ends at cycle %d' % (topic, distinct[-1]))
+            self.assertEqual(len(cycles) - len(distinct), cycles.count(0) - 1 if 0 in cycles else 0,
+                             topic + ': a cycle other than 0 recorded twice')
+
+    def test_two_runs_identical(self):
+        a, b = self.session('A'), self.session('B')
+        for topic in YOKE_TOPICS:
+            sa = {m.cycle: m for m in a[topic]}
+            sb = {m.cycle: m for m in b[topic]}
+            common = sorted(set(sa) & set(sb))
+            self.assertGreaterEqual(len(common), 3500, '%s: only %d cycles in both runs' % (topic, len(common)))
+            moved = max(abs(sa[k].theta_y) for k in common)
+            self.assertGreater(moved, 1e-3, topic + ': the yoke never moved; comparing rest states proves little')
+            for k in common:
+                for f in FIELDS:
+                    va, vb = getattr(sa[k], f), getattr(sb[k], f)
+                    self.assertTrue(va == vb or (va != va and vb != vb),
+                                    '%s cycle %d field %s: run A %r, run B %r' % (topic, k, f, va, vb))
+                self.assertEqual(sa[k].header.stamp, sb[k].header.stamp, '%s cycle %d stamp' % (topic, k))
+
+
+if __name__ == '__main__':
+    import rostest
+    rostest.rosrun(PKG, 'sessions', Sessions)
