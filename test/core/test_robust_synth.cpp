@@ -157,6 +157,14 @@ TEST(SynthHinfstruct, ImprovesOnThePdAndMatchesTheExactNorm) {
   // The PD's own gamma, recomputed exactly, is what the result reports.
   const HinfNormResult pd = hinfNorm(closeLoop(gp, pdRealization(150.0, 4.8, 1e-3)));
   EXPECT_NEAR(r.gamma_pd, pd.norm, 1e-4 * pd.norm);
+  std::printf("gamma %.6g at %.6g rad/s (PD %.6g), abscissa %.4g 1/s, radius %.6f, %d evaluations, %.2f s\n",
+              r.gamma, r.peak_frequency, r.gamma_pd, r.spectral_abscissa, r.spectral_radius, r.iterations,
+              r.seconds);
+  for (double g : r.start_gammas) std::printf("  start gamma %.6g\n", g);
+  std::printf("A [[%.6g, %.6g], [%.6g, %.6g]]\n", r.A(0, 0), r.A(0, 1), r.A(1, 0), r.A(1, 1));
+  std::printf("B [[%.6g, %.6g, %.6g], [%.6g, %.6g, %.6g]]\n", r.B(0, 0), r.B(0, 1), r.B(0, 2), r.B(1, 0),
+              r.B(1, 1), r.B(1, 2));
+  std::printf("D [%.6g, %.6g, %.6g]\n", r.D(0, 0), r.D(0, 1), r.D(0, 2));
 }
 
 TEST(SynthHinfstruct, SameSeedSameController) {

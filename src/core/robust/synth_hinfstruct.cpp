@@ -220,6 +220,7 @@ double localSolve(Problem base, std::vector<double>& x, const SynthOptions& o, i
   p.evals = 0;
   Callback cb{&p};
   double gamma = std::numeric_limits<double>::infinity();
+  double prev_gamma = gamma;
   for (int round = 0; round <= o.refine_rounds; ++round) {
     nlopt::opt opt(nlopt::LD_SLSQP, kParams + 1);
     std::vector<double> lb(kParams + 1, -1e3), ub(kParams + 1, 1e3);
@@ -259,9 +260,15 @@ double localSolve(Problem base, std::vector<double>& x, const SynthOptions& o, i
     const PeakGain pk = peakGain(T, o.omega_min * 1e-2, o.omega_max * 10.0, 2000);
     gamma = pk.gamma;
     const double on_grid = gridMax(p, x);
-    if (pk.gamma <= on_grid * (1.0 + 1e-4)) break;
+    const bool grid_ok = pk.gamma <= on_grid * (1.0 + 1e-4);
+    // SLSQP's quasi-Newton model can stall far from a minimum (seen from the PD start, where the W2 D_K(e)
+    // term dominates by 3 orders of magnitude): a round that still gained > 1 % earns a fresh restart.
+    if (grid_ok && !(gamma < 0.99 * prev_gamma)) break;
+    prev_gamma = gamma;
     // Add the missed peak (and neighbours, so the next solve sees the slope).
-    for (double f : {0.98, 1.0, 1.02}) p.grid.push_back(pk.omega * f);
+    if (!grid_ok) {
+      for (double f : {0.98, 1.0, 1.02}) p.grid.push_back(pk.omega * f);
+    }
   }
   *evals += p.evals;
   return gamma;
@@ -412,6 +419,11 @@ PeakGain peakGain(const StateSpace& G, double omega_min, double omega_max, int p
     return svd.singularValues()(0);
   };
   PeakGain best{sig(0.0), 0.0};
+  // omega -> infinity: sigma_max(D) (reported as omega = inf).
+  if (!G.isDiscrete() && G.D.size() > 0) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(G.D);
+    if (svd.singularValues()(0) > best.gamma) best = {svd.singularValues()(0), std::numeric_limits<double>::infinity()};
+  }
   std::vector<double> w(points), s(points);
   for (int k = 0; k < points; ++k) {
     w[k] = omega_min * std::pow(omega_max / omega_min, k / double(points - 1));

@@ -28,7 +28,8 @@ struct SynthOptions {
   int grid_points = 240;        // log frequency grid of the objective [-], >= 20
   double omega_min = 1e-1;      // [rad/s]
   double omega_max = 1e5;       // [rad/s]
-  int refine_rounds = 3;        // re-solve with the exact peak frequencies added to the grid [-], >= 0
+  int refine_rounds = 4;        // re-solves: exact peak frequency added to the grid, or restart after a
+                                // round that still improved gamma by > 1 % [-], >= 0
   double start_spread = 0.4;    // log-normal spread of the random starts around the PD [-], > 0
   double pole_max = 2e4;        // upper bound on a1 [rad/s] and on sqrt(a0) [rad/s]
   double xtol_rel = 1e-6;       // NLopt relative parameter tolerance [-]
@@ -41,7 +42,7 @@ struct SynthResult {
   Eigen::MatrixXd A, B, C, D;
   double a0 = 0.0, a1 = 0.0;          // denominator s^2 + a1 s + a0 [rad^2/s^2, rad/s]
   double gamma = 0.0;                 // ||T_zw||_inf, dense grid + golden-section peak refinement [-]
-  double peak_frequency = 0.0;        // where [rad/s]
+  double peak_frequency = 0.0;        // where [rad/s] (inf: the peak is sigma_max(D) at s -> inf)
   double gamma_grid = 0.0;            // the optimizer's objective on its grid [-]
   double gamma_pd = 0.0;              // ||T_zw||_inf of the PD start point [-]
   bool stable_continuous = false;     // loop (delayed plant + K) spectral abscissa < 0
