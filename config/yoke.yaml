@@ -44,7 +44,7 @@ safety:
   continuous_current: 5.0    # motor rated (thermal) current, the I2t threshold [A]
   i2t_time_constant: 2.0     # I2t trips when the integral of (i^2 - Ic^2) exceeds (Ipeak^2 - Ic^2) * this [s]
   torque_sensor_max: 40.0    # torque-sensor rated range: above it the reading is an overload [N.m]
-  theta_max: 1.2             # |theta_y| mechanical travel limit, about 69 deg; the 1 N.m / Ka = 1 N.m/rad step test reaches 1 rad [rad]
+  theta_max: 1.6             # |theta_y| limit, about 92 deg: the sec. 3.2 step (1 N.m, Ka = 1 N.m/rad, zeta 0.22) overshoots to 1.49 rad [rad]
   omega_max: 10.0            # |omega_y| limit, far above a pilot's hand speeds (about 3 rad/s) [rad/s]
   state_timeout: 0.02        # hardware state older than 20 cycles is stale [s]
   deadline_miss_cycles: 10   # consecutive cycles without a command before the monitor trips [cycles]
