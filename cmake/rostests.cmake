@@ -39,8 +39,9 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/sessions.test)
   add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)
 endif()
 
-# Static checks of every shipped launch file. yoke.launch has the required arg `yoke` (no default).
-roslaunch_add_file_check(launch/sim.launch)
-roslaunch_add_file_check(launch/bench.launch)
-roslaunch_add_file_check(launch/record.launch)
-roslaunch_add_file_check(launch/yoke.launch IGNORE_UNSET_ARGS)
+# Static checks of every shipped launch file (node executables must exist, hence the dependencies).
+# yoke.launch: its required arg `yoke` (no default) feeds $(eval), which IGNORE_UNSET_ARGS cannot skip, so it is
+# checked through test/ros/yoke_check.launch (both the nodelet and the plain-node form).
+foreach(launch_file launch/sim.launch launch/bench.launch launch/record.launch test/ros/yoke_check.launch)
+  roslaunch_add_file_check(${launch_file} DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})
+endforeach()
