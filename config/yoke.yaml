@@ -18,8 +18,8 @@ command_delay: 1       # the command computed at sample k acts from k + 1 (one C
 motor_kt: 0.1          # [N.m/A], motor side
 
 # Controller clamp on C_m at the gear output: the pilot-safety limit (about twice the torques a pilot
-# applies in normal use). It maps to 2 A, well inside the drive's current limits below, which therefore
-# act as a backstop against a drive or software fault, not as the normal operating limit.
+# applies in normal use). It maps to 2 A; the monitor's peak limit (safety.peak_current) sits just below it,
+# so a loop that stays saturated trips the monitor within the peak tolerance time.
 torque_limit: 20.0     # [N.m]
 smoothing_time: 0.2    # time constant of live impedance changes, so a new Ja/Da/Ka is never a step [s]
 fade_in_time: 0.5      # the admittance input ramps in over this time after enable (no jump at start) [s]
@@ -39,9 +39,14 @@ admittance_limits:     # what an operator may request live; the paper's objectiv
   Ka_max: 200.0        # [N.m/rad]
 
 safety:
-  peak_current: 12.0         # drive peak current (about 2.4 x continuous, typical of servo drives) [A]
+  # The current limits are the bench's safety thresholds (the paper's "security switch"), set against the
+  # 20 N.m controller clamp rather than at the motor's ratings (which lie far above any torque a pilot should
+  # feel): with current = C_m / (n kt) = C_m / 10, the clamp is 2.0 A. A loop that sits at its clamp for more
+  # than the tolerance time is a loop in trouble (Fig. 7), so the peak limit lies just below the clamp, and the
+  # continuous (I2t) limit at 10 N.m, a torque a pilot can hold against for long.
+  peak_current: 1.8          # 18 N.m at the gear output; trips when exceeded for longer than the tolerance [A]
   peak_tolerance_time: 0.02  # |i| may exceed peak_current this long (20 loop cycles) before a trip [s]
-  continuous_current: 5.0    # motor rated (thermal) current, the I2t threshold [A]
+  continuous_current: 1.0    # 10 N.m sustained; the I2t threshold [A]
   i2t_time_constant: 2.0     # I2t trips when the integral of (i^2 - Ic^2) exceeds (Ipeak^2 - Ic^2) * this [s]
   torque_sensor_max: 40.0    # torque-sensor rated range: above it the reading is an overload [N.m]
   theta_max: 1.6             # |theta_y| limit, about 92 deg: the sec. 3.2 step (1 N.m, Ka = 1 N.m/rad, zeta 0.22) overshoots to 1.49 rad [rad]
