@@ -38,7 +38,9 @@ TEST(Fig7, ClenchIsCaughtBeforeThePeakCurrentLimit) {
     run = std::fabs(kv.second->motor_current) > 12.0 ? run + 1 : 0;
     if (run > 20 && !k_overlimit) k_overlimit = kv.first;
   }
-  if (k_overlimit) EXPECT_LT(trip->cycle, k_overlimit) << "the current exceeded its peak limit too long first";
+  if (k_overlimit) {
+    EXPECT_LT(trip->cycle, k_overlimit) << "the current exceeded its peak limit too long first";
+  }
   for (std::uint64_t k = trip->cycle + 2; k <= trip->cycle + 50; ++k) {
     ASSERT_TRUE(s.count(k)) << k;
     EXPECT_EQ(s.at(k)->torque_applied, 0.0) << "torque after the trip at cycle " << k;
