@@ -41,6 +41,22 @@ void Simulator::restartControl() {
 }
 
 SimSample Simulator::step() {
+  const SimSample s = beginCycle();
+  endCycle();
+  return s;
+}
+
+void Simulator::cutDrive() {
+  law_.stop();
+  // Replaces this cycle's command, which has not acted yet when d >= 1; with d = 0 it acts now and the
+  // sample already reports it, so it is left alone (the stopped law sends 0 from the next cycle).
+  if (!drive_cut_ && config_.plant.command_delay >= 1) plant_.command(0.0);
+  drive_cut_ = true;
+}
+
+void Simulator::endCycle() { plant_.advance(); }
+
+SimSample Simulator::beginCycle() {
   const PlantMeasurement m = plant_.measure();
   ControlLawInput in;
   in.theta_y = m.theta_y;
@@ -48,7 +64,7 @@ SimSample Simulator::step() {
   in.torque_measured = m.torque_measured;
   in.external_torque = external_.at(m.t);
   const ControlLawOutput out = law_.step(in);
-  plant_.command(out.torque_command);
+  plant_.command(drive_cut_ ? 0.0 : out.torque_command);
 
   SimSample s;
   s.t = m.t;
@@ -63,7 +79,7 @@ SimSample Simulator::step() {
   s.motor_current = plant_.motorCurrent(s.torque_applied);
   s.pilot_torque = m.pilot_torque;
   s.saturated = out.saturated;
-  plant_.advance();
+  s.omega_y = m.omega_y;
   return s;
 }
 

@@ -22,6 +22,7 @@ struct SimSample {
   double motor_current = 0.0;    // from torque_applied [A]
   double pilot_torque = 0.0;     // pilot's intended torque [N.m]
   bool saturated = false;
+  double omega_y = 0.0;          // true yoke rate [rad/s] (plant truth, as the mock hardware publishes it)
 };
 
 struct SimSummary {
@@ -48,7 +49,20 @@ class Simulator {
             const AdmittanceParams& admittance);
 
   // One cycle: measure, control, command, advance. Returns the sample taken at the start of the cycle.
+  // Same as beginCycle() followed by endCycle().
   SimSample step();
+  // The two halves of step(), for a supervisor that must act between the sample and the plant update (the
+  // safety monitor of MonitoredSimulation): beginCycle() measures, controls and commands; endCycle()
+  // integrates the plant over the period. Call them strictly alternately.
+  SimSample beginCycle();
+  void endCycle();
+  // The drive is cut (a safety trip), for good: the control law is stopped and every later command is 0.
+  // Called between beginCycle() and endCycle() of sample k, the torque acting over [k, k + 1) (already
+  // reported in that sample) is kept and the torque is exactly 0 from period k + max(1, d) on, d being the
+  // command delay: with d >= 2 the d - 1 commands already in the drive pipeline still act, because
+  // YokePlantSim cannot flush them. With d <= 1 (the bench) that is "zero from the next cycle on".
+  void cutDrive();
+  bool driveCut() const { return drive_cut_; }
   // Runs for `duration` [s] >= 0, i.e. round(duration * rate) cycles; stops after the first diverged sample
   // (non-finite measurement or command, or |theta_y| > divergence_bound_rad), which is the last one returned.
   std::vector<SimSample> run(double duration);
@@ -60,12 +74,15 @@ class Simulator {
 
   YokePlantSim& plant() { return plant_; }
   YokeControlLaw& control() { return law_; }
+  const SimulatorConfig& config() const { return config_; }
+  double divergenceBound() const { return config_.divergence_bound_rad; }  // [rad]
 
  private:
   SimulatorConfig config_;
   YokePlantSim plant_;
   YokeControlLaw law_;
   PilotTorqueProfile external_;
+  bool drive_cut_ = false;
 };
 
 // True when a sample shows divergence: a non-finite value or |theta_y| > bound [rad].
