@@ -36,10 +36,13 @@ class AdmittanceModel {
   bool setParams(const AdmittanceParams& params);
   const AdmittanceParams& params() const { return params_; }
 
+  // Entering kMinimal zeroes omega_ref and holds theta_ref; the input is still remembered, so leaving it
+  // resumes the trapezoid from (held theta_ref, 0) without a jump.
   void setMode(AdmittanceMode mode);
   AdmittanceMode mode() const { return mode_; }
 
-  // Restarts at (theta [rad], omega [rad/s]) with the previous input taken as `torque` [N.m].
+  // Restarts at (theta [rad], omega [rad/s]) with the previous input taken as `torque` [N.m]. Non-finite
+  // values count as 0; omega is forced to 0 in kMinimal mode.
   void reset(double theta = 0.0, double omega = 0.0, double torque = 0.0);
 
   // Advances one sample with input torque u[k] [N.m] and returns theta_ref[k] [rad].

@@ -53,11 +53,18 @@ class YokeControlLaw {
   void stop();
   bool active() const { return active_; }
 
-  // One control cycle. Real-time safe: no allocation, no locks, no logging.
+  // One control cycle. Real-time safe: no allocation, no locks, no logging, no exceptions.
+  // Order: in-force impedance moves one filter step toward the target, admittance steps with
+  // fade * (C_mes - tare) + external, inner controller sees (theta_ref - theta_y, theta_m, raw C_mes), limit.
+  // fade used in cycle n after start() is min(1, n T / fade_in_time) (n = 0 first). A non-finite theta_y,
+  // theta_m or C_mes: torque 0, input_rejected, nothing advances (admittance, inner, fade, smoothing).
+  // A non-finite external torque counts as 0 and sets input_rejected; the cycle runs.
   ControlLawOutput step(const ControlLawInput& in);
 
   // New requested impedance; the loop moves toward it with the rate-independent first-order filter
-  // alpha = 1 - exp(-T / smoothing_time). Returns false (target unchanged) if checkAdmittance() fails.
+  // alpha = 1 - exp(-T / smoothing_time), snapping onto it within 1e-12 relative (absolute floor 1e-12 SI
+  // for a zero target). Returns false (target unchanged) if checkAdmittance() fails (that path allocates the
+  // message string, the accepting path does not).
   bool setTarget(const AdmittanceParams& target);
   // Negative or non-finite values are refused (returns false).
   bool setSmoothingTime(double seconds);
