@@ -74,7 +74,12 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   s.motor_current = state->motor_current;
   s.drive_fault = state->drive_state == YokeState::DRIVE_FAULT;
   // Command for the previous state: missing if none arrived, or the newest one answers an older cycle.
-  s.command_received = !have_state_ || (have_command_ && last_command_cycle_ >= last_state_cycle_);
+  // Until the first command is seen, allow startup_grace for the controller's connection to come up (nodes
+  // and subscriptions connect in any order); after that, a missing command is a miss.
+  if (!have_state_) first_state_time_ = state->header.stamp;
+  const bool in_grace = !have_command_ && (state->header.stamp - first_state_time_).toSec() < startup_grace_;
+  s.command_received =
+      !have_state_ || in_grace || (have_command_ && last_command_cycle_ >= last_state_cycle_);
   if (!s.command_received) ++missed_commands_total_;
   have_state_ = true;
   last_state_cycle_ = state->cycle;

@@ -44,6 +44,7 @@ class MonitorNodelet : public nodelet::Nodelet {
   bool grace_over_ = false;
 
   bool have_state_ = false;
+  ros::Time first_state_time_;
   std::uint64_t last_state_cycle_ = 0;
   bool have_command_ = false;
   std::uint64_t last_command_cycle_ = 0;
