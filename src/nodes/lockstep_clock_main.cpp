@@ -13,6 +13,7 @@
 // form of sim.launch's duration].
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,17 @@ class LockstepClock {
   explicit LockstepClock(ros::NodeHandle& pnh) {
     ros::NodeHandle nh;
     if (!pnh.getParam("yokes", yokes_)) {
-      if (pnh.hasParam("yokes")) throw params::ParamError(pnh.resolveName("yokes") + ": must be a list of strings");
-      yokes_ = {"pilot", "copilot"};
+      std::string text;  // `rosrun ... _yokes:=pilot,copilot` arrives as a string
+      if (pnh.getParam("yokes", text)) {
+        for (char& c : text)
+          if (c == ',' || c == '[' || c == ']') c = ' ';
+        std::istringstream words(text);
+        for (std::string w; words >> w;) yokes_.push_back(w);
+      } else if (pnh.hasParam("yokes")) {
+        throw params::ParamError(pnh.resolveName("yokes") + ": must be a list of strings (or \"pilot,copilot\")");
+      } else {
+        yokes_ = {"pilot", "copilot"};
+      }
     }
     if (yokes_.empty()) throw params::ParamError(pnh.resolveName("yokes") + ": must not be empty");
     double default_rate = 1000.0;
