@@ -12,8 +12,8 @@ using GrowthFunction = std::function<double(const Eigen::VectorXd& delta)>;
 
 struct BoxSearchOptions {
   double r_max = 10.0;          // search radius: margins beyond it are reported as +inf [-]
-  int directions_per_side = 16; // ray directions per face side of the unit cube (2 params: 8 x this) [-]
-  double scan_step = 0.01;      // ray scan step, relative: t_{k+1} = t_k + scan_step * max(t_k, 0.05) [-]
+  int directions_per_side = 8;  // ray directions per face side of the unit cube (2 params: 8 x this) [-]
+  double scan_step = 0.03;      // ray scan step, relative: t_{k+1} = t_k + scan_step * max(t_k, 0.05) [-]
   double tol = 1e-5;            // absolute accuracy of the margin [-]
   double stop_below = 0.0;      // stop as soon as some crossing below this is found (a yes/no check) [-]
   int refine_candidates = 3;    // best grid directions refined by the local pattern search [-]
