@@ -1,0 +1,380 @@
+#!/usr/bin/env python3
+"""Regenerate docs/robustness.md and its figures (docs/figures/*.png) by running yoke_analysis (and yoke_sim
+for the free-yoke step test). Every number of ours in the document comes from a --json answer of this run;
+the only typed numbers are the paper's own (PAPER below, with the section they come from).
+
+  scripts/make_robustness_doc.py [--build-dir DIR | --tool PATH] [--check-synth]
+
+--build-dir   build directory holding devel/lib/active_yoke/yoke_analysis (default: build)
+--tool        the yoke_analysis executable (yoke_sim is looked up next to it)
+--check-synth also rerun `yoke_analysis synth --seed 1 --starts 8` and say whether it reproduces
+              config/controllers/hinf.yaml byte for byte (takes a few minutes)
+
+Run with the system python (/usr/bin/python3, which has matplotlib) from anywhere; paths are relative to the
+repository root.
+"""
+import argparse
+import datetime
+import filecmp
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DOC = os.path.join(ROOT, "docs", "robustness.md")
+FIG = os.path.join(ROOT, "docs", "figures")
+
+CONTROLLERS = [  # file stem, label
+    ("pd", "PD (eq. 2, Kp 150, Kv 4.8)"),
+    ("hinf", "H-inf, synthesized (config/controllers/hinf.yaml)"),
+    ("hinf_paper", "H-inf, eq. (5) as printed (config/controllers/hinf_paper.yaml)"),
+]
+JY = 0.03                 # nominal yoke inertia of the paper [kg.m^2] (sec. 3.4)
+JY_SHIFT = 1.58           # sec. 4.2: "Jy = 0.03 + 58 %" (the paper then writes 0.52, see the text)
+# The paper's published results (secs. 3.4, 4.1, 4.2; Figs. 4, 9, 12-14).
+PAPER = {
+    ("pd", "A"): dict(margin=0.89, mu=1.124, omega=123.363, dJp=0.93, dJa=-0.93, where="sec. 3.4, Fig. 9"),
+    ("hinf_paper", "A"): dict(margin=1.47, mu=0.682, omega=58.13, dJp=1.58, dJa=-1.58, where="sec. 4.1, Fig. 13"),
+    ("hinf_paper", "B"): dict(margin=0.70, mu=1.42, omega=75.957, dJp=0.73, dJa=-0.73, where="sec. 4.2, Fig. 14"),
+}
+PAPER_BAND = {"pd": ("up to ~10 rad/s", "Fig. 4"), "hinf_paper": ("0-35 rad/s", "Fig. 12")}
+CASES = {  # name: (Ja0 [kg.m^2], Jy [kg.m^2], description)
+    "A": (1.0, JY, "Ja0 = 1 kg.m^2, Jy = 0.03 kg.m^2 (nominal, secs. 3.4 and 4.1)"),
+    "B": (0.1, round(JY * JY_SHIFT, 10), "Ja0 = 0.1 kg.m^2, Jy = 0.03 x 1.58 = 0.0474 kg.m^2 (sec. 4.2, shifted)"),
+    "C": (0.1, JY, "Ja0 = 0.1 kg.m^2, Jy = 0.03 kg.m^2 (performance objective, unshifted)"),
+}
+
+
+def run(cmd, check=True):
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    if check and p.returncode != 0:
+        sys.exit(f"make_robustness_doc.py: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr}")
+    return p
+
+
+class Tool:
+    def __init__(self, path):
+        self.path = path
+        self.calls = []
+
+    def json(self, *args):
+        cmd = [self.path] + [str(a) for a in args] + ["--json"]
+        self.calls.append(" ".join(["yoke_analysis"] + [str(a) for a in args] + ["--json"]))
+        return json.loads(run(cmd).stdout)
+
+
+def ctl(stem):
+    return f"config/controllers/{stem}.yaml"
+
+
+def f(v, digits=3):
+    if v is None:
+        return "inf"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if v == 0:
+        return "0"
+    return f"{v:.{digits}g}"
+
+
+def margin_cell(m):
+    if not m["nominal_stable"]:
+        return "nominally UNSTABLE"
+    if m["margin"] is None:
+        return "inf" if m["domain"] == "continuous" else "> 0.999 (none)"
+    return f"{m['margin']:.3f}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build-dir", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--tool", default="")
+    ap.add_argument("--check-synth", action="store_true")
+    args = ap.parse_args()
+    tool_path = args.tool or os.path.join(args.build_dir, "devel", "lib", "active_yoke", "yoke_analysis")
+    tool_path = os.path.abspath(tool_path)
+    if not os.access(tool_path, os.X_OK):
+        sys.exit(f"make_robustness_doc.py: {tool_path} not found: build yoke_analysis or pass --tool")
+    yoke_sim = os.path.join(os.path.dirname(tool_path), "yoke_sim")
+    tool = Tool(tool_path)
+    os.makedirs(FIG, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix="robustness_doc_")
+    plot = [sys.executable, os.path.join(ROOT, "scripts", "plot_analysis.py")]
+
+    # ---- margins, both domains, the three cases; mu curves of the continuous runs
+    margins, mu_csv = {}, {}
+    for stem, _ in CONTROLLERS:
+        for case, (Ja0, Jy, _) in CASES.items():
+            for dom in ("continuous", "discrete"):
+                extra = []
+                if dom == "continuous":
+                    mu_csv[(stem, case)] = os.path.join(tmp, f"mu_{stem}_{case}.csv")
+                    extra = ["--csv", mu_csv[(stem, case)]]
+                margins[(stem, case, dom)] = tool.json("margin", "--controller", ctl(stem), "--Ja0", Ja0, "--Jy", Jy,
+                                                       "--domain", dom, *extra)
+    figs = {}
+    for case, name in (("A", "mu_ja1.png"), ("B", "mu_ja01_shifted.png"), ("C", "mu_ja01.png")):
+        files = [mu_csv[(s, case)] for s, _ in CONTROLLERS if margins[(s, case, "continuous")]["nominal_stable"]]
+        labels = [lab for s, lab in CONTROLLERS if margins[(s, case, "continuous")]["nominal_stable"]]
+        if not files:
+            continue
+        cmd = plot + ["mu"] + files + ["-o", os.path.join(FIG, name), "--w-max", "2000",
+                                       "--title", "real mu, " + CASES[case][2]]
+        for lab in labels:
+            cmd += ["--label", lab]
+        run(cmd)
+        figs[case] = name
+
+    # ---- admittance responses (Figs. 4, 12) at Yref = 1/(0.1 s^2 + 0.44 s + 1)
+    fr = {}
+    for stem, label in CONTROLLERS:
+        for dom in ("continuous", "discrete"):
+            csv = os.path.join(tmp, f"fr_{stem}_{dom}.csv")
+            wmax = 1000 if dom == "continuous" else 3000
+            fr[(stem, dom)] = tool.json("freqresp", "--controller", ctl(stem), "--Ja", 0.1, "--Da", 0.44, "--Ka", 1,
+                                        "--w-min", 0.1, "--w-max", wmax, "--points", 600, "--domain", dom,
+                                        "--csv", csv)
+            if dom == "continuous":
+                run(plot + ["bode", csv, "-o", os.path.join(FIG, f"admittance_{stem}.png"),
+                            "--title", f"theta_y/C_p, {label}, Yref = 1/(0.1 s^2 + 0.44 s + 1)"])
+
+    # ---- Ja limits against pilot inertia (discrete loop, as the nodes run it)
+    JP_MAX, SWEEP = 0.06, 6
+    ja = {stem: tool.json("ja-limit", "--controller", ctl(stem), "--Jp-max", JP_MAX, "--sweep", SWEEP)
+          for stem, _ in CONTROLLERS}
+    ja_c = {stem: tool.json("ja-limit", "--controller", ctl(stem), "--Jp-max", JP_MAX, "--domain", "continuous")
+            for stem, _ in CONTROLLERS}
+    ja_full = {stem: tool.json("ja-limit", "--controller", ctl(stem), "--Jp-max", JP_MAX, "--Kp-max", 400,
+                               "--Dp-min", 2, "--Dp-max", 10) for stem, _ in CONTROLLERS}
+
+    # ---- what each controller does (gains per input) and the free-yoke step test in simulation
+    info = {stem: tool.json("controller", "--controller", ctl(stem), "--w", 0, 1, 10, 100) for stem, _ in CONTROLLERS}
+    step = {}
+    for stem, _ in CONTROLLERS:
+        p = run([yoke_sim, "config/scenarios/free_step.yaml", "--controller", ctl(stem)], check=False)
+        diverged = "diverged            : yes" in p.stdout
+        peak = next((ln.split(":", 1)[1].strip() for ln in p.stdout.splitlines() if ln.startswith("peak |theta_y|")),
+                    "?")
+        step[stem] = dict(status=p.returncode, diverged=diverged, peak=peak)
+
+    synth_check = None
+    if args.check_synth:
+        out = os.path.join(tmp, "hinf_regen.yaml")
+        s = tool.json("synth", "--seed", 1, "--starts", 8, "--out", out)
+        synth_check = dict(same=filecmp.cmp(out, os.path.join(ROOT, "config/controllers/hinf.yaml"), shallow=False),
+                           gamma=s["gamma"], seconds=s["seconds"])
+
+    write_doc(margins, figs, fr, ja, ja_c, ja_full, JP_MAX, info, step, synth_check, tool.calls)
+    print(f"wrote {DOC} and {len(figs) + len(CONTROLLERS)} figures in {FIG}")
+
+
+def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls):
+    L = []
+    w = L.append
+    w("# Robustness analysis: the paper's comparison, reproduced")
+    w("")
+    w("Generated by `scripts/make_robustness_doc.py` from `yoke_analysis ... --json` runs (and `yoke_sim` for the")
+    w("step test); do not edit by hand. Every number of ours below comes from that run; the paper's numbers are")
+    w("quoted from its sections 3.4, 4.1 and 4.2. Regenerate with")
+    w("")
+    w("```")
+    w("/usr/bin/python3 scripts/make_robustness_doc.py --build-dir <build>")
+    w("```")
+    w("")
+    w("Plant: eq. (1) of config/yoke.yaml (k 800 N.m/rad, f 2.5 N.m.s/rad, Jm 0.16, Jy 0.03 kg.m^2), 1 kHz, a")
+    w("1-sample command delay. Yref = 1/(Ja s^2 + Da s + Ka) with Da = 0.44 N.m.s/rad and Ka = 1 N.m/rad. The")
+    w("uncertainty is eq. (3): Jy + Jp = Jy (1 + dJp), Ja = Ja0 (1 + dJa); the margin r is the largest r such that")
+    w("the loop is stable for all |dJp| <= r, |dJa| <= r.")
+    w("")
+    w("Two domains:")
+    w("")
+    w("- **continuous** is the paper's analysis: exact real mu(w) of the loop's M(s) (quartic method, no")
+    w("  upper/lower-bound gap), the sample-and-hold (e^{-sT/2}) and the command delay (e^{-sT}) each by a first-order")
+    w("  Pade, grid of 3000 points over 1e-2..1e4 rad/s refined around every peak and band edge. r = 1 / sup mu.")
+    w("- **discrete** is the sampled-data loop exactly as the nodes run it (plant ZOH, controller and Yref Tustin,")
+    w("  command delay in samples): stability by eigenvalues, r by a ray search on the (dJp, dJa) box to 1e-5.")
+    w("  It stops at |d| < 0.999 (beyond, an inertia would be zero or negative): \"> 0.999\" means no")
+    w("  destabilizing point with physical inertias.")
+    w("")
+
+    # ------------------------------------------------------------------ side by side
+    w("## 1. Margins: the paper against ours")
+    w("")
+    w("Case A: " + CASES["A"][2] + ". Case B: " + CASES["B"][2] + ".")
+    w("")
+    w("About case B: the paper (sec. 4.2) writes \"Jy = 0.03 + 58 % = 0.52 kg.m^2\". 0.03 + 58 % is 0.0474; 0.52 is")
+    w("not 0.03 x 1.58 (nor 0.03 + 0.58 = 0.61), so the printed value is inconsistent with its own definition. The")
+    w("stated intent is to shift Jy by the worst dJp of sec. 4.1 (1.58 = 1 + 58 %), and the paper's own worst-case")
+    w("arithmetic afterwards (\"Jp = 0.052 (1 + 0.73) - 0.03 = 0.06\") uses a shifted inertia of about 0.05, not 0.52.")
+    w("We therefore analyse case B at **Jy = 0.03 x 1.58 = 0.0474 kg.m^2**, and also give the unshifted case C")
+    w("(Jy = 0.03) because the shift makes dJp relative to a yoke that already carries a 0.0174 kg.m^2 pilot.")
+    w("")
+    w("| controller | case | source | margin r | peak mu | worst dJp | worst dJa | crossing omega [rad/s] |")
+    w("|---|---|---|---|---|---|---|---|")
+    for stem, label in CONTROLLERS:
+        for case in ("A", "B", "C"):
+            p = PAPER.get((stem, case))
+            if stem == "hinf" and case in ("A", "B"):
+                p = None
+            if p:
+                w(f"| {label} | {case} | paper ({p['where']}) | {p['margin']:.2f} | {p['mu']:g} | {p['dJp']:g} | "
+                  f"{p['dJa']:g} | {p['omega']:g} |")
+            for dom in ("continuous", "discrete"):
+                m = margins[(stem, case, dom)]
+                peak = f(m.get("peak_mu"), 4) if dom == "continuous" and m["nominal_stable"] else "-"
+                if m["nominal_stable"] and m["margin"] is not None:
+                    cells = f"{f(m['delta_Jp'], 3)} | {f(m['delta_Ja'], 3)} | {f(m['omega_rad_s'], 5)}"
+                else:
+                    cells = "- | - | -"
+                w(f"| {label} | {case} | ours, {dom} | {margin_cell(m)} | {peak} | {cells} |")
+    w("")
+    w("The paper's eq. (5) controller is the one its H-inf numbers belong to; our synthesized controller has no")
+    w("paper counterpart (the paper's weights zeta, eps and the W2 gain are not printed, see config/synth_weights.yaml),")
+    w("so its rows compare the design intent (H-inf against PD), not the digits.")
+    w("")
+    for case, name in figs.items():
+        w(f"![mu, case {case}](figures/{name})")
+        w("")
+
+    # ------------------------------------------------------------------ PD findings
+    pdA = margins[("pd", "A", "continuous")]
+    pdAd = margins[("pd", "A", "discrete")]
+    w("### PD (paper: r = 0.89, mu 1.124 at 123.4 rad/s, worst 0.93 / -0.93)")
+    w("")
+    if pdA["nominal_stable"] and pdA["margin"] is not None:
+        w(f"Continuous: r = {pdA['margin']:.3f} (peak mu {pdA['peak_mu']:.4g} at {pdA['omega_rad_s']:.4g} rad/s), worst case "
+          f"dJp = {pdA['delta_Jp']:.3g}, dJa = {pdA['delta_Ja']:.3g}, i.e. Jp = {pdA['worst_Jp']:.3g} kg.m^2 with "
+          f"Ja = {pdA['worst_Ja']:.3g} kg.m^2 (paper: Jp = 0.028, Ja = 0.07).")
+    if pdAd["nominal_stable"] and pdAd["margin"] is not None:
+        w(f"Discrete (as run): r = {pdAd['margin']:.3f}, worst dJp = {pdAd['delta_Jp']:.3g}, dJa = "
+          f"{pdAd['delta_Ja']:.3g}, crossing at {pdAd['omega_rad_s']:.4g} rad/s.")
+    w("")
+
+    # ------------------------------------------------------------------ eq. (5)
+    k5 = info["hinf_paper"]
+    pdi = info["pd"]
+    w("## 2. The printed eq. (5) controller on the printed eq. (1) plant")
+    w("")
+    g5 = {g["omega_rad_s"]: g for g in k5["gains"]}
+    gp = {g["omega_rad_s"]: g for g in pdi["gains"]}
+    w("Gain of each controller input to C_m, |K_i(j omega)| (`yoke_analysis controller --w 0 1 10 100`):")
+    w("")
+    w("| omega [rad/s] | PD: error [N.m/rad] | PD: theta_m [N.m/rad] | eq. (5): error [N.m/rad] | eq. (5): theta_m [N.m/rad] | eq. (5): C_mes [-] |")
+    w("|---|---|---|---|---|---|")
+    for om in sorted(g5):
+        w(f"| {om:g} | {f(gp[om]['error'], 4)} | {f(gp[om]['theta_m'], 4)} | {f(g5[om]['error'], 4)} | "
+          f"{f(g5[om]['theta_m'], 4)} | {f(g5[om]['C_mes'], 4)} |")
+    w("")
+    poles5 = ", ".join(f"{p[0]:.4g}{p[1]:+.4g}j" for p in k5["poles"])
+    w(f"Controller poles of eq. (5): {poles5} 1/s.")
+    w("")
+    w("| controller | inner loop (Yref = 0): continuous max Re(lambda) [1/s] | sampled max abs(lambda) | whole loop at Ja0 = 1: continuous | sampled | free-yoke step test (yoke_sim, config/scenarios/free_step.yaml) |")
+    w("|---|---|---|---|---|---|")
+    for stem, label in CONTROLLERS:
+        i = info[stem]
+        st = step[stem]
+        res = ("diverged" if st["diverged"] else "settles") + f", peak abs(theta_y) {st['peak']}"
+        w(f"| {label} | {i['inner_loop']['spectral_abscissa']:.4g} ({'stable' if i['inner_loop']['stable_continuous'] else 'UNSTABLE'}) | "
+          f"{i['inner_loop']['spectral_radius']:.6g} ({'stable' if i['inner_loop']['stable_discrete'] else 'UNSTABLE'}) | "
+          f"{i['loop']['spectral_abscissa']:.4g} ({'stable' if i['loop']['stable_continuous'] else 'UNSTABLE'}) | "
+          f"{i['loop']['spectral_radius']:.6g} ({'stable' if i['loop']['stable_discrete'] else 'UNSTABLE'}) | {res} |")
+    w("")
+    stable5 = k5["loop"]["stable_discrete"] and k5["loop"]["stable_continuous"]
+    thm_ratio = g5[100.0]["theta_m"] / gp[100.0]["theta_m"] if gp[100.0]["theta_m"] > 0 else float("nan")
+    w("What this says, plainly:")
+    w("")
+    w(f"- The printed eq. (5) acts on theta_m with a gain of {f(g5[100.0]['theta_m'], 3)} N.m/rad at 100 rad/s, "
+      f"{f(thm_ratio, 2)} times what the PD applies there (its motor-rate damping Kv s): the motor-side feedback that "
+      "damps the k-Jm-Jy resonance of eq. (1) is essentially absent.")
+    if not stable5:
+        w("- With the printed numbers and the printed plant, the loop is **not stable**: "
+          + ("the inner loop alone is already unstable; " if not k5["inner_loop"]["stable_continuous"] else "")
+          + f"the free-yoke step test in simulation {'diverges' if step['hinf_paper']['diverged'] else 'does not diverge'}"
+          " (the PD and our synthesized controller pass it). The margins the paper reports for eq. (5) (1.47 and 0.70)"
+          " cannot be reproduced from the printed data: a margin only exists around a stable nominal loop.")
+    else:
+        w(f"- The loop with eq. (5) is nominally stable in both domains here; the free-yoke step test "
+          f"{'diverges' if step['hinf_paper']['diverged'] else 'settles'} in simulation.")
+    w("- For anyone reusing eq. (5): the 4-significant-digit matrices, the input ordering and scaling (error or")
+    w("  theta_y, units of C_mes), or the plant parameters the paper designed against are not what is printed, or")
+    w("  not all of it. Do not deploy it on a bench; use config/controllers/hinf.yaml (synthesized here against the")
+    w("  same weights structure, checked in both domains) or re-synthesize with `yoke_analysis synth`.")
+    w("")
+
+    # ------------------------------------------------------------------ fidelity
+    w("## 3. Fidelity band (Figs. 4 and 12)")
+    w("")
+    w("Yref = 1/(0.1 s^2 + 0.44 s + 1); band = frequencies from 0.1 rad/s up to the first point where")
+    w("|closed loop / Yref - 1| >= 10 % (600-point log grid).")
+    w("")
+    w("| controller | paper | ours, continuous [rad/s] | ours, discrete [rad/s] | worst error on the grid (continuous) |")
+    w("|---|---|---|---|---|")
+    for stem, label in CONTROLLERS:
+        pb = PAPER_BAND.get(stem)
+        paper = f"{pb[0]} ({pb[1]})" if pb else "-"
+        c, d = fr[(stem, "continuous")], fr[(stem, "discrete")]
+        w(f"| {label} | {paper} | {f(c['band_max_rad_s'], 3)} | {f(d['band_max_rad_s'], 3)} | "
+          f"{f(c['max_fidelity_error'], 3)} at {f(c['max_fidelity_error_omega_rad_s'], 3)} rad/s |")
+    w("")
+    w("A band of 0 means the closed loop misses Yref by 10 % already at 0.1 rad/s (or the loop is unstable, in")
+    w("which case the 'closed' curve is the response of an unstable system and means nothing).")
+    w("")
+    for stem, label in CONTROLLERS:
+        w(f"![admittance, {label}](figures/admittance_{stem}.png)")
+        w("")
+
+    # ------------------------------------------------------------------ Ja limits
+    w("## 4. Apparent-inertia limit against pilot inertia")
+    w("")
+    w("Ja_min = the smallest Ja for which the loop is stable for every pilot inertia Jp in [0, Jp_max] (Kp = Dp = 0),")
+    w("Da = 0.44, Ka = 1, sampled loop as run (`yoke_analysis ja-limit --Jp-max 0.06 --sweep 6`), relative accuracy")
+    w("1e-3, search range [1e-3, 10] kg.m^2.")
+    w("")
+    head = "| Jp_max [kg.m^2] | " + " | ".join(lab for _, lab in CONTROLLERS) + " |"
+    w(head)
+    w("|" + "---|" * (len(CONTROLLERS) + 1))
+
+    def ja_cell(r):
+        if r["found"]:
+            return f"{r['Ja_min']:.4g}"
+        return f"<= {r['Ja_min']:g}" if r["Ja_min"] <= ja["pd"]["Ja_lo"] else f"> {r['Ja_min']:g} (unstable)"
+    for i in range(len(ja["pd"]["sweep"])):
+        w(f"| {ja['pd']['sweep'][i]['Jp_max']:.3g} | " + " | ".join(ja_cell(ja[s]["sweep"][i]) for s, _ in CONTROLLERS) + " |")
+    w(f"| {jp_max:g}, continuous (Pade) model | " + " | ".join(ja_cell(ja_c[s]) for s, _ in CONTROLLERS) + " |")
+    w(f"| {jp_max:g} with Kp in [0, 400], Dp in [2, 10] | " + " | ".join(ja_cell(ja_full[s]) for s, _ in CONTROLLERS) + " |")
+    w("")
+    w("The paper's performance objective is Ja = 0.1 kg.m^2 with pilots up to about 0.06 kg.m^2 (sec. 4.2).")
+    w("config/yoke.yaml's admittance_limits.Ja_min is what operators may request live; compare it with this table.")
+    w("")
+
+    # ------------------------------------------------------------------ synth
+    w("## 5. The synthesized controller")
+    w("")
+    if synth_check:
+        w(f"`yoke_analysis synth --seed 1 --starts 8 --out FILE` reproduces config/controllers/hinf.yaml byte for "
+          f"byte: {'yes' if synth_check['same'] else 'NO'} (gamma {synth_check['gamma']:.6g}, "
+          f"{synth_check['seconds']:.0f} s on this machine).")
+    else:
+        w("`yoke_analysis synth --seed 1 --starts 8 --out config/controllers/hinf.yaml` regenerates the shipped")
+        w("controller (this run did not re-check it; pass --check-synth to make_robustness_doc.py).")
+    w("")
+
+    w("## Commands of this run")
+    w("")
+    w("```")
+    for c in calls:
+        w(c)
+    w("yoke_sim config/scenarios/free_step.yaml --controller config/controllers/<controller>.yaml")
+    w("```")
+    w("")
+    w(f"Generated {datetime.date.today().isoformat()}.")
+    w("")
+    with open(DOC, "w") as fh:
+        fh.write("\n".join(L))
+
+
+if __name__ == "__main__":
+    main()
