@@ -218,8 +218,7 @@ int main(int argc, char** argv) {
   std::snprintf(buf, sizeof buf, "band detector peak level %.3g (1 = trip)", osc.peak_level);
   add(buf);
   if (trip.tripped) add("judged up to the trip");
-  const char* verdict = osc.oscillating ? "yes" : (trip.tripped ? "not established before the cut" : "no");
-  std::printf("oscillating         : %s (%s)\n", verdict, why.c_str());
+  std::printf("oscillating         : %s (%s)\n", osc.oscillating ? "yes" : "no", why.c_str());
   std::printf("diverged            : %s\n", s.diverged ? "yes" : "no");
   if (!o.csv.empty()) std::printf("csv                 : %s (%zu rows)\n", o.csv.c_str(), samples.size());
   if (s.diverged && o.fail_on_diverge) return 2;

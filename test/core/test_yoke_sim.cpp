@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "active_yoke/core/config.h"
+#include "active_yoke/core/safety_monitor.h"
 #include "active_yoke/core/simulator.h"
 
 namespace ay = active_yoke;
@@ -163,6 +164,101 @@ TEST_F(YokeSimCli, DivergenceGivesExitTwoOnlyWithFailOnDiverge) {
   EXPECT_EQ(runTool(args + " --fail-on-diverge").status, 2);
   // The same run kept below the bound (2.5 s: theta_ref = 2 rad) is not flagged.
   EXPECT_EQ(runTool(kRoot + "/config/scenarios/free_step.yaml --duration 2.5 --Ka 0 --Da 0 --fail-on-diverge").status, 0);
+}
+
+// ---------------------------------------------------------------- the monitor in the loop
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+TEST_F(YokeSimCli, Fig7ClenchTripsTheMonitorAndTheLogShowsTheCut) {
+  const fs::path csv = dir_ / "fig7.csv";
+  const std::string scenario = kRoot + "/config/scenarios/fig7_clench_pd.yaml";
+  const ToolRun r = runTool(scenario + " --csv " + csv.string() + " --fail-on-trip");
+  ASSERT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("monitor trip        : t = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("run continued to the end"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("oscillating         : "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("saturation          : "), std::string::npos) << r.output;
+
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  const std::vector<std::string> header = splitCsv(line);
+  ASSERT_GE(header.size(), 12u);
+  EXPECT_EQ(header[10], "tripped");
+  EXPECT_EQ(header[11], "monitor_reason");
+  std::size_t rows = 0, tripped_rows = 0, first_trip = 0;
+  int reason = 0;
+  bool monotone = true, zero_after = true;
+  int previous = 0;
+  while (std::getline(f, line)) {
+    const std::vector<std::string> c = splitCsv(line);
+    const int tripped = std::stoi(c[10]);
+    if (tripped < previous) monotone = false;
+    if (tripped && !previous) {
+      first_trip = rows;
+      reason = std::stoi(c[11]);
+    } else if (tripped && std::stod(c[8]) != 0.0) {
+      zero_after = false;  // torque_applied after the trip sample
+    }
+    tripped_rows += static_cast<std::size_t>(tripped);
+    previous = tripped;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 15000u);  // the run goes on to the scenario's end
+  EXPECT_GT(tripped_rows, 0u);
+  EXPECT_EQ(first_trip + tripped_rows, rows);
+  EXPECT_TRUE(monotone);
+  EXPECT_TRUE(zero_after);
+  EXPECT_TRUE(reason == static_cast<int>(ay::TripReason::kPeakCurrent) ||
+              reason == static_cast<int>(ay::TripReason::kInstability))
+      << reason;
+  EXPECT_NE(r.output.find(ay::tripReasonName(static_cast<ay::TripReason>(reason))), std::string::npos) << r.output;
+
+  // --stop-on-trip ends the log at the trip sample; without --fail-on-trip the trip is not an error.
+  const fs::path cut = dir_ / "cut.csv";
+  const ToolRun s = runTool(scenario + " --csv " + cut.string() + " --stop-on-trip");
+  EXPECT_EQ(s.status, 0) << s.output;
+  EXPECT_NE(s.output.find("(" + std::to_string(first_trip + 1) + " rows)"), std::string::npos) << s.output;
+}
+
+TEST_F(YokeSimCli, NoMonitorKeepsThePreviousRunAndSaysTheLoopOscillates) {
+  const fs::path csv = dir_ / "bare.csv";
+  const ToolRun r =
+      runTool(kRoot + "/config/scenarios/fig7_clench_pd.yaml --no-monitor --fail-on-trip --csv " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("monitor             : disabled (--no-monitor)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("oscillating         : yes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("diverged            : no"), std::string::npos) << r.output;
+  // The log is the bare simulator's run, sample for sample (compared on theta_y, with %.9g).
+  const std::vector<ay::SimSample> bare = runScenario(kRoot + "/config/scenarios/fig7_clench_pd.yaml");
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::size_t i = 0;
+  bool same = true;
+  while (std::getline(f, line) && i < bare.size()) {
+    const std::vector<std::string> c = splitCsv(line);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9g", bare[i].theta_y);
+    if (c[1] != buf || c[10] != "0" || c[11] != "0") same = false;
+    ++i;
+  }
+  EXPECT_EQ(i, bare.size());
+  EXPECT_TRUE(same) << "first difference at row " << i;
+}
+
+TEST_F(YokeSimCli, FreeStepDoesNotTrip) {
+  const ToolRun r = runTool(kRoot + "/config/scenarios/free_step.yaml --fail-on-trip");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("monitor trip        : none"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("oscillating         : no"), std::string::npos) << r.output;
 }
 
 }  // namespace
