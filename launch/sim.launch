@@ -35,11 +35,13 @@
     <rosparam param="yokes">[pilot, copilot]</rosparam>
     <param name="gate_coupling" value="$(arg gate_coupling)"/>
     <param name="duration" value="$(arg duration)"/>
+    <param if="$(arg record)" name="wait_for_subscriber" value="/record"/>
   </node>
   <!-- Real time with a duration: the same executable as a plain wall-clock timer that ends the launch. -->
   <node if="$(eval not lockstep and float(duration) > 0)" pkg="active_yoke" type="lockstep_clock" name="sim_duration"
         required="true" output="$(arg output)">
     <param name="publish_clock" value="false"/>
+    <param if="$(arg record)" name="wait_for_subscriber" value="/record"/>
     <param name="rate_hz" value="1000.0"/>
     <param name="duration" value="$(arg duration)"/>
   </node>
@@ -56,6 +58,7 @@
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
   </include>
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="copilot"/>
@@ -69,6 +72,7 @@
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">

@@ -26,6 +26,8 @@
   <arg name="auto_enable" default="true" doc="the drive starts enabled (otherwise call hw/enable true)"/>
   <arg name="faults_file" default=""
        doc="optional YAML with fault-injection groups (current_spike, sensor_dropout, stuck_sensor, stale_publishing), loaded into hardware/faults"/>
+  <arg name="wait_for_subscriber" default=""
+       doc="node name (e.g. /record) that must subscribe hw/state before the real-time mock takes sample 0, so a recording holds the whole session; empty = start at once"/>
   <arg name="manager_threads" default="4" doc="worker threads of the nodelet manager"/>
   <arg name="output" default="screen" doc="roslaunch output of the nodes: screen | log"/>
 
@@ -47,6 +49,7 @@
         <param name="authorized_publisher" value="$(arg authorized_publisher)"/>
         <param name="auto_enable" value="$(arg auto_enable)"/>
         <param name="yoke" value="$(arg yoke)"/>
+        <param name="wait_for_subscriber" value="$(arg wait_for_subscriber)"/>
         <rosparam if="$(eval faults_file != '')" command="load" file="$(arg faults_file)" ns="faults"/>
       </node>
     </group>
@@ -82,6 +85,8 @@
           type="$(eval 'nodelet' if use_nodelets else 'monitor')"
           args="$(eval 'load active_yoke/Monitor manager' if use_nodelets else '')">
       <param name="config_file" value="$(arg config_file)"/>
+      <!-- while the hardware waits for the recorder, a never-seen hardware is not yet stale -->
+      <param if="$(eval wait_for_subscriber != '')" name="startup_grace" value="60.0"/>
     </node>
   </group>
 </launch>

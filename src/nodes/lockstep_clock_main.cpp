@@ -10,7 +10,9 @@
 // ~config_file], ~gate_coupling [bool, false], ~timeout [s wall, 0.5], ~duration [s sim, 0 = forever:
 // when reached it stops ticking and shuts down; launch it required="true" to end the launch],
 // ~publish_clock [bool, true; false = only end the process after ~duration WALL seconds, the realtime
-// form of sim.launch's duration].
+// form of sim.launch's duration], ~wait_for_subscriber [node name, "" = none: t_0 is not published before that
+// node (the rosbag recorder) subscribes every yoke's hw/state, so a recording holds every cycle from 0;
+// ~wait_for_subscriber_timeout [s wall, 60] after which it starts anyway with a warning].
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -23,6 +25,7 @@
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/wait_for_subscriber.h"
 
 namespace active_yoke {
 namespace {
@@ -53,13 +56,31 @@ class LockstepClock {
     timeout_ = params::getDouble(pnh, "timeout", 0.5, 1e-3, 3600.0, "s");
     duration_ = params::getDouble(pnh, "duration", 0.0, 0.0, 1e9, "s");
     publish_clock_ = params::getBool(pnh, "publish_clock", true);
+    wait_for_ = params::getString(pnh, "wait_for_subscriber", "");
+    wait_timeout_ = params::getDouble(pnh, "wait_for_subscriber_timeout", 60.0, 0.0, 3600.0, "s");
 
     if (!publish_clock_) {
-      if (duration_ > 0.0)
+      if (duration_ <= 0.0) return;
+      auto start_end_timer = [this, nh]() mutable {
         end_timer_ = nh.createWallTimer(ros::WallDuration(duration_), [this](const ros::WallTimerEvent&) {
           ROS_INFO("lockstep_clock: duration %.3f s (wall) reached: shutting down", duration_);
           ros::shutdown();
         }, true);
+      };
+      if (wait_for_.empty()) {
+        start_end_timer();
+        return;
+      }
+      // The real-time mocks wait for the recorder too: count the duration from when it listens.
+      for (const auto& y : yokes_) wait_topics_.push_back("/" + y + "/hw/state");
+      wait_started_ = std::chrono::steady_clock::now();
+      check_timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this, start_end_timer](const ros::WallTimerEvent&) mutable {
+        const bool timed_out =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wait_started_).count() > wait_timeout_;
+        if (!nodeSubscribesAll(wait_for_, wait_topics_) && !timed_out) return;
+        check_timer_.stop();
+        start_end_timer();
+      });
       return;
     }
 
@@ -83,7 +104,14 @@ class LockstepClock {
     for (const auto& y : yokes_) list += " " + y;
     ROS_INFO("lockstep_clock: T = %.6f s, yokes:%s, gate_coupling %s, timeout %.3f s, duration %.3f s",
              period_ns_ * 1e-9, list.c_str(), gate_coupling_ ? "on" : "off", timeout_, duration_);
-    publishTick();
+    if (wait_for_.empty()) {
+      publishTick();
+    } else {
+      for (const auto& y : yokes_) wait_topics_.push_back("/" + y + "/hw/state");
+      waiting_ = true;
+      wait_started_ = std::chrono::steady_clock::now();
+      ROS_INFO("lockstep_clock: waiting for %s to subscribe before cycle 0", wait_for_.c_str());
+    }
   }
 
  private:
@@ -124,6 +152,17 @@ class LockstepClock {
   }
 
   void checkTimeout() {
+    if (waiting_) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now < next_poll_) return;
+      next_poll_ = now + std::chrono::milliseconds(100);
+      const bool timed_out = std::chrono::duration<double>(now - wait_started_).count() > wait_timeout_;
+      if (!nodeSubscribesAll(wait_for_, wait_topics_) && !timed_out) return;
+      if (timed_out) ROS_WARN("lockstep_clock: %s did not subscribe within %.0f s: starting anyway", wait_for_.c_str(), wait_timeout_);
+      waiting_ = false;
+      publishTick();
+      return;
+    }
     if (finished_ || std::chrono::steady_clock::now() < deadline_) return;
     std::string missing;
     for (std::size_t i = 0; i < yokes_.size(); ++i) {
@@ -151,7 +190,11 @@ class LockstepClock {
   double timeout_ = 0.5, duration_ = 0.0;
   std::uint64_t k_ = 0, timeouts_ = 0;
   std::vector<bool> have_command_, have_coupling_;
-  std::chrono::steady_clock::time_point deadline_;
+  std::chrono::steady_clock::time_point deadline_, wait_started_, next_poll_;
+  std::string wait_for_;
+  std::vector<std::string> wait_topics_;
+  double wait_timeout_ = 60.0;
+  bool waiting_ = false;
   ros::Publisher clock_pub_;
   std::vector<ros::Subscriber> subs_;
   ros::WallTimer check_timer_, end_timer_;

@@ -1,4 +1,5 @@
 #include "active_yoke/ros/mock_hardware_nodelet.h"
+#include "active_yoke/ros/wait_for_subscriber.h"
 
 #include <pthread.h>
 #include <sched.h>
@@ -63,6 +64,8 @@ void MockHardwareNodelet::setup() {
   const bool publish_joint_states = params::getBool(pnh, "publish_joint_states", true);
   joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 1, 1, 1000, "cycles");
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
+  // Realtime mode: node (e.g. /record) that must subscribe hw/state before sample 0 ("" = start at once).
+  wait_for_subscriber_ = params::getString(pnh, "wait_for_subscriber", "");
   std::string authorized = params::getString(pnh, "authorized_publisher", "");
   if (!authorized.empty() && authorized.front() != '/')
     authorized = ros::names::append(nh.getNamespace(), authorized);
@@ -234,6 +237,18 @@ void MockHardwareNodelet::realtimeLoop() {
   }
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(period_ * 1e9)));
+  if (!wait_for_subscriber_.empty()) {
+    // Recorded session: sample 0 only once the recorder listens, so the bag holds the whole scenario.
+    const auto started = Clock::now();
+    const std::vector<std::string> topics{getNodeHandle().resolveName("hw/state")};
+    while (running_.load(std::memory_order_relaxed) && ros::ok() && !nodeSubscribesAll(wait_for_subscriber_, topics)) {
+      if (std::chrono::duration<double>(Clock::now() - started).count() > 60.0) {
+        NODELET_WARN("%s did not subscribe to hw/state within 60 s: starting anyway", wait_for_subscriber_.c_str());
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
   auto next = Clock::now();
   updateDriveState();
   publishCurrent(ros::Time::now());

@@ -94,6 +94,7 @@ class MockHardwareNodelet : public nodelet::Nodelet {
   std::atomic<std::uint64_t> cycles_{0}, overruns_{0}, lockstep_misses_{0}, published_{0};
   std::atomic<double> max_lateness_{0.0};  // [s] since the last diagnostics update
   std::atomic<bool> running_{false};
+  std::string wait_for_subscriber_;
   std::thread loop_thread_;
 
   // ROS.
