@@ -161,10 +161,13 @@ TEST_F(YokeAnalysisCli, FreqrespOpenLoopAndYrefAreTheClosedFormAdmittances) {
     EXPECT_NEAR(rows[i][column(h, "closed_mag")], std::abs(lib.closed[i]), 1e-8 * std::abs(lib.closed[i]));
     EXPECT_NEAR(rows[i][column(h, "minimal_mag")], std::abs(lib.minimal[i]), 1e-8 * std::abs(lib.minimal[i]));
   }
-  EXPECT_DOUBLE_EQ(j["band_max_rad_s"].get<double>(), lib.band_max);
+  // (the CSV carries omega to 10 digits, so the library's grid differs from the tool's in the 10th digit)
+  EXPECT_NEAR(j["band_max_rad_s"].get<double>(), lib.band_max, 1e-9 * lib.band_max);
   // The band is what the CSV says: every point up to it within 10 %, the next one not.
   for (const auto& r : rows) {
-    if (r[0] <= lib.band_max) EXPECT_LT(r[column(h, "fidelity_error")], 0.1);
+    if (r[0] <= lib.band_max) {
+      EXPECT_LT(r[column(h, "fidelity_error")], 0.1);
+    }
   }
   ASSERT_GT(lib.band_max, 0.5);
   ASSERT_LT(lib.band_max, 500.0);
@@ -173,36 +176,41 @@ TEST_F(YokeAnalysisCli, FreqrespOpenLoopAndYrefAreTheClosedFormAdmittances) {
 // --------------------------------------------------------------------------------------------- margin
 
 TEST_F(YokeAnalysisCli, DiscreteMarginMatchesLibraryAndABruteForceBoxScan) {
-  const json j = runJson("margin --controller config/controllers/pd.yaml --Ja0 1 --domain discrete");
-  for (const char* key : {"margin", "delta_Jp", "delta_Ja", "omega_rad_s", "domain"}) EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j["domain"], "discrete");
-  ay::YokeLoopSpec spec = shippedSpec("pd", 1.0);
-  const ay::MarginResult lib = ay::discreteMargin(spec);
-  ASSERT_TRUE(j["margin"].is_number());
-  const double r = j["margin"].get<double>();
-  EXPECT_DOUBLE_EQ(r, lib.margin);
-  EXPECT_DOUBLE_EQ(j["delta_Jp"].get<double>(), lib.worst_dJp);
-  // Independent: the worst case lies on the box boundary and on the unit circle; a scan of the box boundary
-  // just inside r is stable everywhere, and just outside r it finds an unstable point.
-  ay::DiscreteYokeLoop loop(spec);
-  const double dJp = j["delta_Jp"], dJa = j["delta_Ja"];
-  EXPECT_NEAR(std::max(std::abs(dJp), std::abs(dJa)), r, 1e-4);
-  EXPECT_NEAR(loop.spectralRadius(dJp, dJa), 1.0, 1e-4);
-  const std::complex<double> z = loop.dominantEigenvalue(dJp, dJa);
-  EXPECT_NEAR(j["omega_rad_s"].get<double>(), std::abs(std::arg(z)) * 1000.0, 1e-6);
-  auto maxRadiusOnBoundary = [&](double rho) {
-    double worst = 0.0;
-    const int n = 100;
-    for (int i = 0; i <= n; ++i) {
-      const double t = -rho + 2.0 * rho * i / n;
-      for (const auto& d : {std::make_pair(t, rho), std::make_pair(t, -rho), std::make_pair(rho, t),
-                            std::make_pair(-rho, t)})
-        worst = std::max(worst, loop.spectralRadius(d.first, d.second));
-    }
-    return worst;
-  };
-  EXPECT_LT(maxRadiusOnBoundary(0.99 * r), 1.0);
-  if (r < 0.95) EXPECT_GT(maxRadiusOnBoundary(std::min(1.01 * r, 0.99)), 1.0);
+  for (const std::string name : {"pd", "hinf"}) {
+    SCOPED_TRACE(name);
+    const json j = runJson("margin --controller config/controllers/" + name + ".yaml --Ja0 1 --domain discrete");
+    for (const char* key : {"margin", "delta_Jp", "delta_Ja", "omega_rad_s", "domain"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["domain"], "discrete");
+    ay::YokeLoopSpec spec = shippedSpec(name, 1.0);
+    const ay::MarginResult lib = ay::discreteMargin(spec);
+    ASSERT_TRUE(j["margin"].is_number());
+    const double r = j["margin"].get<double>();
+    EXPECT_DOUBLE_EQ(r, lib.margin);
+    EXPECT_DOUBLE_EQ(j["delta_Jp"].get<double>(), lib.worst_dJp);
+    // Independent: the worst case lies on the box boundary and on the unit circle; a scan of the box
+    // boundary just inside r is stable everywhere, and just outside r it finds an unstable point.
+    ay::DiscreteYokeLoop loop(spec);
+    const double dJp = j["delta_Jp"], dJa = j["delta_Ja"];
+    EXPECT_NEAR(std::max(std::abs(dJp), std::abs(dJa)), r, 1e-4);
+    EXPECT_NEAR(loop.spectralRadius(dJp, dJa), 1.0, 1e-4);
+    const std::complex<double> z = loop.dominantEigenvalue(dJp, dJa);
+    EXPECT_NEAR(j["omega_rad_s"].get<double>(), std::abs(std::arg(z)) * 1000.0, 1e-6);
+    auto maxRadiusOnBoundary = [&](double rho) {
+      double worst = 0.0;
+      const int n = 100;
+      for (int i = 0; i <= n; ++i) {
+        const double t = -rho + 2.0 * rho * i / n;
+        for (const auto& d : {std::make_pair(t, rho), std::make_pair(t, -rho), std::make_pair(rho, t),
+                              std::make_pair(-rho, t)})
+          worst = std::max(worst, loop.spectralRadius(d.first, d.second));
+      }
+      return worst;
+    };
+    EXPECT_LT(maxRadiusOnBoundary(0.995 * r), 1.0);
+    ASSERT_LT(1.005 * r, 0.999);  // both shipped controllers lose stability inside the physical box
+    EXPECT_GT(maxRadiusOnBoundary(1.005 * r), 1.0);
+  }
 }
 
 TEST_F(YokeAnalysisCli, ContinuousMarginMatchesLibraryAndTheWorstCaseHasPolesOnTheAxis) {
