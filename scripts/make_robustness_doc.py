@@ -80,6 +80,19 @@ def f(v, digits=3):
     return f"{v:.{digits}g}"
 
 
+def magnitude_band(csv_path, db_tol):
+    """Largest grid omega up to which |closed| stays within db_tol dB of |Yref| (the tool's CSV columns)."""
+    import csv
+    edge = 0.0
+    with open(csv_path, newline="") as fh:
+        for row in csv.DictReader(fh):
+            ratio = float(row["closed_mag"]) / float(row["reference_mag"])
+            if abs(20.0 * math.log10(ratio)) >= db_tol:
+                break
+            edge = float(row["omega_rad_s"])
+    return edge
+
+
 def margin_cell(m):
     if not m["nominal_stable"]:
         return "nominally UNSTABLE"
@@ -137,6 +150,7 @@ def main():
             fr[(stem, dom)] = tool.json("freqresp", "--controller", ctl(stem), "--Ja", 0.1, "--Da", 0.44, "--Ka", 1,
                                         "--w-min", 0.1, "--w-max", wmax, "--points", 600, "--domain", dom,
                                         "--csv", csv)
+            fr[(stem, dom)]["mag_band_1dB"] = magnitude_band(csv, 1.0)
             if dom == "continuous":
                 run(plot + ["bode", csv, "-o", os.path.join(FIG, f"admittance_{stem}.png"),
                             "--title", f"theta_y/C_p, {label}, Yref = 1/(0.1 s^2 + 0.44 s + 1)"])
@@ -167,11 +181,11 @@ def main():
         synth_check = dict(same=filecmp.cmp(out, os.path.join(ROOT, "config/controllers/hinf.yaml"), shallow=False),
                            gamma=s["gamma"], seconds=s["seconds"])
 
-    write_doc(margins, figs, fr, ja, ja_c, ja_full, JP_MAX, info, step, synth_check, tool.calls)
+    write_doc(margins, figs, fr, ja, ja_c, ja_full, JP_MAX, info, step, synth_check, tool.calls, tmp)
     print(f"wrote {DOC} and {len(figs) + len(CONTROLLERS)} figures in {FIG}")
 
 
-def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls):
+def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls, tmp):
     L = []
     w = L.append
     w("# Robustness analysis: the paper's comparison, reproduced")
@@ -231,6 +245,14 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
                     cells = "- | - | -"
                 w(f"| {label} | {case} | ours, {dom} | {margin_cell(m)} | {peak} | {cells} |")
     w("")
+    neg = [(lab, c, d) for stem, lab in CONTROLLERS for c in CASES for d in ("continuous", "discrete")
+           if margins[(stem, c, d)]["nominal_stable"] and margins[(stem, c, d)]["margin"] is not None
+           and margins[(stem, c, d)]["delta_Jp"] < 0]
+    if neg:
+        w("A negative worst dJp (" + "; ".join(f"{lab}, case {c}, {d}" for lab, c, d in neg) + ") is a yoke *lighter*")
+        w("than nominal: inside the paper's symmetric box, but not a pilot (Jp >= 0). A crossing frequency of 0 is a real")
+        w("eigenvalue leaving through z = 1 (s = 0), a static instability rather than an oscillation.")
+        w("")
     w("The paper's eq. (5) controller is the one its H-inf numbers belong to; our synthesized controller has no")
     w("paper counterpart (the paper's weights zeta, eps and the W2 gain are not printed, see config/synth_weights.yaml),")
     w("so its rows compare the design intent (H-inf against PD), not the digits.")
@@ -295,6 +317,12 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
           + f"the free-yoke step test in simulation {'diverges' if step['hinf_paper']['diverged'] else 'does not diverge'}"
           " (the PD and our synthesized controller pass it). The margins the paper reports for eq. (5) (1.47 and 0.70)"
           " cannot be reproduced from the printed data: a margin only exists around a stable nominal loop.")
+        ok_cases = [c for c in CASES if margins[("hinf_paper", c, "discrete")]["nominal_stable"]]
+        for c in ok_cases:
+            m = margins[("hinf_paper", c, "discrete")]
+            w(f"- Of the analysed cases only case {c} ({CASES[c][2]}) has a stable nominal loop with eq. (5), and its "
+              f"margin there is {margin_cell(m)} (paper: " + (f"{PAPER[('hinf_paper', c)]['margin']:.2f}" if ("hinf_paper", c) in PAPER else "-")
+              + "): the heavier yoke (Jy shifted by the pilot) is what makes the loop stable, not robustness.")
     else:
         w(f"- The loop with eq. (5) is nominally stable in both domains here; the free-yoke step test "
           f"{'diverges' if step['hinf_paper']['diverged'] else 'settles'} in simulation.")
@@ -310,17 +338,20 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     w("Yref = 1/(0.1 s^2 + 0.44 s + 1); band = frequencies from 0.1 rad/s up to the first point where")
     w("|closed loop / Yref - 1| >= 10 % (600-point log grid).")
     w("")
-    w("| controller | paper | ours, continuous [rad/s] | ours, discrete [rad/s] | worst error on the grid (continuous) |")
-    w("|---|---|---|---|---|")
+    w("| controller | paper | ours, 10 % band, continuous [rad/s] | ours, 10 % band, discrete [rad/s] | magnitude within 1 dB up to (continuous) [rad/s] | loop at Ja = 0.1 |")
+    w("|---|---|---|---|---|---|")
     for stem, label in CONTROLLERS:
         pb = PAPER_BAND.get(stem)
         paper = f"{pb[0]} ({pb[1]})" if pb else "-"
         c, d = fr[(stem, "continuous")], fr[(stem, "discrete")]
+        ok = margins[(stem, "C", "discrete")]["nominal_stable"]
         w(f"| {label} | {paper} | {f(c['band_max_rad_s'], 3)} | {f(d['band_max_rad_s'], 3)} | "
-          f"{f(c['max_fidelity_error'], 3)} at {f(c['max_fidelity_error_omega_rad_s'], 3)} rad/s |")
+          f"{f(c['mag_band_1dB'], 3)} | {'stable' if ok else 'UNSTABLE: the curve is meaningless'} |")
     w("")
-    w("A band of 0 means the closed loop misses Yref by 10 % already at 0.1 rad/s (or the loop is unstable, in")
-    w("which case the 'closed' curve is the response of an unstable system and means nothing).")
+    w("The 10 % criterion is on the complex ratio (magnitude and phase), as the issue defines it; it is much")
+    w("stricter than reading magnitude curves on a dB plot, which is what the paper's \"quite close up to")
+    w("10 rad/s\" and \"0-35 rad/s\" do. The 1 dB magnitude column is the closer analogue of the paper's reading.")
+    w("A band of 0 means the closed loop misses Yref by 10 % already at 0.1 rad/s.")
     w("")
     for stem, label in CONTROLLERS:
         w(f"![admittance, {label}](figures/admittance_{stem}.png)")
@@ -340,11 +371,26 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     def ja_cell(r):
         if r["found"]:
             return f"{r['Ja_min']:.4g}"
-        return f"<= {r['Ja_min']:g}" if r["Ja_min"] <= ja["pd"]["Ja_lo"] else f"> {r['Ja_min']:g} (unstable)"
+        if r["Ja_min"] <= ja["pd"]["Ja_lo"]:
+            return f"<= {r['Ja_min']:g}"
+        return (f"none: unstable even at Ja = {r['Ja_min']:g} (pilot Jp {r['worst_Jp']:.3g}, Kp {r['worst_Kp']:.3g}, "
+                f"Dp {r['worst_Dp']:.3g})")
     for i in range(len(ja["pd"]["sweep"])):
         w(f"| {ja['pd']['sweep'][i]['Jp_max']:.3g} | " + " | ".join(ja_cell(ja[s]["sweep"][i]) for s, _ in CONTROLLERS) + " |")
     w(f"| {jp_max:g}, continuous (Pade) model | " + " | ".join(ja_cell(ja_c[s]) for s, _ in CONTROLLERS) + " |")
     w(f"| {jp_max:g} with Kp in [0, 400], Dp in [2, 10] | " + " | ".join(ja_cell(ja_full[s]) for s, _ in CONTROLLERS) + " |")
+    w("")
+    w("\"none\" means the loop is unstable at the top of the search range (Ja = 10 kg.m^2) for the pilot shown, so")
+    w("no Ja_min exists: with a stiff pilot spring Kp and a large Ja the pilot-spring mode sqrt(Kp / Ja) is only")
+    w("lightly damped by Da + Dp, and the inner loop's phase lag at that frequency is enough to destabilize it. That")
+    w("is a large-Ja instability, which the Ja_min search (it assumes stability improves with Ja) cannot bracket;")
+    w("check such envelopes with `yoke_analysis margin` at the Ja of interest instead.")
+    w("")
+    w("Where the continuous (Pade) and discrete rows differ, the first-order Pade models of hold and delay are")
+    hp = ", ".join(f"{p[0]:.4g}{p[1]:+.4g}j" for p in info["hinf"]["poles"])
+    w(f"not accurate for that controller: the synthesized H-inf has its controller poles at {hp} 1/s, not far")
+    w("below the Nyquist frequency pi/T = 3142 rad/s, where e^{-sT} and its Pade approximation part. The discrete")
+    w("rows are the loop the nodes actually run.")
     w("")
     w("The paper's performance objective is Ja = 0.1 kg.m^2 with pilots up to about 0.06 kg.m^2 (sec. 4.2).")
     w("config/yoke.yaml's admittance_limits.Ja_min is what operators may request live; compare it with this table.")
@@ -366,7 +412,7 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     w("")
     w("```")
     for c in calls:
-        w(c)
+        w(c.replace(tmp, "<tmp>"))
     w("yoke_sim config/scenarios/free_step.yaml --controller config/controllers/<controller>.yaml")
     w("```")
     w("")

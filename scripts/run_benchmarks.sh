@@ -41,9 +41,11 @@ echo "results: $OUT (load average before: $LOAD_BEFORE, after: $LOAD_AFTER)"
 
 if [[ $WRITE_DOC -eq 1 ]]; then
   CMD="scripts/run_benchmarks.sh --build-dir <build> --repetitions $REPS --write-doc"
-  /usr/bin/python3 - "$OUT" "$ROOT/docs/performance.md" "$LOAD_BEFORE" "$LOAD_AFTER" "$CMD" "${#PIN[@]}" <<'PY'
+  BUILD_TYPE="$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$BUILD/CMakeCache.txt")"
+  /usr/bin/python3 - "$OUT" "$ROOT/docs/performance.md" "$LOAD_BEFORE" "$LOAD_AFTER" "$CMD" "${#PIN[@]}" \
+    "${BUILD_TYPE:-unknown}" <<'PY'
 import json, os, platform, subprocess, sys
-out, doc, load_before, load_after, cmd, pinned = sys.argv[1:7]
+out, doc, load_before, load_after, cmd, pinned, build_type = sys.argv[1:8]
 data = json.load(open(out))
 ctx = data["context"]
 med = {}
@@ -84,7 +86,7 @@ lines = [
     "## Machine",
     "",
     f"- CPU: {cpu_model()}, {ctx.get('num_cpus')} logical cores at {ctx.get('mhz_per_cpu')} MHz (benchmark context)",
-    f"- OS: {platform.system()} {platform.release()}; library build type: {ctx.get('library_build_type')}",
+    f"- OS: {platform.system()} {platform.release()}; active_yoke build type: {build_type} (Google Benchmark library: {ctx.get('library_build_type')})",
     f"- Benchmark run pinned to one core (taskset -c 0): {'yes' if pinned != '0' else 'no (taskset missing)'}",
     f"- Load average (1, 5, 15 min) before the run: {load_before}; after: {load_after}",
     f"- Date: {ctx.get('date')}",
@@ -114,7 +116,8 @@ lines += [
     "  mu on a 3000-point grid from 1e-2 to 1e4 rad/s with peak and band refinement; discrete = box ray search",
     "  on the sampled loop's eigenvalues, tolerance 1e-5). Budget 50 ms.",
     "- `BM_JaLimit/<controller>_Jp`: `jaLimit()` as `yoke_analysis ja-limit --Jp-max 0.06` (discrete loop,",
-    "  Kp = Dp = 0); `_Jp_Kp_Dp` adds Kp in [0, 400] N.m/rad and Dp in [2, 10] N.m.s/rad. Budget 200 ms.",
+    "  Kp = Dp = 0); `_Jp_Kp_Dp` adds Kp in [0, 20] N.m/rad and Dp in [2, 10] N.m.s/rad",
+    "  (a 3-parameter envelope: the ray search grid grows with the dimension). Budget 200 ms.",
     "- `BM_ControlStep/<law>`: one 1 kHz cycle of `YokeControlLaw::step` (admittance model, inner",
     "  controller, torque limit) with the PD law and with the state-space (H-infinity) law.",
     "- `BM_PlantAdvance`: `YokePlantSim::measure` + `command` + `advance` (one exact ZOH period of the plant",

@@ -1,6 +1,7 @@
 // Cost of the robustness analysis (what `yoke_analysis margin` and `ja-limit` run) and of the 1 kHz real-time
 // path (YokeControlLaw::step, YokePlantSim::advance). Budgets (docs/performance.md): margin < 50 ms in either
 // domain, ja-limit < 200 ms, on one core. Run with scripts/run_benchmarks.sh.
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -59,14 +60,15 @@ BENCHMARK_CAPTURE(BM_Margin, pd_discrete, std::string("pd"), ay::LoopDomain::kDi
 BENCHMARK_CAPTURE(BM_Margin, hinf_continuous, std::string("hinf"), ay::LoopDomain::kContinuous)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Margin, hinf_discrete, std::string("hinf"), ay::LoopDomain::kDiscrete)->Unit(benchmark::kMillisecond);
 
-// ja-limit, as `yoke_analysis ja-limit --controller <name> --Jp-max 0.06 [--Kp-max 400 --Dp-min 2 --Dp-max 10]`
-// (discrete domain, default search options).
+// ja-limit, as `yoke_analysis ja-limit --controller <name> --Jp-max 0.06 [--Kp-max 20 --Dp-min 2 --Dp-max 10]`
+// (discrete domain, default search options). The 3-parameter envelope uses Kp up to 20 N.m/rad: with the
+// full 400 N.m/rad the loop is already unstable at the top of the Ja range and the search ends at once.
 void BM_JaLimit(benchmark::State& state, const std::string& name, bool full_envelope) {
   const ay::YokeLoopSpec spec = loopSpec(name, 1.0);
   ay::PilotEnvelopeBox env;
   env.Jp_max = 0.06;
   if (full_envelope) {
-    env.Kp_max = 400.0;
+    env.Kp_max = 20.0;
     env.Dp_min = 2.0;
     env.Dp_max = 10.0;
   }
