@@ -56,9 +56,19 @@ safety:
   watchdog_cycles: 5         # hardware side: cycles without a fresh command -> zero torque [cycles]
   hard_torque_clamp: 25.0    # hardware-side clamp on any command, above torque_limit [N.m]
 
-pilot_envelope:        # pilot arm bio-impedance range for the safe-impedance check (sec. 3.3 and its refs)
-  Jp_max: 0.06         # worst-case arm inertia found by the paper's mu analysis [kg.m^2]
-  Kp_max: 400.0        # upper end of the 2..400 N.m/rad arm stiffness range [N.m/rad]
-  Dp_min: 2.0          # relaxed arm [N.m.s/rad]
-  Dp_max: 10.0         # about twice the nominal 5.5 N.m.s/rad [N.m.s/rad]
-  margin_factor: 1.2   # the robust margin must exceed 1 by this factor [-]
+# Pilot envelope of the safe-impedance check (include/active_yoke/core/robust/safe_impedance.h): a live or
+# start-up (Ja, Da, Ka) is accepted only if Ja >= margin_factor * Ja_min(Da, Ka), Ja_min being the smallest Ja
+# for which the sampled loop is stable for EVERY pilot Jp in [0, Jp_max], Kp in [0, Kp_max], Dp in [Dp_min, Dp_max].
+# Why no stiffness: with the arm's 2..400 N.m/rad (sec. 3.3) in the box, no Ja up to 10 kg.m^2 is safe for any
+# shipped controller (PD unstable from Kp ~ 15 N.m/rad, hinf from ~ 11 N.m/rad, at every Ja), so the check
+# would refuse everything, the default start-up included. The clench is the monitor's job (docs/safety.md); the
+# paper too restricts its robustness analysis to the pilot inertia (sec. 3.3). Why damping from 0: the yoke is
+# released (Jp = Kp = Dp = 0) as often as it is held, and the arm's damping (nominal 5.5 N.m.s/rad) is what
+# limits Ja for the PD loop: with Dp up to 10 the PD needs Ja >= 0.19 kg.m^2 (Ja = 0.1 refused: the paper's
+# Fig. 7 instability), hinf Ja >= 0.081 kg.m^2 (Ja = 0.1 accepted: Fig. 15).
+pilot_envelope:
+  Jp_max: 0.06         # worst-case arm inertia found by the paper's mu analysis (sec. 4.3) [kg.m^2]
+  Kp_max: 0.0          # stiffness not in the envelope (see above): a clench is caught by the monitor [N.m/rad]
+  Dp_min: 0.0          # released yoke [N.m.s/rad]
+  Dp_max: 10.0         # about twice the nominal arm damping 5.5 N.m.s/rad of sec. 3.3 [N.m.s/rad]
+  margin_factor: 1.2   # safety factor on Ja: safe iff Ja >= 1.2 Ja_min(Da, Ka) (20 % above the stability edge) [-]
