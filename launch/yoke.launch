@@ -19,6 +19,8 @@
        doc="true: the mock advances on /clock ticks of /lockstep_clock (deterministic); false: own real-time loop"/>
   <arg name="wait_for_coupling" default="false"
        doc="controller waits (event-driven) for the coupling torque of the previous cycle; set when lockstep and coupling != independent"/>
+  <arg name="safe_impedance" default="true"
+       doc="check every start-up and live (Ja, Da, Ka) against the pilot envelope of config_file (an unsafe start-up is fatal); false: unchecked, only the monitor guards (e.g. Fig. 7 on purpose)"/>
   <arg name="use_nodelets" default="true" doc="true: nodelets in manager `manager`; false: plain nodes"/>
   <arg name="hardware" default="mock" doc="mock: simulated yoke (MockHardware); can: the real CAN drive (NOT IMPLEMENTED YET: fails loudly)"/>
   <arg name="authorized_publisher" default="$(eval ('/' + yoke + '/manager') if use_nodelets else ('/' + yoke + '/controller'))"
@@ -77,6 +79,7 @@
       <param if="$(eval Da != '')" name="Da" value="$(arg Da)"/>
       <param if="$(eval Ka != '')" name="Ka" value="$(arg Ka)"/>
       <param name="wait_for_coupling" value="$(arg wait_for_coupling)"/>
+      <param name="safe_impedance_check" value="$(arg safe_impedance)"/>
     </node>
 
     <!-- monitor -->
