@@ -10,6 +10,7 @@
   <arg name="Ja" default="" doc="start-up apparent inertia of both yokes [kg.m^2]; empty = config_file value"/>
   <arg name="Da" default="" doc="start-up apparent damping of both yokes [N.m.s/rad]; empty = config_file value"/>
   <arg name="Ka" default="" doc="start-up apparent stiffness of both yokes [N.m/rad]; empty = config_file value"/>
+  <arg name="safe_impedance" default="true" doc="check start-up and live (Ja, Da, Ka) against the pilot envelope (unsafe start-up fatal); false: only the monitor guards, e.g. a scenario beyond the safe limit on purpose"/>
   <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
   <arg name="scenario" default="" doc="pilot scenario for the pilot yoke: file name under config/scenarios (e.g. fig7_clench_pd.yaml), empty = free yoke"/>
   <arg name="copilot_scenario" default="" doc="scenario for the copilot yoke (same form), empty = free yoke"/>
@@ -56,6 +57,7 @@
     <arg name="scenario_file" value="$(arg _pilot_scenario_file)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
+    <arg name="safe_impedance" value="$(arg safe_impedance)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
@@ -70,6 +72,7 @@
     <arg name="scenario_file" value="$(arg _copilot_scenario_file)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
+    <arg name="safe_impedance" value="$(arg safe_impedance)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
