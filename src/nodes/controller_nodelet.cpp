@@ -14,6 +14,7 @@
 
 #include <pluginlib/class_list_macros.hpp>
 
+#include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/ros/param_helpers.h"
 
 namespace active_yoke {
@@ -60,6 +61,20 @@ void ControllerNodelet::loadConfiguration() {
   const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
   wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
   coupling_timeout_ = params::getDouble(pnh, "coupling_timeout", 0.1, 1e-3, 10.0, "s, wall clock");
+
+  // Safe live impedance (robust/safe_impedance.h): the start-up values are checked like every later request, and
+  // an unsafe start-up is fatal. ~safe_impedance_check false switches the check off (e.g. to reproduce Fig. 7
+  // on purpose); the monitor still trips an unstable loop.
+  safe_impedance_check_enabled_ = params::getBool(pnh, "safe_impedance_check", true);
+  if (safe_impedance_check_enabled_) {
+    auto safe = std::make_shared<const SafeImpedanceCheck>(yoke_, controller);
+    if (auto why = safe->check(start)) {
+      throw std::runtime_error("unsafe start-up impedance: " + *why +
+                               " (choose a safe Ja, or set ~safe_impedance_check false / safe_impedance:=false to "
+                               "run it anyway under the monitor's protection)");
+    }
+    setAdditionalImpedanceCheck([safe](const AdmittanceParams& p) { return safe->check(p); });
+  }
 
   ControlLawConfig law_config = makeControlLawConfig(yoke_);
   law_config.smoothing_time = smoothing;
@@ -135,7 +150,12 @@ void ControllerNodelet::onInit() {
                                 << " Hz, start-up Ja = " << start.Ja << " kg.m^2, Da = " << start.Da
                                 << " N.m.s/rad, Ka = " << start.Ka << " N.m/rad, smoothing_time = "
                                 << requested_.smoothing_time << " s, wait_for_coupling = "
-                                << (wait_for_coupling_ ? "true" : "false"));
+                                << (wait_for_coupling_ ? "true" : "false") << ", safe_impedance_check = "
+                                << (safe_impedance_check_enabled_ ? "true" : "false"));
+  if (!safe_impedance_check_enabled_) {
+    NODELET_WARN_STREAM(getName() << ": ~safe_impedance_check is false: impedance requests are NOT checked against "
+                                     "the pilot envelope; only the monitor guards against an unstable loop");
+  }
 }
 
 // ---------------------------------------------------------------- control thread
@@ -319,6 +339,7 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   status.add("rejected inputs (non-finite)", rejected);
   status.add("coupling timeouts", timeouts);
   status.add("refused reconfigure requests", rejected_requests_.load());
+  status.add("safe impedance check", safe_impedance_check_enabled_);
 }
 
 }  // namespace active_yoke

@@ -69,6 +69,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::string controller_name_;
   std::unique_ptr<YokeControlLaw> law_;
   bool wait_for_coupling_ = false;
+  bool safe_impedance_check_enabled_ = true;  // ~safe_impedance_check: the hook is a SafeImpedanceCheck
   double coupling_timeout_ = 0.1;  // wall [s]
 
   // Control-thread state (only ever touched from the control queue's single thread).
