@@ -438,7 +438,7 @@ TEST(ConfigShipped, ScenariosLoadWithTheirPaperSettings) {
   EXPECT_EQ(step.expected_final_theta_y, 1.0 / step.admittance.Ka);
 
   const ay::ScenarioConfig fig15 = ay::loadScenarioConfig(kRoot + "/config/scenarios/fig15_pilot_session.yaml");
-  EXPECT_EQ(fig15.controller.name, "hinf_paper");
+  EXPECT_EQ(fig15.controller.name, "hinf");
   EXPECT_EQ(fig15.admittance.Ja, 0.1);
   EXPECT_EQ(fig15.pilot.impedance.at(4.9).Kp, 5.0);
   EXPECT_EQ(fig15.pilot.impedance.at(5.3).Kp, 100.0);  // clench at 5 s, 0.2 s rise
