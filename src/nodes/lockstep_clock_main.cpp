@@ -104,14 +104,15 @@ class LockstepClock {
     for (const auto& y : yokes_) list += " " + y;
     ROS_INFO("lockstep_clock: T = %.6f s, yokes:%s, gate_coupling %s, timeout %.3f s, duration %.3f s",
              period_ns_ * 1e-9, list.c_str(), gate_coupling_ ? "on" : "off", timeout_, duration_);
-    if (wait_for_.empty()) {
-      publishTick();
-    } else {
+    if (!wait_for_.empty()) {
+      // rosbag record (like any node under use_sim_time) subscribes only once the time is valid (non-zero):
+      // hence t_0 = 1 ns below. Cycle 0 is then held until the recorder listens, and re-sent once.
       for (const auto& y : yokes_) wait_topics_.push_back("/" + y + "/hw/state");
       waiting_ = true;
       wait_started_ = std::chrono::steady_clock::now();
       ROS_INFO("lockstep_clock: waiting for %s to subscribe before cycle 0", wait_for_.c_str());
     }
+    publishTick();
   }
 
  private:
@@ -128,6 +129,7 @@ class LockstepClock {
   }
 
   void advance() {
+    if (waiting_) return;  // cycle 0 is held until the recorder listens
     if (duration_ > 0.0 && static_cast<double>((k_ + 1) * period_ns_) * 1e-9 > duration_ + 0.5e-9 * period_ns_) {
       if (!finished_) {
         finished_ = true;
@@ -145,7 +147,7 @@ class LockstepClock {
     std::fill(have_command_.begin(), have_command_.end(), false);
     std::fill(have_coupling_.begin(), have_coupling_.end(), false);
     rosgraph_msgs::Clock msg;
-    msg.clock.fromNSec(k_ * period_ns_);
+    msg.clock.fromNSec(k_ == 0 ? 1 : k_ * period_ns_);  // t = 0 would read as "no time yet" under use_sim_time
     clock_pub_.publish(msg);
     deadline_ = std::chrono::steady_clock::now() +
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_));
@@ -157,10 +159,16 @@ class LockstepClock {
       if (now < next_poll_) return;
       next_poll_ = now + std::chrono::milliseconds(100);
       const bool timed_out = std::chrono::duration<double>(now - wait_started_).count() > wait_timeout_;
-      if (!nodeSubscribesAll(wait_for_, wait_topics_) && !timed_out) return;
-      if (timed_out) ROS_WARN("lockstep_clock: %s did not subscribe within %.0f s: starting anyway", wait_for_.c_str(), wait_timeout_);
+      if (subscribed_at_ == std::chrono::steady_clock::time_point{}) {
+        if (!nodeSubscribesAll(wait_for_, wait_topics_) && !timed_out) return;
+        if (timed_out) ROS_WARN("lockstep_clock: %s did not subscribe within %.0f s: starting anyway", wait_for_.c_str(), wait_timeout_);
+        subscribed_at_ = now;
+        return;
+      }
+      // The master lists a subscriber before its connections are up: give them a moment.
+      if (std::chrono::duration<double>(now - subscribed_at_).count() < 0.5) return;
       waiting_ = false;
-      publishTick();
+      publishTick();  // cycle 0 again, now recorded
       return;
     }
     if (finished_ || std::chrono::steady_clock::now() < deadline_) return;
@@ -190,7 +198,7 @@ class LockstepClock {
   double timeout_ = 0.5, duration_ = 0.0;
   std::uint64_t k_ = 0, timeouts_ = 0;
   std::vector<bool> have_command_, have_coupling_;
-  std::chrono::steady_clock::time_point deadline_, wait_started_, next_poll_;
+  std::chrono::steady_clock::time_point deadline_, wait_started_, next_poll_, subscribed_at_;
   std::string wait_for_;
   std::vector<std::string> wait_topics_;
   double wait_timeout_ = 60.0;
