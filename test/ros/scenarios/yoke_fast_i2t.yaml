@@ -53,9 +53,9 @@ safety:
   watchdog_cycles: 5         # hardware side: cycles without a fresh command -> zero torque [cycles]
   hard_torque_clamp: 25.0    # hardware-side clamp on any command, above torque_limit [N.m]
 
-pilot_envelope:        # pilot arm bio-impedance range for the safe-impedance check (sec. 3.3 and its refs)
-  Jp_max: 0.06         # worst-case arm inertia found by the paper's mu analysis [kg.m^2]
-  Kp_max: 400.0        # upper end of the 2..400 N.m/rad arm stiffness range [N.m/rad]
-  Dp_min: 2.0          # relaxed arm [N.m.s/rad]
-  Dp_max: 10.0         # about twice the nominal 5.5 N.m.s/rad [N.m.s/rad]
-  margin_factor: 1.2   # the robust margin must exceed 1 by this factor [-]
+pilot_envelope:
+  Jp_max: 0.06         # worst-case arm inertia found by the paper's mu analysis (sec. 4.3) [kg.m^2]
+  Kp_max: 0.0          # stiffness not in the envelope (see above): a clench is caught by the monitor [N.m/rad]
+  Dp_min: 0.0          # released yoke [N.m.s/rad]
+  Dp_max: 10.0         # about twice the nominal arm damping 5.5 N.m.s/rad of sec. 3.3 [N.m.s/rad]
+  margin_factor: 1.2   # safety factor on Ja: safe iff Ja >= 1.2 Ja_min(Da, Ka) (20 % above the stability edge) [-]
