@@ -58,18 +58,20 @@ TEST(Reconfigure, LiveJaChangeAndRefusals) {
 
   // Let the sine (from 0.6 s) drive the admittance with Ja = 1.0 for a while.
   ASSERT_TRUE(waitCycle(ctl, 2000, simBudget(2.0)));
+  // The last state received lags the loop: take the cycle before the request, so every later cycle is a
+  // candidate for the change.
+  const std::uint64_t k_request = ctl.last()->cycle;
   ControllerReconfigureConfig cfg = request(0.2, 0.44, 1.0, 0.2);
   ASSERT_TRUE(client.setConfiguration(cfg));
   EXPECT_DOUBLE_EQ(cfg.Ja, 0.2);
   EXPECT_DOUBLE_EQ(cfg.Da, 0.44);
   EXPECT_DOUBLE_EQ(cfg.Ka, 1.0);
-  const std::uint64_t k_request = ctl.last()->cycle;
 
   // Find where the change took effect, then let it settle (5 smoothing time constants) and run on.
   std::uint64_t k_change = 0;
   ASSERT_TRUE(waitUntil([&] {
-    for (const auto& s : ctl.snapshot())
-      if (s->cycle >= k_request && s->Ja < 1.0 - 1e-9) { k_change = s->cycle; return true; }
+    for (const auto& kv : byCycle(ctl.snapshot()))
+      if (kv.first >= k_request && kv.second->Ja < 1.0 - 1e-9) { k_change = kv.first; return true; }
     return false;
   }, simBudget(0.5))) << "Ja in force never left 1.0 after the accepted request";
   const std::uint64_t k_settled = k_change + 1000, k_end = k_settled + 2000;
