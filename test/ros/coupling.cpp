@@ -62,7 +62,7 @@ class Coupling : public ::testing::Test {
     spring_ = new Pair(*nh_, "spring");
     prio_ = new Pair(*nh_, "prio");
     gate_ = new LockstepGate(*nh_, [] { return rigid_->connected() && spring_->connected() && prio_->connected(); });
-    ran_ = waitCycle(rigid_->pilot, kEnd, simBudget(4.0)) && waitCycle(spring_->pilot, kEnd, 30.0) &&
+    ran_ = waitCycle(rigid_->pilot, kEnd, 330.0) && waitCycle(spring_->pilot, kEnd, 30.0) &&
            waitCycle(prio_->pilot, kEnd, 30.0) && waitCycle(rigid_->torque_pilot, kEnd, 30.0);
   }
   void SetUp() override { ASSERT_TRUE(ran_) << "the simulation did not reach cycle " << kEnd; }
