@@ -248,6 +248,8 @@ void MockHardwareNodelet::realtimeLoop() {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+    // The master lists a subscriber before its connection is up: give it a moment, or sample 0 is lost.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   auto next = Clock::now();
   updateDriveState();
