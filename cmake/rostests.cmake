@@ -21,7 +21,8 @@ function(active_yoke_add_rostest_gtest name)
   endif()
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include ${CATKIN_DEVEL_PREFIX}/include
                              ${catkin_INCLUDE_DIRS})
-  target_link_libraries(${target} ${catkin_LIBRARIES})
+  target_link_libraries(${target} active_yoke_core ${catkin_LIBRARIES})  # core: config loaders for expectations
+  target_compile_definitions(${target} PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${target} ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 endfunction()
 
@@ -29,11 +30,7 @@ active_yoke_add_rostest_gtest(free_step)     # 1. free-yoke torque step settles 
 # 2. reconfigure (live Ja change, refused requests): QUARANTINED. It passes on its own, but its test node
 # crashed (SIGSEGV, not diagnosed) in a clean CI run. Run by hand: `rostest active_yoke reconfigure.test`.
 # active_yoke_add_rostest_gtest(reconfigure)
-# 3. coupling (rigid, spring, priority, dual input, link loss): QUARANTINED. Its three lockstep pairs with
-# gate_coupling do not reach cycle 3800 within 330 s on the 2-core machine (stalled or far too slow; not
-# diagnosed yet). Run it by hand: `rostest active_yoke coupling.test`. The coupling laws themselves are covered
-# by test/core/test_coupling_law.cpp.
-# active_yoke_add_rostest_gtest(coupling)
+active_yoke_add_rostest_gtest(coupling)      # 3. rigid, spring, priority, dual input, link loss
 active_yoke_add_rostest_gtest(monitor)       # 4. peak, I2t, short peak, stale, reset
 active_yoke_add_rostest_gtest(controller_kill)  # 5. hardware watchdog after the controller dies
 active_yoke_add_rostest_gtest(command_guard)    # 6. NaN command, unauthorized publisher

@@ -171,7 +171,14 @@ void CouplingNodelet::onState(int yoke, const YokeState::ConstPtr& s) {
   const YokeSlot& other = slots_[1 - yoke];
 
   if (lockstep_) {
-    if (computed_any_ && s->cycle <= last_computed_cycle_) return;  // late half of a timed-out pair
+    if (computed_any_ && s->cycle < last_computed_cycle_) return;  // late half of a timed-out pair
+    if (computed_any_ && s->cycle == last_computed_cycle_) {
+      // The same cycle again: the clock re-sent it (t_0 until every node answers) or this is the late half of
+      // a timed-out pair. Answer with the torque already computed for it; stepping the law twice would make
+      // the result depend on how often the tick was re-sent.
+      if (answered_[yoke].cycle == s->cycle) torque_pubs_[yoke].publish(answered_[yoke]);
+      return;
+    }
     if (other.have && other.cycle == s->cycle) {
       waiting_for_pair_ = false;
       compute(finiteInput(slots_[kPilot].input), finiteInput(slots_[kCopilot].input));
@@ -195,6 +202,9 @@ void CouplingNodelet::onWatchdog(const ros::WallTimerEvent&) {
   const auto now = std::chrono::steady_clock::now();
   if (lockstep_) {
     if (!waiting_for_pair_) return;
+    // Cycle 0 waits for both yokes however long it takes, as the clock does (it re-sends t_0): a pair that
+    // starts one node late must not begin with a link loss.
+    if (!computed_any_) return;
     if (std::chrono::duration<double>(now - pair_since_).count() < lockstep_timeout_) return;
     // One yoke's state of this cycle never came: treat that yoke as stale for this cycle.
     waiting_for_pair_ = false;
@@ -235,12 +245,17 @@ void CouplingNodelet::compute(bool pilot_fresh, bool copilot_fresh) {
   std::uint64_t cycle = 0;
   double stamp = 0.0;
   for (int i : {kPilot, kCopilot}) {
-    if (!slots_[i].have || (lockstep_ && !fresh[i])) continue;
-    CouplingTorque::Ptr msg = boost::make_shared<CouplingTorque>();
-    msg->header.stamp.fromSec(slots_[i].stamp);
-    msg->cycle = slots_[i].cycle;
-    msg->torque = torques[i];
-    msg->mode = static_cast<std::uint8_t>(out.mode);
+    if (!slots_[i].have) continue;
+    CouplingTorque& msg = answered_[i];
+    msg.header.stamp.fromSec(slots_[i].stamp);
+    msg.cycle = slots_[i].cycle;
+    msg.torque = torques[i];
+    msg.mode = static_cast<std::uint8_t>(out.mode);
+    if (lockstep_ && !fresh[i]) {
+      // Its state of this cycle has not come (yet): answered if it comes late (see onState).
+      msg.cycle = std::max(slots_[kPilot].cycle, slots_[kCopilot].cycle);
+      continue;
+    }
     torque_pubs_[i].publish(msg);
     if (slots_[i].cycle >= cycle) {
       cycle = slots_[i].cycle;

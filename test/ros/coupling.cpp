@@ -1,15 +1,20 @@
 // Test 3: pilot/copilot coupling in lockstep (three pairs in one launch, see coupling.test). Expected values are
-// the static equilibria of the two admittances (Ka = 10 N.m/rad each) with the coupling law's torque added:
-//  rigid:    both inputs are C_p + C_c (+ sync spring)     -> theta_p = theta_c = C_p / Ka = 0.1 rad
-//  spring:   Ka th_c = Kc (th_p - th_c)                   -> th_c / th_p = Kc / (Ka + Kc) = 2/3,
-//            Ka th_p = C_p - Kc (th_p - th_c)             -> th_p = C_p (Ka + Kc) / (Ka (Ka + 2 Kc)) = 0.06 rad
-//  priority: master alone th_p = C_p / Ka = 0.1 rad; follower Ka th_c = Kf (th_p - th_c) -> th_c = 2/3 th_p
+// the static equilibria of the two admittances (Ka = 10 N.m/rad each) with the coupling law's torque added, and
+// of the PD servo under it: holding a pilot's torque C costs the servo a tracking error C / Ks (Ks = the PD's
+// proportional gain, read from config/controllers/pd.yaml), so theta_y = theta_ref + C / Ks on a pushed yoke and
+// theta_y = theta_ref on a hands-off one (C_mes = 0 at rest):
+//  rigid:    both inputs are C_p + C_c (+ sync spring)  -> theta_ref = C_p / Ka on both yokes; the sync spring
+//            only pulls the two together, so |theta_p - theta_c| <= C_p / Ks and theta_c ~ C_p / Ka
+//  spring:   Ka th_c = Kc (th_p - th_c)                  -> th_c / th_p = r = Kc / (Ka + Kc) = 2/3,
+//            Ka (th_p - C_p / Ks) = C_p - Kc (1 - r) th_p -> th_p = C_p (1/Ka + 1/Ks) / (1 + Kc (1 - r) / Ka)
+//  priority: master alone th_p = C_p (1/Ka + 1/Ks); follower Ka th_c = Kf (th_p - th_c) -> th_c = Kf/(Ka+Kf) th_p
 #include "suite_fixture.h"
 
 #include "active_yoke/CouplingState.h"
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
+#include "active_yoke/core/config.h"
 
 using namespace active_yoke;
 using namespace active_yoke::rostest;
@@ -17,6 +22,13 @@ using namespace active_yoke::rostest;
 namespace {
 constexpr double kKa = 10.0, kKc = 20.0, kFollow = 20.0, kPush = 1.0;
 constexpr std::uint64_t kEnd = 3800;  // last cycle looked at
+
+// The PD servo stiffness the controllers run with (coupling.test runs the default controller, pd.yaml).
+double servoStiffness() {
+  static const double ks =
+      loadControllerConfig(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/config/controllers/pd.yaml").pd.Kp;
+  return ks;
+}
 
 struct Pair {
   Pair(ros::NodeHandle& nh, const std::string& ns)
@@ -77,9 +89,9 @@ LockstepGate* Coupling::gate_ = nullptr;
 bool Coupling::ran_ = false;
 
 TEST_F(Coupling, RigidCopilotFollowsThePilot) {
-  const double target = kPush / kKa;
+  const double target = kPush / kKa, servo_error = kPush / servoStiffness();
   EXPECT_LT(worst(*rigid_, 2000, 2500, [](const YokeState& p, const YokeState& c) { return p.theta_y - c.theta_y; }),
-            0.05 * target) << "|theta_p - theta_c| not small in rigid mode";
+            servo_error) << "|theta_p - theta_c| not small in rigid mode";
   EXPECT_LT(worst(*rigid_, 2000, 2500, [&](const YokeState&, const YokeState& c) { return c.theta_y - target; }),
             0.05 * target) << "the copilot does not follow to C_p / Ka";
   for (const auto& s : rigid_->state.snapshot())
@@ -90,7 +102,8 @@ TEST_F(Coupling, RigidCopilotFollowsThePilot) {
 }
 
 TEST_F(Coupling, SpringStaticRatio) {
-  const double th_p = kPush * (kKa + kKc) / (kKa * (kKa + 2 * kKc)), ratio = kKc / (kKa + kKc);
+  const double ratio = kKc / (kKa + kKc);
+  const double th_p = kPush * (1.0 / kKa + 1.0 / servoStiffness()) / (1.0 + kKc * (1.0 - ratio) / kKa);
   EXPECT_LT(worst(*spring_, 2000, 2500, [&](const YokeState& p, const YokeState&) { return p.theta_y - th_p; }),
             0.05 * th_p);
   EXPECT_LT(worst(*spring_, 2000, 2500, [&](const YokeState& p, const YokeState& c) {
@@ -113,7 +126,7 @@ TEST_F(Coupling, DualInputFlag) {
 }
 
 TEST_F(Coupling, PriorityPilotIsMaster) {
-  const double th_p = kPush / kKa, th_c = kFollow / (kKa + kFollow) * th_p;
+  const double th_p = kPush * (1.0 / kKa + 1.0 / servoStiffness()), th_c = kFollow / (kKa + kFollow) * th_p;
   EXPECT_LT(worst(*prio_, 2000, 2500, [&](const YokeState& p, const YokeState&) { return p.theta_y - th_p; }),
             0.05 * th_p);
   EXPECT_LT(worst(*prio_, 2000, 2500, [&](const YokeState&, const YokeState& c) { return c.theta_y - th_c; }),

@@ -24,8 +24,11 @@ std::optional<CouplingMode> couplingModeFromInt(int value);
 
 // Live-tunable gains (cfg/Coupling.cfg). All finite and >= 0, dual_input_threshold > 0.
 struct CouplingGains {
-  double sync_stiffness = 50.0;     // rigid mode position-sync spring [N.m/rad]
-  double sync_damping = 1.0;        // rigid mode position-sync damping [N.m.s/rad]
+  // Rigid mode position-sync spring and damper [N.m/rad], [N.m.s/rad]. Kept soft: the spring acts on the
+  // two yokes' difference through the admittance and the servo lag, and 50 N.m/rad made that differential mode
+  // unstable at Ja = 0.2 kg.m^2 (coupling rostest); 10 and 0.5 hold the pair together and stay stable there.
+  double sync_stiffness = 10.0;
+  double sync_damping = 0.5;
   double Kc = 20.0;                 // spring mode stiffness [N.m/rad]
   double Dc = 1.0;                  // spring mode damping [N.m.s/rad]
   double follow_stiffness = 20.0;   // priority mode: follower pulled to the master's angle [N.m/rad]

@@ -85,6 +85,7 @@ class CouplingNodelet : public nodelet::Nodelet {
   bool was_healthy_ = false, was_dual_ = false;
   std::uint64_t applied_priority_sequence_ = 0;
   CouplingState state_msg_;
+  std::array<CouplingTorque, 2> answered_{};  // last torque computed per yoke, re-sent for a repeated cycle
 
   RealtimeBox<Request> request_box_;
   RealtimeBox<PriorityRequest> priority_box_;
