@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
+#include "active_yoke/core/config.h"
 #include "active_yoke/core/discretization.h"
 #include "active_yoke/core/robust/admittance_response.h"
 #include "active_yoke/core/robust/controller_model.h"
@@ -250,6 +252,78 @@ TEST(JaLimit, ThreeParameterEnvelopeIsNoBetterThanJpOnly) {
   EXPECT_GE(pilotGrowth(s, LoopDomain::kDiscrete, r3.Ja_min / 1.01, r3.worst_Jp, r3.worst_Kp, r3.worst_Dp), -1e-3);
   std::printf("[ja_limit PD, Jp<=0.06, Kp<=100, Dp in [0,2]] Ja_min %.5f (worst Jp %.4f Kp %.2f Dp %.3f), %d evals, "
               "%.1f ms\n", r3.Ja_min, r3.worst_Jp, r3.worst_Kp, r3.worst_Dp, r3.evaluations, t);
+}
+
+// The benchmark's 3-parameter case (config/yoke.yaml, config/controllers/pd.yaml, discrete loop, Jp in [0, 0.06],
+// Kp in [0, 20], Dp in [2, 10]) against a brute-force oracle that knows nothing of witnesses or ray searches:
+// for every pilot of a 13 x 11 x 9 grid (edges included), the smallest stable Ja by its own bisection
+// (pilotGrowth builds a fresh loop each call) to 1e-4 relative; the envelope limit is the largest of them.
+// jaLimit must agree within 2 rel_tol: no grid pilot may need more than Ja_min (beyond the oracle's 1e-4), and
+// Ja_min may exceed the grid maximum only by its own bisection width (rel_tol) plus what the grid can miss
+// between its points (the worst pilot here lies on the grid's edges, so little). Also with the witness grid
+// cut to the vertices only, so that the verifying box search and the witness loop have to find the worst pilot.
+TEST(JaLimit, ThreeParameterEnvelopeMatchesBruteForcePilotGrid) {
+  const std::string root = ACTIVE_YOKE_SOURCE_DIR;
+  const YokeConfig y = loadYokeConfig(root + "/config/yoke.yaml");
+  const ControllerConfig c = loadControllerConfig(root + "/config/controllers/pd.yaml");
+  YokeLoopSpec s;
+  s.plant = y.plant;
+  s.admittance = y.admittance;
+  s.controller.type = InnerControllerModel::Type::kPd;
+  s.controller.pd = c.pd;
+  s.sample_time = y.samplePeriod();
+  s.command_delay = 1;
+  PilotEnvelopeBox env;
+  env.Jp_max = 0.06;
+  env.Kp_max = 20.0;
+  env.Dp_min = 2.0;
+  env.Dp_max = 10.0;
+  JaLimitOptions o;  // defaults: Ja in [1e-3, 10], rel_tol 1e-3, discrete
+
+  double oracle = 0.0, oJp = 0, oKp = 0, oDp = 0;
+  for (int i = 0; i <= 12; ++i)
+    for (int j = 0; j <= 10; ++j)
+      for (int k = 0; k <= 8; ++k) {
+        const double Jp = env.Jp_max * i / 12.0, Kp = env.Kp_max * j / 10.0;
+        const double Dp = env.Dp_min + (env.Dp_max - env.Dp_min) * k / 8.0;
+        auto stable = [&](double Ja) { return pilotGrowth(s, LoopDomain::kDiscrete, Ja, Jp, Kp, Dp) < 0.0; };
+        ASSERT_TRUE(stable(o.Ja_hi)) << "grid pilot unstable at Ja_hi: Jp " << Jp << " Kp " << Kp << " Dp " << Dp;
+        if (stable(o.Ja_lo)) continue;
+        double lo = o.Ja_lo, hi = o.Ja_hi;
+        while (hi / lo - 1 > 1e-4) {
+          const double mid = std::sqrt(lo * hi);
+          (stable(mid) ? hi : lo) = mid;
+        }
+        if (hi > oracle) {
+          oracle = hi;
+          oJp = Jp;
+          oKp = Kp;
+          oDp = Dp;
+        }
+      }
+  ASSERT_GT(oracle, o.Ja_lo);
+
+  for (int grid : {5, 2}) {
+    o.grid_points_per_axis = grid;
+    auto t0 = std::chrono::steady_clock::now();
+    const JaLimitResult r = jaLimit(s, env, o);
+    const double t = msSince(t0);
+    ASSERT_TRUE(r.found) << "grid " << grid;
+    EXPECT_LE(oracle, r.Ja_min * (1 + 1e-4)) << "grid " << grid;
+    EXPECT_LE(r.Ja_min, oracle * (1 + 2 * o.rel_tol)) << "grid " << grid;
+    // The reported pilot is in the envelope and really unstable just below Ja_min.
+    EXPECT_GE(r.worst_Jp, 0.0);
+    EXPECT_LE(r.worst_Jp, env.Jp_max);
+    EXPECT_GE(r.worst_Kp, 0.0);
+    EXPECT_LE(r.worst_Kp, env.Kp_max);
+    EXPECT_GE(r.worst_Dp, env.Dp_min);
+    EXPECT_LE(r.worst_Dp, env.Dp_max);
+    EXPECT_GE(pilotGrowth(s, LoopDomain::kDiscrete, r.Ja_min / (1 + 2 * o.rel_tol), r.worst_Jp, r.worst_Kp, r.worst_Dp),
+              0.0) << "grid " << grid;
+    std::printf("[ja_limit PD, Jp<=0.06, Kp<=20, Dp in [2,10], witness grid %d] Ja_min %.6f (oracle %.6f at Jp %.4f "
+                "Kp %.1f Dp %.2f), worst Jp %.4f Kp %.2f Dp %.3f, %d evals, %.1f ms\n",
+                grid, r.Ja_min, oracle, oJp, oKp, oDp, r.worst_Jp, r.worst_Kp, r.worst_Dp, r.evaluations, t);
+  }
 }
 
 TEST(AdmittanceResponse, StaticGainsAndBand) {

@@ -17,18 +17,22 @@ struct JaLimitOptions {
   double Ja_lo = 1e-3;     // search range [kg.m^2]
   double Ja_hi = 10.0;
   double rel_tol = 1e-3;   // relative accuracy on Ja [-]
-  int directions_per_side = 4;  // envelope box ray grid (see BoxSearchOptions)
+  int directions_per_side = 4;  // envelope box ray grid of the verifying search (see BoxSearchOptions)
+  int grid_points_per_axis = 5;  // initial witness grid over the envelope (vertices included), >= 2 [-]
 };
 
 struct JaLimitResult {
   bool found = false;        // false: unstable even at Ja_hi, or stable down to Ja_lo (Ja_min = Ja_lo)
   double Ja_min = 0.0;       // smallest robustly stable Ja [kg.m^2] (an upper bound within rel_tol)
   double worst_Jp = 0.0, worst_Kp = 0.0, worst_Dp = 0.0;  // destabilizing pilot just below Ja_min [SI]
-  int evaluations = 0;
+  int evaluations = 0;       // loop eigenvalue evaluations [-]
 };
 
-// Bisection on Ja (Da, Ka from spec.admittance) with, at each Ja, a robust-stability check of the envelope
-// box (stable at its center and no instability within it: box margin >= 1 in normalized coordinates).
+// Ja_min = max over the envelope of the per-pilot smallest stable Ja (Da, Ka from spec.admittance), stability
+// assumed monotone in Ja. Bisection on a small witness set of pilots (a grid, sharpened by local search), whose
+// answer is then confirmed by one robust-stability check of the envelope box (stable at its center and no
+// instability within it: box margin >= 1 in normalized coordinates); a pilot that check finds unstable becomes
+// a witness and the bisection is redone. Usually one or two box searches in all.
 JaLimitResult jaLimit(const YokeLoopSpec& spec, const PilotEnvelopeBox& envelope, const JaLimitOptions& options = {});
 
 // Stability growth (max Re lambda, or spectral radius - 1) at one pilot (Jp, Kp, Dp) and Ja [SI].
