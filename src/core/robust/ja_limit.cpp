@@ -219,17 +219,34 @@ JaLimitResult jaLimit(const YokeLoopSpec& spec, const PilotEnvelopeBox& box, con
     res.Ja_min = o.Ja_hi;
     return res;
   }
+  // Largest Ja at which a box search (or a climb) found an unstable pilot, and that pilot: everything up to it
+  // counts as unstable in the bisection, so each failed check raises the answer even where stability is not
+  // monotone in Ja.
+  double floor_Ja = 0.0;
+  int floor_w = -1;
+  auto unstableAt = [&](double Ja) {
+    if (Ja <= floor_Ja) return floor_w;
+    return witnessUnstable(Ja) ? last : -1;
+  };
+  auto addWitness = [&](const Eigen::VectorXd& d, double Ja) {
+    W.push_back(d);
+    last = static_cast<int>(W.size()) - 1;
+    if (Ja > floor_Ja) {
+      floor_Ja = Ja;
+      floor_w = last;
+    }
+  };
   for (;;) {
     // Bisection on the witnesses (stability assumed monotone in Ja): lo unstable for some witness, hi stable.
     double lo = o.Ja_lo, hi = o.Ja_hi;
-    int worst = -1;
-    if (witnessUnstable(o.Ja_lo)) {
-      worst = last;
+    int worst = unstableAt(o.Ja_lo);
+    if (worst >= 0) {
       while (hi / lo - 1.0 > o.rel_tol) {
         const double mid = std::sqrt(lo * hi);
-        if (witnessUnstable(mid)) {
+        const int w = unstableAt(mid);
+        if (w >= 0) {
           lo = mid;
-          worst = last;
+          worst = w;
         } else {
           hi = mid;
         }
@@ -237,33 +254,43 @@ JaLimitResult jaLimit(const YokeLoopSpec& spec, const PilotEnvelopeBox& box, con
     } else {
       hi = o.Ja_lo;
     }
-    // Sharpen: climb toward the most unstable pilots near the worst witnesses at lo, where they are unstable;
-    // a climbed point that is unstable at hi is a better witness and the bisection is replayed.
+    // Sharpen: climb from the worst witness toward the most unstable pilot at hi; if that pilot is unstable
+    // there it is a better witness and the bisection is replayed.
     if (worst >= 0 && n > 0) {
       ev.setJa(hi);
       const Eigen::VectorXd top = climb(ev, W[worst], 1.0 / (N - 1));
       if (ev.unstable(top)) {
-        W.push_back(top);
-        last = static_cast<int>(W.size()) - 1;
+        addWitness(top, hi);
         continue;
       }
     }
-    // One full check of the envelope at the candidate.
-    if (!boxUnstable(ev, env, o, hi, &where)) {
+    // Full checks of the envelope: at the candidate, then (small envelopes) on a ladder above it.
+    std::vector<double> checks{hi};
+    if (n <= o.ladder_max_params && hi < o.Ja_hi) {
+      // Rungs close above the answer first (bands found there were narrow), then ever wider.
+      for (double step = 8.0 * o.rel_tol; hi * (1.0 + step) < o.Ja_hi; step *= 2.0) checks.push_back(hi * (1.0 + step));
+      checks.push_back(o.Ja_hi);
+    }
+    double failed = 0.0;
+    for (double Ja : checks)
+      if (boxUnstable(ev, env, o, Ja, &where)) {
+        failed = Ja;
+        break;
+      }
+    if (failed == 0.0) {
       res.Ja_min = hi;
       if (worst < 0) return res;  // stable down to Ja_lo: found stays false
       res.found = true;
       report(W[worst]);
       return res;
     }
-    if (hi >= o.Ja_hi) {  // cannot happen when stability is monotone; report it rather than loop
+    if (failed >= o.Ja_hi) {  // unstable at the top after all (stability not monotone in Ja)
       report(where);
       res.Ja_min = o.Ja_hi;
       return res;
     }
-    ev.setJa(hi);
-    W.push_back(n > 0 ? climb(ev, where, 0.5 / (N - 1)) : where);
-    last = static_cast<int>(W.size()) - 1;
+    ev.setJa(failed);
+    addWitness(n > 0 ? climb(ev, where, 0.5 / (N - 1)) : where, failed);
   }
 }
 

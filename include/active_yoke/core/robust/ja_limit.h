@@ -19,6 +19,10 @@ struct JaLimitOptions {
   double rel_tol = 1e-3;   // relative accuracy on Ja [-]
   int directions_per_side = 4;  // envelope box ray grid of the verifying search (see BoxSearchOptions)
   int grid_points_per_axis = 5;  // initial witness grid over the envelope (vertices included), >= 2 [-]
+  // Envelopes with at most this many ranged parameters (where a box search is cheap) are also box-checked at
+  // Ja = (1 + 8 rel_tol 2^k) Ja_min up to Ja_hi, which catches instability bands above the answer when stability is not
+  // monotone in Ja (seen with the continuous Pade model of the H-inf loop) [-]
+  int ladder_max_params = 1;
 };
 
 struct JaLimitResult {
@@ -32,7 +36,8 @@ struct JaLimitResult {
 // assumed monotone in Ja. Bisection on a small witness set of pilots (a grid, sharpened by local search), whose
 // answer is then confirmed by one robust-stability check of the envelope box (stable at its center and no
 // instability within it: box margin >= 1 in normalized coordinates); a pilot that check finds unstable becomes
-// a witness and the bisection is redone. Usually one or two box searches in all.
+// a witness and the bisection is redone (everything below the Ja where it was found then counts as unstable).
+// Usually one or two box searches in all (plus the ladder of ladder_max_params).
 JaLimitResult jaLimit(const YokeLoopSpec& spec, const PilotEnvelopeBox& envelope, const JaLimitOptions& options = {});
 
 // Stability growth (max Re lambda, or spectral radius - 1) at one pilot (Jp, Kp, Dp) and Ja [SI].
