@@ -268,7 +268,7 @@ JaLimitResult jaLimit(const YokeLoopSpec& spec, const PilotEnvelopeBox& box, con
     std::vector<double> checks{hi};
     if (n <= o.ladder_max_params && hi < o.Ja_hi) {
       // Rungs close above the answer first (bands found there were narrow), then ever wider.
-      for (double step = 8.0 * o.rel_tol; hi * (1.0 + step) < o.Ja_hi; step *= 2.0) checks.push_back(hi * (1.0 + step));
+      for (double step = 8.0 * o.rel_tol; hi * (1.0 + step) < o.Ja_hi; step *= 4.0) checks.push_back(hi * (1.0 + step));
       checks.push_back(o.Ja_hi);
     }
     double failed = 0.0;

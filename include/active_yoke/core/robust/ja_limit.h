@@ -20,8 +20,8 @@ struct JaLimitOptions {
   int directions_per_side = 4;  // envelope box ray grid of the verifying search (see BoxSearchOptions)
   int grid_points_per_axis = 5;  // initial witness grid over the envelope (vertices included), >= 2 [-]
   // Envelopes with at most this many ranged parameters (where a box search is cheap) are also box-checked at
-  // Ja = (1 + 8 rel_tol 2^k) Ja_min up to Ja_hi, which catches instability bands above the answer when stability is not
-  // monotone in Ja (seen with the continuous Pade model of the H-inf loop) [-]
+  // Ja = (1 + 8 rel_tol 4^k) Ja_min, k = 0, 1, ..., and at Ja_hi: this catches instability bands above the
+  // answer where stability is not monotone in Ja (the continuous Pade model of the H-inf loop) [-]
   int ladder_max_params = 1;
 };
 
