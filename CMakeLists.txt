@@ -14,7 +14,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp std_msgs std_srvs sensor_msgs rosgraph_msgs geometry_msgs diagnostic_msgs diagnostic_updater
-  dynamic_reconfigure nodelet tf2_ros message_generation)
+  dynamic_reconfigure nodelet tf2_ros rosbag_storage topic_tools message_generation)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -23,6 +23,8 @@
   <depend>dynamic_reconfigure</depend>
   <depend>nodelet</depend>
   <depend>tf2_ros</depend>
+  <depend>rosbag_storage</depend>
+  <depend>topic_tools</depend>
   <depend>geometry_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>

@@ -6,7 +6,8 @@ find_package(rostest REQUIRED)
 find_package(roslaunch REQUIRED)
 
 # Everything a suite launch starts: nodelet library (also loaded by the plain nodes), node executables.
-set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets mock_hardware controller monitor coupling lockstep_clock)
+set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets mock_hardware controller monitor coupling lockstep_clock
+    lockstep_recorder)
 
 # gtest rostest: test/ros/<name>.test starts the stack and the C++ test node rostest_<name> (test/ros/<name>.cpp).
 function(active_yoke_add_rostest_gtest name)
@@ -27,9 +28,7 @@ function(active_yoke_add_rostest_gtest name)
 endfunction()
 
 active_yoke_add_rostest_gtest(free_step)     # 1. free-yoke torque step settles at C/Ka
-# 2. reconfigure (live Ja change, refused requests): QUARANTINED. It passes on its own, but its test node
-# crashed (SIGSEGV, not diagnosed) in a clean CI run. Run by hand: `rostest active_yoke reconfigure.test`.
-# active_yoke_add_rostest_gtest(reconfigure)
+active_yoke_add_rostest_gtest(reconfigure)   # 2. live Ja change through a dynamic_reconfigure client, refusals
 active_yoke_add_rostest_gtest(coupling)      # 3. rigid, spring, priority, dual input, link loss
 active_yoke_add_rostest_gtest(monitor)       # 4. peak, I2t, short peak, stale, reset
 active_yoke_add_rostest_gtest(controller_kill)  # 5. hardware watchdog after the controller dies
@@ -39,12 +38,11 @@ active_yoke_add_rostest_gtest(safe_impedance)   # 10. unsafe Ja refused with the
 
 # 7 and 9 (Python): complete sim.launch sessions run by the test node itself (own master per run), recorded bag
 # read back with the rosbag API; the runs need every node executable.
-# 7 + 9 (sessions.py): QUARANTINED. Passed here, but a clean CI run found a 26-cycle gap in a lockstep bag
-# (cycles 7356-7382 of /pilot/hw/state): a real defect in the lockstep/recording chain, not yet diagnosed.
-# Run by hand: `rostest active_yoke sessions.test`.
-# if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/sessions.test)
-#   add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)
-# endif()
+# The lockstep bag is written by lockstep_recorder, which the clock waits for (rosbag record, which nothing waits
+# for, lost runs of cycles on a loaded machine).
+if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/sessions.test)
+  add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)
+endif()
 
 # Static checks of every shipped launch file (node executables must exist, hence the dependencies).
 # yoke.launch: its required arg `yoke` (no default) feeds $(eval), which IGNORE_UNSET_ARGS cannot skip, so it is

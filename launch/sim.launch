@@ -18,7 +18,7 @@
   <arg name="gate_coupling" default="$(eval lockstep and coupling != 'independent')"
        doc="lockstep only: the clock also waits for both coupling torques of each cycle"/>
   <arg name="duration" default="0" doc="run time [s] (sim seconds in lockstep, wall seconds in real time); 0 = until interrupted"/>
-  <arg name="record" default="false" doc="record every suite topic with rosbag (record.launch)"/>
+  <arg name="record" default="false" doc="record every suite topic to a bag (record.launch; in lockstep a recorder the clock waits for, so no cycle is lost)"/>
   <arg name="bag" default="/tmp/active_yoke_sim.bag" doc="bag file path for record:=true"/>
   <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
   <arg name="output" default="screen" doc="roslaunch output of the suite nodes: screen | log"/>
@@ -37,6 +37,7 @@
     <param name="gate_coupling" value="$(arg gate_coupling)"/>
     <param name="duration" value="$(arg duration)"/>
     <param if="$(arg record)" name="wait_for_subscriber" value="/record"/>
+    <param if="$(arg record)" name="recorder_ack" value="/record/ack"/>
   </node>
   <!-- Real time with a duration: the same executable as a plain wall-clock timer that ends the launch. -->
   <node if="$(eval not lockstep and float(duration) > 0)" pkg="active_yoke" type="lockstep_clock" name="sim_duration"

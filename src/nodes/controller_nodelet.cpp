@@ -16,6 +16,7 @@
 
 #include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/topic_queues.h"
 
 namespace active_yoke {
 
@@ -60,7 +61,7 @@ void ControllerNodelet::loadConfiguration() {
 
   const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
   wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
-  coupling_timeout_ = params::getDouble(pnh, "coupling_timeout", 0.1, 1e-3, 10.0, "s, wall clock");
+  coupling_timeout_ = params::getDouble(pnh, "coupling_timeout", 1.0, 1e-3, 10.0, "s, wall clock");
 
   // Safe live impedance (robust/safe_impedance.h): the start-up values are checked like every later request, and
   // an unsafe start-up is fatal. ~safe_impedance_check false switches the check off (e.g. to reproduce Fig. 7
@@ -108,8 +109,8 @@ void ControllerNodelet::onInit() {
   state_msg_.Da = start.Da;
   state_msg_.Ka = start.Ka;
 
-  command_pub_ = nh.advertise<MotorCommand>("hw/command", 4);
-  state_pub_ = nh.advertise<ControllerState>("controller/state", 4);
+  command_pub_ = nh.advertise<MotorCommand>("hw/command", kCycleTopicQueue);
+  state_pub_ = nh.advertise<ControllerState>("controller/state", kCycleTopicQueue);
 
   // Reconfigure server in the private namespace (/<yoke>/controller), seeded with the values in force so rqt
   // shows the truth; the first callback (from setCallback) then just re-confirms them.
@@ -195,6 +196,12 @@ bool ControllerNodelet::couplingFor(std::uint64_t cycle, double& torque) const {
 }
 
 void ControllerNodelet::onState(const YokeState::ConstPtr& state) {
+  if (last_command_ && state->cycle == last_command_->cycle) {
+    // The same state again (the lockstep clock re-sends t_0 until every node answered): answer it with the
+    // command already computed. Stepping the law again would make the run depend on how often it was re-sent.
+    command_pub_.publish(last_command_);
+    return;
+  }
   if (pending_) {
     // The hardware moved on without our answer (its own timeout): answer the old state now, uncoupled.
     YokeState::ConstPtr old;
@@ -252,6 +259,7 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   cmd->cycle = s.cycle;
   cmd->torque = out.active ? out.torque_command : 0.0;
   command_pub_.publish(cmd);
+  last_command_ = cmd;
 
   const AdmittanceParams& p = law_->inForce();
   state_msg_.header.stamp = s.header.stamp;

@@ -15,6 +15,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/topic_queues.h"
 
 namespace active_yoke {
 
@@ -95,7 +96,7 @@ void CouplingNodelet::onInit() {
     law_->setMode(requested_.mode);
 
     stale_timeout_ = params::getDouble(pnh, "stale_timeout", 0.02, 1e-4, 10.0, "s");
-    lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 0.05, 1e-3, 10.0, "s, wall clock");
+    lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 0.5, 1e-3, 10.0, "s, wall clock");
     lockstep_ = params::getBool(nh, "/active_yoke/lockstep", false);
     const std::string initial_priority = params::getString(pnh, "priority", "");
     if (!initial_priority.empty()) {
@@ -112,9 +113,9 @@ void CouplingNodelet::onInit() {
   priority_in_force_ = static_cast<std::uint8_t>(law_->priority());
 
   for (int i : {kPilot, kCopilot}) {
-    torque_pubs_[i] = nh.advertise<CouplingTorque>(std::string(kYokeNames[i]) + "/coupling/torque", 4);
+    torque_pubs_[i] = nh.advertise<CouplingTorque>(std::string(kYokeNames[i]) + "/coupling/torque", kCycleTopicQueue);
   }
-  state_pub_ = nh.advertise<CouplingState>("coupling/state", 4);
+  state_pub_ = nh.advertise<CouplingState>("coupling/state", kCycleTopicQueue);
 
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<CouplingConfig>>(reconfigure_mutex_, pnh);
   {

@@ -14,6 +14,7 @@
 #include <sensor_msgs/JointState.h>
 
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/topic_queues.h"
 
 namespace active_yoke {
 namespace {
@@ -59,7 +60,7 @@ void MockHardwareNodelet::setup() {
   const auto scenario = params::loadScenarioConfigParam(pnh);
   lockstep_ = pnh.hasParam("lockstep") ? params::getBool(pnh, "lockstep", false)
                                        : params::getBool(ros::NodeHandle(), "/active_yoke/lockstep", false);
-  lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 0.2, 1e-3, 60.0, "s");
+  lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 1.5, 1e-3, 60.0, "s");
   const bool auto_enable = params::getBool(pnh, "auto_enable", true);
   const bool publish_joint_states = params::getBool(pnh, "publish_joint_states", true);
   joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 1, 1, 1000, "cycles");
@@ -102,8 +103,8 @@ void MockHardwareNodelet::setup() {
   }
 
   // Publishers: hw/state every cycle; /joint_states for robot_state_publisher.
-  state_pub_ = nh.advertise<YokeState>("hw/state", 10);
-  if (publish_joint_states) joint_pub_ = nh.advertise<sensor_msgs::JointState>("/joint_states", 10);
+  state_pub_ = nh.advertise<YokeState>("hw/state", kCycleTopicQueue);
+  if (publish_joint_states) joint_pub_ = nh.advertise<sensor_msgs::JointState>("/joint_states", kCycleTopicQueue);
 
   // Control subscriptions on their own queue and thread.
   ros::NodeHandle control_nh(nh);

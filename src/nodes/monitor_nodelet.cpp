@@ -33,7 +33,8 @@ void MonitorNodelet::onInit() {
     throw;
   }
 
-  safety_pub_ = nh.advertise<SafetyState>("safety/state", 1, /*latch=*/true);
+  // 16, not 1: a trip published just before a heartbeat must reach a lagging subscriber (a recorder) too.
+  safety_pub_ = nh.advertise<SafetyState>("safety/state", 16, /*latch=*/true);
   publishState();  // latched "not tripped" so the hardware and the controller have a verdict from the start
 
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -65,6 +66,7 @@ void MonitorNodelet::onCommand(const MotorCommand::ConstPtr& command) {
 }
 
 void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
+  if (have_state_ && state->cycle == last_state_cycle_) return;  // a re-sent state (lockstep t_0): nothing new
   YokeSample s;
   s.t = state->header.stamp.toSec();
   s.cycle = state->cycle;

@@ -53,9 +53,12 @@ class Recorder {
 
  private:
   std::string topic_;
-  ros::Subscriber sub_;
   mutable std::mutex mutex_;
   std::vector<Ptr> msgs_;
+  // Last, so it is destroyed first: the subscription's shutdown waits for a callback running on a spinner
+  // thread, which must still find mutex_ and msgs_ alive (declared before them, a recorder destroyed while
+  // messages arrive crashed the test node with SIGSEGV).
+  ros::Subscriber sub_;
 };
 
 // Polls `done` every 5 ms (wall) until it holds or `timeout` wall seconds passed.

@@ -70,7 +70,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<YokeControlLaw> law_;
   bool wait_for_coupling_ = false;
   bool safe_impedance_check_enabled_ = true;  // ~safe_impedance_check: the hook is a SafeImpedanceCheck
-  double coupling_timeout_ = 0.1;  // wall [s]
+  double coupling_timeout_ = 1.0;  // wall [s]
 
   // Control-thread state (only ever touched from the control queue's single thread).
   ros::CallbackQueue control_queue_;
@@ -81,6 +81,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::array<CouplingSample, kCouplingRing> coupling_{};
   CouplingSample latest_coupling_;
   YokeState::ConstPtr pending_;  // state waiting for its coupling torque (lockstep)
+  MotorCommand::ConstPtr last_command_;  // re-sent for a repeated state
   std::chrono::steady_clock::time_point pending_since_;
   bool tripped_ = false;
   ControllerState state_msg_;  // pre-built; published by const reference (serialized only if subscribed)

@@ -67,7 +67,7 @@ class CouplingNodelet : public nodelet::Nodelet {
   std::unique_ptr<CouplingLaw> law_;
   bool lockstep_ = false;
   double stale_timeout_ = 0.02;      // realtime: state older than this is stale [s]
-  double lockstep_timeout_ = 0.05;   // lockstep: wall time to wait for the other yoke's state of a cycle [s]
+  double lockstep_timeout_ = 0.5;    // lockstep: wall time to wait for the other yoke's state of a cycle [s]
 
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<ros::AsyncSpinner> loop_spinner_;

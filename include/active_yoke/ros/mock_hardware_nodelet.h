@@ -63,7 +63,7 @@ class MockHardwareNodelet : public nodelet::Nodelet {
   std::string yoke_;
   YokeConfig config_;
   bool lockstep_ = false;
-  double lockstep_timeout_ = 0.2;  // [s] wall
+  double lockstep_timeout_ = 1.5;  // [s] wall
   int command_delay_ = 1;          // drive pipeline [samples]
   double period_ = 1e-3;           // [s]
   int joint_state_divider_ = 1;
