@@ -57,7 +57,7 @@ class SafeImpedanceCheck {
   // Ja = 0.19 kg.m^2 for Da = 0.44 N.m.s/rad, Ka = 1 N.m/rad (controller pd; pilot envelope Jp <= 0.06 kg.m^2,
   // Kp <= 0 N.m/rad, Dp in [0, 10] N.m.s/rad; safety factor 1.2 on Ja_min = 0.158 kg.m^2)". Non-finite or
   // non-physical values are refused too. Fits AdditionalImpedanceCheck (impedance_request.h). Thread-safe;
-  // slow (a jaLimit search, ~0.1 s) only for a (Da, Ka) not seen before, a map look-up otherwise. Not for the
+  // slow (a jaLimit search, ~20-30 ms, bench_safe_impedance) only for a (Da, Ka) not seen before, a map look-up otherwise. Not for the
   // real-time path.
   std::optional<std::string> check(const AdmittanceParams& p) const;
 
