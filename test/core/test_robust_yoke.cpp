@@ -186,7 +186,9 @@ TEST(YokeMargin, PaperHinfControllerBothDomainsMatchBruteForce) {
   if (cstable) {
     auto gc = [&](double a, double b) { return L.A(a, b).eigenvalues().real().maxCoeff(); };
     const double bc = bruteMargin(gc, 0.999, 300);
-    if (std::isfinite(bc)) EXPECT_NEAR(mc.margin, bc, 3e-3);
+    if (std::isfinite(bc)) {
+      EXPECT_NEAR(mc.margin, bc, 3e-3);
+    }
     std::printf("[Hinf eq.5] continuous: mu margin %.5f worst (%.4f, %.4f) w* %.3f; brute (|d|<1) %.5f\n", mc.margin,
                 mc.worst_dJp, mc.worst_dJa, mc.crossing_frequency, bc);
   }

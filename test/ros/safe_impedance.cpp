@@ -74,8 +74,11 @@ TEST(SafeImpedance, UnsafeJaRefusedWithTheLimitNamedSafeJaAccepted) {
 
   const std::uint64_t k_refused = ctl.last()->cycle;
   ASSERT_TRUE(waitCycle(ctl, k_refused + 500, simBudget(0.5)));
-  for (const auto& s : ctl.snapshot())
-    if (s->cycle >= k_refused) ASSERT_DOUBLE_EQ(s->Ja, 1.0) << "cycle " << s->cycle;
+  for (const auto& s : ctl.snapshot()) {
+    if (s->cycle >= k_refused) {
+      ASSERT_DOUBLE_EQ(s->Ja, 1.0) << "cycle " << s->cycle;
+    }
+  }
 
   // The named limit itself: accepted, and the loop moves to it.
   reply = request(limit, 0.44, 1.0, 0.2);
