@@ -14,6 +14,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/topic_queues.h"
 
 namespace active_yoke {
 
@@ -38,8 +39,10 @@ void MonitorNodelet::onInit() {
   publishState();  // latched "not tripped" so the hardware and the controller have a verdict from the start
 
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  state_sub_ = nh.subscribe("hw/state", 8, &MonitorNodelet::onState, this, hints);
-  command_sub_ = nh.subscribe("hw/command", 8, &MonitorNodelet::onCommand, this, hints);
+  // Every state counts (I2t integrates them, the peak tolerance counts them): a monitor that falls behind
+  // catches up rather than drops. Nothing waits for it in lockstep, and a queue of 8 lost states under load.
+  state_sub_ = nh.subscribe("hw/state", kCycleTopicQueue, &MonitorNodelet::onState, this, hints);
+  command_sub_ = nh.subscribe("hw/command", kCycleTopicQueue, &MonitorNodelet::onCommand, this, hints);
   reset_srv_ = nh.advertiseService("safety/reset", &MonitorNodelet::onReset, this);
 
   start_time_ = ros::Time::now();

@@ -154,8 +154,11 @@ TEST_F(Monitor, StaleStateTrips) {
   ASSERT_TRUE(trip) << "no trip while hw/state was not published for 35 cycles (state_timeout 20)";
   EXPECT_EQ(trip->reason, SafetyState::REASON_STALE_STATE) << trip->detail;
   const double t = trip->header.stamp.toSec();
-  EXPECT_GE(t, 0.8 + 0.02 - 1e-9) << "stale trip before state_timeout";
-  EXPECT_LE(t, 0.8 + 0.02 + 0.01) << "stale trip much later than state_timeout";
+  // The last state published is cycle 799 (t = 0.799 s): stale from then on. The monitor's stale timer runs
+  // every state_timeout / 4 with a phase set by when the node started, so the trip comes within one timer
+  // period (5 ms) after 0.799 + 0.02 s.
+  EXPECT_GE(t, 0.799 + 0.02 - 1e-9) << "stale trip before state_timeout";
+  EXPECT_LE(t, 0.799 + 0.02 + 0.005 + 0.002) << "stale trip later than state_timeout + one timer period";
   const auto hw = byCycle(y("stale").hw.snapshot());
   for (std::uint64_t k = 800; k < 835; ++k) EXPECT_FALSE(hw.count(k)) << "published during the stale window: " << k;
   for (std::uint64_t k = 840; k <= kEnd; ++k) {

@@ -1,4 +1,5 @@
-// Publisher queue sizes of the suite's per-cycle topics.
+// Queue sizes of the suite's per-cycle topics: every publisher's, and the subscriptions that must see every
+// message (the monitor's: its I2t model integrates every state).
 //
 // roscpp drops the oldest message of a TCP subscriber's outgoing queue once it holds `queue` messages that the
 // publisher's poll thread has not yet written to the socket. The per-cycle topics have one TCP subscriber that
