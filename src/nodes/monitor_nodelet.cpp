@@ -29,6 +29,13 @@ void MonitorNodelet::onInit() {
     yoke_ = params::loadYokeConfigParam(pnh);
     monitor_ = std::make_unique<SafetyMonitor>(makeSafetyMonitorConfig(yoke_.safety, yoke_.samplePeriod()));
     startup_grace_ = params::getDouble(pnh, "startup_grace", 2.0, 0.0, 3600.0, "s");
+    const bool lockstep = params::getBool(ros::NodeHandle(), "/active_yoke/lockstep", false);
+    command_slack_ = static_cast<std::uint64_t>(params::getInt(pnh, "command_slack_cycles", lockstep ? 200 : 2, 0,
+                                                               static_cast<int>(kCommandRing) - 2, "cycles"));
+    command_seen_.fill(kNoCycle);
+    state_seen_.fill(kNoCycle);
+    lockstep_ = lockstep;
+    lockstep_stale_wall_ = params::getDouble(pnh, "lockstep_stale_wall", 0.5, 0.0, 3600.0, "s, wall clock");
   } catch (const std::exception& e) {
     params::reportFatal(getName(), e);
     throw;
@@ -60,12 +67,15 @@ void MonitorNodelet::onInit() {
   NODELET_INFO_STREAM(getName() << ": peak " << s.peak_current << " A for " << s.peak_tolerance_time
                                 << " s, continuous " << s.continuous_current << " A, state_timeout "
                                 << s.state_timeout << " s, deadline_miss_cycles " << s.deadline_miss_cycles
-                                << ", startup_grace " << startup_grace_ << " s");
+                                << ", startup_grace " << startup_grace_ << " s, command_slack "
+                                << command_slack_ << " cycles");
 }
 
 void MonitorNodelet::onCommand(const MotorCommand::ConstPtr& command) {
+  if (!have_command_) first_command_cycle_ = command->cycle;
   if (!have_command_ || command->cycle > last_command_cycle_) last_command_cycle_ = command->cycle;
   have_command_ = true;
+  command_seen_[command->cycle % kCommandRing] = command->cycle;
 }
 
 void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
@@ -78,13 +88,24 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   s.torque_measured = state->torque_measured;
   s.motor_current = state->motor_current;
   s.drive_fault = state->drive_state == YokeState::DRIVE_FAULT;
-  // Command for the previous state: missing if none arrived, or the newest one answers an older cycle.
   // Until the first command is seen, allow startup_grace for the controller's connection to come up (nodes
   // and subscriptions connect in any order); after that, a missing command is a miss.
   if (!have_state_) first_state_time_ = state->header.stamp;
   const bool in_grace = !have_command_ && (state->header.stamp - first_state_time_).toSec() < startup_grace_;
-  s.command_received =
-      !have_state_ || in_grace || (have_command_ && last_command_cycle_ >= last_state_cycle_);
+  // The command answering cycle j is judged when the state of cycle j + 1 + command_slack_ arrives: states and
+  // commands come over different connections (from different processes with plain nodes), so a command may be
+  // read after the next state although it was sent first. In lockstep it reached the clock before that state
+  // existed; only a clock timeout makes a real miss there, hence the large lockstep slack.
+  bool on_time = true;
+  if (have_state_ && !in_grace && state->cycle >= command_slack_ + 1) {
+    const std::uint64_t j = state->cycle - 1 - command_slack_;
+    const bool before_first = have_command_ && j < first_command_cycle_;  // the controller was not up yet
+    const bool state_seen = state_seen_[j % kCommandRing] == j;  // no state, nothing to answer (stale instead)
+    on_time = before_first || !state_seen || (have_command_ && command_seen_[j % kCommandRing] == j);
+  }
+  state_seen_[state->cycle % kCommandRing] = state->cycle;
+  last_state_wall_ = std::chrono::steady_clock::now();
+  s.command_received = on_time;
   if (!s.command_received) ++missed_commands_total_;
   have_state_ = true;
   last_state_cycle_ = state->cycle;
@@ -102,6 +123,13 @@ void MonitorNodelet::onStaleTimer(const ros::TimerEvent&) {
     if ((now - start_time_).toSec() < startup_grace_) return;
     grace_over_ = true;
   }
+  // Lockstep: /clock reaches this node over its own connection and may run ahead of hw/state still in flight
+  // (always so with plain nodes under load). A state is only missing once none has come for a while in wall time
+  // too; a stale hardware in lockstep costs the clock a timeout per cycle, so it still trips.
+  if (lockstep_ && monitor_->hasSample() &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_state_wall_).count() <
+          lockstep_stale_wall_)
+    return;
   monitor_->checkStale(now.toSec());
   publishIfChanged();
 }

@@ -2,6 +2,9 @@
 // hw/state and hw/command, a sim-time stale watchdog, latched safety/state, safety/reset, diagnostics.
 #pragma once
 
+#include <array>
+#include <chrono>
+
 #include <cstdint>
 #include <memory>
 
@@ -47,7 +50,16 @@ class MonitorNodelet : public nodelet::Nodelet {
   ros::Time first_state_time_;
   std::uint64_t last_state_cycle_ = 0;
   bool have_command_ = false;
-  std::uint64_t last_command_cycle_ = 0;
+  std::uint64_t last_command_cycle_ = 0, first_command_cycle_ = 0;
+  // Commands seen, by cycle modulo the ring, for the deadline-miss judgement `command_slack_` cycles late.
+  static constexpr std::size_t kCommandRing = 1024;
+  static constexpr std::uint64_t kNoCycle = ~std::uint64_t{0};
+  std::array<std::uint64_t, kCommandRing> command_seen_{};
+  std::uint64_t command_slack_ = 2;  // [cycles]
+  std::array<std::uint64_t, kCommandRing> state_seen_{};
+  bool lockstep_ = false;
+  double lockstep_stale_wall_ = 0.5;  // [s] wall: lockstep staleness also needs this long without a state
+  std::chrono::steady_clock::time_point last_state_wall_;
   std::uint64_t states_ = 0, missed_commands_total_ = 0;
 
   bool published_tripped_ = false;
