@@ -22,6 +22,8 @@
   <arg name="bag" default="/tmp/active_yoke_sim.bag" doc="bag file path for record:=true"/>
   <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
   <arg name="output" default="screen" doc="roslaunch output of the suite nodes: screen | log"/>
+  <arg name="realtime_priority" default="$(eval 0 if lockstep else 50)"
+       doc="SCHED_FIFO priority of each yoke's hardware loop and controller thread in real time (0 = normal scheduling; without the right to it: a warning and normal priority). On a busy 2-core machine normal scheduling delays them by tens of ms, which the monitor trips on"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
   <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else find('active_yoke') + '/config/scenarios/' + scenario)"/>
@@ -62,6 +64,7 @@
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="copilot"/>
@@ -77,6 +80,7 @@
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">

@@ -31,6 +31,8 @@
   <arg name="wait_for_subscriber" default=""
        doc="node name (e.g. /record) that must subscribe hw/state before the real-time mock takes sample 0, so a recording holds the whole session; empty = start at once"/>
   <arg name="manager_threads" default="4" doc="worker threads of the nodelet manager"/>
+  <arg name="realtime_priority" default="0"
+       doc="SCHED_FIFO priority of the hardware loop and controller threads (1-99; 0 = normal scheduling; refused without the right: warning, normal priority)"/>
   <arg name="output" default="screen" doc="roslaunch output of the nodes: screen | log"/>
 
   <group ns="$(arg yoke)">
@@ -52,6 +54,7 @@
         <param name="auto_enable" value="$(arg auto_enable)"/>
         <param name="yoke" value="$(arg yoke)"/>
         <param name="wait_for_subscriber" value="$(arg wait_for_subscriber)"/>
+        <param name="realtime_priority" value="$(arg realtime_priority)"/>
         <rosparam if="$(eval faults_file != '')" command="load" file="$(arg faults_file)" ns="faults"/>
       </node>
     </group>
@@ -80,6 +83,7 @@
       <param if="$(eval Ka != '')" name="Ka" value="$(arg Ka)"/>
       <param name="wait_for_coupling" value="$(arg wait_for_coupling)"/>
       <param name="safe_impedance_check" value="$(arg safe_impedance)"/>
+      <param name="realtime_priority" value="$(arg realtime_priority)"/>
     </node>
 
     <!-- monitor -->

@@ -16,6 +16,7 @@
 
 #include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/realtime_priority.h"
 #include "active_yoke/ros/topic_queues.h"
 
 namespace active_yoke {
@@ -37,7 +38,8 @@ void writeSettings(const ImpedanceSettings& s, ControllerReconfigureConfig& c) {
 
 ControllerNodelet::~ControllerNodelet() {
   // The control thread must be gone before the members it uses.
-  if (control_spinner_) control_spinner_->stop();
+  control_running_.store(false);
+  if (control_thread_.joinable()) control_thread_.join();
   deferral_timer_.stop();
   diagnostics_timer_.stop();
   state_sub_.shutdown();
@@ -61,6 +63,7 @@ void ControllerNodelet::loadConfiguration() {
 
   const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
   wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
+  realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   coupling_timeout_ = params::getDouble(pnh, "coupling_timeout", 1.0, 1e-3, 10.0, "s, wall clock");
 
   // Safe live impedance (robust/safe_impedance.h): the start-up values are checked like every later request, and
@@ -144,8 +147,14 @@ void ControllerNodelet::onInit() {
     deferral_timer_ = control_nh.createWallTimer(ros::WallDuration(kDeferralCheckPeriod),
                                                  &ControllerNodelet::onDeferralTimer, this);
   }
-  control_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &control_queue_);
-  control_spinner_->start();
+  control_running_.store(true);
+  control_thread_ = std::thread([this] {
+    const std::string refused = setRealtimePriority(realtime_priority_);
+    if (!refused.empty())
+      NODELET_WARN("%s: cannot set SCHED_FIFO priority %d: %s (running at normal priority)", getName().c_str(),
+                   realtime_priority_, refused.c_str());
+    while (control_running_.load() && ros::ok()) control_queue_.callAvailable(ros::WallDuration(0.01));
+  });
 
   NODELET_INFO_STREAM(getName() << ": controller '" << controller_name_ << "' at " << yoke_.rate_hz
                                 << " Hz, start-up Ja = " << start.Ja << " kg.m^2, Da = " << start.Da

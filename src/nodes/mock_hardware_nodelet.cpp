@@ -14,6 +14,7 @@
 #include <sensor_msgs/JointState.h>
 
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/realtime_priority.h"
 #include "active_yoke/ros/topic_queues.h"
 
 namespace active_yoke {
@@ -63,7 +64,9 @@ void MockHardwareNodelet::setup() {
   lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 1.5, 1e-3, 60.0, "s");
   const bool auto_enable = params::getBool(pnh, "auto_enable", true);
   const bool publish_joint_states = params::getBool(pnh, "publish_joint_states", true);
-  joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 1, 1, 1000, "cycles");
+  // 10: 100 Hz is plenty for robot_state_publisher and RViz, and 1 kHz per yoke cost the recorder and
+  // robot_state_publisher a fifth of a 2-core machine in the real-time simulation (hw/state has every cycle).
+  joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 10, 1, 1000, "cycles");
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   // Realtime mode: node (e.g. /record) that must subscribe hw/state before sample 0 ("" = start at once).
   wait_for_subscriber_ = params::getString(pnh, "wait_for_subscriber", "");
@@ -229,13 +232,10 @@ void MockHardwareNodelet::publishCurrent(const ros::Time& stamp) {
 }
 
 void MockHardwareNodelet::realtimeLoop() {
-  if (realtime_priority_ > 0) {
-    sched_param sp{};
-    sp.sched_priority = realtime_priority_;
-    const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    if (err) NODELET_WARN("cannot set SCHED_FIFO priority %d: %s (running at normal priority)", realtime_priority_,
-                          std::strerror(err));
-  }
+  const std::string refused = setRealtimePriority(realtime_priority_);
+  if (!refused.empty())
+    NODELET_WARN("cannot set SCHED_FIFO priority %d: %s (running at normal priority)", realtime_priority_,
+                 refused.c_str());
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(period_ * 1e9)));
   if (!wait_for_subscriber_.empty()) {

@@ -115,8 +115,11 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   publishIfChanged();
 }
 
-void MonitorNodelet::onStaleTimer(const ros::TimerEvent&) {
-  const ros::Time now = ros::Time::now();
+void MonitorNodelet::onStaleTimer(const ros::TimerEvent& event) {
+  // Judged at the time the check was due, not when this thread got to it: the states published before then are
+  // already ahead of it in this queue, so a monitor thread delayed by the scheduler does not see its own delay
+  // as a stale hardware (a real-time session on a busy machine tripped on 89 ms "without a state").
+  const ros::Time now = event.current_expected.isZero() ? ros::Time::now() : event.current_expected;
   // A hardware never seen is only judged after the start-up grace (nodes start in any order); checkStale()
   // starts its clock at its first call.
   if (!monitor_->hasSample() && !grace_over_) {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -74,7 +75,9 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // Control-thread state (only ever touched from the control queue's single thread).
   ros::CallbackQueue control_queue_;
-  std::unique_ptr<ros::AsyncSpinner> control_spinner_;
+  std::thread control_thread_;  // serves control_queue_ (SCHED_FIFO with ~realtime_priority)
+  std::atomic<bool> control_running_{false};
+  int realtime_priority_ = 0;
   ros::Subscriber state_sub_, coupling_sub_, safety_sub_;
   ros::Publisher command_pub_, state_pub_;
   ros::WallTimer deferral_timer_;

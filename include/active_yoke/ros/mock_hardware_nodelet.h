@@ -66,7 +66,7 @@ class MockHardwareNodelet : public nodelet::Nodelet {
   double lockstep_timeout_ = 1.5;  // [s] wall
   int command_delay_ = 1;          // drive pipeline [samples]
   double period_ = 1e-3;           // [s]
-  int joint_state_divider_ = 1;
+  int joint_state_divider_ = 10;
   int realtime_priority_ = 0;
 
   // Cycle state (cycle owner only).
