@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include "active_yoke/core/config.h"
+#include "bench_configs.h"
 #include "active_yoke/core/control_law.h"
 #include "active_yoke/core/robust/ja_limit.h"
 #include "active_yoke/core/robust/margin.h"
@@ -17,16 +18,8 @@ namespace ay = active_yoke;
 
 namespace {
 
-const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
-
-const ay::YokeConfig& yoke() {
-  static const ay::YokeConfig y = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
-  return y;
-}
-
-ay::ControllerConfig controller(const std::string& name) {
-  return ay::loadControllerConfig(kRoot + "/config/controllers/" + name + ".yaml");
-}
+using ay::bench::controller;
+using ay::bench::yoke;
 
 // The same spec `yoke_analysis` builds from the config (delay 1 sample, config rate and plant).
 ay::YokeLoopSpec loopSpec(const std::string& name, double Ja0) {

@@ -6,22 +6,15 @@
 #include <benchmark/benchmark.h>
 
 #include "active_yoke/core/config.h"
+#include "bench_configs.h"
 #include "active_yoke/core/robust/safe_impedance.h"
 
 namespace ay = active_yoke;
 
 namespace {
 
-const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
-
-const ay::YokeConfig& yoke() {
-  static const ay::YokeConfig y = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
-  return y;
-}
-
-ay::ControllerConfig controller(const std::string& name) {
-  return ay::loadControllerConfig(kRoot + "/config/controllers/" + name + ".yaml");
-}
+using ay::bench::controller;
+using ay::bench::yoke;
 
 // A fresh check per iteration: every answer is a cache miss (Ja = 0.1, Da 0.44, Ka 1).
 void BM_SafeImpedanceUncached(benchmark::State& state, const std::string& name) {

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "active_yoke/ControllerReconfigureConfig.h"
+#include "reconfigure_request.h"
 #include "active_yoke/ControllerState.h"
 #include "active_yoke/YokeState.h"
 
@@ -39,14 +40,6 @@ double identifyJa(const std::map<std::uint64_t, Ctl>& c, std::uint64_t k0, std::
   return num / den;
 }
 
-ControllerReconfigureConfig request(double Ja, double Da, double Ka, double smoothing) {
-  ControllerReconfigureConfig c = ControllerReconfigureConfig::__getDefault__();
-  c.Ja = Ja;
-  c.Da = Da;
-  c.Ka = Ka;
-  c.smoothing_time = smoothing;
-  return c;
-}
 }  // namespace
 
 TEST(Reconfigure, LiveJaChangeAndRefusals) {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "active_yoke/ControllerReconfigureConfig.h"
+#include "reconfigure_request.h"
 #include "active_yoke/ControllerState.h"
 
 using namespace active_yoke;
@@ -21,14 +22,6 @@ namespace {
 
 const char kLimitText[] = "smallest safe Ja = ";
 
-ControllerReconfigureConfig request(double Ja, double Da, double Ka, double smoothing) {
-  ControllerReconfigureConfig c = ControllerReconfigureConfig::__getDefault__();
-  c.Ja = Ja;
-  c.Da = Da;
-  c.Ka = Ka;
-  c.smoothing_time = smoothing;
-  return c;
-}
 
 // The named limit of the newest refusal logged after `since` messages, or a negative value when none.
 double namedLimit(const Recorder<rosgraph_msgs::Log>& log, std::size_t since, std::string* text = nullptr) {
