@@ -14,7 +14,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp std_msgs std_srvs sensor_msgs rosgraph_msgs geometry_msgs diagnostic_msgs diagnostic_updater
-  dynamic_reconfigure nodelet tf2_ros rosbag_storage topic_tools message_generation)
+  dynamic_reconfigure nodelet tf2_ros rosbag_storage topic_tools roslib message_generation)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -36,13 +36,15 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg cfg/Coupling.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES active_yoke_core active_yoke_robust
-  CATKIN_DEPENDS roscpp std_msgs std_srvs sensor_msgs rosgraph_msgs geometry_msgs diagnostic_msgs
+  LIBRARIES active_yoke_util active_yoke_lti active_yoke_model active_yoke_control active_yoke_safety
+            active_yoke_coupling active_yoke_hardware active_yoke_sim active_yoke_config active_yoke_scenario active_yoke_robust
+            active_yoke_nodelets
+  CATKIN_DEPENDS roscpp roslib std_msgs std_srvs sensor_msgs rosgraph_msgs geometry_msgs diagnostic_msgs
                  diagnostic_updater dynamic_reconfigure nodelet tf2_ros message_runtime
-  DEPENDS EIGEN3)
+  DEPENDS EIGEN3 YAML_CPP NLOPT)
 
 # Each part of the build lives in its own file; the core ones never see a ROS include directory.
-include(cmake/core.cmake)       # active_yoke_core, active_yoke_robust: ROS-free C++17 + Eigen
+include(cmake/core.cmake)       # the ROS-free core, one library per folder (see the file's header)
 include(cmake/tools.cmake)      # yoke_sim, yoke_analysis command-line tools (no ROS master)
 include(cmake/nodes.cmake)      # nodes and nodelets (roscpp)
 include(cmake/tests.cmake)      # gtest unit tests, rostests, launch-file checks

@@ -1,6 +1,6 @@
 <library path="lib/libactive_yoke_nodelets">
-  <class name="active_yoke/MockHardware" type="active_yoke::MockHardwareNodelet" base_class_type="nodelet::Nodelet">
-    <description>Simulated yoke (core plant simulator) behind the hardware topics, services and tf; real-time or lockstep clock.</description>
+  <class name="active_yoke/Hardware" type="active_yoke::HardwareNodelet" base_class_type="nodelet::Nodelet">
+    <description>One yoke's hardware over a backend (~backend: sim, the simulated plant; can, the CAN drive): drive state, command guard, yoke-rate estimate, hw/state; real-time or lockstep clock.</description>
   </class>
   <class name="active_yoke/Controller" type="active_yoke::ControllerNodelet" base_class_type="nodelet::Nodelet">
     <description>Inner position loop and outer admittance loop of one yoke, live-tunable impedance.</description>

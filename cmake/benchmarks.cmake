@@ -1,11 +1,10 @@
-# Google Benchmark programs: built with the package, run by hand (see docs/performance.md).
+# Google Benchmark programs: built with the package, run by hand or by scripts/run_benchmarks.sh
+# (see docs/performance.md).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  file(GLOB ACTIVE_YOKE_BENCHMARKS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/benchmark/bench_*.cpp)
-  foreach(bench_src ${ACTIVE_YOKE_BENCHMARKS})
-    get_filename_component(bench_name ${bench_src} NAME_WE)
-    add_executable(${bench_name} ${bench_src})
-    target_link_libraries(${bench_name} active_yoke_robust active_yoke_core benchmark::benchmark)
+  foreach(bench_name bench_analysis bench_safe_impedance)
+    add_executable(${bench_name} ${PROJECT_SOURCE_DIR}/test/benchmark/${bench_name}.cpp)
+    target_link_libraries(${bench_name} active_yoke_robust active_yoke_scenario benchmark::benchmark)
     target_compile_definitions(${bench_name} PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()

@@ -1,23 +1,90 @@
-# ROS-free core: plain C++17 + Eigen (+ yaml-cpp for the configuration loader, NLopt for synthesis).
-# Sources are globbed so that each idea can live in its own file without touching this list.
-file(GLOB ACTIVE_YOKE_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
-add_library(active_yoke_core ${ACTIVE_YOKE_CORE_SOURCES})
-target_include_directories(active_yoke_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> ${YAML_CPP_INCLUDE_DIR})
-target_link_libraries(active_yoke_core PUBLIC Eigen3::Eigen ${YAML_CPP_LIBRARIES})
+# The ROS-free core: one library per folder of include/active_yoke/core and src/core, each from an explicit
+# source list and linking only the folders below it (docs/architecture.md draws them). cmake/layers.cmake fails
+# the configuration when a file includes a folder its own may not use.
+#
+#   util      bounds and their messages                       (nothing)
+#   lti       state space, discrete LTI runtime, discretization  util
+#   model     yoke plant eq. (1), pilot model and envelope    lti
+#   control   admittance, PD / state-space servo, control law lti util         (real time)
+#   safety    monitor, current, oscillation, command guard    util             (real time)
+#   coupling  coupling laws                                   util             (real time)
+#   hardware  backend interface, drive supervisor, rate estimate  safety        (real time)
+#   sim       plant simulation, simulated drive backend       model control safety hardware
+#   config    YAML schemas (yoke, controller) + factories     model control safety  + yaml-cpp
+#   scenario  the scenario schema (config/scenario_config)    config sim
+#   robust    mu, margins, H-inf, synthesis, safe impedance   config + NLopt
+# The real-time libraries (lti, control, safety, coupling, hardware) link neither yaml-cpp, NLopt nor the simulator.
 
-file(GLOB ACTIVE_YOKE_ROBUST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/robust/*.cpp)
-if(ACTIVE_YOKE_ROBUST_SOURCES)
-  add_library(active_yoke_robust ${ACTIVE_YOKE_ROBUST_SOURCES})
-else()
-  add_library(active_yoke_robust INTERFACE)
-endif()
-if(ACTIVE_YOKE_ROBUST_SOURCES)
-  target_include_directories(active_yoke_robust PUBLIC ${NLOPT_INCLUDE_DIRS})
-  target_link_libraries(active_yoke_robust PUBLIC active_yoke_core ${NLOPT_LIBRARIES})
-endif()
+set(AY_CORE_SRC ${PROJECT_SOURCE_DIR}/src/core)
+set(AY_CORE_INCLUDE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 
-install(TARGETS active_yoke_core active_yoke_robust
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+function(ay_core_library name)
+  cmake_parse_arguments(L "" "" "SOURCES;LINK" ${ARGN})
+  add_library(${name} ${L_SOURCES})
+  target_include_directories(${name} PUBLIC ${AY_CORE_INCLUDE})
+  target_link_libraries(${name} PUBLIC ${L_LINK})
+  install(TARGETS ${name}
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+endfunction()
+
+ay_core_library(active_yoke_util SOURCES ${AY_CORE_SRC}/util/bound.cpp)
+
+ay_core_library(active_yoke_lti
+  SOURCES ${AY_CORE_SRC}/lti/state_space.cpp ${AY_CORE_SRC}/lti/discrete_lti.cpp ${AY_CORE_SRC}/lti/discretization.cpp
+  LINK active_yoke_util Eigen3::Eigen)
+
+ay_core_library(active_yoke_model
+  SOURCES ${AY_CORE_SRC}/model/yoke_plant.cpp ${AY_CORE_SRC}/model/pilot_model.cpp
+  LINK active_yoke_lti)
+
+ay_core_library(active_yoke_control
+  SOURCES ${AY_CORE_SRC}/control/admittance_model.cpp ${AY_CORE_SRC}/control/admittance_limits.cpp
+          ${AY_CORE_SRC}/control/position_controller.cpp ${AY_CORE_SRC}/control/pd_controller.cpp
+          ${AY_CORE_SRC}/control/state_space_controller.cpp ${AY_CORE_SRC}/control/control_law.cpp
+          ${AY_CORE_SRC}/control/impedance_request.cpp
+  LINK active_yoke_lti active_yoke_util)
+
+ay_core_library(active_yoke_safety
+  SOURCES ${AY_CORE_SRC}/safety/safety_monitor.cpp ${AY_CORE_SRC}/safety/safety_limits.cpp
+          ${AY_CORE_SRC}/safety/current_monitor.cpp ${AY_CORE_SRC}/safety/oscillation_detector.cpp
+          ${AY_CORE_SRC}/safety/command_guard.cpp
+  LINK active_yoke_util)
+
+ay_core_library(active_yoke_coupling
+  SOURCES ${AY_CORE_SRC}/coupling/coupling_law.cpp
+  LINK active_yoke_util)
+
+ay_core_library(active_yoke_hardware
+  SOURCES ${AY_CORE_SRC}/hardware/drive_supervisor.cpp ${AY_CORE_SRC}/hardware/rate_estimator.cpp
+  LINK active_yoke_safety)
+
+ay_core_library(active_yoke_sim
+  SOURCES ${AY_CORE_SRC}/sim/yoke_plant_sim.cpp ${AY_CORE_SRC}/sim/sensor_model.cpp ${AY_CORE_SRC}/sim/simulator.cpp
+          ${AY_CORE_SRC}/sim/monitored_simulation.cpp ${AY_CORE_SRC}/sim/command_pipeline.cpp
+          ${AY_CORE_SRC}/sim/fault_injection.cpp ${AY_CORE_SRC}/sim/simulated_drive.cpp
+  LINK active_yoke_model active_yoke_control active_yoke_safety active_yoke_hardware)
+
+ay_core_library(active_yoke_config
+  SOURCES ${AY_CORE_SRC}/config/config_reader.cpp ${AY_CORE_SRC}/config/yoke_config.cpp
+          ${AY_CORE_SRC}/config/controller_config.cpp ${AY_CORE_SRC}/config/factories.cpp
+          ${AY_CORE_SRC}/config/package_root.cpp
+  LINK active_yoke_model active_yoke_control active_yoke_safety ${YAML_CPP_LIBRARIES})
+target_include_directories(active_yoke_config PRIVATE ${YAML_CPP_INCLUDE_DIR})
+
+ay_core_library(active_yoke_scenario
+  SOURCES ${AY_CORE_SRC}/config/scenario_config.cpp
+  LINK active_yoke_config active_yoke_sim)
+target_include_directories(active_yoke_scenario PRIVATE ${YAML_CPP_INCLUDE_DIR})
+
+ay_core_library(active_yoke_robust
+  SOURCES ${AY_CORE_SRC}/robust/admittance_response.cpp ${AY_CORE_SRC}/robust/box_margin.cpp
+          ${AY_CORE_SRC}/robust/controller_model.cpp ${AY_CORE_SRC}/robust/hinf_norm.cpp
+          ${AY_CORE_SRC}/robust/ja_limit.cpp ${AY_CORE_SRC}/robust/margin.cpp ${AY_CORE_SRC}/robust/peak_gain.cpp ${AY_CORE_SRC}/robust/real_mu.cpp
+          ${AY_CORE_SRC}/robust/safe_impedance.cpp ${AY_CORE_SRC}/robust/synth_hinfstruct.cpp
+          ${AY_CORE_SRC}/robust/synth_io.cpp ${AY_CORE_SRC}/robust/synth_plant.cpp ${AY_CORE_SRC}/robust/yoke_loop.cpp
+  LINK active_yoke_config active_yoke_model active_yoke_control ${NLOPT_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_include_directories(active_yoke_robust PUBLIC ${NLOPT_INCLUDE_DIRS} PRIVATE ${YAML_CPP_INCLUDE_DIR})
+
+include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)

@@ -6,7 +6,7 @@ find_package(rostest REQUIRED)
 find_package(roslaunch REQUIRED)
 
 # Everything a suite launch starts: nodelet library (also loaded by the plain nodes), node executables.
-set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets mock_hardware controller monitor coupling lockstep_clock
+set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets hardware controller monitor coupling lockstep_clock
     lockstep_recorder)
 
 # gtest rostest: test/ros/<name>.test starts the stack and the C++ test node rostest_<name> (test/ros/<name>.cpp).
@@ -22,7 +22,7 @@ function(active_yoke_add_rostest_gtest name)
   endif()
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include ${CATKIN_DEVEL_PREFIX}/include
                              ${catkin_INCLUDE_DIRS})
-  target_link_libraries(${target} active_yoke_core ${catkin_LIBRARIES})  # core: config loaders for expectations
+  target_link_libraries(${target} active_yoke_scenario ${catkin_LIBRARIES})  # config loaders for expectations
   target_compile_definitions(${target} PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${target} ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 endfunction()

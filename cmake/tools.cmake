@@ -1,12 +1,11 @@
-# Command-line tools on the core library; they need no ROS master.
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/tools/yoke_sim.cpp)
-  add_executable(yoke_sim src/tools/yoke_sim.cpp)
-  target_link_libraries(yoke_sim active_yoke_core CLI11::CLI11)
-  install(TARGETS yoke_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
-file(GLOB YOKE_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/yoke_analysis*.cpp)
-if(YOKE_ANALYSIS_SOURCES)
-  add_executable(yoke_analysis ${YOKE_ANALYSIS_SOURCES})
-  target_link_libraries(yoke_analysis active_yoke_robust active_yoke_core CLI11::CLI11 nlohmann_json::nlohmann_json)
-  install(TARGETS yoke_analysis RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+# Command-line tools on the core libraries; they need no ROS master.
+add_executable(yoke_sim src/tools/yoke_sim.cpp)
+target_link_libraries(yoke_sim active_yoke_scenario CLI11::CLI11)
+install(TARGETS yoke_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+add_executable(yoke_analysis
+  src/tools/yoke_analysis_main.cpp src/tools/yoke_analysis_setup.cpp src/tools/yoke_analysis_freqresp.cpp
+  src/tools/yoke_analysis_margin.cpp src/tools/yoke_analysis_ja_limit.cpp src/tools/yoke_analysis_synth.cpp
+  src/tools/yoke_analysis_controller.cpp)
+target_link_libraries(yoke_analysis active_yoke_robust active_yoke_scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS yoke_analysis RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -14,10 +14,13 @@
   <arg name="bag" default="/tmp/active_yoke_bench.bag" doc="bag file path for record:=true"/>
   <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
   <arg name="auto_enable" default="false" doc="the drives start enabled; on the real bench enable explicitly with hw/enable"/>
+  <arg name="realtime_priority" default="50"
+       doc="SCHED_FIFO priority of each yoke's hardware loop and controller thread (0 = normal scheduling; without the right to it: a warning and normal priority)"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
   <param name="/use_sim_time" value="false"/>
   <param name="/active_yoke/lockstep" value="false"/>
+  <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
 
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="pilot"/>
@@ -29,6 +32,7 @@
     <arg name="Ka" value="$(arg Ka)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="copilot"/>
@@ -40,10 +44,10 @@
     <arg name="Ka" value="$(arg Ka)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="screen">
-    <param name="config_file" value="$(arg config_file)"/>
     <param name="mode" value="$(arg coupling)"/>
   </node>
 

@@ -11,7 +11,9 @@
   <arg name="extra_topics" default="" doc="additional topics to record, space separated"/>
 
   <arg name="_yoke_topics" value="/pilot/hw/state /pilot/hw/command /pilot/controller/state /pilot/coupling/torque /pilot/safety/state
-                                 /copilot/hw/state /copilot/hw/command /copilot/controller/state /copilot/coupling/torque /copilot/safety/state"/>
+                                 /pilot/hw/configuration /pilot/controller/configuration
+                                 /copilot/hw/state /copilot/hw/command /copilot/controller/state /copilot/coupling/torque /copilot/safety/state
+                                 /copilot/hw/configuration /copilot/controller/configuration"/>
   <arg name="_common_topics" value="/coupling/state /joint_states /tf /tf_static /diagnostics /rosout"/>
 
   <node unless="$(arg lockstep)" pkg="rosbag" type="record" name="record" output="screen"

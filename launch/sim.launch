@@ -22,6 +22,7 @@
   <arg name="bag" default="/tmp/active_yoke_sim.bag" doc="bag file path for record:=true"/>
   <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
   <arg name="output" default="screen" doc="roslaunch output of the suite nodes: screen | log"/>
+  <arg name="rviz" default="false" doc="true: start RViz with config/yokes.rviz (both yokes, their frames, the measured torques)"/>
   <arg name="realtime_priority" default="$(eval 0 if lockstep else 50)"
        doc="SCHED_FIFO priority of each yoke's hardware loop and controller thread in real time (0 = normal scheduling; without the right to it: a warning and normal priority). On a busy 2-core machine normal scheduling delays them by tens of ms, which the monitor trips on"/>
 
@@ -32,9 +33,10 @@
 
   <param name="/use_sim_time" value="$(arg lockstep)"/>
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
+  <!-- For the nodes of both yokes (clock, coupling); each yoke also has its own /YOKE/yoke_config (yoke.launch). -->
+  <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
 
   <node if="$(arg lockstep)" pkg="active_yoke" type="lockstep_clock" name="lockstep_clock" required="true" output="$(arg output)">
-    <param name="config_file" value="$(arg config_file)"/>
     <rosparam param="yokes">[pilot, copilot]</rosparam>
     <param name="gate_coupling" value="$(arg gate_coupling)"/>
     <param name="duration" value="$(arg duration)"/>
@@ -84,7 +86,6 @@
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">
-    <param name="config_file" value="$(arg config_file)"/>
     <param name="mode" value="$(arg coupling)"/>
   </node>
 
@@ -92,6 +93,8 @@
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
     <param name="publish_frequency" value="50.0"/>
   </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find active_yoke)/config/yokes.rviz"/>
 
   <include if="$(arg record)" file="$(find active_yoke)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>

@@ -29,7 +29,7 @@ REASONS = {0: "none", 1: "peak current", 2: "I2t", 3: "torque overload", 4: "pos
 
 
 def read_bag(path):
-    data = {y: {"hw": [], "ctrl": [], "safety": [], "cpl": []} for y in YOKES}
+    data = {y: {"hw": [], "ctrl": [], "safety": [], "cpl": [], "config": {}} for y in YOKES}
     coupling = []
     topics = {}
     for y in YOKES:
@@ -37,10 +37,15 @@ def read_bag(path):
         topics[f"/{y}/controller/state"] = (y, "ctrl")
         topics[f"/{y}/safety/state"] = (y, "safety")
         topics[f"/{y}/coupling/torque"] = (y, "cpl")
+        # The configuration each yoke ran with (latched std_msgs/String YAML documents, once per node).
+        topics[f"/{y}/hw/configuration"] = (y, "config")
+        topics[f"/{y}/controller/configuration"] = (y, "config")
     with rosbag.Bag(str(path)) as bag:
         for topic, msg, _ in bag.read_messages(topics=list(topics) + ["/coupling/state"]):
             if topic == "/coupling/state":
                 coupling.append(msg)
+            elif topics[topic][1] == "config":
+                data[topics[topic][0]]["config"][topic.split("/")[2]] = msg.data
             else:
                 yoke, kind = topics[topic]
                 data[yoke][kind].append(msg)
@@ -75,7 +80,8 @@ def main():
     ap.add_argument("bag")
     ap.add_argument("-o", "--out", default=None, help="output directory (default: BAG without .bag + _report)")
     here = pathlib.Path(__file__).resolve().parent.parent
-    ap.add_argument("--config", default=str(here / "config" / "yoke.yaml"), help="yoke config for the limits")
+    ap.add_argument("--config", default=str(here / "config" / "yoke.yaml"),
+                    help="yoke config for the limits when the bag has no recorded /<yoke>/hw/configuration")
     args = ap.parse_args()
 
     out = pathlib.Path(args.out or os.path.splitext(args.bag)[0] + "_report")
@@ -85,7 +91,9 @@ def main():
     if not present:
         print(f"session_report: no /<yoke>/hw/state messages in {args.bag}", file=sys.stderr)
         return 1
-    lim = limits_from_config(args.config)
+    # The limits the session ran with (recorded), else --config.
+    recorded = data[present[0]]["config"].get("hw")
+    lim = ((yaml.safe_load(recorded) or {}).get("safety", {}) or {}) if recorded else limits_from_config(args.config)
     t0 = min(stamp(data[y]["hw"][0]) for y in present)
 
     # Figure 1: positions.
@@ -201,6 +209,10 @@ def main():
         alerts = sorted({m.alert for m in coupling if m.alert})
         for a in alerts[:10]:
             lines.append(f"  alert: {a}")
+    for y in present:
+        for node, doc in sorted(data[y]["config"].items()):
+            lines.append(f"\n[{y} {node} configuration in force]")
+            lines.extend("  " + line for line in doc.splitlines())
     text = "\n".join(lines) + "\n"
     (out / "summary.txt").write_text(text)
     print(text, end="")

@@ -19,19 +19,19 @@ ay_packages() {
         python3-dynamic-reconfigure libnodeletlib-dev libnodeletlib-tools libnodelet-dev python3-nodelet \
         libdiagnostic-updater-dev python3-rostest librostest-dev rosbash python3-rosbag librosbag-dev \
         librosbag-storage-dev libtopic-tools-dev \
-        ros-robot-state-publisher libstd-srvs-dev python3-std-srvs libsensor-msgs-dev python3-sensor-msgs \
+        ros-robot-state-publisher rviz libstd-srvs-dev python3-std-srvs libsensor-msgs-dev python3-sensor-msgs \
         libdiagnostic-msgs-dev python3-diagnostic-msgs python3-tf2-ros python3-rospy python3-roslaunch \
         python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-catkin-pkg \
         libeigen3-dev libgtest-dev libgmock-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
-        libbenchmark-dev python3-matplotlib python3-numpy python3-yaml cmake g++ make
+        libbenchmark-dev python3-matplotlib python3-numpy python3-yaml python3-can cmake g++ make
       ;;
     ubuntu:focal)
       echo ros-noetic-ros-base ros-noetic-dynamic-reconfigure ros-noetic-nodelet ros-noetic-diagnostic-updater \
-        ros-noetic-tf2-ros ros-noetic-robot-state-publisher ros-noetic-rostest ros-noetic-rosbag \
+        ros-noetic-tf2-ros ros-noetic-robot-state-publisher ros-noetic-rviz ros-noetic-rostest ros-noetic-rosbag \
         ros-noetic-rosbag-storage ros-noetic-topic-tools \
         ros-noetic-std-srvs ros-noetic-sensor-msgs ros-noetic-diagnostic-msgs \
         libeigen3-dev libgtest-dev libgmock-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
-        libbenchmark-dev python3-matplotlib python3-numpy python3-yaml cmake g++ make
+        libbenchmark-dev python3-matplotlib python3-numpy python3-yaml python3-can cmake g++ make
       ;;
     *) ay_die "unsupported platform $(ay_os): use Debian 12 or Ubuntu 20.04 + ROS Noetic (see README)";;
   esac

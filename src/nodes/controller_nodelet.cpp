@@ -1,4 +1,4 @@
-// Controller nodelet: see include/active_yoke/ros/controller_nodelet.h and notes/ros_design.md.
+// Controller nodelet: see include/active_yoke/ros/controller_nodelet.h and docs/architecture.md.
 //
 // Threads: hw/state, coupling/torque and safety/state are served by one dedicated thread on control_queue_,
 // so all loop state is single-threaded. Reconfigure, diagnostics and timers other than the deferral one run
@@ -13,8 +13,10 @@
 #include <stdexcept>
 
 #include <pluginlib/class_list_macros.hpp>
+#include <std_msgs/String.h>
 
 #include "active_yoke/core/robust/safe_impedance.h"
+#include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/realtime_priority.h"
 #include "active_yoke/ros/topic_queues.h"
@@ -22,7 +24,7 @@
 namespace active_yoke {
 
 namespace {
-constexpr std::uint64_t kRealtimeCouplingMaxAge = 3;  // cycles, ros_design.md
+constexpr std::uint64_t kRealtimeCouplingMaxAge = 3;  // cycles
 constexpr double kDeferralCheckPeriod = 0.005;        // wall [s]
 
 ImpedanceSettings settingsFrom(const ControllerReconfigureConfig& c) {
@@ -56,8 +58,9 @@ void ControllerNodelet::loadConfiguration() {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   // ~config_file through the core loader; the launch overrides ~Ja ~Da ~Ka are applied and checked against
   // admittance_limits there (a bad start-up value is fatal).
-  yoke_ = params::loadYokeConfigParam(pnh);
-  const ControllerConfig controller = params::loadControllerConfigParam(pnh);  // ~controller_file
+  params::ConfigSource yoke_source, controller_source;
+  yoke_ = params::loadYokeConfigParam(pnh, &yoke_source);
+  const ControllerConfig controller = params::loadControllerConfigParam(pnh, &controller_source);
   controller_name_ = controller.name;
   const AdmittanceParams start = yoke_.admittance;
 
@@ -88,6 +91,12 @@ void ControllerNodelet::loadConfiguration() {
     throw std::runtime_error(std::string("controller '") + controller.name + "': " + e.what());
   }
   requested_ = ImpedanceSettings{start, smoothing};
+  std::ostringstream doc;
+  doc << "# start-up impedance (after the launch overrides): Ja = " << start.Ja << " kg.m^2, Da = " << start.Da
+      << " N.m.s/rad, Ka = " << start.Ka << " N.m/rad, smoothing_time = " << smoothing << " s\n"
+      << "# position controller: " << controller_source.where << "\n"
+      << controller_source.yaml_text << "\n";
+  configuration_text_ = doc.str();
 }
 
 void ControllerNodelet::onInit() {
@@ -113,6 +122,12 @@ void ControllerNodelet::onInit() {
   state_msg_.Ka = start.Ka;
 
   command_pub_ = nh.advertise<MotorCommand>("hw/command", kCycleTopicQueue);
+  configuration_pub_ = nh.advertise<std_msgs::String>("controller/configuration", 1, /*latch=*/true);
+  {
+    std_msgs::String text;
+    text.data = configuration_text_;
+    configuration_pub_.publish(text);
+  }
   state_pub_ = nh.advertise<ControllerState>("controller/state", kCycleTopicQueue);
 
   // Reconfigure server in the private namespace (/<yoke>/controller), seeded with the values in force so rqt

@@ -1,8 +1,8 @@
-// Coupling nodelet: see include/active_yoke/ros/coupling_nodelet.h and notes/ros_design.md.
+// Coupling nodelet: see include/active_yoke/ros/coupling_nodelet.h and docs/architecture.md.
 //
 // Threads: both hw/state subscriptions and the watchdog run on loop_queue_ with one thread, so the law and the
 // pairing state are single-threaded. Reconfigure, /coupling/set_priority and diagnostics run on the nodelet's
-// queue and reach the loop only through RealtimeBox (requests) and atomics (diagnostics).
+// queue and reach the loop only through TripleBuffer (requests) and atomics (diagnostics).
 // Messages: coupling torques are fresh boost::shared_ptr (zero copy into controller nodelets of the same
 // process); /coupling/state is a pre-built member published by const reference.
 #include "active_yoke/ros/coupling_nodelet.h"
@@ -14,6 +14,7 @@
 
 #include <pluginlib/class_list_macros.hpp>
 
+#include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/topic_queues.h"
 
@@ -309,12 +310,14 @@ void CouplingNodelet::onReconfigure(CouplingConfig& config, uint32_t /*level*/) 
   // `config` is already clamped to the .cfg bounds, which are wider than anything accepted here.
   Request next = requested_;
   bool refused = false;
+  std::string why_refused;
   if (auto mode = couplingModeFromInt(config.mode)) {
     next.mode = *mode;
   } else {
     refused = true;
-    NODELET_ERROR("%s: mode = %d refused (allowed 0..3), keeping %s", getName().c_str(), config.mode,
-                  couplingModeName(requested_.mode));
+    why_refused = "mode = " + std::to_string(config.mode) + " refused (allowed 0..3), keeping " +
+                  couplingModeName(requested_.mode);
+    NODELET_ERROR("%s: %s", getName().c_str(), why_refused.c_str());
   }
   CouplingGains g = requested_.gains;
   g.Kc = config.Kc;
@@ -324,11 +327,15 @@ void CouplingNodelet::onReconfigure(CouplingConfig& config, uint32_t /*level*/) 
   g.dual_input_threshold = config.dual_input_threshold;
   if (auto why = checkCouplingGains(g)) {
     refused = true;
+    why_refused += (why_refused.empty() ? "" : "; ") + std::string("coupling gains refused, old values kept: ") + *why;
     NODELET_ERROR_STREAM(getName() << ": coupling gains refused, old values kept: " << *why);
   } else {
     next.gains = g;
   }
-  (void)refused;
+  if (refused) {
+    rejected_requests_.fetch_add(1, std::memory_order_relaxed);
+    last_refusal_ = why_refused;  // under reconfigure_mutex_, held by the server around this callback
+  }
   requested_ = next;
   config.mode = static_cast<int>(requested_.mode);
   gainsToConfig(requested_.gains, config);  // the server publishes what is really in force
@@ -374,6 +381,7 @@ void CouplingNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
     status.add("requested mode", couplingModeName(requested_.mode));
     status.add("Kc [N.m/rad]", requested_.gains.Kc);
     status.add("Dc [N.m.s/rad]", requested_.gains.Dc);
+    status.add("last refused request", last_refusal_);
   }
   status.add("mode in force", couplingModeName(mode));
   status.add("priority", priorityName(static_cast<Priority>(priority_in_force_.load())));
@@ -383,6 +391,7 @@ void CouplingNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("link losses", link_losses_.load());
   status.add("dual-input events", dual_events_.load());
   status.add("lockstep pair timeouts", lockstep_timeouts_.load());
+  status.add("refused reconfigure requests", rejected_requests_.load());
   status.add("clock", lockstep_ ? "lockstep" : "realtime");
 }
 

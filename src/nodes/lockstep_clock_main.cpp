@@ -29,6 +29,7 @@
 
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/MotorCommand.h"
+#include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/topic_queues.h"
 #include "active_yoke/ros/wait_for_subscriber.h"

@@ -1,4 +1,4 @@
-// Monitor nodelet: see include/active_yoke/ros/monitor_nodelet.h and notes/ros_design.md (safety chain).
+// Monitor nodelet: see include/active_yoke/ros/monitor_nodelet.h and docs/safety.md (the safety chain).
 //
 // Deadline bookkeeping: state k+1 tells whether command k arrived in time (a state whose command has not
 // arrived when the next state arrives is a miss), so sample k+1 carries command_received for cycle k.
@@ -13,6 +13,7 @@
 
 #include <pluginlib/class_list_macros.hpp>
 
+#include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/topic_queues.h"
 

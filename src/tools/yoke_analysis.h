@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 #include "active_yoke/core/robust/yoke_loop.h"
 
 namespace CLI {

@@ -18,9 +18,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/monitored_simulation.h"
-#include "active_yoke/core/simulator.h"
+#include "active_yoke/core/config/config.h"
+#include "active_yoke/core/sim/monitored_simulation.h"
+#include "active_yoke/core/sim/simulator.h"
 
 namespace ay = active_yoke;
 namespace fs = std::filesystem;

@@ -7,12 +7,12 @@
 
 #include <benchmark/benchmark.h>
 
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 #include "bench_configs.h"
-#include "active_yoke/core/control_law.h"
+#include "active_yoke/core/control/control_law.h"
 #include "active_yoke/core/robust/ja_limit.h"
 #include "active_yoke/core/robust/margin.h"
-#include "active_yoke/core/yoke_plant_sim.h"
+#include "active_yoke/core/sim/yoke_plant_sim.h"
 
 namespace ay = active_yoke;
 

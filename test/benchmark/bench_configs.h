@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 
 namespace active_yoke {
 namespace bench {

@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 #include "bench_configs.h"
 #include "active_yoke/core/robust/safe_impedance.h"
 

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/admittance_model.h"
+#include "active_yoke/core/control/admittance_model.h"
 
 namespace active_yoke {
 namespace {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "active_yoke/core/command_guard.h"
+#include "active_yoke/core/safety/command_guard.h"
 
 namespace active_yoke {
 namespace {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 
 namespace ay = active_yoke;
 

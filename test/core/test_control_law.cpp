@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/control_law.h"
-#include "active_yoke/core/discretization.h"
-#include "active_yoke/core/pd_controller.h"
-#include "active_yoke/core/state_space_controller.h"
-#include "active_yoke/core/yoke_plant.h"
+#include "active_yoke/core/control/control_law.h"
+#include "active_yoke/core/lti/discretization.h"
+#include "active_yoke/core/control/pd_controller.h"
+#include "active_yoke/core/control/state_space_controller.h"
+#include "active_yoke/core/model/yoke_plant.h"
 
 #include "allocation_counter.h"
 

@@ -8,7 +8,7 @@
 #include <regex>
 #include <string>
 
-#include "active_yoke/core/coupling_law.h"
+#include "active_yoke/core/coupling/coupling_law.h"
 
 using active_yoke::CouplingGains;
 using active_yoke::CouplingLaw;

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "active_yoke/core/current_monitor.h"
+#include "active_yoke/core/safety/current_monitor.h"
 
 using active_yoke::CurrentCondition;
 using active_yoke::CurrentMonitor;

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/discretization.h"
+#include "active_yoke/core/lti/discretization.h"
 
 namespace active_yoke {
 namespace {

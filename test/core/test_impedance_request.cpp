@@ -11,7 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "active_yoke/core/impedance_request.h"
+#include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/control/impedance_request.h"
 
 namespace active_yoke {
 namespace {

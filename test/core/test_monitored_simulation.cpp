@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/monitored_simulation.h"
-#include "active_yoke/core/simulator.h"
+#include "active_yoke/core/config/config.h"
+#include "active_yoke/core/sim/monitored_simulation.h"
+#include "active_yoke/core/sim/simulator.h"
 
 namespace ay = active_yoke;
 

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "active_yoke/core/admittance_model.h"
-#include "active_yoke/core/oscillation_detector.h"
+#include "active_yoke/core/control/admittance_model.h"
+#include "active_yoke/core/safety/oscillation_detector.h"
 
 using active_yoke::AdmittanceModel;
 using active_yoke::AdmittanceParams;

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/pilot_model.h"
+#include "active_yoke/core/model/pilot_model.h"
 
 using namespace active_yoke;
 

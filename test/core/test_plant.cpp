@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
-#include "active_yoke/core/discretization.h"
-#include "active_yoke/core/yoke_plant.h"
+#include "active_yoke/core/lti/discretization.h"
+#include "active_yoke/core/model/yoke_plant.h"
 
 namespace active_yoke {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <Eigen/SVD>
 
-#include "active_yoke/core/discretization.h"
+#include "active_yoke/core/lti/discretization.h"
 #include "active_yoke/core/robust/hinf_norm.h"
 
 using namespace active_yoke;

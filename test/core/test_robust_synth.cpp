@@ -9,11 +9,11 @@
 #include <fstream>
 #include <string>
 
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/discretization.h"
+#include "active_yoke/core/config/config.h"
+#include "active_yoke/core/lti/discretization.h"
 #include "active_yoke/core/robust/hinf_norm.h"
 #include "active_yoke/core/robust/synth.h"
-#include "active_yoke/core/yoke_plant.h"
+#include "active_yoke/core/model/yoke_plant.h"
 
 using namespace active_yoke;
 using cd = std::complex<double>;

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <string>
 
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/discretization.h"
+#include "active_yoke/core/config/config.h"
+#include "active_yoke/core/lti/discretization.h"
 #include "active_yoke/core/robust/admittance_response.h"
 #include "active_yoke/core/robust/controller_model.h"
 #include "active_yoke/core/robust/ja_limit.h"

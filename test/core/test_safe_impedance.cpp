@@ -12,10 +12,10 @@
 
 #include <Eigen/Dense>
 
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/discretization.h"
+#include "active_yoke/core/config/config.h"
+#include "active_yoke/core/lti/discretization.h"
 #include "active_yoke/core/robust/safe_impedance.h"
-#include "active_yoke/core/yoke_plant.h"
+#include "active_yoke/core/model/yoke_plant.h"
 
 namespace ay = active_yoke;
 

@@ -8,8 +8,8 @@
 #include <regex>
 #include <string>
 
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/safety_monitor.h"
+#include "active_yoke/core/config/config.h"
+#include "active_yoke/core/safety/safety_monitor.h"
 
 using active_yoke::SafetyMonitor;
 using active_yoke::SafetyMonitorConfig;

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/sensor_model.h"
+#include "active_yoke/core/sim/sensor_model.h"
 
 using namespace active_yoke;
 

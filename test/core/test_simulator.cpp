@@ -12,10 +12,10 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/discretization.h"
-#include "active_yoke/core/pd_controller.h"
-#include "active_yoke/core/simulator.h"
-#include "active_yoke/core/yoke_plant.h"
+#include "active_yoke/core/lti/discretization.h"
+#include "active_yoke/core/control/pd_controller.h"
+#include "active_yoke/core/sim/simulator.h"
+#include "active_yoke/core/model/yoke_plant.h"
 
 #include "allocation_counter.h"
 

@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 #include "active_yoke/core/robust/admittance_response.h"
 #include "active_yoke/core/robust/ja_limit.h"
 #include "active_yoke/core/robust/margin.h"

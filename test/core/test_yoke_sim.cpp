@@ -13,9 +13,9 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/safety_monitor.h"
-#include "active_yoke/core/simulator.h"
+#include "active_yoke/core/config/config.h"
+#include "active_yoke/core/safety/safety_monitor.h"
+#include "active_yoke/core/sim/simulator.h"
 
 namespace ay = active_yoke;
 namespace fs = std::filesystem;

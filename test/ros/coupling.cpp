@@ -14,7 +14,7 @@
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 
 using namespace active_yoke;
 using namespace active_yoke::rostest;

@@ -24,10 +24,12 @@
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/control_law.h"
-#include "active_yoke/core/impedance_request.h"
-#include "active_yoke/ros/realtime_box.h"
+#include "active_yoke/core/config/controller_config.h"
+#include "active_yoke/core/config/factories.h"
+#include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/control/control_law.h"
+#include "active_yoke/core/control/impedance_request.h"
+#include "active_yoke/core/util/triple_buffer.h"
 
 namespace active_yoke {
 
@@ -67,6 +69,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // Configuration.
   YokeConfig yoke_;
+  std::string configuration_text_;  // what ran, for controller/configuration (latched)
   std::string controller_name_;
   std::unique_ptr<YokeControlLaw> law_;
   bool wait_for_coupling_ = false;
@@ -79,7 +82,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::atomic<bool> control_running_{false};
   int realtime_priority_ = 0;
   ros::Subscriber state_sub_, coupling_sub_, safety_sub_;
-  ros::Publisher command_pub_, state_pub_;
+  ros::Publisher command_pub_, state_pub_, configuration_pub_;
   ros::WallTimer deferral_timer_;
   std::array<CouplingSample, kCouplingRing> coupling_{};
   CouplingSample latest_coupling_;
@@ -90,7 +93,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   ControllerState state_msg_;  // pre-built; published by const reference (serialized only if subscribed)
 
   // Reconfigure -> loop hand-off (non-blocking for the loop).
-  RealtimeBox<ImpedanceSettings> target_box_;
+  TripleBuffer<ImpedanceSettings> target_box_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<ControllerReconfigureConfig>> reconfigure_;
   ImpedanceSettings requested_;  // last accepted values (reconfigure side, under reconfigure_mutex_)

@@ -23,8 +23,8 @@
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/SetPriority.h"
 #include "active_yoke/YokeState.h"
-#include "active_yoke/core/coupling_law.h"
-#include "active_yoke/ros/realtime_box.h"
+#include "active_yoke/core/coupling/coupling_law.h"
+#include "active_yoke/core/util/triple_buffer.h"
 
 namespace active_yoke {
 
@@ -36,7 +36,7 @@ class CouplingNodelet : public nodelet::Nodelet {
  private:
   static constexpr int kPilot = 0, kCopilot = 1;
 
-  // Requests from reconfigure / the service to the loop (trivially copyable for RealtimeBox).
+  // Requests from reconfigure / the service to the loop (trivially copyable for TripleBuffer).
   struct Request {
     CouplingMode mode = CouplingMode::kIndependent;
     CouplingGains gains;
@@ -87,8 +87,8 @@ class CouplingNodelet : public nodelet::Nodelet {
   CouplingState state_msg_;
   std::array<CouplingTorque, 2> answered_{};  // last torque computed per yoke, re-sent for a repeated cycle
 
-  RealtimeBox<Request> request_box_;
-  RealtimeBox<PriorityRequest> priority_box_;
+  TripleBuffer<Request> request_box_;
+  TripleBuffer<PriorityRequest> priority_box_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<CouplingConfig>> reconfigure_;
   Request requested_;                 // last accepted (reconfigure side)
@@ -96,6 +96,8 @@ class CouplingNodelet : public nodelet::Nodelet {
 
   std::atomic<std::uint8_t> mode_in_force_{0}, priority_in_force_{0};
   std::atomic<bool> healthy_{false}, dual_{false};
+  std::atomic<std::uint64_t> rejected_requests_{0};
+  std::string last_refusal_;  // guarded by reconfigure_mutex_
   std::atomic<std::uint64_t> updates_{0}, link_losses_{0}, dual_events_{0}, lockstep_timeouts_{0};
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::WallTimer diagnostics_timer_;

@@ -1,10 +1,10 @@
 // ROS side of the hardware defence in depth, shared by the mock hardware and (later) the real CAN node:
 // the authorized-publisher check and the thread hand-off around the ROS-free core CommandGuard
-// (clamp, NaN/Inf rejection, watchdog: include/active_yoke/core/command_guard.h).
+// (clamp, NaN/Inf rejection, watchdog: include/active_yoke/core/safety/command_guard.h).
 //
 // Threads: onCommand() runs in a subscriber callback (any thread); step()/arm() in the ONE thread that
 // owns the drive cycle (realtime loop thread, or the lockstep callback thread). The hand-off is a
-// wait-free RealtimeBox plus atomics, so step() never blocks.
+// wait-free TripleBuffer plus atomics, so step() never blocks.
 #pragma once
 
 #include <atomic>
@@ -14,8 +14,8 @@
 #include <ros/message_event.h>
 
 #include "active_yoke/MotorCommand.h"
-#include "active_yoke/core/command_guard.h"
-#include "active_yoke/ros/realtime_box.h"
+#include "active_yoke/core/safety/command_guard.h"
+#include "active_yoke/core/util/triple_buffer.h"
 
 namespace active_yoke {
 
@@ -48,7 +48,7 @@ class HardwareGuard {
  private:
   CommandGuard guard_;
   const std::string authorized_;
-  RealtimeBox<CommandSample> latest_;
+  TripleBuffer<CommandSample> latest_;
   std::atomic<std::uint32_t> pending_faults_{0};
   std::atomic<std::int64_t> latest_cycle_{-1};
   std::atomic<std::uint64_t> unauthorized_{0};

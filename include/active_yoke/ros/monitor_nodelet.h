@@ -16,8 +16,8 @@
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
-#include "active_yoke/core/config.h"
-#include "active_yoke/core/safety_monitor.h"
+#include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/safety/safety_monitor.h"
 
 namespace active_yoke {
 

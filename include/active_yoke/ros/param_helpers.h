@@ -1,7 +1,7 @@
 // Reading node parameters with the same validation as the core loader, and failing loudly.
 //
-// Every node reads ~config_file through active_yoke::loadYokeConfig, so a bad value fails identically in
-// the offline tools and on the bench. Errors are thrown as ParamError whose message names the node, the
+// The configuration files themselves are read by config_params.h through the core's schema, so a bad value
+// fails identically in the offline tools and on the bench. Errors are thrown as ParamError whose message names the node, the
 // parameter, the value and the allowed range; the caller logs it with ROS_FATAL (see reportFatal) and stops
 // (plain node: ros::shutdown + non-zero exit; nodelet: rethrow from onInit - the manager's load fails and the
 // launch file marks the loader required, so the whole suite stops).
@@ -10,16 +10,12 @@
 #pragma once
 
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include <ros/ros.h>
 
-#include "active_yoke/core/config.h"
 
 namespace active_yoke {
 namespace params {
@@ -31,44 +27,6 @@ class ParamError : public std::runtime_error {
 
 // "/pilot/hardware/config_file" for messages.
 inline std::string fullName(const ros::NodeHandle& nh, const std::string& name) { return nh.resolveName(name); }
-
-inline bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
-
-// The package source/share directory: the ROS_PACKAGE_PATH entry holding this package, else the tree this
-// header lives in (devel builds). Throws ParamError when neither is found.
-inline std::string packageDir() {
-  const char* rpp = std::getenv("ROS_PACKAGE_PATH");
-  if (rpp) {
-    std::stringstream ss(rpp);
-    std::string entry;
-    while (std::getline(ss, entry, ':')) {
-      if (entry.empty()) continue;
-      for (const std::string& dir : {entry, entry + "/active_yoke"}) {
-        std::ifstream manifest(dir + "/package.xml");
-        if (!manifest) continue;
-        std::stringstream text;
-        text << manifest.rdbuf();
-        if (text.str().find("<name>active_yoke</name>") != std::string::npos) return dir;
-      }
-    }
-  }
-  std::string here = __FILE__;  // <pkg>/include/active_yoke/ros/param_helpers.h
-  for (int i = 0; i < 4; ++i) {
-    const auto slash = here.find_last_of('/');
-    if (slash == std::string::npos) break;
-    here.erase(slash);
-  }
-  if (!here.empty() && fileExists(here + "/package.xml")) return here;
-  throw ParamError("active_yoke: cannot locate the package directory (not on ROS_PACKAGE_PATH); pass "
-                   "absolute paths for ~config_file, ~controller_file and ~scenario_file");
-}
-
-// Absolute paths and paths that exist relative to the working directory are kept; other relative paths
-// are taken relative to the package directory ("config/yoke.yaml").
-inline std::string resolvePackagePath(const std::string& path) {
-  if (path.empty() || path.front() == '/' || fileExists(path)) return path;
-  return packageDir() + "/" + path;
-}
 
 inline std::string getString(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback) {
   std::string value;
@@ -126,55 +84,9 @@ inline int getInt(const ros::NodeHandle& nh, const std::string& name, int fallba
   return value;
 }
 
-// ~config_file (default <pkg>/config/yoke.yaml) through loadYokeConfig, then the optional launch overrides
-// ~Ja [kg.m^2], ~Da [N.m.s/rad], ~Ka [N.m/rad] of the start-up impedance, checked against the config's
-// admittance_limits. A negative override value means "not given" (roslaunch args cannot be absent).
-inline YokeConfig loadYokeConfigParam(const ros::NodeHandle& pnh) {
-  const std::string path = resolvePackagePath(getString(pnh, "config_file", "config/yoke.yaml"));
-  YokeConfig config;
-  try {
-    config = loadYokeConfig(path);
-  } catch (const std::exception& e) {
-    throw ParamError(fullName(pnh, "config_file") + " = '" + path + "': " + e.what());
-  }
-  AdmittanceParams adm = config.admittance;
-  const auto overrideValue = [&pnh](const char* name, double& target) {
-    if (!pnh.hasParam(name)) return;
-    const double v = getDouble(pnh, name, -1.0, -1.0, 1e9, "SI");
-    if (v >= 0.0) target = v;
-  };
-  overrideValue("Ja", adm.Ja);
-  overrideValue("Da", adm.Da);
-  overrideValue("Ka", adm.Ka);
-  if (const auto why = checkAdmittance(adm, config.admittance_limits))
-    throw ParamError(pnh.getNamespace() + ": start-up impedance (~Ja, ~Da, ~Ka or admittance in " + path +
-                     "): " + *why);
-  config.admittance = adm;
-  return config;
-}
-
-// ~controller_file (default <pkg>/config/controllers/pd.yaml) through loadControllerConfig.
-inline ControllerConfig loadControllerConfigParam(const ros::NodeHandle& pnh) {
-  const std::string path = resolvePackagePath(getString(pnh, "controller_file", "config/controllers/pd.yaml"));
-  try {
-    return loadControllerConfig(path);
-  } catch (const std::exception& e) {
-    throw ParamError(fullName(pnh, "controller_file") + " = '" + path + "': " + e.what());
-  }
-}
-
-// ~scenario_file: "" (default) means none.
-inline std::optional<ScenarioConfig> loadScenarioConfigParam(const ros::NodeHandle& pnh,
-                                                             const std::string& name = "scenario_file") {
-  const std::string given = getString(pnh, name, "");
-  if (given.empty()) return std::nullopt;
-  const std::string path = resolvePackagePath(given);
-  try {
-    return loadScenarioConfig(path);
-  } catch (const std::exception& e) {
-    throw ParamError(fullName(pnh, name) + " = '" + path + "': " + e.what());
-  }
-}
+// The suite's one clock-mode switch, /active_yoke/lockstep (sim.launch and the tests set it): true = every node
+// follows /clock from lockstep_clock; false = real time.
+inline bool lockstepMode(const ros::NodeHandle& nh) { return getBool(nh, "/active_yoke/lockstep", false); }
 
 // Logs a start-up failure the same way in every node.
 inline void reportFatal(const std::string& who, const std::exception& e) {

@@ -6,8 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "../config_reader.h"
-#include "active_yoke/core/config.h"
+#include "../config/config_reader.h"
+#include "active_yoke/core/config/controller_config.h"
 #include "active_yoke/core/robust/synth.h"
 
 namespace active_yoke {

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "active_yoke/core/discretization.h"
+#include "active_yoke/core/lti/discretization.h"
 
 namespace active_yoke {
 namespace {

@@ -2,9 +2,9 @@
 // output C_m, so that the analysis uses exactly the law the runtime runs.
 #pragma once
 
-#include "active_yoke/core/pd_controller.h"
-#include "active_yoke/core/state_space.h"
-#include "active_yoke/core/state_space_controller.h"
+#include "active_yoke/core/control/pd_controller.h"
+#include "active_yoke/core/lti/state_space.h"
+#include "active_yoke/core/control/state_space_controller.h"
 
 namespace active_yoke {
 

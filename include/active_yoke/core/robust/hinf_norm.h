@@ -1,7 +1,7 @@
 // H-infinity (L-infinity) norm by the Bruinsma-Steinbuch / SLICOT AB13DD Hamiltonian iteration.
 #pragma once
 
-#include "active_yoke/core/state_space.h"
+#include "active_yoke/core/lti/state_space.h"
 
 namespace active_yoke {
 

@@ -24,8 +24,9 @@
 #include <string>
 #include <utility>
 
-#include "active_yoke/core/admittance_model.h"
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/control/admittance_model.h"
+#include "active_yoke/core/config/controller_config.h"
+#include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/robust/ja_limit.h"
 #include "active_yoke/core/robust/yoke_loop.h"
 

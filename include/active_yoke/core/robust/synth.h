@@ -9,10 +9,11 @@
 
 #include <Eigen/Dense>
 
-#include "active_yoke/core/pd_controller.h"
+#include "active_yoke/core/control/pd_controller.h"
 #include "active_yoke/core/robust/synth_plant.h"
-#include "active_yoke/core/state_space.h"
-#include "active_yoke/core/yoke_plant.h"
+#include "active_yoke/core/lti/state_space.h"
+#include "active_yoke/core/robust/peak_gain.h"
+#include "active_yoke/core/model/yoke_plant.h"
 
 namespace active_yoke {
 
@@ -61,14 +62,6 @@ struct SynthResult {
 
 // The PD law as a 2nd-order canonical controller (the filter pole -1/tau_v doubled, one copy cancelled).
 StateSpace pdCanonicalController(const PdGains& pd);
-
-struct PeakGain {
-  double gamma = 0.0;   // sup over omega of sigma_max [-]
-  double omega = 0.0;   // [rad/s]
-};
-// sup sigma_max(G(jw)) over [omega_min, omega_max] and w = 0: log grid of `points` + golden-section refinement
-// around each local maximum. For systems with 1 input (sigma_max is the vector 2-norm) or any other.
-PeakGain peakGain(const StateSpace& G, double omega_min = 1e-3, double omega_max = 1e6, int points = 3000);
 
 SynthResult synthesize(const SynthWeights& weights, const SynthOptions& options);
 

@@ -5,8 +5,8 @@
 
 #include <Eigen/Dense>
 
-#include "active_yoke/core/state_space.h"
-#include "active_yoke/core/yoke_plant.h"
+#include "active_yoke/core/lti/state_space.h"
+#include "active_yoke/core/model/yoke_plant.h"
 
 namespace active_yoke {
 

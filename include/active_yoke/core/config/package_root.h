@@ -1,0 +1,12 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace active_yoke {
+
+// The nearest directory at or above `start` (a file or a directory) that holds config/yoke.yaml: the package
+// root used to resolve a scenario's controller reference and, in the tools (no ROS), the default yoke config.
+std::optional<std::string> findPackageRoot(const std::string& start);
+
+}  // namespace active_yoke

@@ -1,0 +1,51 @@
+// config/scenarios/*.yaml: a simulated session (controller, impedance, pilot, sensors, external torque). The
+// only schema that needs the simulation types; the nodes of the control path do not include it.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "active_yoke/core/config/controller_config.h"
+#include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/model/pilot_model.h"
+#include "active_yoke/core/sim/sensor_model.h"
+#include "active_yoke/core/sim/yoke_plant_sim.h"
+
+namespace active_yoke {
+
+// Yoke-config items a scenario may override (scenario key `yoke_overrides`); unset = keep the yoke config's.
+struct YokeOverrides {
+  std::optional<double> rate_hz;         // [Hz]
+  std::optional<int> command_delay;      // [samples]
+  std::optional<double> torque_limit;    // [N.m]
+  std::optional<double> smoothing_time;  // [s]
+  std::optional<double> fade_in_time;    // [s]
+};
+
+// config/scenarios/*.yaml. Required keys: name, controller, duration; everything else is optional.
+struct ScenarioConfig {
+  std::string name;
+  std::string description;
+  std::string controller_file;        // resolved relative to the scenario file's directory, then the package
+  AdmittanceParams admittance;
+  AdmittanceMode admittance_mode = AdmittanceMode::kNormal;
+  double duration = 10.0;             // [s]
+  PilotModel pilot;
+  PilotTorqueProfile external_torque;  // added at the admittance input (sec. 3.2 step test)
+  SensorModelSpec sensors;
+  double expected_final_theta_y = std::numeric_limits<double>::quiet_NaN();  // [rad], for the summary
+  ControllerConfig controller;        // the file at controller_file, loaded and checked with the scenario
+  YokeOverrides yoke_overrides;
+};
+
+// `yoke` with the scenario's overrides applied; re-checks the cross-field rules (throws ConfigError).
+YokeConfig applyOverrides(const YokeConfig& yoke, const YokeOverrides& overrides, const std::string& source);
+
+ScenarioConfig parseScenarioConfig(const YAML::Node& node, const std::string& source);
+ScenarioConfig loadScenarioConfig(const std::string& path);
+
+// The plant-simulation settings implied by a yoke config (and a scenario's sensors).
+PlantSimConfig makePlantSimConfig(const YokeConfig& yoke, const SensorModelSpec& sensors = {});
+
+}  // namespace active_yoke

@@ -1,0 +1,95 @@
+// One yoke's complete control law: outer admittance loop around the inner position controller (Fig. 3).
+// theta_ref = Yref * (fade * (C_mes - tare) + external), C_m = limit(C_theta(theta_ref - theta_y, theta_m, C_mes)).
+// Shared by the controller node and the simulator so that both run exactly the same code.
+#pragma once
+
+#include <memory>
+
+#include "active_yoke/core/control/admittance_model.h"
+#include "active_yoke/core/control/position_controller.h"
+
+namespace active_yoke {
+
+struct ControlLawConfig {
+  double sample_time = 1e-3;     // loop period [s]
+  double torque_limit = 20.0;    // clamp on the commanded motor torque, gear output side [N.m]
+  double fade_in_time = 0.0;     // admittance input ramps 0 -> 1 over this time after start() [s]; 0 = none
+  double smoothing_time = 0.0;   // time constant of the target -> in-force impedance filter [s]; 0 = immediate
+  bool tare_on_start = false;    // subtract the torque reading taken at start() from C_mes
+};
+
+struct ControlLawInput {
+  double theta_y = 0.0;          // [rad]
+  double theta_m = 0.0;          // [rad]
+  double torque_measured = 0.0;  // C_mes [N.m]
+  double external_torque = 0.0;  // coupling torque added at the admittance input [N.m]
+};
+
+struct ControlLawOutput {
+  double theta_ref = 0.0;       // [rad]
+  double omega_ref = 0.0;       // [rad/s]
+  double tracking_error = 0.0;  // theta_ref - theta_y [rad]
+  double torque_command = 0.0;  // after the torque limit [N.m]
+  double torque_input = 0.0;    // admittance input actually used [N.m]
+  double fade = 0.0;            // fade-in factor in force [-]
+  bool saturated = false;       // torque limit active
+  bool input_rejected = false;  // a non-finite measurement: command forced to 0, states held
+  bool active = false;          // false before start() and after stop(): command is 0
+};
+
+class YokeControlLaw {
+ public:
+  // Throws std::invalid_argument (naming the parameter) on a bad config or initial impedance, or when the
+  // inner controller's sample time differs from config.sample_time.
+  YokeControlLaw(std::unique_ptr<PositionController> inner, const AdmittanceParams& initial,
+                 const ControlLawConfig& config);
+
+  // Bumpless enable: theta_ref and omega_ref seeded from the measured theta_y (omega 0), inner controller
+  // seeded with zero tracking error, torque offset tared (if configured), fade-in restarted, target impedance
+  // put in force at once (the states are re-seeded, so there is nothing to smooth). A non-finite measurement
+  // refuses the start: the law stays inactive (check active()).
+  void start(double theta_y, double theta_m, double torque_measured);
+  // Hold: states reset, command 0 until the next start().
+  void stop();
+  bool active() const { return active_; }
+
+  // One control cycle. Real-time safe: no allocation, no locks, no logging, no exceptions.
+  // Order: in-force impedance moves one filter step toward the target, admittance steps with
+  // fade * (C_mes - tare) + external, inner controller sees (theta_ref - theta_y, theta_m, raw C_mes), limit.
+  // fade used in cycle n after start() is min(1, n T / fade_in_time) (n = 0 first). A non-finite theta_y,
+  // theta_m or C_mes: torque 0, input_rejected, nothing advances (admittance, inner, fade, smoothing).
+  // A non-finite external torque counts as 0 and sets input_rejected; the cycle runs.
+  ControlLawOutput step(const ControlLawInput& in);
+
+  // New requested impedance; the loop moves toward it with the rate-independent first-order filter
+  // alpha = 1 - exp(-T / smoothing_time), snapping onto it within 1e-12 relative (absolute floor 1e-12 SI
+  // for a zero target). Returns false (target unchanged) if checkAdmittance() fails (that path allocates the
+  // message string, the accepting path does not).
+  bool setTarget(const AdmittanceParams& target);
+  // Negative or non-finite values are refused (returns false).
+  bool setSmoothingTime(double seconds);
+  void setAdmittanceMode(AdmittanceMode mode) { admittance_.setMode(mode); }
+
+  const AdmittanceParams& target() const { return target_; }
+  const AdmittanceParams& inForce() const { return admittance_.params(); }
+  const PositionController& inner() const { return *inner_; }
+  const ControlLawConfig& config() const { return config_; }
+  double tare() const { return tare_; }
+
+ private:
+  std::unique_ptr<PositionController> inner_;
+  AdmittanceModel admittance_;
+  ControlLawConfig config_;
+  TorqueLimit limit_;
+  AdmittanceParams target_;
+  double smoothing_alpha_ = 1.0;
+  double tare_ = 0.0;
+  double fade_ = 0.0;
+  double fade_step_ = 1.0;          // fade increment per sample [-]
+  unsigned long long fade_count_ = 0;  // samples since start(): fade = min(1, count * fade_step_), no drift
+  bool active_ = false;
+
+  void smoothTowardTarget();
+};
+
+}  // namespace active_yoke

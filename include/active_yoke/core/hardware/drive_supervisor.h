@@ -1,0 +1,46 @@
+// The drive's state as every hardware backend must handle it: when torque may flow, what a trip, a drive fault
+// or an enable request does, and which fault bits a cycle carries. One decision per cycle, taken by the thread
+// that owns the cycle, before the command is applied.
+#pragma once
+
+#include <cstdint>
+
+namespace active_yoke {
+
+// Same values as msg/YokeState.msg DRIVE_*.
+enum class DriveState : std::uint8_t { kDisabled = 0, kEnabled = 1, kFault = 2 };
+
+enum class EnableRequest : std::int8_t { kNone = -1, kDisable = 0, kEnable = 1 };
+
+struct DriveCycleInput {
+  bool tripped = false;      // the monitor's verdict in force, or a trip seen since the last cycle
+  EnableRequest request = EnableRequest::kNone;
+  bool drive_fault = false;  // the backend reports a fault this cycle (FAULT_DRIVE)
+};
+
+struct DriveDecision {
+  DriveState state = DriveState::kDisabled;
+  bool enabled() const { return state == DriveState::kEnabled; }
+  bool armed_now = false;        // the drive was enabled this cycle: the command watchdog starts afresh
+  std::uint32_t fault_bits = 0;  // fault::kSafetyTrip, fault::kDrive
+};
+
+// Rules: a trip disables the drive in the cycle it is seen, and so does a drive fault (state kFault, held until an
+// explicit enable after the fault is gone). Torque never comes back by itself: only an enable request, refused
+// while tripped or faulted. A disable request always wins.
+class DriveSupervisor {
+ public:
+  explicit DriveSupervisor(bool auto_enable = false) : auto_enable_pending_(auto_enable) {}
+
+  DriveDecision update(const DriveCycleInput& in);
+
+  DriveState state() const { return state_; }
+  // Why an enable request would be refused now ("" = it would be taken).
+  const char* enableRefusal(bool tripped, bool drive_fault) const;
+
+ private:
+  DriveState state_ = DriveState::kDisabled;
+  bool auto_enable_pending_;
+};
+
+}  // namespace active_yoke

@@ -1,0 +1,26 @@
+// The limits of config/yoke.yaml `safety`, as the monitor and the hardware side enforce them.
+#pragma once
+
+namespace active_yoke {
+
+struct SafetyMonitorConfig;
+
+// Limits enforced by the monitor and the hardware side.
+struct SafetyLimits {
+  double peak_current = 12.0;          // [A]
+  double peak_tolerance_time = 0.02;   // time |i| may stay above peak_current [s]
+  double continuous_current = 5.0;     // I2t model threshold [A]
+  double i2t_time_constant = 2.0;      // [s]: (i^2 - Ic^2) integrated, trips at (Ipeak^2 - Ic^2) * this
+  double torque_sensor_max = 40.0;     // torque-sensor overload [N.m]
+  double theta_max = 1.0;              // |theta_y| limit [rad]
+  double omega_max = 10.0;             // |omega_y| limit [rad/s]
+  double state_timeout = 0.02;         // hardware state older than this is stale [s]
+  int deadline_miss_cycles = 10;       // consecutive cycles without a command before a trip [-]
+  int watchdog_cycles = 5;             // hardware side: cycles without a fresh command -> zero torque [-]
+  double hard_torque_clamp = 25.0;     // hardware-side clamp on any command [N.m]
+};
+
+// SafetyLimits -> the monitor's config at `sample_time` [s] (throws std::invalid_argument on a bad period).
+SafetyMonitorConfig makeSafetyMonitorConfig(const SafetyLimits& limits, double sample_time);
+
+}  // namespace active_yoke

@@ -1,0 +1,34 @@
+// The simulated backend of the hardware node: the plant simulation (YokePlantSim, with the scenario's pilot and
+// sensors), the drive's command delay and injected faults, behind the same interface as the CAN drive.
+#pragma once
+
+#include <memory>
+
+#include "active_yoke/core/hardware/hardware_backend.h"
+#include "active_yoke/core/sim/command_pipeline.h"
+#include "active_yoke/core/sim/fault_injection.h"
+#include "active_yoke/core/sim/yoke_plant_sim.h"
+
+namespace active_yoke {
+
+class SimulatedDrive : public HardwareBackend {
+ public:
+  // `config.command_delay` is the drive's delay (modelled here, not in the plant). Throws std::invalid_argument
+  // naming the field on a bad configuration.
+  SimulatedDrive(const PlantSimConfig& config, const PilotModel& pilot, const FaultInjection& faults = {});
+
+  const char* name() const override { return "sim"; }
+  double samplePeriod() const override { return plant_->samplePeriod(); }
+  BackendSample measure() override;
+  void apply(double torque, bool drive_enabled) override;
+  void advance() override { plant_->advance(); }
+
+  const YokePlantSim& plant() const { return *plant_; }
+
+ private:
+  std::unique_ptr<YokePlantSim> plant_;
+  CommandPipeline pipeline_;
+  FaultInjection faults_;
+};
+
+}  // namespace active_yoke

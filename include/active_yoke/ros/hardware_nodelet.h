@@ -1,0 +1,118 @@
+// The hardware node of one yoke (namespace <yoke>, node name `hardware`), the same over every backend
+// (~backend: `sim`, the simulated plant; `can`, the CiA 402 drive on CAN). Contract: docs/interfaces.md.
+//
+// What is shared by every backend lives here and in the core (core/hardware/): the drive state (DriveSupervisor),
+// the command guard (authorized publisher, NaN rejection, watchdog, hard clamp), the yoke-rate estimate, hw/state
+// assembly, /joint_states decimation, the recorder gate and diagnostics. A backend only measures and actuates.
+//
+// Where the tick comes from: the node's own absolute-deadline loop (real time; clock_nanosleep on CLOCK_MONOTONIC),
+// or /clock (lockstep). Threads: control subscriptions (hw/command, safety/state, /clock) and the lockstep timeout
+// timer run on a dedicated callback queue served by one thread. The backend and the cycle belong to exactly one
+// thread: the deadline loop in real time, that control thread in lockstep. hw/enable and diagnostics run on the
+// nodelet's normal queue and talk to the cycle through atomics only.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <std_srvs/SetBool.h>
+
+#include "active_yoke/MotorCommand.h"
+#include "active_yoke/SafetyState.h"
+#include "active_yoke/YokeState.h"
+#include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/hardware/drive_supervisor.h"
+#include "active_yoke/core/hardware/hardware_backend.h"
+#include "active_yoke/core/hardware/rate_estimator.h"
+#include "active_yoke/ros/hardware_guard.h"
+
+namespace active_yoke {
+
+class HardwareNodelet : public nodelet::Nodelet {
+ public:
+  HardwareNodelet() = default;
+  ~HardwareNodelet() override;
+
+ private:
+  void onInit() override;
+  void setup();
+  std::unique_ptr<HardwareBackend> makeBackend(const std::string& kind);
+
+  // Cycle owner only.
+  void publishCurrent(const ros::Time& stamp);  // measures sample k, publishes hw/state k (unless suppressed)
+  void stepAndPublish(const ros::Time& stamp);  // applies the command for k, advances to k + 1, publishes
+  DriveDecision decideDrive();                  // safety verdict / enable requests, at the start of a cycle
+  void realtimeLoop();
+
+  // Lockstep (control queue thread).
+  void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
+  void tryProcessPending(bool timed_out);
+  void onLockstepTimer(const ros::WallTimerEvent&);
+
+  // Control queue.
+  void onCommand(const ros::MessageEvent<const MotorCommand>& event);
+  void onSafety(const SafetyState::ConstPtr& msg);
+  // Normal queue.
+  bool onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  // Configuration.
+  std::string yoke_;
+  std::string backend_kind_;
+  YokeConfig config_;
+  bool lockstep_ = false;
+  double lockstep_timeout_ = 1.5;  // [s] wall
+  double period_ = 1e-3;           // [s]
+  int joint_state_divider_ = 10;
+  int realtime_priority_ = 0;
+
+  // Cycle state (cycle owner only).
+  std::unique_ptr<HardwareBackend> backend_;
+  std::unique_ptr<HardwareGuard> guard_;
+  std::unique_ptr<YokeRateEstimator> rate_;
+  DriveSupervisor supervisor_;
+  DriveDecision drive_;
+  std::uint64_t cycle_ = 0;         // the sample the node is at
+  bool published_current_ = false;  // hw/state of the current sample went out
+  YokeState::ConstPtr last_state_;
+
+  // Lockstep pending tick (control queue thread).
+  bool have_pending_ = false;
+  std::uint64_t pending_cycle_ = 0;
+  std::chrono::steady_clock::time_point pending_deadline_;
+  bool started_ = false;
+
+  // Cross-thread.
+  std::atomic<bool> tripped_{false};     // the newest verdict
+  std::atomic<bool> trip_seen_{false};   // a trip was read since the last cycle (latched: a trip and a reset both
+                                         // read within one cycle still disable the drive)
+  std::atomic<int> enable_request_{-1};  // EnableRequest
+  std::atomic<std::uint8_t> drive_state_shared_{0};
+  std::atomic<std::uint64_t> cycles_{0}, overruns_{0}, lockstep_misses_{0}, published_{0};
+  std::atomic<double> max_lateness_{0.0};  // [s] since the last diagnostics update
+  std::atomic<bool> running_{false};
+  std::string wait_for_subscriber_;
+  std::thread loop_thread_;
+
+  // ROS.
+  ros::CallbackQueue control_queue_;
+  std::unique_ptr<ros::AsyncSpinner> control_spinner_;
+  ros::Publisher state_pub_, joint_pub_, wrench_pub_, configuration_pub_;
+  ros::Subscriber command_sub_, safety_sub_, clock_sub_;
+  ros::ServiceServer enable_srv_;
+  ros::WallTimer lockstep_timer_, diagnostics_timer_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::uint64_t diag_last_cycles_ = 0;
+  std::chrono::steady_clock::time_point diag_last_time_;
+};
+
+}  // namespace active_yoke

@@ -1,0 +1,22 @@
+#include "active_yoke/core/config/package_root.h"
+
+#include <filesystem>
+#include <system_error>
+
+namespace active_yoke {
+
+namespace fs = std::filesystem;
+
+std::optional<std::string> findPackageRoot(const std::string& start) {
+  std::error_code ec;
+  fs::path p = fs::absolute(fs::path(start.empty() ? "." : start), ec);
+  if (ec) return std::nullopt;
+  if (!fs::is_directory(p, ec)) p = p.parent_path();
+  for (;;) {
+    if (fs::is_regular_file(p / "config" / "yoke.yaml", ec)) return p.lexically_normal().string();
+    if (p == p.parent_path() || p.empty()) return std::nullopt;
+    p = p.parent_path();
+  }
+}
+
+}  // namespace active_yoke

@@ -1,0 +1,93 @@
+// The schema of config/yoke.yaml. The generic checking (types, bounds, unknown keys, message format) lives in
+// config_reader.cpp.
+#include "active_yoke/core/config/yoke_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include "config_reader.h"
+
+namespace active_yoke {
+
+using config_detail::anyNumber;
+using config_detail::atLeast;
+using config_detail::Bound;
+using config_detail::closed;
+using config_detail::formatNumber;
+using config_detail::nonNegative;
+using config_detail::positive;
+using config_detail::loadYamlFile;
+using config_detail::readAdmittance;
+using config_detail::requireAtMost;
+using config_detail::Section;
+
+YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
+  const Section top(node, source, "",
+                    {"plant", "rate_hz", "command_delay", "motor_kt", "torque_limit", "smoothing_time",
+                     "fade_in_time", "tare_on_start", "admittance", "admittance_limits", "safety",
+                     "pilot_envelope"});
+  YokeConfig c;
+  const Section plant = top.child("plant", {"k", "f", "Jm", "Jy", "gear_ratio"});
+  c.plant.k = plant.requiredNumber("k", positive(), "N.m/rad");
+  c.plant.f = plant.requiredNumber("f", nonNegative(), "N.m.s/rad");
+  c.plant.Jm = plant.requiredNumber("Jm", positive(), "kg.m^2");
+  c.plant.Jy = plant.requiredNumber("Jy", positive(), "kg.m^2");
+  c.plant.gear_ratio = plant.requiredNumber("gear_ratio", positive(), "-");
+
+  c.rate_hz = top.requiredNumber("rate_hz", positive(), "Hz");
+  c.command_delay = static_cast<int>(top.integer("command_delay", 0, 1000, "samples", c.command_delay));
+  c.motor_kt = top.requiredNumber("motor_kt", positive(), "N.m/A");
+  c.torque_limit = top.number("torque_limit", positive(), "N.m", c.torque_limit);
+  c.smoothing_time = top.number("smoothing_time", nonNegative(), "s", c.smoothing_time);
+  c.fade_in_time = top.number("fade_in_time", nonNegative(), "s", c.fade_in_time);
+  c.tare_on_start = top.boolean("tare_on_start", c.tare_on_start);
+
+  const Section lim = top.child("admittance_limits", {"Ja_min", "Ja_max", "Da_min", "Da_max", "Ka_min", "Ka_max"});
+  AdmittanceLimits& L = c.admittance_limits;
+  L.Ja_min = lim.number("Ja_min", positive(), "kg.m^2", L.Ja_min);
+  L.Ja_max = lim.number("Ja_max", positive(), "kg.m^2", L.Ja_max);
+  L.Da_min = lim.number("Da_min", nonNegative(), "N.m.s/rad", L.Da_min);
+  L.Da_max = lim.number("Da_max", nonNegative(), "N.m.s/rad", L.Da_max);
+  L.Ka_min = lim.number("Ka_min", nonNegative(), "N.m/rad", L.Ka_min);
+  L.Ka_max = lim.number("Ka_max", nonNegative(), "N.m/rad", L.Ka_max);
+  requireAtMost(lim, "Ja_min", L.Ja_min, lim.keyPath("Ja_max"), L.Ja_max, "kg.m^2");
+  requireAtMost(lim, "Da_min", L.Da_min, lim.keyPath("Da_max"), L.Da_max, "N.m.s/rad");
+  requireAtMost(lim, "Ka_min", L.Ka_min, lim.keyPath("Ka_max"), L.Ka_max, "N.m/rad");
+
+  const Section adm = top.child("admittance", {"Ja", "Da", "Ka"});
+  c.admittance = readAdmittance(adm, c.admittance);
+  if (auto why = checkAdmittance(c.admittance, L)) top.fail("admittance." + *why + " (admittance_limits)");
+
+  const Section s = top.child("safety", {"peak_current", "peak_tolerance_time", "continuous_current",
+                                         "i2t_time_constant", "torque_sensor_max", "theta_max", "omega_max",
+                                         "state_timeout", "deadline_miss_cycles", "watchdog_cycles",
+                                         "hard_torque_clamp"});
+  SafetyLimits& S = c.safety;
+  S.peak_current = s.number("peak_current", positive(), "A", S.peak_current);
+  S.peak_tolerance_time = s.number("peak_tolerance_time", nonNegative(), "s", S.peak_tolerance_time);
+  S.continuous_current = s.number("continuous_current", positive(), "A", S.continuous_current);
+  S.i2t_time_constant = s.number("i2t_time_constant", positive(), "s", S.i2t_time_constant);
+  S.torque_sensor_max = s.number("torque_sensor_max", positive(), "N.m", S.torque_sensor_max);
+  S.theta_max = s.number("theta_max", positive(), "rad", S.theta_max);
+  S.omega_max = s.number("omega_max", positive(), "rad/s", S.omega_max);
+  S.state_timeout = s.number("state_timeout", positive(), "s", S.state_timeout);
+  S.deadline_miss_cycles = static_cast<int>(s.integer("deadline_miss_cycles", 1, 100000, "cycles", S.deadline_miss_cycles));
+  S.watchdog_cycles = static_cast<int>(s.integer("watchdog_cycles", 1, 100000, "cycles", S.watchdog_cycles));
+  S.hard_torque_clamp = s.number("hard_torque_clamp", positive(), "N.m", S.hard_torque_clamp);
+  requireAtMost(s, "continuous_current", S.continuous_current, s.keyPath("peak_current"), S.peak_current, "A");
+  // The controller's own clamp must act before the hardware's last-resort one.
+  requireAtMost(top, "torque_limit", c.torque_limit, s.keyPath("hard_torque_clamp"), S.hard_torque_clamp, "N.m");
+
+  const Section pe = top.child("pilot_envelope", {"Jp_max", "Kp_max", "Dp_min", "Dp_max", "margin_factor"});
+  PilotEnvelope& P = c.pilot_envelope;
+  P.Jp_max = pe.number("Jp_max", nonNegative(), "kg.m^2", P.Jp_max);
+  P.Kp_max = pe.number("Kp_max", nonNegative(), "N.m/rad", P.Kp_max);
+  P.Dp_min = pe.number("Dp_min", nonNegative(), "N.m.s/rad", P.Dp_min);
+  P.Dp_max = pe.number("Dp_max", nonNegative(), "N.m.s/rad", P.Dp_max);
+  P.margin_factor = pe.number("margin_factor", atLeast(1.0), "-", P.margin_factor);
+  requireAtMost(pe, "Dp_min", P.Dp_min, pe.keyPath("Dp_max"), P.Dp_max, "N.m.s/rad");
+  return c;
+}
+
+YokeConfig loadYokeConfig(const std::string& path) { return parseYokeConfig(loadYamlFile(path), path); }
+
+}  // namespace active_yoke

@@ -1,0 +1,159 @@
+#include "active_yoke/core/control/control_law.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace active_yoke {
+namespace {
+void require(bool ok, const char* name, double value, const char* allowed) {
+  if (ok) return;
+  std::ostringstream os;
+  os << "YokeControlLaw: " << name << " = " << value << ": must be " << allowed;
+  throw std::invalid_argument(os.str());
+}
+
+const ControlLawConfig& checked(const ControlLawConfig& c) {
+  require(std::isfinite(c.sample_time) && c.sample_time > 0.0, "sample_time", c.sample_time,
+          "a finite period > 0 [s]");
+  require(std::isfinite(c.torque_limit) && c.torque_limit > 0.0, "torque_limit", c.torque_limit,
+          "a finite number > 0 [N.m]");
+  require(std::isfinite(c.fade_in_time) && c.fade_in_time >= 0.0, "fade_in_time", c.fade_in_time,
+          "a finite number >= 0 [s]");
+  require(std::isfinite(c.smoothing_time) && c.smoothing_time >= 0.0, "smoothing_time", c.smoothing_time,
+          "a finite number >= 0 [s]");
+  return c;
+}
+
+const AdmittanceParams& checked(const AdmittanceParams& p) {
+  if (auto why = checkAdmittance(p)) throw std::invalid_argument("YokeControlLaw: initial impedance: " + *why);
+  return p;
+}
+
+double alphaFor(double smoothing_time, double T) {
+  return smoothing_time > 0.0 ? 1.0 - std::exp(-T / smoothing_time) : 1.0;
+}
+
+// One first-order filter step; snaps onto the target once within 1e-12 relative (absolute floor 1e-12 SI for a
+// zero target) so that the in-force value becomes exactly the target instead of creeping forever.
+double approach(double current, double target, double alpha) {
+  const double next = current + alpha * (target - current);
+  return std::abs(target - next) <= 1e-12 * std::max(std::abs(target), 1.0) ? target : next;
+}
+
+bool finite(double v) { return std::isfinite(v); }
+}  // namespace
+
+YokeControlLaw::YokeControlLaw(std::unique_ptr<PositionController> inner, const AdmittanceParams& initial,
+                               const ControlLawConfig& config)
+    : inner_(std::move(inner)),
+      admittance_(checked(config).sample_time, checked(initial)),
+      config_(config),
+      limit_(config.torque_limit),
+      target_(initial) {
+  if (!inner_) throw std::invalid_argument("YokeControlLaw: the inner position controller is missing");
+  const double Ti = inner_->sampleTime();
+  if (!(std::abs(Ti - config.sample_time) <= 1e-9 * config.sample_time)) {
+    std::ostringstream os;
+    os << "YokeControlLaw: inner controller '" << inner_->name() << "' sample time " << Ti
+       << " s differs from sample_time = " << config.sample_time << " s (must be equal within 1e-9 relative)";
+    throw std::invalid_argument(os.str());
+  }
+  smoothing_alpha_ = alphaFor(config.smoothing_time, config.sample_time);
+  fade_step_ = config.fade_in_time > 0.0 ? config.sample_time / config.fade_in_time : 1.0;
+}
+
+void YokeControlLaw::start(double theta_y, double theta_m, double torque_measured) {
+  if (!(finite(theta_y) && finite(theta_m) && finite(torque_measured))) {
+    active_ = false;
+    return;
+  }
+  admittance_.setParams(target_);
+  tare_ = config_.tare_on_start ? torque_measured : 0.0;
+  fade_count_ = 0;
+  fade_ = config_.fade_in_time > 0.0 ? 0.0 : 1.0;
+  // The previous admittance input is taken as the one the first cycle will see (without external torque), so
+  // the trapezoid does not integrate a fictitious jump from 0.
+  admittance_.reset(theta_y, 0.0, fade_ * (torque_measured - tare_));
+  PositionControllerInput seed;
+  seed.tracking_error = 0.0;
+  seed.theta_m = theta_m;
+  seed.torque_measured = torque_measured;
+  inner_->seed(seed);
+  active_ = true;
+}
+
+void YokeControlLaw::stop() {
+  active_ = false;
+  admittance_.reset();
+  inner_->reset();
+  fade_ = 0.0;
+  fade_count_ = 0;
+}
+
+bool YokeControlLaw::setTarget(const AdmittanceParams& target) {
+  if (checkAdmittance(target)) return false;
+  target_ = target;
+  return true;
+}
+
+bool YokeControlLaw::setSmoothingTime(double seconds) {
+  if (!(std::isfinite(seconds) && seconds >= 0.0)) return false;
+  config_.smoothing_time = seconds;
+  smoothing_alpha_ = alphaFor(seconds, config_.sample_time);
+  return true;
+}
+
+void YokeControlLaw::smoothTowardTarget() {
+  const AdmittanceParams& now = admittance_.params();
+  if (now.Ja == target_.Ja && now.Da == target_.Da && now.Ka == target_.Ka) return;
+  AdmittanceParams next;
+  next.Ja = approach(now.Ja, target_.Ja, smoothing_alpha_);
+  next.Da = approach(now.Da, target_.Da, smoothing_alpha_);
+  next.Ka = approach(now.Ka, target_.Ka, smoothing_alpha_);
+  // A convex combination of two valid sets is valid, so this cannot be refused.
+  admittance_.setParams(next);
+}
+
+ControlLawOutput YokeControlLaw::step(const ControlLawInput& in) {
+  ControlLawOutput out;
+  const bool measurements_ok = finite(in.theta_y) && finite(in.theta_m) && finite(in.torque_measured);
+  out.active = active_;
+  if (!active_) {
+    out.input_rejected = !measurements_ok || !finite(in.external_torque);
+    return out;
+  }
+  out.fade = fade_;
+  if (!measurements_ok) {
+    out.input_rejected = true;
+    out.theta_ref = admittance_.theta();
+    out.omega_ref = admittance_.omega();
+    return out;  // torque 0, every state (admittance, inner, fade, smoothing) held
+  }
+  double external = in.external_torque;
+  if (!finite(external)) {
+    external = 0.0;
+    out.input_rejected = true;
+  }
+
+  smoothTowardTarget();
+  out.torque_input = fade_ * (in.torque_measured - tare_) + external;
+  out.theta_ref = admittance_.step(out.torque_input);
+  out.omega_ref = admittance_.omega();
+  out.tracking_error = out.theta_ref - in.theta_y;
+
+  PositionControllerInput ci;
+  ci.tracking_error = out.tracking_error;
+  ci.theta_m = in.theta_m;
+  ci.torque_measured = in.torque_measured;
+  out.torque_command = limit_.apply(inner_->update(ci), &out.saturated);
+
+  if (fade_ < 1.0) {
+    ++fade_count_;
+    fade_ = std::min(1.0, static_cast<double>(fade_count_) * fade_step_);
+  }
+  return out;
+}
+
+}  // namespace active_yoke

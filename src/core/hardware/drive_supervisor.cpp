@@ -1,0 +1,38 @@
+#include "active_yoke/core/hardware/drive_supervisor.h"
+
+#include "active_yoke/core/safety/command_guard.h"
+
+namespace active_yoke {
+
+DriveDecision DriveSupervisor::update(const DriveCycleInput& in) {
+  DriveDecision d;
+  const DriveState before = state_;
+  EnableRequest request = in.request;
+  if (auto_enable_pending_ && request == EnableRequest::kNone) request = EnableRequest::kEnable;
+  auto_enable_pending_ = false;
+
+  if (in.drive_fault) {
+    state_ = DriveState::kFault;
+    d.fault_bits |= fault::kDrive;
+  }
+  if (in.tripped) {
+    if (state_ == DriveState::kEnabled) state_ = DriveState::kDisabled;
+    d.fault_bits |= fault::kSafetyTrip;
+  }
+  if (request == EnableRequest::kDisable) {
+    if (state_ != DriveState::kFault || !in.drive_fault) state_ = DriveState::kDisabled;
+  } else if (request == EnableRequest::kEnable && !in.tripped && !in.drive_fault) {
+    state_ = DriveState::kEnabled;
+  }
+  d.state = state_;
+  d.armed_now = state_ == DriveState::kEnabled && before != DriveState::kEnabled;
+  return d;
+}
+
+const char* DriveSupervisor::enableRefusal(bool tripped, bool drive_fault) const {
+  if (tripped) return "refused: the monitor is tripped; call safety/reset first (once the cause is cleared)";
+  if (drive_fault) return "refused: the drive reports a fault; clear its cause first";
+  return "";
+}
+
+}  // namespace active_yoke

@@ -1,0 +1,48 @@
+#include "active_yoke/core/sim/simulated_drive.h"
+
+#include <cmath>
+
+#include "active_yoke/core/safety/command_guard.h"
+
+namespace active_yoke {
+
+namespace {
+PlantSimConfig withoutDelay(PlantSimConfig c) {
+  c.command_delay = 0;
+  return c;
+}
+}  // namespace
+
+SimulatedDrive::SimulatedDrive(const PlantSimConfig& config, const PilotModel& pilot, const FaultInjection& faults)
+    : plant_(std::make_unique<YokePlantSim>(withoutDelay(config), pilot)),
+      pipeline_(config.command_delay),
+      faults_(faults) {}
+
+BackendSample SimulatedDrive::measure() {
+  const PlantMeasurement m = plant_->measure();
+  BackendSample s;
+  s.cycle = m.cycle;
+  s.t = m.t;
+  s.theta_m = m.theta_m;
+  s.omega_m = m.omega_m;
+  s.torque_applied = pipeline_.next();
+  InjectedMeasurement im{m.theta_y, m.theta_m, m.torque_measured, plant_->motorCurrent(s.torque_applied)};
+  s.fault_bits = faults_.apply(m.t, im);
+  s.theta_y = im.theta_y;
+  s.theta_m = im.theta_m;
+  s.torque_measured = im.torque_measured;
+  s.motor_current = im.motor_current;
+  s.publish = !faults_.suppressPublishing(m.t);
+  return s;
+}
+
+void SimulatedDrive::apply(double torque, bool drive_enabled) {
+  if (!drive_enabled) {
+    pipeline_.clear();
+    plant_->command(0.0);
+    return;
+  }
+  plant_->command(pipeline_.push(torque));
+}
+
+}  // namespace active_yoke

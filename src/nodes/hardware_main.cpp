@@ -1,0 +1,6 @@
+// Node `hardware`: the nodelet active_yoke/Hardware as a plain node (see nodelet_as_node.h).
+#include "active_yoke/ros/nodelet_as_node.h"
+
+int main(int argc, char** argv) {
+  return active_yoke::runNodeletAsNode(argc, argv, "hardware", "active_yoke/Hardware");
+}

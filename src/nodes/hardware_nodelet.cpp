@@ -1,0 +1,423 @@
+#include "active_yoke/ros/hardware_nodelet.h"
+
+#include <pthread.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <boost/make_shared.hpp>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/names.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
+
+#include "active_yoke/core/sim/simulated_drive.h"
+#include "active_yoke/ros/config_params.h"
+#include "active_yoke/ros/fault_injection_params.h"
+#include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/realtime_priority.h"
+#include "active_yoke/ros/scenario_params.h"
+#include "active_yoke/ros/topic_queues.h"
+#include "active_yoke/ros/wait_for_subscriber.h"
+
+namespace active_yoke {
+namespace {
+
+// Sample instant of cycle k in lockstep: k T exactly, in integer nanoseconds (the lockstep clock uses the
+// same formula, so k = round(t / T) is exact).
+ros::Time stampForCycle(std::uint64_t k, double period) {
+  const std::uint64_t period_ns = static_cast<std::uint64_t>(std::llround(period * 1e9));
+  ros::Time t;
+  t.fromNSec(k * period_ns);
+  return t;
+}
+
+std::string lastNameComponent(const std::string& ns) {
+  const auto slash = ns.find_last_of('/');
+  return slash == std::string::npos ? ns : ns.substr(slash + 1);
+}
+
+void addNanoseconds(timespec& t, std::int64_t ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1000000000L) {
+    t.tv_nsec -= 1000000000L;
+    ++t.tv_sec;
+  }
+}
+
+std::int64_t nanosecondsBetween(const timespec& from, const timespec& to) {
+  return (static_cast<std::int64_t>(to.tv_sec) - from.tv_sec) * 1000000000LL + (to.tv_nsec - from.tv_nsec);
+}
+
+}  // namespace
+
+HardwareNodelet::~HardwareNodelet() {
+  running_ = false;
+  if (loop_thread_.joinable()) loop_thread_.join();
+  if (control_spinner_) control_spinner_->stop();
+}
+
+void HardwareNodelet::onInit() {
+  try {
+    setup();
+  } catch (const std::exception& e) {
+    params::reportFatal(getName(), e);
+    throw;  // the manager's load fails; the launch file marks the loader required
+  }
+}
+
+std::unique_ptr<HardwareBackend> HardwareNodelet::makeBackend(const std::string& kind) {
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  if (kind == "sim") {
+    const auto scenario = params::loadScenarioConfigParam(pnh);
+    const PlantSimConfig psc = makePlantSimConfig(config_, scenario ? scenario->sensors : SensorModelSpec{});
+    try {
+      auto backend = std::make_unique<SimulatedDrive>(psc, scenario ? scenario->pilot : PilotModel{},
+                                                      readFaultInjection(pnh));
+      NODELET_INFO("%s: simulated yoke, scenario %s", getName().c_str(),
+                   scenario ? scenario->name.c_str() : "(none: free yoke)");
+      return backend;
+    } catch (const std::invalid_argument& e) {
+      throw params::ParamError(pnh.getNamespace() + ": plant simulation: " + e.what());
+    }
+  }
+  if (kind == "can")
+    throw params::ParamError(pnh.resolveName("backend") +
+                             " = 'can': the CAN backend (CiA 402 drive over SocketCAN) is not built into this "
+                             "node yet (see README, 'Running on the real bench'); use backend 'sim'");
+  throw params::ParamError(pnh.resolveName("backend") + " = '" + kind + "': must be one of sim, can");
+}
+
+void HardwareNodelet::setup() {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+  yoke_ = params::getString(pnh, "yoke", lastNameComponent(nh.getNamespace()));
+  if (yoke_.empty()) throw params::ParamError(pnh.resolveName("yoke") + ": empty (run inside a yoke namespace)");
+  params::ConfigSource source;
+  config_ = params::loadYokeConfigParam(pnh, &source);
+  lockstep_ = params::lockstepMode(nh);
+  lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 1.5, 1e-3, 60.0, "s");
+  const bool auto_enable = params::getBool(pnh, "auto_enable", true);
+  const bool publish_joint_states = params::getBool(pnh, "publish_joint_states", true);
+  // /joint_states feeds robot_state_publisher and RViz, for which 100 Hz is plenty; hw/state has every cycle.
+  joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 10, 1, 1000, "cycles");
+  realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
+  // Real time: node (e.g. /record) that must subscribe hw/state before sample 0 ("" = start at once).
+  wait_for_subscriber_ = params::getString(pnh, "wait_for_subscriber", "");
+  std::string authorized = params::getString(pnh, "authorized_publisher", "");
+  if (!authorized.empty() && authorized.front() != '/')
+    authorized = ros::names::append(nh.getNamespace(), authorized);
+  backend_kind_ = params::getString(pnh, "backend", "sim");
+  backend_ = makeBackend(backend_kind_);
+  period_ = backend_->samplePeriod();
+  const double rate_filter_hz =
+      params::getDouble(pnh, "rate_filter_hz", 100.0, 1e-3, 0.5 / period_, "Hz, yoke-rate estimate cutoff");
+  rate_ = std::make_unique<YokeRateEstimator>(period_, rate_filter_hz);
+
+  CommandGuardConfig gc;
+  gc.hard_torque_clamp = config_.safety.hard_torque_clamp;
+  gc.watchdog_cycles = config_.safety.watchdog_cycles;
+  try {
+    guard_ = std::make_unique<HardwareGuard>(gc, authorized);
+  } catch (const std::exception& e) {
+    throw params::ParamError(source.where + ": safety: " + e.what());
+  }
+  if (authorized.empty()) NODELET_WARN("~authorized_publisher is empty: hw/command is accepted from ANY publisher");
+  supervisor_ = DriveSupervisor(auto_enable);
+
+  if (lockstep_) {
+    bool sim_time = false;
+    ros::NodeHandle().param("/use_sim_time", sim_time, false);
+    if (!sim_time) NODELET_WARN("lockstep mode without /use_sim_time: other nodes will not follow /clock");
+  }
+
+  state_pub_ = nh.advertise<YokeState>("hw/state", kCycleTopicQueue);
+  if (publish_joint_states) {
+    joint_pub_ = nh.advertise<sensor_msgs::JointState>("/joint_states", kCycleTopicQueue);
+    wrench_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("hw/wrench", kCycleTopicQueue);
+  }
+  // What ran, for a recording: the yoke configuration in force (latched, once).
+  configuration_pub_ = nh.advertise<std_msgs::String>("hw/configuration", 1, /*latch=*/true);
+  {
+    std_msgs::String text;
+    text.data = "# " + source.where + "\n" + source.yaml_text;
+    configuration_pub_.publish(text);
+  }
+
+  ros::NodeHandle control_nh(nh);
+  control_nh.setCallbackQueue(&control_queue_);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  command_sub_ = control_nh.subscribe("hw/command", 4, &HardwareNodelet::onCommand, this, hints);
+  safety_sub_ = control_nh.subscribe("safety/state", 4, &HardwareNodelet::onSafety, this, hints);
+
+  enable_srv_ = nh.advertiseService("hw/enable", &HardwareNodelet::onEnable, this);
+
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  updater_->setHardwareID(yoke_ + "_" + backend_->name() + "_drive");
+  updater_->add("loop", this, &HardwareNodelet::diagnose);
+  diag_last_time_ = std::chrono::steady_clock::now();
+  diagnostics_timer_ =
+      nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) { updater_->update(); });
+
+  NODELET_INFO("%s: hardware for '%s' on backend '%s', %s mode, %.1f Hz, rate filter %.1f Hz, configuration %s, "
+               "authorized publisher '%s'", getName().c_str(), yoke_.c_str(), backend_->name(),
+               lockstep_ ? "lockstep" : "realtime", 1.0 / period_, rate_filter_hz, source.where.c_str(),
+               authorized.c_str());
+
+  control_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &control_queue_);
+  if (lockstep_) {
+    clock_sub_ = control_nh.subscribe("/clock", 4, &HardwareNodelet::onClock, this, hints);
+    lockstep_timer_ = control_nh.createWallTimer(ros::WallDuration(std::min(0.01, lockstep_timeout_ / 4.0)),
+                                                 &HardwareNodelet::onLockstepTimer, this);
+    control_spinner_->start();
+  } else {
+    control_spinner_->start();
+    running_ = true;
+    loop_thread_ = std::thread(&HardwareNodelet::realtimeLoop, this);
+  }
+}
+
+// ---- cycle -------------------------------------------------------------------------------------------
+
+DriveDecision HardwareNodelet::decideDrive() {
+  DriveCycleInput in;
+  in.tripped = tripped_.load(std::memory_order_acquire) | trip_seen_.exchange(false, std::memory_order_acq_rel);
+  in.request = static_cast<EnableRequest>(enable_request_.exchange(-1, std::memory_order_acq_rel));
+  in.drive_fault = last_state_ && (last_state_->fault_bits & fault::kDrive) != 0;
+  const DriveDecision d = supervisor_.update(in);
+  if (d.armed_now) guard_->arm(cycle_);
+  drive_state_shared_.store(static_cast<std::uint8_t>(d.state), std::memory_order_relaxed);
+  return d;
+}
+
+void HardwareNodelet::stepAndPublish(const ros::Time& stamp) {
+  drive_ = decideDrive();
+  const GuardOutput out = guard_->step(cycle_, drive_.enabled());
+  drive_.fault_bits |= out.fault_bits;
+  backend_->apply(out.torque, drive_.enabled());
+  backend_->advance();
+  ++cycle_;
+  cycles_.fetch_add(1, std::memory_order_relaxed);
+  publishCurrent(stamp);
+}
+
+void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
+  const BackendSample s = backend_->measure();
+  cycle_ = s.cycle;
+  std::uint32_t bits = drive_.fault_bits | s.fault_bits;
+  if (!std::isfinite(s.theta_y) || !std::isfinite(s.theta_m) || !std::isfinite(s.torque_measured))
+    bits |= fault::kSensor;
+  drive_.fault_bits = 0;
+  const double omega_y = rate_->update(s.theta_y);
+
+  // Nodelet subscribers get the message by pointer (zero copy), so it must not be reused after publishing.
+  auto msg = boost::make_shared<YokeState>();
+  msg->header.stamp = stamp;
+  msg->cycle = s.cycle;
+  msg->theta_y = s.theta_y;
+  msg->theta_m = s.theta_m;
+  msg->omega_y = omega_y;
+  msg->omega_m = s.omega_m;
+  msg->torque_measured = s.torque_measured;
+  msg->torque_applied = drive_.enabled() ? s.torque_applied : 0.0;
+  msg->motor_current = drive_.enabled() ? s.motor_current : 0.0;
+  msg->drive_state = static_cast<std::uint8_t>(drive_.state);
+  msg->fault_bits = bits;
+
+  published_current_ = s.publish;
+  last_state_ = msg;
+  if (!published_current_) return;
+  state_pub_.publish(msg);
+  published_.fetch_add(1, std::memory_order_relaxed);
+  if (joint_pub_ && s.cycle % static_cast<std::uint64_t>(joint_state_divider_) == 0) {
+    auto js = boost::make_shared<sensor_msgs::JointState>();
+    js->header.stamp = stamp;
+    js->name.assign(1, yoke_ + "_yoke_joint");
+    js->position.assign(1, s.theta_y);
+    js->velocity.assign(1, omega_y);
+    js->effort.assign(1, s.torque_measured);
+    joint_pub_.publish(js);
+    // The measured torque about the joint axis (+y of the handle frame), for RViz.
+    auto w = boost::make_shared<geometry_msgs::WrenchStamped>();
+    w->header.stamp = stamp;
+    w->header.frame_id = yoke_ + "_handle";
+    w->wrench.torque.y = s.torque_measured;
+    wrench_pub_.publish(w);
+  }
+}
+
+void HardwareNodelet::realtimeLoop() {
+  const std::string refused = setRealtimePriority(realtime_priority_);
+  if (!refused.empty())
+    NODELET_WARN("cannot set SCHED_FIFO priority %d: %s (running at normal priority)", realtime_priority_,
+                 refused.c_str());
+  const std::int64_t period_ns = std::llround(period_ * 1e9);
+  if (!wait_for_subscriber_.empty()) {
+    // Recorded session: sample 0 only once the recorder listens, so the bag holds the whole scenario.
+    const auto started = std::chrono::steady_clock::now();
+    const std::vector<std::string> topics{getNodeHandle().resolveName("hw/state")};
+    while (running_.load(std::memory_order_relaxed) && ros::ok() &&
+           !nodeSubscribesAll(wait_for_subscriber_, topics)) {
+      if (std::chrono::steady_clock::now() - started > std::chrono::seconds(60)) {
+        NODELET_WARN("%s did not subscribe to hw/state within 60 s: starting anyway", wait_for_subscriber_.c_str());
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    // The master lists a subscriber before its connection is up: give it a moment, or sample 0 is lost.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  // Absolute deadlines on the monotonic clock: a late wake-up does not shift the following ones.
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  drive_ = decideDrive();
+  publishCurrent(ros::Time::now());
+  while (running_.load(std::memory_order_relaxed) && ros::ok()) {
+    addNanoseconds(next, period_ns);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+    }
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const std::int64_t late_ns = nanosecondsBetween(next, now);
+    if (late_ns >= period_ns) {
+      // Whole periods missed: skip those deadlines (counted) instead of bursting catch-up cycles.
+      const std::int64_t missed = late_ns / period_ns;
+      overruns_.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
+      addNanoseconds(next, missed * period_ns);
+    }
+    const double late_s = static_cast<double>(late_ns) * 1e-9;
+    if (late_s > max_lateness_.load(std::memory_order_relaxed)) max_lateness_.store(late_s, std::memory_order_relaxed);
+    stepAndPublish(ros::Time::now());
+  }
+}
+
+// ---- lockstep ----------------------------------------------------------------------------------------
+
+void HardwareNodelet::onClock(const rosgraph_msgs::Clock::ConstPtr& msg) {
+  const double t = msg->clock.toSec();
+  const long long k_signed = std::llround(t / period_);
+  if (k_signed < 0) return;
+  const auto k = static_cast<std::uint64_t>(k_signed);
+  if (std::fabs(t - static_cast<double>(k) * period_) > 0.25 * period_)
+    NODELET_WARN_THROTTLE(5.0, "/clock %.6f s is not a multiple of the period %.6f s: rate_hz mismatch?", t, period_);
+  if (!started_) {
+    started_ = true;
+    drive_ = decideDrive();
+    publishCurrent(stampForCycle(cycle_, period_));
+  } else if (k == cycle_ && !have_pending_) {
+    // Repeated tick (the clock re-sends t_k while waiting at start-up): re-send the same state.
+    if (published_current_ && last_state_) state_pub_.publish(last_state_);
+    return;
+  }
+  if (k <= cycle_) return;
+  have_pending_ = true;
+  pending_cycle_ = std::max(pending_cycle_, k);
+  pending_deadline_ = std::chrono::steady_clock::now() +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(lockstep_timeout_));
+  tryProcessPending(false);
+}
+
+void HardwareNodelet::tryProcessPending(bool timed_out) {
+  while (have_pending_ && cycle_ < pending_cycle_) {
+    const std::uint64_t need = cycle_;
+    const bool answered = guard_->latestCommandCycle() >= static_cast<std::int64_t>(need);
+    // Nobody can answer a state that was not published (stale-link fault): do not wait for it.
+    if (!answered && published_current_) {
+      if (!timed_out) return;
+      lockstep_misses_.fetch_add(1, std::memory_order_relaxed);
+      NODELET_WARN_THROTTLE(2.0, "lockstep: no hw/command for cycle %llu within %.3f s (wall): holding the last "
+                            "command", static_cast<unsigned long long>(need), lockstep_timeout_);
+    }
+    timed_out = false;
+    stepAndPublish(stampForCycle(need + 1, period_));
+    pending_deadline_ = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(lockstep_timeout_));
+  }
+  have_pending_ = false;
+}
+
+void HardwareNodelet::onLockstepTimer(const ros::WallTimerEvent&) {
+  if (have_pending_ && std::chrono::steady_clock::now() >= pending_deadline_) tryProcessPending(true);
+}
+
+// ---- callbacks ---------------------------------------------------------------------------------------
+
+void HardwareNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& event) {
+  if (!guard_->onCommand(event)) {
+    NODELET_WARN_THROTTLE(1.0, "ignored hw/command from '%s' (authorized: '%s'); %llu so far",
+                          event.getPublisherName().c_str(), guard_->authorizedPublisher().c_str(),
+                          static_cast<unsigned long long>(guard_->unauthorizedCount()));
+    return;
+  }
+  if (!std::isfinite(event.getConstMessage()->torque))
+    NODELET_WARN_THROTTLE(1.0, "rejected a non-finite hw/command torque (cycle %llu): zero torque",
+                          static_cast<unsigned long long>(event.getConstMessage()->cycle));
+  if (lockstep_ && have_pending_) tryProcessPending(false);
+}
+
+void HardwareNodelet::onSafety(const SafetyState::ConstPtr& msg) {
+  if (msg->tripped) trip_seen_.store(true, std::memory_order_release);
+  tripped_.store(msg->tripped, std::memory_order_release);
+}
+
+bool HardwareNodelet::onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  const bool drive_fault = drive_state_shared_.load() == static_cast<std::uint8_t>(DriveState::kFault) &&
+                           last_state_ && (last_state_->fault_bits & fault::kDrive);
+  const char* refusal = supervisor_.enableRefusal(tripped_.load(std::memory_order_acquire), drive_fault);
+  if (req.data && refusal[0] != '\0') {
+    res.success = false;
+    res.message = refusal;
+    return true;
+  }
+  enable_request_.store(static_cast<int>(req.data ? EnableRequest::kEnable : EnableRequest::kDisable),
+                        std::memory_order_release);
+  res.success = true;
+  res.message = req.data ? "drive enable requested (takes effect next cycle)" : "drive disable requested";
+  return true;
+}
+
+void HardwareNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  const auto now = std::chrono::steady_clock::now();
+  const std::uint64_t cycles = cycles_.load();
+  const double dt = std::chrono::duration<double>(now - diag_last_time_).count();
+  const double rate = dt > 0.0 ? static_cast<double>(cycles - diag_last_cycles_) / dt : 0.0;
+  diag_last_cycles_ = cycles;
+  diag_last_time_ = now;
+  const double max_late = max_lateness_.exchange(0.0);
+  const auto drive = static_cast<DriveState>(drive_state_shared_.load());
+
+  if (drive == DriveState::kFault)
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "drive fault");
+  else if (drive != DriveState::kEnabled)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   tripped_ ? "drive disabled (monitor tripped)" : "drive disabled");
+  else if (!lockstep_ && rate < 0.9 / period_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "loop rate below 90 % of rate_hz");
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+  status.add("backend", backend_kind_);
+  status.add("mode", lockstep_ ? "lockstep" : "realtime");
+  status.add("rate_hz (target)", 1.0 / period_);
+  status.add("rate_hz (wall, measured)", rate);
+  status.add("cycles", cycles);
+  status.add("overruns (missed deadlines)", overruns_.load());
+  status.add("max lateness since last report [s]", max_late);
+  status.add("lockstep command timeouts", lockstep_misses_.load());
+  status.add("watchdog timeout cycles", guard_->timeoutCycles());
+  status.add("clamped cycles", guard_->clampedCycles());
+  status.add("unauthorized commands", guard_->unauthorizedCount());
+  status.add("non-finite commands", guard_->nonfiniteCount());
+  status.add("drive_state", drive == DriveState::kEnabled ? "ENABLED" : drive == DriveState::kFault ? "FAULT"
+                                                                                                    : "DISABLED");
+  status.add("monitor tripped", tripped_.load() ? "true" : "false");
+}
+
+}  // namespace active_yoke
+
+PLUGINLIB_EXPORT_CLASS(active_yoke::HardwareNodelet, nodelet::Nodelet)

@@ -1,6 +1,0 @@
-// Node `mock_hardware`: the nodelet active_yoke/MockHardware as a plain node (see nodelet_as_node.h).
-#include "active_yoke/ros/nodelet_as_node.h"
-
-int main(int argc, char** argv) {
-  return active_yoke::runNodeletAsNode(argc, argv, "mock_hardware", "active_yoke/MockHardware");
-}

@@ -1,0 +1,196 @@
+// The shared part of the hardware node: yoke-rate estimate, drive supervisor, and the simulated backend.
+#include <cmath>
+#include <complex>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "active_yoke/core/hardware/drive_supervisor.h"
+#include "active_yoke/core/hardware/rate_estimator.h"
+#include "active_yoke/core/safety/command_guard.h"
+#include "active_yoke/core/sim/command_pipeline.h"
+#include "active_yoke/core/sim/simulated_drive.h"
+
+namespace active_yoke {
+namespace {
+
+constexpr double kT = 1e-3;
+
+TEST(YokeRateEstimator, RampConvergesAsTheClosedForm) {
+  // theta = w0 k T: every difference is exactly w0, so the estimate is w0 (1 - (1 - alpha)^n) after n differences.
+  YokeRateEstimator est(kT, 50.0);
+  const double a = est.alpha();
+  EXPECT_NEAR(a, 1.0 - std::exp(-2.0 * M_PI * 50.0 * kT), 1e-15);
+  const double w0 = 0.7;
+  EXPECT_EQ(est.update(0.0), 0.0);  // seeds only
+  for (int n = 1; n <= 200; ++n) {
+    const double expected = w0 * (1.0 - std::pow(1.0 - a, n));
+    ASSERT_NEAR(est.update(w0 * n * kT), expected, 1e-9) << "n = " << n;
+  }
+}
+
+TEST(YokeRateEstimator, SineGainAndPhaseMatchTheTransferFunction) {
+  // H(z) = alpha / (1 - (1 - alpha) z^-1) * (1 - z^-1) / T, evaluated at z = exp(j w T).
+  const double fc = 30.0, f = 5.0, w = 2.0 * M_PI * f;
+  YokeRateEstimator est(kT, fc);
+  const double a = est.alpha();
+  const std::complex<double> zi = std::exp(std::complex<double>(0.0, -w * kT));
+  const std::complex<double> H = a / (1.0 - (1.0 - a) * zi) * (1.0 - zi) / kT;
+  // Project the steady-state output on cos and sin over whole periods.
+  const int n_settle = 2000, n_fit = 2000;  // 10 periods each
+  double c = 0.0, s = 0.0;
+  for (int k = 0; k < n_settle + n_fit; ++k) {
+    const double y = est.update(std::sin(w * k * kT));
+    if (k >= n_settle) {
+      c += y * std::cos(w * k * kT);
+      s += y * std::sin(w * k * kT);
+    }
+  }
+  const std::complex<double> measured(2.0 * s / n_fit, 2.0 * c / n_fit);  // y = Im(H e^{jwt}) = |H| sin(wt + arg H)
+  EXPECT_NEAR(std::abs(measured), std::abs(H), 1e-3 * std::abs(H));
+  EXPECT_NEAR(std::arg(measured), std::arg(H), 1e-3);
+  EXPECT_NEAR(std::abs(H), w, 0.05 * w);  // well below the cutoff it is a differentiator
+}
+
+TEST(YokeRateEstimator, NeverDifferentiatesAcrossAGap) {
+  YokeRateEstimator est(kT, 100.0);
+  est.update(0.0);
+  est.update(0.001);
+  EXPECT_TRUE(std::isnan(est.update(std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_EQ(est.update(0.5), 0.0);  // re-seeded: no 500 rad/s spike from the jump across the gap
+  EXPECT_GT(est.update(0.5 + 0.001), 0.0);
+}
+
+TEST(YokeRateEstimator, RefusesABadCutoffNamingIt) {
+  try {
+    YokeRateEstimator bad(kT, 600.0);
+    FAIL() << "600 Hz above Nyquist accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rate_filter_hz = 600"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("500"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(YokeRateEstimator(kT, 0.0), std::invalid_argument);
+  EXPECT_THROW(YokeRateEstimator(0.0, 10.0), std::invalid_argument);
+}
+
+DriveCycleInput input(bool tripped, EnableRequest r = EnableRequest::kNone, bool fault = false) {
+  DriveCycleInput in;
+  in.tripped = tripped;
+  in.request = r;
+  in.drive_fault = fault;
+  return in;
+}
+
+TEST(DriveSupervisor, AutoEnableArmsOnceInTheFirstCycle) {
+  DriveSupervisor s(true);
+  const DriveDecision first = s.update(input(false));
+  EXPECT_TRUE(first.enabled());
+  EXPECT_TRUE(first.armed_now);
+  const DriveDecision second = s.update(input(false));
+  EXPECT_TRUE(second.enabled());
+  EXPECT_FALSE(second.armed_now);
+}
+
+TEST(DriveSupervisor, AutoEnableWaitsWhileTripped) {
+  DriveSupervisor s(true);
+  EXPECT_FALSE(s.update(input(true)).enabled());
+  EXPECT_FALSE(s.update(input(false)).enabled());  // auto enable is a start-up request, not a standing one
+}
+
+TEST(DriveSupervisor, TripDisablesInTheSameCycleAndNeverComesBackAlone) {
+  DriveSupervisor s(false);
+  EXPECT_FALSE(s.update(input(false)).enabled());
+  EXPECT_TRUE(s.update(input(false, EnableRequest::kEnable)).armed_now);
+  const DriveDecision trip = s.update(input(true));
+  EXPECT_EQ(trip.state, DriveState::kDisabled);
+  EXPECT_EQ(trip.fault_bits & fault::kSafetyTrip, fault::kSafetyTrip);
+  EXPECT_FALSE(s.update(input(false)).enabled());                         // reset alone: still disabled
+  EXPECT_FALSE(s.update(input(true, EnableRequest::kEnable)).enabled());  // enable while tripped: refused
+  const DriveDecision again = s.update(input(false, EnableRequest::kEnable));
+  EXPECT_TRUE(again.enabled());
+  EXPECT_TRUE(again.armed_now);
+}
+
+TEST(DriveSupervisor, DriveFaultIsHeldUntilAnEnableAfterItIsGone) {
+  DriveSupervisor s(true);
+  s.update(input(false));
+  const DriveDecision f = s.update(input(false, EnableRequest::kNone, true));
+  EXPECT_EQ(f.state, DriveState::kFault);
+  EXPECT_EQ(f.fault_bits & fault::kDrive, fault::kDrive);
+  EXPECT_EQ(s.update(input(false)).state, DriveState::kFault);  // the cause went away: still faulted
+  EXPECT_EQ(s.update(input(false, EnableRequest::kEnable, true)).state, DriveState::kFault);  // still present
+  EXPECT_TRUE(s.update(input(false, EnableRequest::kEnable)).enabled());
+  EXPECT_STRNE(s.enableRefusal(false, true), "");
+  EXPECT_STREQ(s.enableRefusal(false, false), "");
+}
+
+TEST(DriveSupervisor, DisableWins) {
+  DriveSupervisor s(true);
+  s.update(input(false));
+  EXPECT_EQ(s.update(input(false, EnableRequest::kDisable)).state, DriveState::kDisabled);
+  EXPECT_EQ(s.update(input(false)).state, DriveState::kDisabled);
+}
+
+TEST(CommandPipeline, DelaysByItsLengthAndClears) {
+  CommandPipeline p(2);
+  EXPECT_EQ(p.push(1.0), 0.0);
+  EXPECT_EQ(p.push(2.0), 0.0);
+  EXPECT_EQ(p.next(), 1.0);
+  EXPECT_EQ(p.push(3.0), 1.0);
+  EXPECT_EQ(p.push(4.0), 2.0);
+  p.clear();
+  EXPECT_EQ(p.next(), 0.0);
+  EXPECT_EQ(p.push(5.0), 0.0);
+  CommandPipeline none(0);
+  EXPECT_EQ(none.push(7.0), 7.0);
+  EXPECT_EQ(none.next(), 7.0);
+  EXPECT_THROW(CommandPipeline(-1), std::invalid_argument);
+}
+
+PlantSimConfig plantConfig(int delay) {
+  PlantSimConfig c;
+  c.plant = YokePlantParams{};
+  c.rate_hz = 1000.0;
+  c.command_delay = delay;
+  return c;
+}
+
+TEST(SimulatedDrive, CommandActsOneCycleLaterAndADisableDropsTheQueue) {
+  SimulatedDrive d(plantConfig(1), PilotModel{});
+  EXPECT_EQ(d.measure().torque_applied, 0.0);
+  d.apply(2.0, true);  // sent at k = 0, acts over [1, 2)
+  d.advance();
+  BackendSample s1 = d.measure();
+  EXPECT_EQ(s1.cycle, 1u);
+  EXPECT_EQ(s1.torque_applied, 2.0);
+  EXPECT_NEAR(s1.motor_current, 2.0 / (d.plant().config().plant.gear_ratio * d.plant().config().motor_kt), 1e-12);
+  d.apply(3.0, false);
+  d.advance();
+  EXPECT_EQ(d.measure().torque_applied, 0.0);
+  d.apply(4.0, true);
+  d.advance();
+  EXPECT_EQ(d.measure().torque_applied, 4.0);  // the 3 N.m queued while disabled never acts
+}
+
+TEST(SimulatedDrive, InjectedDropoutAndStaleLink) {
+  FaultInjection f;
+  f.sensor_dropout.enabled = true;
+  f.sensor_dropout.t_start = 0.002;
+  f.sensor_dropout.duration = 0.001;
+  f.stale_publishing.enabled = true;
+  f.stale_publishing.t_start = 0.004;
+  f.stale_publishing.duration = 0.001;
+  SimulatedDrive d(plantConfig(1), PilotModel{}, f);
+  for (int k = 0; k < 6; ++k) {
+    const BackendSample s = d.measure();
+    const bool dropout = k == 2, stale = k == 4;
+    EXPECT_EQ(std::isnan(s.theta_y), dropout) << k;
+    EXPECT_EQ((s.fault_bits & fault::kSensor) != 0, dropout) << k;
+    EXPECT_EQ(s.publish, !stale) << k;
+    d.apply(0.0, true);
+    d.advance();
+  }
+}
+
+}  // namespace
+}  // namespace active_yoke
