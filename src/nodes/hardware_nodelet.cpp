@@ -187,7 +187,7 @@ DriveDecision HardwareNodelet::decideDrive() {
   DriveCycleInput in;
   in.tripped = tripped_.load(std::memory_order_acquire) | trip_seen_.exchange(false, std::memory_order_acq_rel);
   in.request = static_cast<EnableRequest>(enable_request_.exchange(-1, std::memory_order_acq_rel));
-  in.drive_fault = last_state_ && (last_state_->fault_bits & fault::kDrive) != 0;
+  in.drive_fault = drive_fault_shared_.load(std::memory_order_relaxed);
   const DriveDecision d = supervisor_.update(in);
   if (d.armed_now) guard_->arm(cycle_);
   drive_state_shared_.store(static_cast<std::uint8_t>(d.state), std::memory_order_relaxed);
@@ -223,13 +223,14 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   msg->omega_y = omega_y;
   msg->omega_m = s.omega_m;
   msg->torque_measured = s.torque_measured;
-  msg->torque_applied = drive_.enabled() ? s.torque_applied : 0.0;
-  msg->motor_current = drive_.enabled() ? s.motor_current : 0.0;
+  msg->torque_applied = s.torque_applied;  // what the drive reports, not what was asked
+  msg->motor_current = s.motor_current;
   msg->drive_state = static_cast<std::uint8_t>(drive_.state);
   msg->fault_bits = bits;
 
   published_current_ = s.publish;
   last_state_ = msg;
+  drive_fault_shared_.store((s.fault_bits & fault::kDrive) != 0, std::memory_order_release);
   if (!published_current_) return;
   state_pub_.publish(msg);
   published_.fetch_add(1, std::memory_order_relaxed);
@@ -367,8 +368,7 @@ void HardwareNodelet::onSafety(const SafetyState::ConstPtr& msg) {
 }
 
 bool HardwareNodelet::onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
-  const bool drive_fault = drive_state_shared_.load() == static_cast<std::uint8_t>(DriveState::kFault) &&
-                           last_state_ && (last_state_->fault_bits & fault::kDrive);
+  const bool drive_fault = drive_fault_shared_.load(std::memory_order_acquire);
   const char* refusal = supervisor_.enableRefusal(tripped_.load(std::memory_order_acquire), drive_fault);
   if (req.data && refusal[0] != '\0') {
     res.success = false;
