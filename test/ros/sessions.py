@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Tests 7 and 9: complete recorded lockstep sessions of sim.launch, each under its own master.
+"""Tests 7 and 9: complete recorded lockstep sessions of sim.launch, each under its own master; and the
+configuration in force on the parameter server and in the bag.
 
 Run A: 10 s (sim) of both yokes, spring coupling, the Fig. 15 pilot session on the pilot yoke (seeded sensor
 noise), recorded by record.launch. Run B: the same scenario, 4 s. Test 7: bag A holds every cycle of every
@@ -11,8 +12,12 @@ import shutil
 import signal
 import socket
 import subprocess
+import sys
 import tempfile
+import time
 import unittest
+
+import yaml
 
 import rosbag
 
@@ -49,6 +54,36 @@ def run_session(bag, duration, log):
             except subprocess.TimeoutExpired:
                 os.killpg(proc.pid, signal.SIGKILL)
             return None
+
+
+def rosparam_while_running(args, keys, log, wait_key='/pilot/controller/Ja', limit=120.0):
+    """Starts sim.launch `args` under its own master, waits until `wait_key` is on the server (the controller's
+    reconfigure server is up), reads `keys` with `rosparam get`, stops the launch. Returns {key: value}."""
+    port = free_port()
+    env = dict(os.environ)
+    env['ROS_MASTER_URI'] = 'http://localhost:%d' % port
+    env.pop('ROS_NAMESPACE', None)
+    cmd = ['roslaunch', '-p', str(port), PKG, 'sim.launch', 'output:=log'] + args
+    values = {}
+    with open(log, 'w') as out:
+        proc = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            deadline = time.time() + limit
+            while time.time() < deadline and proc.poll() is None:
+                r = subprocess.run(['rosparam', 'get', wait_key], env=env, capture_output=True, text=True)
+                if r.returncode == 0:
+                    break
+                time.sleep(1.0)
+            for k in keys:
+                r = subprocess.run(['rosparam', 'get', k], env=env, capture_output=True, text=True)
+                values[k] = yaml.safe_load(r.stdout) if r.returncode == 0 else None
+        finally:
+            os.killpg(proc.pid, signal.SIGINT)
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+    return values
 
 
 def read_bag(path, topics):
@@ -110,6 +145,46 @@ class Sessions(unittest.TestCase):
                     self.assertTrue(va == vb or (va != va and vb != vb),
                                     '%s cycle %d field %s: run A %r, run B %r' % (topic, k, f, va, vb))
                 self.assertEqual(sa[k].header.stamp, sb[k].header.stamp, '%s cycle %d stamp' % (topic, k))
+
+    def test_bag_and_report_say_what_ran(self):
+        self.session('A')
+        with rosbag.Bag(self.bags['A']) as b:
+            docs = {t: m.data for t, m, _ in b.read_messages(
+                topics=['/pilot/hw/configuration', '/pilot/controller/configuration'])}
+        self.assertIn('/pilot/hw/configuration', docs, 'the bag does not record the yoke configuration in force')
+        hw = yaml.safe_load(docs['/pilot/hw/configuration'])
+        self.assertEqual(hw['plant']['k'], 800)
+        self.assertEqual(hw['rate_hz'], 1000)
+        ctl = yaml.safe_load(docs['/pilot/controller/configuration'])
+        self.assertEqual(ctl['pd']['Kp'], 150)
+        self.assertIn('Ja = ', docs['/pilot/controller/configuration'])
+        report = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'scripts', 'session_report.py')
+        out = os.path.join(self.dir, 'A_report')
+        r = subprocess.run([sys.executable, report, self.bags['A'], '-o', out], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        summary = open(os.path.join(out, 'summary.txt')).read()
+        self.assertIn('[pilot hw configuration in force]', summary)
+        self.assertIn('[pilot controller configuration in force]', summary)
+        self.assertIn('k: 800', summary)
+
+    # `rosparam get` shows the configuration in force, in real time and in lockstep, nodelets and plain nodes.
+    def check_parameters(self, args, name):
+        log = os.path.join(tempfile.gettempdir(), 'active_yoke_params_%s.log' % name)
+        keys = ['/pilot/yoke_config/plant/k', '/copilot/yoke_config/safety/peak_current', '/yoke_config/rate_hz',
+                '/pilot/controller/position_controller/pd/Kp', '/pilot/controller/Ja', '/copilot/controller/Da']
+        v = rosparam_while_running(args, keys, log)
+        self.assertEqual(v['/pilot/yoke_config/plant/k'], 800, 'log: ' + log)
+        self.assertEqual(v['/copilot/yoke_config/safety/peak_current'], 1.8, 'log: ' + log)
+        self.assertEqual(v['/yoke_config/rate_hz'], 1000, 'log: ' + log)
+        self.assertEqual(v['/pilot/controller/position_controller/pd/Kp'], 150, 'log: ' + log)
+        self.assertAlmostEqual(v['/pilot/controller/Ja'], 0.6, msg='the launch override Ja:=0.6 in force; log: ' + log)
+        self.assertAlmostEqual(v['/copilot/controller/Da'], 0.44, msg='log: ' + log)
+
+    def test_parameters_lockstep_nodelets(self):
+        self.check_parameters(['lockstep:=true', 'Ja:=0.6', 'duration:=1000'], 'lockstep')
+
+    def test_parameters_realtime_plain_nodes(self):
+        self.check_parameters(['lockstep:=false', 'Ja:=0.6', 'use_nodelets:=false', 'realtime_priority:=0'], 'realtime')
 
 
 if __name__ == '__main__':
