@@ -1,0 +1,33 @@
+# The ROS-free CAN layer (include/active_yoke/core/can/, src/core/can/): SocketCAN / hub transport, candump
+# log format, CANopen master pieces (CiA 301), PDO mapping, CiA 402 drive and CiA 401 sensor logic.
+# Explicit source lists; links only the C++ runtime and pthread, nothing from ROS or yaml-cpp.
+find_package(Threads REQUIRED)
+
+set(ACTIVE_YOKE_CAN_SOURCES
+  src/core/can/error_frame.cpp
+  src/core/can/can_transport.cpp
+)
+add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
+target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(active_yoke_can PUBLIC Threads::Threads)
+install(TARGETS active_yoke_can
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # One gtest binary per file, each linked with gtest's main (Debian's catkin links GTest::gtest only).
+  function(active_yoke_can_gtest name)
+    catkin_add_gtest(${name} test/core/can/${name}.cpp ${ARGN} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    if(TARGET ${name})
+      target_link_libraries(${name} active_yoke_can)
+      if(TARGET GTest::gtest_main)
+        target_link_libraries(${name} GTest::gtest_main)
+      else()
+        target_link_libraries(${name} gtest_main)
+      endif()
+      target_compile_definitions(${name} PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endif()
+  endfunction()
+  active_yoke_can_gtest(test_can_transport)
+endif()
