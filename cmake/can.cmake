@@ -6,6 +6,8 @@ find_package(Threads REQUIRED)
 set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/error_frame.cpp
   src/core/can/can_transport.cpp
+  src/core/can/candump.cpp
+  src/core/can/scripted_bus.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -30,4 +32,5 @@ if(CATKIN_ENABLE_TESTING)
     endif()
   endfunction()
   active_yoke_can_gtest(test_can_transport)
+  active_yoke_can_gtest(test_candump)
 endif()
