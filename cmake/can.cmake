@@ -8,6 +8,11 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/can_transport.cpp
   src/core/can/candump.cpp
   src/core/can/scripted_bus.cpp
+  src/core/can/nmt.cpp
+  src/core/can/sdo_abort.cpp
+  src/core/can/sdo_client.cpp
+  src/core/can/heartbeat.cpp
+  src/core/can/emcy.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -33,4 +38,6 @@ if(CATKIN_ENABLE_TESTING)
   endfunction()
   active_yoke_can_gtest(test_can_transport)
   active_yoke_can_gtest(test_candump)
+  active_yoke_can_gtest(test_sdo_client)
+  active_yoke_can_gtest(test_canopen_301)
 endif()
