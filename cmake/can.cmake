@@ -13,6 +13,7 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/sdo_client.cpp
   src/core/can/heartbeat.cpp
   src/core/can/emcy.cpp
+  src/core/can/pdo_mapping.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -40,4 +41,5 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_candump)
   active_yoke_can_gtest(test_sdo_client)
   active_yoke_can_gtest(test_canopen_301)
+  active_yoke_can_gtest(test_pdo_mapping)
 endif()
