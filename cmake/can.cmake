@@ -14,6 +14,8 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/heartbeat.cpp
   src/core/can/emcy.cpp
   src/core/can/pdo_mapping.cpp
+  src/core/can/cia402.cpp
+  src/core/can/cia401.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -42,4 +44,5 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_sdo_client)
   active_yoke_can_gtest(test_canopen_301)
   active_yoke_can_gtest(test_pdo_mapping)
+  active_yoke_can_gtest(test_cia402)
 endif()
