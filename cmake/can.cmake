@@ -16,6 +16,7 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/pdo_mapping.cpp
   src/core/can/cia402.cpp
   src/core/can/cia401.cpp
+  src/core/can/sync_cycle.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -45,4 +46,5 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_canopen_301)
   active_yoke_can_gtest(test_pdo_mapping)
   active_yoke_can_gtest(test_cia402)
+  active_yoke_can_gtest(test_sync_cycle)
 endif()
