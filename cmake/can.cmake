@@ -48,3 +48,10 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_cia402)
   active_yoke_can_gtest(test_sync_cycle)
 endif()
+
+# The per-cycle benchmark (docs/can.md), when Google Benchmark is installed.
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND NOT TARGET bench_can_cycle)
+  add_executable(bench_can_cycle test/benchmark/bench_can_cycle.cpp)
+  target_link_libraries(bench_can_cycle active_yoke_can benchmark::benchmark)
+endif()
