@@ -17,6 +17,7 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/cia402.cpp
   src/core/can/cia401.cpp
   src/core/can/sync_cycle.cpp
+  src/core/can/can_hub.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -47,6 +48,7 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_pdo_mapping)
   active_yoke_can_gtest(test_cia402)
   active_yoke_can_gtest(test_sync_cycle)
+  active_yoke_can_gtest(test_can_hub)
 endif()
 
 # The per-cycle benchmark (docs/can.md), when Google Benchmark is installed.
