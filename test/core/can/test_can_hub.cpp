@@ -89,12 +89,15 @@ TEST(CanHub, DeliversToEveryOtherPeerInOrderNeverBack) {
 
 TEST(CanHub, ASilentPeerGetsItsOwnDropsAndStallsNobody) {
   const std::string path = socketPath("slow");
-  RunningHub h(path, 64);
+  // The queue (1024) covers any burst a reading peer can see (A runs at most one socket, ~280 frames, ahead
+  // of the hub); the silent peer's socket (~280) and queue overflow.
+  const std::size_t queue = 1024;
+  RunningHub h(path, queue);
   CanTransport a = CanTransport::open("unix:" + path);
   CanTransport b = CanTransport::open("unix:" + path);
   CanTransport silent = CanTransport::open("unix:" + path);  // never reads
   h.waitPeers(3);
-  const int n = 3000;  // far more than a seqpacket socket (a few hundred frames) plus the 64-frame queue
+  const int n = 3000;
   int got_b = 0;
   CanFrame f;
   for (int i = 0; i < n; ++i) {
@@ -117,8 +120,8 @@ TEST(CanHub, ASilentPeerGetsItsOwnDropsAndStallsNobody) {
     ++got_s;
   }
   EXPECT_GT(got_s, 0);
-  EXPECT_LE(static_cast<std::uint64_t>(got_s) + 64 + h.hub.droppedFor(2), static_cast<std::uint64_t>(n));
-  EXPECT_GE(static_cast<std::uint64_t>(got_s) + 64 + h.hub.droppedFor(2), static_cast<std::uint64_t>(n));
+  // Each frame was read, or is still in the silent peer's full queue, or was dropped for it.
+  EXPECT_EQ(static_cast<std::uint64_t>(got_s) + queue + h.hub.droppedFor(2), static_cast<std::uint64_t>(n));
 }
 
 TEST(CanHub, InjectsErrorFramesIgnoresMalformedAndForgetsClosedPeers) {
