@@ -27,6 +27,13 @@ install(TARGETS active_yoke_can
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 
+# can_hub unix:<path> (the virtual bus) and can_dump (candump -L lines), ROS-free programs.
+add_executable(can_hub src/tools/can_hub.cpp)
+target_link_libraries(can_hub active_yoke_can CLI11::CLI11)
+add_executable(can_dump src/tools/can_dump.cpp)
+target_link_libraries(can_dump active_yoke_can CLI11::CLI11)
+install(TARGETS can_hub can_dump RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 if(CATKIN_ENABLE_TESTING)
   # One gtest binary per file, each linked with gtest's main (Debian's catkin links GTest::gtest only).
   function(active_yoke_can_gtest name)
@@ -49,6 +56,12 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_cia402)
   active_yoke_can_gtest(test_sync_cycle)
   active_yoke_can_gtest(test_can_hub)
+  active_yoke_can_gtest(test_can_tools)
+  if(TARGET test_can_tools)
+    add_dependencies(test_can_tools can_hub can_dump)
+    target_compile_definitions(test_can_tools PRIVATE CAN_HUB_BIN="$<TARGET_FILE:can_hub>"
+                                                      CAN_DUMP_BIN="$<TARGET_FILE:can_dump>")
+  endif()
 endif()
 
 # The per-cycle benchmark (docs/can.md), when Google Benchmark is installed.
