@@ -162,6 +162,15 @@ TEST(BusLoad, FrameLengthsMatchTheReferenceTable) {
                             canFrameBitsWorstCase(4);
   EXPECT_EQ(canFrameBitsWorstCase(0) + 2 * per_yoke, 935u);  // one bus: 93.5 % of 1 Mbit/s
   EXPECT_EQ(canFrameBitsWorstCase(0) + per_yoke, 495u);      // two buses: 49.5 % each
+  // docs/can.md's mapping carries 0x6061 in TPDO2 (7 bytes): 450 bits per yoke.
+  EXPECT_EQ(canFrameBitsWorstCase(7), 125u);
+  const unsigned ours = canFrameBitsWorstCase(4) + canFrameBitsWorstCase(8) + canFrameBitsWorstCase(7) +
+                        canFrameBitsWorstCase(4);
+  EXPECT_EQ(ours, 450u);
+  EXPECT_EQ(canFrameBitsWorstCase(0) + 2 * ours, 955u);
+  EXPECT_EQ(canFrameBitsWorstCase(0) + ours, 505u);
+  EXPECT_EQ(canFrameBitsNominal(0) + 2 * (canFrameBitsNominal(4) * 2 + canFrameBitsNominal(8) + canFrameBitsNominal(7)),
+            791u);
 }
 
 }  // namespace
