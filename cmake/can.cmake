@@ -18,6 +18,9 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/cia401.cpp
   src/core/can/sync_cycle.cpp
   src/core/can/can_hub.cpp
+  src/core/can/object_dictionary.cpp
+  src/core/can/sdo_server.cpp
+  src/core/can/virtual_drive.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -57,6 +60,7 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_sync_cycle)
   active_yoke_can_gtest(test_can_hub)
   active_yoke_can_gtest(test_can_tools)
+  active_yoke_can_gtest(test_virtual_drive)
   if(TARGET test_can_tools)
     add_dependencies(test_can_tools can_hub can_dump)
     target_compile_definitions(test_can_tools PRIVATE CAN_HUB_BIN="$<TARGET_FILE:can_hub>"
