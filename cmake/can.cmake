@@ -20,7 +20,9 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/can_hub.cpp
   src/core/can/object_dictionary.cpp
   src/core/can/sdo_server.cpp
+  src/core/can/nmt_slave.cpp
   src/core/can/virtual_drive.cpp
+  src/core/can/virtual_sensor_module.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)

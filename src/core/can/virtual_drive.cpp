@@ -32,7 +32,7 @@ bool quickStop(std::uint16_t cw) { return is(cw, 0x86, 0x02); }
 }  // namespace
 
 VirtualCanDrive::VirtualCanDrive(const VirtualDriveConfig& c)
-    : c_(c), sdo_(c.node_id, od_), rpdo1_(rpdo1(c.node_id)), tpdo1_(tpdo1(c.node_id)), tpdo2_(tpdo2(c.node_id)) {
+    : c_(c), sdo_(c.node_id, od_), nmt_(c.node_id, od_), rpdo1_(rpdo1(c.node_id)), tpdo1_(tpdo1(c.node_id)), tpdo2_(tpdo2(c.node_id)) {
   od_.addInteger(0x1000, 0, 4, OdAccess::kConst, 0x00060192);  // CiA 402 drive
   od_.addInteger(0x1001, 0, 1, OdAccess::kReadOnly, 0);
   od_.addString(0x1008, 0, OdAccess::kConst, c.device_name);
@@ -74,15 +74,13 @@ std::uint16_t VirtualCanDrive::statusword() const {
 }
 
 void VirtualCanDrive::bootUp(double now_s, FrameSink& sink) {
-  nmt_ = NmtState::kPreOperational;
   state_ = DriveState::kSwitchOnDisabled;  // transition 1 after the self-test
   applied_torque_ = 0;
   rpdo_pending_ = false;
   last_cw_ = 0;
   master_seen_ = false;
   master_lost_ = false;
-  sink.send(heartbeatFrame(c_.node_id, NmtState::kBootUp));
-  next_heartbeat_s_ = now_s + od_.get(0x1017) * 1e-3;
+  nmt_.bootUp(now_s, sink);
 }
 
 void VirtualCanDrive::powerOn(double now_s, FrameSink& sink) {
@@ -213,19 +211,10 @@ void VirtualCanDrive::onSync(FrameSink& sink) {
 void VirtualCanDrive::onFrame(const CanFrame& f, double now_s, FrameSink& sink) {
   if (!powered_ || isErrorFrame(f) || isExtended(f)) return;
   const std::uint32_t id = frameId(f);
-  if (id == kNmtCobId) {
-    if (f.len != 2 || (f.data[1] != 0 && f.data[1] != c_.node_id)) return;
-    switch (f.data[0]) {
-      case 0x01: nmt_ = NmtState::kOperational; break;
-      case 0x02: nmt_ = NmtState::kStopped; break;
-      case 0x80: nmt_ = NmtState::kPreOperational; break;
-      case 0x81:
-      case 0x82: bootUp(now_s, sink); break;
-      default: break;
-    }
-    return;
-  }
-  if (nmt_ != NmtState::kStopped && sdo_.onFrame(f, sink)) return;
+  const NmtSlave::Event e = nmt_.onFrame(f);
+  if (e == NmtSlave::Event::kReset) bootUp(now_s, sink);
+  if (e != NmtSlave::Event::kNotNmt) return;
+  if (nmt_.state() != NmtState::kStopped && sdo_.onFrame(f, sink)) return;
   const std::uint32_t consumer = od_.get(0x1016, 1);
   const std::uint8_t master_id = static_cast<std::uint8_t>(consumer >> 16);
   if (consumer != 0 && id == heartbeatCobId(master_id) && f.len == 1) {
@@ -234,7 +223,7 @@ void VirtualCanDrive::onFrame(const CanFrame& f, double now_s, FrameSink& sink) 
     master_last_s_ = now_s;
     return;
   }
-  if (nmt_ != NmtState::kOperational) return;
+  if (nmt_.state() != NmtState::kOperational) return;
   if (id == kSyncCobId) {
     onSync(sink);
     return;
@@ -250,11 +239,7 @@ void VirtualCanDrive::onFrame(const CanFrame& f, double now_s, FrameSink& sink) 
 
 void VirtualCanDrive::poll(double now_s, FrameSink& sink) {
   if (!powered_) return;
-  const double period = od_.get(0x1017) * 1e-3;
-  if (period > 0.0 && now_s >= next_heartbeat_s_) {
-    if (!heartbeat_stopped_) sink.send(heartbeatFrame(c_.node_id, nmt_));
-    next_heartbeat_s_ = now_s >= next_heartbeat_s_ + period ? now_s + period : next_heartbeat_s_ + period;
-  }
+  nmt_.poll(now_s, sink, heartbeat_stopped_);
   const std::uint32_t consumer = od_.get(0x1016, 1);
   const double consumer_time = (consumer & 0xFFFF) * 1e-3;
   if (consumer_time > 0.0 && master_seen_ && !master_lost_ && now_s - master_last_s_ > consumer_time) {

@@ -16,6 +16,8 @@
 #include "active_yoke/core/can/sdo_client.h"
 #include "active_yoke/core/can/sync_cycle.h"
 #include "active_yoke/core/can/virtual_drive.h"
+#include "active_yoke/core/can/virtual_sensor_module.h"
+#include "active_yoke/core/can/cia401.h"
 
 namespace active_yoke {
 namespace can {
@@ -249,6 +251,48 @@ TEST(VirtualDrive, SuppressedTpdosAreCountedMissingAndHeartbeatLossIsSeen) {
   b.drive.setHeartbeatStopped(true);
   for (int i = 0; i < 400; ++i) b.advance(0.001);
   EXPECT_EQ(b.drive_hb.status(), HeartbeatStatus::kLost);
+}
+
+}  // namespace
+}  // namespace can
+}  // namespace active_yoke
+
+namespace active_yoke {
+namespace can {
+namespace {
+
+TEST(VirtualSensorModule, AnswersSdoAndSendsItsInputsOnSync) {
+  VirtualSensorModule m;
+  Queue out;
+  m.powerOn(0.0, out);
+  EXPECT_EQ(out.log.back(), "711#00");
+  EXPECT_EQ(m.nmtState(), NmtState::kPreOperational);
+  m.setInputs(5000, -1234);
+  m.onFrame(candumpFrame("080#"), 0.0, out);  // pre-operational: no PDO
+  EXPECT_EQ(out.log.size(), 1u);
+  m.onFrame(candumpFrame("611#4000100000000000"), 0.0, out);  // device type
+  EXPECT_EQ(out.log.back(), "591#4300100091010000");
+  m.onFrame(candumpFrame("611#4001640200000000"), 0.0, out);  // 0x6401:2 = -1234 = 0xFB2E
+  EXPECT_EQ(out.log.back(), "591#4B0164022EFB0000");
+  m.onFrame(candumpFrame("000#0111"), 0.0, out);  // start node 0x11
+  EXPECT_EQ(m.nmtState(), NmtState::kOperational);
+  m.onFrame(candumpFrame("080#"), 0.001, out);
+  EXPECT_EQ(out.log.back(), "191#88132EFB");
+  // Decoded and scaled on the master side as the CiA 401 analogue input does.
+  AnalogInputConfig c{"torque_sensor", 1, 0.002, 0.0, -40.0, 40.0};
+  double raw[2];
+  const PdoCodec codec(PdoConfig{"sensor_tpdo1", 0x191, {{"ain1", "int16", 0, 1}, {"ain2", "int16", 2, 1}}});
+  ASSERT_TRUE(codec.decode(out.frames.back(), raw, 2));
+  EXPECT_DOUBLE_EQ(AnalogInput(c).convert(static_cast<std::int16_t>(raw[0])).value, 10.0);
+  m.setInputs(INT16_MAX, 0);  // over-range
+  m.onFrame(candumpFrame("080#"), 0.002, out);
+  ASSERT_TRUE(codec.decode(out.frames.back(), raw, 2));
+  EXPECT_FALSE(AnalogInput(c).convert(static_cast<std::int16_t>(raw[0])).in_range);
+  m.poll(0.1, out);
+  EXPECT_EQ(out.log.back(), "711#05");
+  m.onFrame(candumpFrame("000#8111"), 0.2, out);  // reset node: boot-up again
+  EXPECT_EQ(out.log.back(), "711#00");
+  EXPECT_EQ(m.nmtState(), NmtState::kPreOperational);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "active_yoke/core/can/can_frame.h"
 #include "active_yoke/core/can/cia402.h"
 #include "active_yoke/core/can/nmt.h"
+#include "active_yoke/core/can/nmt_slave.h"
 #include "active_yoke/core/can/object_dictionary.h"
 #include "active_yoke/core/can/pdo_mapping.h"
 #include "active_yoke/core/can/sdo_server.h"
@@ -57,7 +58,7 @@ class VirtualCanDrive {
   SdoServer& sdoServer() { return sdo_; }
 
   DriveState state() const { return state_; }
-  NmtState nmtState() const { return nmt_; }
+  NmtState nmtState() const { return nmt_.state(); }
   std::uint16_t statusword() const;
   ObjectDictionary& od() { return od_; }
   const ObjectDictionary& od() const { return od_; }
@@ -74,8 +75,8 @@ class VirtualCanDrive {
   VirtualDriveConfig c_;
   ObjectDictionary od_;
   SdoServer sdo_;
+  NmtSlave nmt_;
   PdoCodec rpdo1_, tpdo1_, tpdo2_;
-  NmtState nmt_ = NmtState::kBootUp;
   DriveState state_ = DriveState::kNotReadyToSwitchOn;
   bool powered_ = false;
   std::uint16_t last_cw_ = 0;
@@ -87,7 +88,6 @@ class VirtualCanDrive {
   std::int32_t position_ = 0;
   std::int32_t velocity_ = 0;
   std::int16_t current_ = 0;
-  double next_heartbeat_s_ = 0.0;
   bool heartbeat_stopped_ = false;
   bool tpdos_suppressed_ = false;
   bool master_seen_ = false;

@@ -1,0 +1,53 @@
+// A CiA 401 analogue input module simulated on the CAN level (the bench's torque sensor and potentiometer
+// module): NMT slave with boot-up and heartbeat, SDO server over its object dictionary (0x1000 = 0x00000191,
+// 0x6401:1..n INTEGER16), and TPDO1 = 0x6401:1, 0x6401:2 on every SYNC while operational.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "active_yoke/core/can/can_frame.h"
+#include "active_yoke/core/can/nmt_slave.h"
+#include "active_yoke/core/can/object_dictionary.h"
+#include "active_yoke/core/can/pdo_mapping.h"
+#include "active_yoke/core/can/sdo_server.h"
+
+namespace active_yoke {
+namespace can {
+
+struct VirtualSensorConfig {
+  std::uint8_t node_id = 0x11;
+  std::string device_name = "active_yoke virtual CiA 401 analogue input module";
+  std::uint16_t heartbeat_ms = 100;  // 0x1017 at power-on [ms]
+};
+
+class VirtualSensorModule {
+ public:
+  explicit VirtualSensorModule(const VirtualSensorConfig& config = VirtualSensorConfig());
+
+  void powerOn(double now_s, FrameSink& sink);
+  void onFrame(const CanFrame& frame, double now_s, FrameSink& sink);
+  void poll(double now_s, FrameSink& sink);
+
+  // The converter readings [counts] sampled at the next SYNC (0x7FFF / 0x8000: over- / under-range).
+  void setInputs(std::int16_t channel1, std::int16_t channel2);
+
+  void setHeartbeatStopped(bool stopped) { heartbeat_stopped_ = stopped; }
+  void setTpdosSuppressed(bool suppressed) { tpdos_suppressed_ = suppressed; }
+  SdoServer& sdoServer() { return sdo_; }
+  NmtState nmtState() const { return nmt_.state(); }
+  ObjectDictionary& od() { return od_; }
+
+ private:
+  VirtualSensorConfig c_;
+  ObjectDictionary od_;
+  SdoServer sdo_;
+  NmtSlave nmt_;
+  PdoCodec tpdo1_;
+  bool powered_ = false;
+  bool heartbeat_stopped_ = false;
+  bool tpdos_suppressed_ = false;
+};
+
+}  // namespace can
+}  // namespace active_yoke
