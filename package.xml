@@ -48,6 +48,7 @@
   <test_depend>google-mock</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>benchmark</test_depend>
+  <test_depend>python3-can</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
