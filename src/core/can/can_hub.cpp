@@ -138,8 +138,8 @@ void CanHub::readPeer(std::size_t index) {
 void CanHub::inject(const CanFrame& frame) { deliver(frame, nullptr); }
 
 void CanHub::runOnce(int timeout_ms) {
-  std::vector<pollfd> fds;  // the hub is no real-time path; a few peers
-  fds.reserve(peers_.size() + 1);
+  std::vector<pollfd>& fds = fds_;  // kept between rounds: no allocation once the peers are known
+  fds.clear();
   fds.push_back(pollfd{listen_fd_, POLLIN, 0});
   for (auto& p : peers_) fds.push_back(pollfd{p->fd, static_cast<short>(POLLIN | (p->size ? POLLOUT : 0)), 0});
   if (::poll(fds.data(), fds.size(), timeout_ms) < 0) return;

@@ -5,6 +5,8 @@
 // poll loop; run() until stop() (stop() is async-signal-safe).
 #pragma once
 
+#include <poll.h>
+
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -62,6 +64,7 @@ class CanHub {
   int listen_fd_ = -1;
   std::vector<std::unique_ptr<Peer>> peers_;
   std::vector<std::uint64_t> drops_by_number_;
+  std::vector<pollfd> fds_;
   HubCounters counters_;
   std::atomic<bool> stop_{false};
   std::atomic<std::size_t> peer_count_{0};
