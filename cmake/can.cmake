@@ -11,6 +11,7 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/nmt.cpp
   src/core/can/sdo_abort.cpp
   src/core/can/sdo_client.cpp
+  src/core/can/sdo_sequence.cpp
   src/core/can/heartbeat.cpp
   src/core/can/emcy.cpp
   src/core/can/pdo_mapping.cpp
@@ -56,6 +57,7 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_can_transport)
   active_yoke_can_gtest(test_candump)
   active_yoke_can_gtest(test_sdo_client)
+  active_yoke_can_gtest(test_sdo_sequence)
   active_yoke_can_gtest(test_canopen_301)
   active_yoke_can_gtest(test_pdo_mapping)
   active_yoke_can_gtest(test_cia402)
