@@ -18,6 +18,7 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/cia402.cpp
   src/core/can/cia401.cpp
   src/core/can/sync_cycle.cpp
+  src/core/can/bus_load.cpp
   src/core/can/can_hub.cpp
   src/core/can/object_dictionary.cpp
   src/core/can/sdo_server.cpp

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "../allocation_counter.h"
+#include "active_yoke/core/can/bus_load.h"
 #include "active_yoke/core/can/can_transport.h"
 #include "active_yoke/core/can/candump.h"
 #include "active_yoke/core/can/cia402.h"
@@ -171,6 +172,28 @@ TEST(BusLoad, FrameLengthsMatchTheReferenceTable) {
   EXPECT_EQ(canFrameBitsWorstCase(0) + ours, 505u);
   EXPECT_EQ(canFrameBitsNominal(0) + 2 * (canFrameBitsNominal(4) * 2 + canFrameBitsNominal(8) + canFrameBitsNominal(7)),
             791u);
+}
+
+TEST(BusLoad, EstimateOfOneYokePerBus) {
+  const SyncCycle c = yokeCycle();  // SYNC 0 B, TPDOs 8 + 7 + 4 B, RPDO 4 B
+  BusLoad b = estimateBusLoad(c, 1000.0, 1e6);
+  EXPECT_EQ(b.bits_per_cycle_worst, 55u + 135u + 125u + 95u + 95u);
+  EXPECT_EQ(b.bits_per_cycle_nominal, 47u + 111u + 103u + 79u + 79u);
+  EXPECT_DOUBLE_EQ(b.load_worst, 0.505);
+  EXPECT_DOUBLE_EQ(b.load_nominal, 0.419);
+  // Heartbeats of master, drive and sensor module every 100 ms: 3 x 650 bit/s.
+  EXPECT_DOUBLE_EQ(heartbeatBitsPerSecond(0.1), 650.0);
+  b = estimateBusLoad(c, 1000.0, 1e6, 3 * heartbeatBitsPerSecond(0.1));
+  EXPECT_DOUBLE_EQ(b.load_worst, 0.505 + 0.00195);
+  // At 500 kbit/s the same cycle would need 101 %: not possible at 1 kHz.
+  EXPECT_GT(estimateBusLoad(c, 1000.0, 5e5).load_worst, 1.0);
+  EXPECT_THROW(estimateBusLoad(c, 0.0, 1e6), std::invalid_argument);
+  EXPECT_THROW(estimateBusLoad(c, 1000.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(heartbeatBitsPerSecond(0.0), std::invalid_argument);
+  // A SYNC with a counter is one byte longer.
+  std::vector<PdoConfig> t = {{"a", 0x181, {{"x", "int16", 0, 1}}}};
+  const SyncCycle counted(compilePdoSet(t), {}, SyncProducer(10));
+  EXPECT_EQ(estimateBusLoad(counted, 1000.0, 1e6).bits_per_cycle_worst, 65u + 75u);
 }
 
 }  // namespace

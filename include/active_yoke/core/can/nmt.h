@@ -44,6 +44,7 @@ class SyncProducer {
   explicit SyncProducer(std::uint8_t counter_overflow = 0, std::uint32_t cob_id = kSyncCobId);
   CanFrame next();  // the next SYNC to send (advances the counter)
   std::uint64_t produced() const { return produced_; }
+  unsigned dataLength() const { return overflow_ == 0 ? 0u : 1u; }  // DLC of the SYNC frames [bytes]
 
  private:
   std::uint8_t overflow_;

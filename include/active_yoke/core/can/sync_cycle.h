@@ -54,6 +54,7 @@ class SyncCycle {
   std::size_t rpdoCount() const { return rpdos_.size(); }
   const PdoCodec& tpdo(std::size_t i) const { return tpdos_[i]; }
   const PdoCodec& rpdo(std::size_t i) const { return rpdos_[i]; }
+  unsigned syncLength() const { return sync_.dataLength(); }  // [bytes]
   // The values of TPDO i from the last cycle it arrived in (SI, per its mapping's scales).
   const double* values(std::size_t i) const { return values_[i]; }
   std::uint32_t arrived() const { return arrived_; }
