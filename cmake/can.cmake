@@ -66,6 +66,7 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_can_hub)
   active_yoke_can_gtest(test_can_tools)
   active_yoke_can_gtest(test_virtual_drive)
+  active_yoke_can_gtest(test_can_over_hub)
   if(TARGET test_can_tools)
     add_dependencies(test_can_tools can_hub can_dump)
     target_compile_definitions(test_can_tools PRIVATE CAN_HUB_BIN="$<TARGET_FILE:can_hub>"
