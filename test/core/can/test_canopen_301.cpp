@@ -32,6 +32,26 @@ TEST(CobId, PredefinedConnectionSet) {
   EXPECT_FALSE(validNodeId(128));
 }
 
+TEST(CobId, ServiceOfEachRange) {
+  EXPECT_EQ(cobService(0x000), CobService::kNmt);
+  EXPECT_EQ(cobService(0x080), CobService::kSync);
+  EXPECT_EQ(cobService(0x081), CobService::kEmcy);
+  EXPECT_EQ(cobService(0x0FF), CobService::kEmcy);
+  EXPECT_EQ(cobService(0x100), CobService::kTime);
+  EXPECT_EQ(cobService(0x181), CobService::kTpdo);
+  EXPECT_EQ(cobService(0x4FF), CobService::kTpdo);
+  EXPECT_EQ(cobService(0x201), CobService::kRpdo);
+  EXPECT_EQ(cobService(0x57F), CobService::kRpdo);
+  EXPECT_EQ(cobService(0x58A), CobService::kSdoResponse);
+  EXPECT_EQ(cobService(0x60A), CobService::kSdoRequest);
+  EXPECT_EQ(cobService(0x701), CobService::kHeartbeat);
+  EXPECT_EQ(cobService(0x7E5), CobService::kLss);
+  EXPECT_EQ(cobService(0x180), CobService::kOther);  // node 0
+  EXPECT_EQ(cobService(0x680), CobService::kOther);
+  EXPECT_EQ(cobService(0x7F0), CobService::kOther);
+  EXPECT_EQ(cobService(0x800), CobService::kOther);
+}
+
 TEST(Nmt, CommandFrames) {
   EXPECT_EQ(toCandump(nmtFrame(NmtCommand::kStart, 1)), "000#0101");
   EXPECT_EQ(toCandump(nmtFrame(NmtCommand::kStop, 2)), "000#0202");

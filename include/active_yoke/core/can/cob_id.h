@@ -29,5 +29,26 @@ constexpr std::uint32_t heartbeatCobId(std::uint8_t node_id) { return kHeartbeat
 constexpr std::uint32_t functionCode(std::uint32_t cob_id) { return cob_id & 0x780; }
 constexpr std::uint8_t nodeIdOf(std::uint32_t cob_id) { return static_cast<std::uint8_t>(cob_id & 0x7F); }
 
+// The service a standard 11-bit COB-ID belongs to in the predefined connection set, for dispatch and for
+// counting frames nobody expects ("unknown COB-ID").
+enum class CobService { kNmt, kSync, kEmcy, kTime, kTpdo, kRpdo, kSdoResponse, kSdoRequest, kHeartbeat, kLss, kOther };
+
+constexpr CobService cobService(std::uint32_t cob_id) {
+  if (cob_id == kNmtCobId) return CobService::kNmt;
+  if (cob_id == kSyncCobId) return CobService::kSync;
+  if (cob_id == kTimeCobId) return CobService::kTime;
+  if (cob_id == 0x7E4 || cob_id == 0x7E5) return CobService::kLss;
+  if (cob_id > 0x7FF || !validNodeId(nodeIdOf(cob_id))) return CobService::kOther;
+  switch (functionCode(cob_id)) {
+    case 0x080: return CobService::kEmcy;
+    case 0x180: case 0x280: case 0x380: case 0x480: return CobService::kTpdo;
+    case 0x200: case 0x300: case 0x400: case 0x500: return CobService::kRpdo;
+    case kSdoResponseBase: return CobService::kSdoResponse;
+    case kSdoRequestBase: return CobService::kSdoRequest;
+    case kHeartbeatBase: return CobService::kHeartbeat;
+    default: return CobService::kOther;
+  }
+}
+
 }  // namespace can
 }  // namespace active_yoke
