@@ -12,13 +12,9 @@ set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets hardware controller monitor
 # gtest rostest: test/ros/<name>.test starts the stack and the C++ test node rostest_<name> (test/ros/<name>.cpp).
 function(active_yoke_add_rostest_gtest name)
   set(target rostest_${name})
-  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/test/ros/${name}.test OR NOT EXISTS ${PROJECT_SOURCE_DIR}/test/ros/${name}.cpp)
-    message(WARNING "rostest ${name}: test/ros/${name}.test or .cpp missing, not registered")
-    return()
-  endif()
   add_rostest_gtest(${target} test/ros/${name}.test test/ros/${name}.cpp)
   if(NOT TARGET ${target})
-    return()  # gtest not found: add_rostest_gtest did nothing
+    message(FATAL_ERROR "rostest ${name} was not created (is gtest installed?)")
   endif()
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include ${CATKIN_DEVEL_PREFIX}/include
                              ${catkin_INCLUDE_DIRS})
@@ -37,12 +33,10 @@ active_yoke_add_rostest_gtest(fig7_clench)      # 8. PD, Ja = 0.1, clench -> tri
 active_yoke_add_rostest_gtest(safe_impedance)   # 10. unsafe Ja refused with the limit named, safe Ja accepted
 
 # 7 and 9 (Python): complete sim.launch sessions run by the test node itself (own master per run), recorded bag
-# read back with the rosbag API; the runs need every node executable.
-# The lockstep bag is written by lockstep_recorder, which the clock waits for (rosbag record, which nothing waits
-# for, lost runs of cycles on a loaded machine).
-if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/sessions.test)
-  add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)
-endif()
+# read back with the rosbag API; the runs need every node executable. The lockstep bag is written by
+# lockstep_recorder, which the clock waits for (nothing waits for rosbag record). Also: rosparam shows the
+# configuration in force in both clock modes, the bag records it, the session report prints it.
+add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)
 
 # Static checks of every shipped launch file (node executables must exist, hence the dependencies).
 # yoke.launch: its required arg `yoke` (no default) feeds $(eval), which IGNORE_UNSET_ARGS cannot skip, so it is

@@ -4,9 +4,9 @@
 // roscpp drops the oldest message of a TCP subscriber's outgoing queue once it holds `queue` messages that the
 // publisher's poll thread has not yet written to the socket. The per-cycle topics have one TCP subscriber that
 // is off the lockstep's critical path (rosbag record, rostopic, the coupling node), so nothing slows the loop
-// down when that poll thread is descheduled on a loaded machine: with queues of 4-10 messages a lockstep bag
-// lost runs of 10 and 100 cycles. One second of messages at 1 kHz costs a few hundred kB per subscriber, and
-// only while a subscriber lags.
+// down when that poll thread is descheduled on a loaded machine, and a queue of a few messages loses runs of
+// cycles. A second of messages at 1 kHz covers such a pause; it costs a few hundred kB per subscriber, and only
+// while a subscriber lags.
 #pragma once
 
 #include <cstdint>
