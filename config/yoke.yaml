@@ -24,6 +24,8 @@ torque_limit: 20.0     # [N.m]
 smoothing_time: 0.2    # time constant of live impedance changes, so a new Ja/Da/Ka is never a step [s]
 fade_in_time: 0.5      # the admittance input ramps in over this time after enable (no jump at start) [s]
 tare_on_start: true    # remove the torque-sensor offset read at enable (the yoke must be released then) [-]
+enable_torque_max: 1.0 # no enable while |C_mes| is above this: a held yoke would be tared and run away on release [N.m]
+resume_time: 0.05      # the commanded torque ramps in over this after an enable or a rejected (non-finite) input [s]
 
 admittance:            # start-up reference admittance Yref = 1 / (Ja s^2 + Da s + Ka), sec. 3.2 values
   Ja: 1.0              # apparent inertia [kg.m^2]
@@ -53,7 +55,8 @@ safety:
   omega_max: 10.0            # |omega_y| limit, far above a pilot's hand speeds (about 3 rad/s) [rad/s]
   state_timeout: 0.02        # hardware state older than 20 cycles is stale [s]
   deadline_miss_cycles: 10   # consecutive cycles without a command before the monitor trips [cycles]
-  watchdog_cycles: 5         # hardware side: cycles without a fresh command -> zero torque [cycles]
+  watchdog_cycles: 5         # hardware side: cycles without a fresh command -> zero torque [cycles], <= 50 ms worth
+  sensor_fault_time: 0.01    # a sensor fault flagged by the hardware (FAULT_SENSOR) lasting longer trips [s]
   hard_torque_clamp: 25.0    # hardware-side clamp on any command, above torque_limit [N.m]
 
 # Pilot envelope of the safe-impedance check (include/active_yoke/core/robust/safe_impedance.h): a live or

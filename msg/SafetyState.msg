@@ -13,6 +13,7 @@ uint8 REASON_DEADLINE_MISS = 7      # too many cycles without a command
 uint8 REASON_INSTABILITY = 8        # oscillation detector: pilot-device coupling instability
 uint8 REASON_NONFINITE = 9          # a non-finite value in the hardware state
 uint8 REASON_DRIVE_FAULT = 10       # the drive reported a fault
+uint8 REASON_SENSOR_FAULT = 11      # the hardware flagged a sensor fault (FAULT_SENSOR) for longer than safety.sensor_fault_time
 uint8 reason
 string detail            # human-readable explanation with the measured value and the limit
 uint64 cycle             # YokeState.cycle at which the trip happened (0 when not tripped)

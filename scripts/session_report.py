@@ -25,7 +25,7 @@ import yaml  # noqa: E402
 YOKES = ("pilot", "copilot")
 REASONS = {0: "none", 1: "peak current", 2: "I2t", 3: "torque overload", 4: "position limit",
            5: "velocity limit", 6: "stale state", 7: "deadline miss", 8: "instability",
-           9: "non-finite", 10: "drive fault"}
+           9: "non-finite", 10: "drive fault", 11: "sensor fault"}
 
 
 def read_bag(path):

@@ -231,6 +231,7 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   published_current_ = s.publish;
   last_state_ = msg;
   drive_fault_shared_.store((s.fault_bits & fault::kDrive) != 0, std::memory_order_release);
+  torque_measured_shared_.store(s.torque_measured, std::memory_order_relaxed);
   if (!published_current_) return;
   state_pub_.publish(msg);
   published_.fetch_add(1, std::memory_order_relaxed);
@@ -369,7 +370,8 @@ void HardwareNodelet::onSafety(const SafetyState::ConstPtr& msg) {
 
 bool HardwareNodelet::onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
   const bool drive_fault = drive_fault_shared_.load(std::memory_order_acquire);
-  const char* refusal = supervisor_.enableRefusal(tripped_.load(std::memory_order_acquire), drive_fault);
+  const bool held = !(std::abs(torque_measured_shared_.load(std::memory_order_relaxed)) <= config_.enable_torque_max);
+  const char* refusal = supervisor_.enableRefusal(tripped_.load(std::memory_order_acquire), drive_fault, held);
   if (req.data && refusal[0] != '\0') {
     res.success = false;
     res.message = refusal;

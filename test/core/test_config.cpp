@@ -76,7 +76,11 @@ TEST(ConfigYoke, NonFiniteValueIsRefused) {
   EXPECT_EQ(yokeError(replaced(kYoke, "k: 800", "k: .nan")),
             "y.yaml: plant.k = .nan: must be a finite number > 0 [N.m/rad]");
   EXPECT_EQ(yokeError(replaced(kYoke, "rate_hz: 1000", "rate_hz: .inf")),
-            "y.yaml: rate_hz = .inf: must be a finite number > 0 [Hz]");
+            "y.yaml: rate_hz = .inf: must be a finite number in [100, 10000] [Hz]");
+  EXPECT_EQ(yokeError(replaced(kYoke, "rate_hz: 1000", "rate_hz: 1e6")),
+            "y.yaml: rate_hz = 1e6: must be a finite number in [100, 10000] [Hz]");
+  EXPECT_EQ(yokeError(kYoke + "safety: {state_timeout: 0.001}\n"),
+            "y.yaml: safety.state_timeout = 0.001: must be a finite number in [0.002, 0.1] [s]");
 }
 
 TEST(ConfigYoke, NegativeWhereNonNegativeIsRequired) {
@@ -105,7 +109,20 @@ TEST(ConfigYoke, IntegerKeysRefuseFractionsAndOutOfRange) {
   EXPECT_EQ(yokeError(kYoke + "command_delay: -1\n"),
             "y.yaml: command_delay = -1: must be an integer in [0, 1000] [samples]");
   EXPECT_EQ(yokeError(kYoke + "safety: {watchdog_cycles: 0}\n"),
-            "y.yaml: safety.watchdog_cycles = 0: must be an integer in [1, 100000] [cycles]");
+            "y.yaml: safety.watchdog_cycles = 0: must be an integer in [1, 50] [cycles]");
+  // 100 s of held torque is not a watchdog: bounded in time at the configured rate.
+  EXPECT_EQ(yokeError(kYoke + "safety: {watchdog_cycles: 100000}\n"),
+            "y.yaml: safety.watchdog_cycles = 100000: must be an integer in [1, 50] [cycles]");
+  EXPECT_EQ(yokeError(kYoke + "safety: {deadline_miss_cycles: 101}\n"),
+            "y.yaml: safety.deadline_miss_cycles = 101: must be an integer in [1, 100] [cycles]");
+}
+
+TEST(ConfigYoke, DuplicateKeyIsRefused) {
+  // YAML itself takes either value silently; a bench configuration must not.
+  EXPECT_EQ(yokeError(kYoke + "torque_limit: 5\ntorque_limit: 50\n"),
+            "y.yaml: key 'torque_limit' appears twice");
+  EXPECT_EQ(yokeError(kYoke + "safety: {theta_max: 1.0, theta_max: 9.0}\n"),
+            "y.yaml: key 'safety.theta_max' appears twice");
 }
 
 TEST(ConfigYoke, BooleanKeyRefusesOtherWords) {
@@ -116,7 +133,7 @@ TEST(ConfigYoke, SectionMustBeAMapping) {
   EXPECT_EQ(yokeError(kYoke + "safety: 3\n"),
             "y.yaml: safety = 3: must be a mapping with keys: peak_current, peak_tolerance_time, "
             "continuous_current, i2t_time_constant, torque_sensor_max, theta_max, omega_max, state_timeout, "
-            "deadline_miss_cycles, watchdog_cycles, hard_torque_clamp");
+            "deadline_miss_cycles, watchdog_cycles, hard_torque_clamp, sensor_fault_time");
 }
 
 TEST(ConfigYoke, UnknownTopLevelKeyIsNamedWithTheAllowedOnes) {

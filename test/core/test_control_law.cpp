@@ -179,12 +179,14 @@ TEST(ControlLaw, NonFiniteMeasurementGivesZeroTorqueAndHoldsState) {
   ControlLawInput inf = input(30);
   inf.theta_y = std::numeric_limits<double>::infinity();
   EXPECT_TRUE(law->step(inf).input_rejected);
-  // Same subsequent outputs as a twin that never saw the bad samples: nothing moved.
+  // The outer loop held: the same theta_ref and fade as a twin that never saw the bad samples. The inner
+  // controller was re-seeded at the first good sample (its derivative restarts there instead of differentiating
+  // across the gap), so its command joins the twin's once the derivative filter (tau_v = T) has settled.
   for (int k = 30; k < 200; ++k) {
     const ControlLawOutput a = law->step(input(k)), b = twin->step(input(k));
-    EXPECT_EQ(a.torque_command, b.torque_command) << k;
     EXPECT_EQ(a.theta_ref, b.theta_ref) << k;
     EXPECT_EQ(a.fade, b.fade) << k;
+    if (k >= 70) EXPECT_NEAR(a.torque_command, b.torque_command, 1e-9) << k;
     EXPECT_FALSE(a.input_rejected);
   }
 }
@@ -312,10 +314,14 @@ void expectAllocationFree(YokeControlLaw& law) {
   std::vector<ControlLawOutput> outs(3000);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const AdmittanceParams next{0.3, 0.6, 2.0};
-  law.start(0.01, 0.01, 0.2);
   g_allocations = 0;
   g_counting = true;
+  law.start(0.01, 0.01, 0.2);  // enabling (seeding the inner controller) is on the control thread too
   for (int k = 0; k < 3000; ++k) {
+    if (k == 2500) {
+      law.stop();
+      law.start(0.012, 0.012, 0.1);
+    }
     if (k == 500) law.setTarget(next);
     if (k == 1500) law.setAdmittanceMode(AdmittanceMode::kMinimal);
     if (k == 1600) law.setAdmittanceMode(AdmittanceMode::kNormal);
@@ -352,6 +358,66 @@ TEST(ControlLaw, StepDoesNotAllocateStateSpace) {
   c.smoothing_time = 0.05;
   YokeControlLaw law(std::make_unique<StateSpaceController>(spec, kT), kPaper, c);
   expectAllocationFree(law);
+}
+
+TEST(ControlLaw, StartRefusedWhileTheYokeIsHeldAndTheTareIsBounded) {
+  ControlLawConfig c = config();
+  c.tare_on_start = true;
+  c.enable_torque_max = 1.0;
+  auto law = pdLaw(c);
+  EXPECT_EQ(law->start(0.0, 0.0, 2.5), StartResult::kTorqueHeld);
+  EXPECT_FALSE(law->active());
+  EXPECT_EQ(law->start(0.0, 0.0, -1.01), StartResult::kTorqueHeld);
+  EXPECT_EQ(law->start(0.0, std::numeric_limits<double>::quiet_NaN(), 0.0), StartResult::kNonFinite);
+  EXPECT_EQ(law->start(0.0, 0.0, 0.4), StartResult::kStarted);
+  EXPECT_TRUE(law->active());
+  EXPECT_EQ(law->tare(), 0.4);
+  EXPECT_NE(std::string(startResultText(StartResult::kTorqueHeld)).find("held"), std::string::npos);
+}
+
+TEST(ControlLaw, OutputRampsInAfterStartExactly) {
+  // The inner controller's inputs do not depend on its output here, so the ramped command is exactly
+  // min(1, (n + 1) T / resume_time) times the command of the same law without a ramp.
+  ControlLawConfig plain = config(), ramped = config();
+  ramped.resume_time = 0.01;  // 10 samples
+  auto a = pdLaw(plain), b = pdLaw(ramped);
+  a->start(0.0, 0.0, 0.0);
+  b->start(0.0, 0.0, 0.0);
+  for (int n = 0; n < 30; ++n) {
+    const ControlLawInput in = measured(0.0, 0.001 * n, 0.5);
+    const double full = a->step(in).torque_command;
+    const ControlLawOutput o = b->step(in);
+    const double w = std::min(1.0, (n + 1) / 10.0);
+    EXPECT_NEAR(o.output_fade, w, 1e-12) << n;
+    EXPECT_NEAR(o.torque_command, w * full, 1e-12) << n;
+  }
+}
+
+TEST(ControlLaw, RecoveryAfterANonFiniteBurstDoesNotKick) {
+  // theta_m moves 0.05 rad while the measurements are NaN (50 cycles). Differentiating that as one sample would
+  // ask Kv * 0.05 / T-ish torque (the 20 N.m clamp); re-seeded at the first good sample, the command stays small.
+  for (double resume : {0.0, 0.05}) {
+    ControlLawConfig c = config();
+    c.resume_time = resume;
+    auto law = pdLaw(c);
+    law->start(0.0, 0.0, 0.0);
+    double before = 0.0;
+    for (int k = 0; k < 200; ++k) before = law->step(measured(0.0, 0.0, 0.0)).torque_command;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (int k = 0; k < 50; ++k) {
+      const ControlLawOutput o = law->step(measured(nan, nan, nan));
+      EXPECT_TRUE(o.input_rejected);
+      EXPECT_EQ(o.torque_command, 0.0);
+    }
+    double worst = 0.0;
+    for (int k = 0; k < 100; ++k) {
+      const ControlLawOutput o = law->step(measured(0.05, 0.05, 0.0));
+      EXPECT_FALSE(o.input_rejected);
+      worst = std::max(worst, std::abs(o.torque_command));
+    }
+    // Kp (theta_ref - theta_y) = 150 * 0.05 = 7.5 N.m is the honest answer to a yoke that moved 0.05 rad.
+    EXPECT_LE(worst, 150.0 * 0.05 + 0.5) << "resume_time " << resume << ", before " << before;
+  }
 }
 
 }  // namespace

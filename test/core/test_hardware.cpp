@@ -122,6 +122,7 @@ TEST(DriveSupervisor, DriveFaultIsHeldUntilAnEnableAfterItIsGone) {
   EXPECT_TRUE(s.update(input(false, EnableRequest::kEnable)).enabled());
   EXPECT_STRNE(s.enableRefusal(false, true), "");
   EXPECT_STREQ(s.enableRefusal(false, false), "");
+  EXPECT_NE(std::string(s.enableRefusal(false, false, true)).find("held"), std::string::npos);
 }
 
 TEST(DriveSupervisor, DisableWins) {

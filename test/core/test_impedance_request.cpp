@@ -134,9 +134,14 @@ TEST_F(ImpedanceRequestTest, SmoothingTimeJudgedOnItsOwn) {
   EXPECT_NE(d.message.find("smoothing_time"), std::string::npos) << d.message;
 
   EXPECT_FALSE(decideImpedanceRequest(current, request(1.0, 0.44, 1.0, kNaN), limits).smoothing_accepted);
+  // A live change is never a step: 0 (and anything below the minimum) is refused, the minimum itself taken.
   const auto zero = decideImpedanceRequest(current, request(1.0, 0.44, 1.0, 0.0), limits);
-  EXPECT_TRUE(zero.smoothing_accepted);
-  EXPECT_EQ(zero.values.smoothing_time, 0.0);
+  EXPECT_FALSE(zero.smoothing_accepted);
+  EXPECT_NE(zero.message.find("smoothing_time = 0: must be a finite number >= 0.05 [s]"), std::string::npos)
+      << zero.message;
+  EXPECT_EQ(zero.values.smoothing_time, current.smoothing_time);
+  const auto minimum = decideImpedanceRequest(current, request(1.0, 0.44, 1.0, kMinLiveSmoothingTime), limits);
+  EXPECT_TRUE(minimum.smoothing_accepted);
 }
 
 TEST_F(ImpedanceRequestTest, BothPartsRefusedGivesBothReasons) {

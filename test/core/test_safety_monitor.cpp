@@ -79,6 +79,7 @@ TEST(SafetyMonitor, ReasonCodesMatchTheMessage) {
       {"INSTABILITY", TripReason::kInstability},
       {"NONFINITE", TripReason::kNonFinite},
       {"DRIVE_FAULT", TripReason::kDriveFault},
+      {"SENSOR_FAULT", TripReason::kSensorFault},
   };
   ASSERT_EQ(values.size(), ours.size());
   for (const auto& kv : ours) {
@@ -312,6 +313,7 @@ TEST(SafetyMonitor, StaleStateTripsAndResetNeedsFreshData) {
   // Samples flowing, then a gap.
   for (int i = 1; i <= 10; ++i) {
     s.t = 100.05 + i * kDt;
+    s.cycle = static_cast<std::uint64_t>(i);  // each state a new cycle: a repeated one is not judged again
     m.update(s);
     EXPECT_FALSE(m.checkStale(s.t + 0.5 * kDt));
   }
@@ -359,3 +361,75 @@ TEST(SafetyMonitor, InstabilityCheckCanBeDisabled) {
   }
   EXPECT_GT(m.oscillationLevel(), 1.0);  // still reported
 }
+
+namespace {
+
+TEST(SafetyMonitorChannels, NonFiniteMotorPositionTrips) {
+  SafetyMonitor m(config());
+  Feeder f{m};
+  f.quiet(5);
+  YokeSample s;
+  s.theta_m = std::nan("");
+  EXPECT_TRUE(f.feed(s));
+  EXPECT_EQ(m.reason(), TripReason::kNonFinite);
+  EXPECT_TRUE(contains(m.detail(), "theta_m")) << m.detail();
+}
+
+TEST(SafetyMonitorChannels, SensorFaultTripsOnceItLastsLongerThanItsTime) {
+  SafetyMonitorConfig c = config();
+  c.sensor_fault_time = 0.01;  // 10 cycles
+  SafetyMonitor m(c);
+  Feeder f{m};
+  f.quiet(5);
+  YokeSample faulty;
+  faulty.sensor_fault = true;  // finite values, flagged by the hardware (e.g. a CiA 401 input out of range)
+  for (int i = 0; i < 10; ++i) ASSERT_FALSE(f.feed(faulty)) << i;  // 0 .. 9 ms
+  EXPECT_TRUE(f.feed(faulty));                                       // 10 ms
+  EXPECT_EQ(m.reason(), TripReason::kSensorFault);
+  EXPECT_EQ(m.tripCycle(), 15u);
+  // A fault that clears before its time never trips, and the clock restarts with the next one.
+  SafetyMonitor m2(c);
+  Feeder g{m2};
+  for (int i = 0; i < 9; ++i) g.feed(faulty);
+  g.quiet(1);
+  for (int i = 0; i < 9; ++i) EXPECT_FALSE(g.feed(faulty));
+  EXPECT_FALSE(m2.tripped());
+}
+
+TEST(SafetyMonitorChannels, MissingCyclesHeatTheMotorToo) {
+  // 9 A against Ic = 5 A: E_trip = (12^2 - 5^2) * 2 = 238 A^2 s at 56 A^2 per second: 4.25 s, i.e. cycle 4250.
+  // Fed only every 10th cycle, the monitor must trip at the same time, not ten times later.
+  for (std::uint64_t every : {1u, 10u}) {
+    SafetyMonitor m(config());
+    std::uint64_t trip = 0;
+    for (std::uint64_t k = 0; k < 10000 && !trip; k += every) {
+      YokeSample s;
+      s.cycle = k;
+      s.t = static_cast<double>(k) * kDt;
+      s.motor_current = 9.0;
+      if (m.update(s)) trip = k;
+    }
+    EXPECT_EQ(m.reason(), TripReason::kI2t) << every;
+    EXPECT_NEAR(static_cast<double>(trip), 4250.0, static_cast<double>(every) + 1.0) << "fed every " << every;
+  }
+}
+
+TEST(SafetyMonitorChannels, AnOlderOrRepeatedCycleIsNotJudgedAgain) {
+  SafetyMonitor m(config());
+  YokeSample s;
+  s.motor_current = 20.0;  // above the 12 A peak: 20 samples of tolerance
+  for (std::uint64_t k = 0; k < 15; ++k) {
+    s.cycle = k;
+    s.t = k * kDt;
+    m.update(s);
+  }
+  // Re-sent or reordered old states must not count as more time above the peak.
+  for (int i = 0; i < 100; ++i) {
+    s.cycle = 3;
+    s.t = 3 * kDt;
+    EXPECT_FALSE(m.update(s)) << i;
+  }
+  EXPECT_EQ(m.lastSample().cycle, 14u);
+}
+
+}  // namespace

@@ -97,7 +97,8 @@ class HardwareNodelet : public nodelet::Nodelet {
                                          // read within one cycle still disable the drive)
   std::atomic<int> enable_request_{-1};  // EnableRequest
   std::atomic<std::uint8_t> drive_state_shared_{0};
-  std::atomic<bool> drive_fault_shared_{false};  // the backend reports a drive fault in the newest sample
+  std::atomic<bool> drive_fault_shared_{false};
+  std::atomic<double> torque_measured_shared_{0.0};  // C_mes of the newest sample [N.m], for hw/enable  // the backend reports a drive fault in the newest sample
   std::atomic<std::uint64_t> cycles_{0}, overruns_{0}, lockstep_misses_{0}, published_{0};
   std::atomic<double> max_lateness_{0.0};  // [s] since the last diagnostics update
   std::atomic<bool> running_{false};

@@ -66,6 +66,12 @@ Section::Section(const YAML::Node& node, std::string source, std::string path, s
     fail((path_.empty() ? std::string("the document") : path_) + " = " + show(node) +
          ": must be a mapping with keys: " + joined(allowed_));
   }
+  std::vector<std::string> seen;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) fail("key '" + keyPath(key) + "' appears twice");
+    seen.push_back(key);
+  }
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {

@@ -39,6 +39,8 @@ ControlLawConfig makeControlLawConfig(const YokeConfig& yoke) {
   c.fade_in_time = yoke.fade_in_time;
   c.smoothing_time = yoke.smoothing_time;
   c.tare_on_start = yoke.tare_on_start;
+  c.enable_torque_max = yoke.enable_torque_max;
+  c.resume_time = yoke.resume_time;
   return c;
 }
 

@@ -23,7 +23,7 @@ using config_detail::Section;
 YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   const Section top(node, source, "",
                     {"plant", "rate_hz", "command_delay", "motor_kt", "torque_limit", "smoothing_time",
-                     "fade_in_time", "tare_on_start", "admittance", "admittance_limits", "safety",
+                     "fade_in_time", "tare_on_start", "enable_torque_max", "resume_time", "admittance", "admittance_limits", "safety",
                      "pilot_envelope"});
   YokeConfig c;
   const Section plant = top.child("plant", {"k", "f", "Jm", "Jy", "gear_ratio"});
@@ -33,13 +33,15 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   c.plant.Jy = plant.requiredNumber("Jy", positive(), "kg.m^2");
   c.plant.gear_ratio = plant.requiredNumber("gear_ratio", positive(), "-");
 
-  c.rate_hz = top.requiredNumber("rate_hz", positive(), "Hz");
+  c.rate_hz = top.requiredNumber("rate_hz", closed(100.0, 10000.0), "Hz");
   c.command_delay = static_cast<int>(top.integer("command_delay", 0, 1000, "samples", c.command_delay));
   c.motor_kt = top.requiredNumber("motor_kt", positive(), "N.m/A");
   c.torque_limit = top.number("torque_limit", positive(), "N.m", c.torque_limit);
   c.smoothing_time = top.number("smoothing_time", nonNegative(), "s", c.smoothing_time);
   c.fade_in_time = top.number("fade_in_time", nonNegative(), "s", c.fade_in_time);
   c.tare_on_start = top.boolean("tare_on_start", c.tare_on_start);
+  c.enable_torque_max = top.number("enable_torque_max", positive(), "N.m", c.enable_torque_max);
+  c.resume_time = top.number("resume_time", closed(0.0, 1.0), "s", c.resume_time);
 
   const Section lim = top.child("admittance_limits", {"Ja_min", "Ja_max", "Da_min", "Da_max", "Ka_min", "Ka_max"});
   AdmittanceLimits& L = c.admittance_limits;
@@ -60,7 +62,7 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   const Section s = top.child("safety", {"peak_current", "peak_tolerance_time", "continuous_current",
                                          "i2t_time_constant", "torque_sensor_max", "theta_max", "omega_max",
                                          "state_timeout", "deadline_miss_cycles", "watchdog_cycles",
-                                         "hard_torque_clamp"});
+                                         "hard_torque_clamp", "sensor_fault_time"});
   SafetyLimits& S = c.safety;
   S.peak_current = s.number("peak_current", positive(), "A", S.peak_current);
   S.peak_tolerance_time = s.number("peak_tolerance_time", nonNegative(), "s", S.peak_tolerance_time);
@@ -69,9 +71,14 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   S.torque_sensor_max = s.number("torque_sensor_max", positive(), "N.m", S.torque_sensor_max);
   S.theta_max = s.number("theta_max", positive(), "rad", S.theta_max);
   S.omega_max = s.number("omega_max", positive(), "rad/s", S.omega_max);
-  S.state_timeout = s.number("state_timeout", positive(), "s", S.state_timeout);
-  S.deadline_miss_cycles = static_cast<int>(s.integer("deadline_miss_cycles", 1, 100000, "cycles", S.deadline_miss_cycles));
-  S.watchdog_cycles = static_cast<int>(s.integer("watchdog_cycles", 1, 100000, "cycles", S.watchdog_cycles));
+  // A stale state must be judged within a few cycles, and never before two periods have passed.
+  S.state_timeout = s.number("state_timeout", closed(2.0 / c.rate_hz, 0.1), "s", S.state_timeout);
+  // Both bound how long torque may be held without a fresh command: at most 100 ms / 50 ms at any rate.
+  S.deadline_miss_cycles = static_cast<int>(s.integer("deadline_miss_cycles", 1, static_cast<long long>(0.1 * c.rate_hz),
+                                                      "cycles", S.deadline_miss_cycles));
+  S.watchdog_cycles = static_cast<int>(s.integer("watchdog_cycles", 1, static_cast<long long>(0.05 * c.rate_hz),
+                                                 "cycles", S.watchdog_cycles));
+  S.sensor_fault_time = s.number("sensor_fault_time", closed(0.0, 0.1), "s", S.sensor_fault_time);
   S.hard_torque_clamp = s.number("hard_torque_clamp", positive(), "N.m", S.hard_torque_clamp);
   requireAtMost(s, "continuous_current", S.continuous_current, s.keyPath("peak_current"), S.peak_current, "A");
   // The controller's own clamp must act before the hardware's last-resort one.

@@ -23,6 +23,9 @@ const ControlLawConfig& checked(const ControlLawConfig& c) {
           "a finite number >= 0 [s]");
   require(std::isfinite(c.smoothing_time) && c.smoothing_time >= 0.0, "smoothing_time", c.smoothing_time,
           "a finite number >= 0 [s]");
+  require(std::isfinite(c.resume_time) && c.resume_time >= 0.0, "resume_time", c.resume_time,
+          "a finite number >= 0 [s]");
+  require(c.enable_torque_max > 0.0, "enable_torque_max", c.enable_torque_max, "a number > 0 [N.m]");
   return c;
 }
 
@@ -62,12 +65,26 @@ YokeControlLaw::YokeControlLaw(std::unique_ptr<PositionController> inner, const 
   }
   smoothing_alpha_ = alphaFor(config.smoothing_time, config.sample_time);
   fade_step_ = config.fade_in_time > 0.0 ? config.sample_time / config.fade_in_time : 1.0;
+  output_fade_step_ = config.resume_time > 0.0 ? config.sample_time / config.resume_time : 1.0;
 }
 
-void YokeControlLaw::start(double theta_y, double theta_m, double torque_measured) {
+const char* startResultText(StartResult r) {
+  switch (r) {
+    case StartResult::kStarted: return "started";
+    case StartResult::kNonFinite: return "a measurement is not finite";
+    case StartResult::kTorqueHeld: return "the yoke is held (|C_mes| above enable_torque_max): release it to enable";
+  }
+  return "?";
+}
+
+StartResult YokeControlLaw::start(double theta_y, double theta_m, double torque_measured) {
   if (!(finite(theta_y) && finite(theta_m) && finite(torque_measured))) {
     active_ = false;
-    return;
+    return StartResult::kNonFinite;
+  }
+  if (std::abs(torque_measured) > config_.enable_torque_max) {
+    active_ = false;
+    return StartResult::kTorqueHeld;
   }
   admittance_.setParams(target_);
   tare_ = config_.tare_on_start ? torque_measured : 0.0;
@@ -81,7 +98,10 @@ void YokeControlLaw::start(double theta_y, double theta_m, double torque_measure
   seed.theta_m = theta_m;
   seed.torque_measured = torque_measured;
   inner_->seed(seed);
+  output_count_ = 0;
+  resuming_ = false;
   active_ = true;
+  return StartResult::kStarted;
 }
 
 void YokeControlLaw::stop() {
@@ -126,6 +146,7 @@ ControlLawOutput YokeControlLaw::step(const ControlLawInput& in) {
   }
   out.fade = fade_;
   if (!measurements_ok) {
+    resuming_ = true;
     out.input_rejected = true;
     out.theta_ref = admittance_.theta();
     out.omega_ref = admittance_.omega();
@@ -147,7 +168,15 @@ ControlLawOutput YokeControlLaw::step(const ControlLawInput& in) {
   ci.tracking_error = out.tracking_error;
   ci.theta_m = in.theta_m;
   ci.torque_measured = in.torque_measured;
-  out.torque_command = limit_.apply(inner_->update(ci), &out.saturated);
+  if (resuming_) {
+    inner_->seed(ci);
+    output_count_ = 0;
+    resuming_ = false;
+  }
+  // Sample n (0 first) after start or recovery gets (n + 1) T / resume_time, capped at 1.
+  out.output_fade = std::min(1.0, static_cast<double>(output_count_ + 1) * output_fade_step_);
+  if (out.output_fade < 1.0) ++output_count_;
+  out.torque_command = limit_.apply(out.output_fade * inner_->update(ci), &out.saturated);
 
   if (fade_ < 1.0) {
     ++fade_count_;

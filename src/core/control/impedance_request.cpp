@@ -7,9 +7,9 @@
 namespace active_yoke {
 
 std::optional<std::string> checkSmoothingTime(double seconds) {
-  if (std::isfinite(seconds) && seconds >= 0.0) return std::nullopt;
+  if (std::isfinite(seconds) && seconds >= kMinLiveSmoothingTime) return std::nullopt;
   std::ostringstream os;
-  os << "smoothing_time = " << seconds << ": must be a finite number >= 0 [s]";
+  os << "smoothing_time = " << seconds << ": must be a finite number >= " << kMinLiveSmoothingTime << " [s]";
   return os.str();
 }
 

@@ -29,9 +29,10 @@ DriveDecision DriveSupervisor::update(const DriveCycleInput& in) {
   return d;
 }
 
-const char* DriveSupervisor::enableRefusal(bool tripped, bool drive_fault) const {
+const char* DriveSupervisor::enableRefusal(bool tripped, bool drive_fault, bool torque_held) const {
   if (tripped) return "refused: the monitor is tripped; call safety/reset first (once the cause is cleared)";
   if (drive_fault) return "refused: the drive reports a fault; clear its cause first";
+  if (torque_held) return "refused: the yoke is held (|C_mes| above enable_torque_max); release it, then enable";
   return "";
 }
 

@@ -13,6 +13,15 @@ void DiscreteLti::configure(const StateSpace& discrete) {
   x_ = Eigen::VectorXd::Zero(sys_.states());
   x_next_ = Eigen::VectorXd::Zero(sys_.states());
   y_ = Eigen::VectorXd::Zero(sys_.outputs());
+  // The equilibrium map x = (I - A)^-1 B u, once, so that seeding on the control thread does not allocate.
+  const int n = sys_.states();
+  has_equilibrium_ = true;
+  seed_gain_ = Eigen::MatrixXd::Zero(n, sys_.inputs());
+  if (n > 0) {
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(n, n) - sys_.A);
+    has_equilibrium_ = lu.isInvertible();
+    if (has_equilibrium_) seed_gain_ = lu.solve(sys_.B);
+  }
 }
 
 const Eigen::VectorXd& DiscreteLti::output(const Eigen::Ref<const Eigen::VectorXd>& u) {
@@ -37,11 +46,8 @@ void DiscreteLti::setState(const Eigen::Ref<const Eigen::VectorXd>& x) {
 }
 
 bool DiscreteLti::seedSteadyState(const Eigen::Ref<const Eigen::VectorXd>& u) {
-  const int n = sys_.states();
-  if (n == 0) return true;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(n, n) - sys_.A);
-  if (!lu.isInvertible()) return false;
-  x_ = lu.solve(sys_.B * u);
+  if (!has_equilibrium_) return false;
+  if (sys_.states() > 0) x_.noalias() = seed_gain_ * u;
   return true;
 }
 

@@ -49,19 +49,20 @@ void CurrentMonitor::clear() {
   sum_sq_ = 0.0;
 }
 
-CurrentCondition CurrentMonitor::update(double current) {
+CurrentCondition CurrentMonitor::update(double current, std::uint64_t samples) {
   if (!std::isfinite(current)) return condition_;
+  if (samples < 1) samples = 1;
   last_ = current;
   last_abs_ = std::fabs(current);
 
   if (last_abs_ > config_.peak_current) {
-    ++over_peak_samples_;
+    over_peak_samples_ += samples;
   } else {
     over_peak_samples_ = 0;
   }
 
   const double ic = config_.continuous_current;
-  energy_ += (current * current - ic * ic) * config_.sample_time;
+  energy_ += (current * current - ic * ic) * config_.sample_time * static_cast<double>(samples);
   if (energy_ < 0.0) energy_ = 0.0;
 
   const double sq = current * current;

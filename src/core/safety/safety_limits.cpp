@@ -27,6 +27,7 @@ SafetyMonitorConfig makeSafetyMonitorConfig(const SafetyLimits& limits, double s
   c.omega_max = limits.omega_max;
   c.state_timeout = limits.state_timeout;
   c.deadline_miss_cycles = limits.deadline_miss_cycles;
+  c.sensor_fault_time = limits.sensor_fault_time;
   return c;
 }
 

@@ -1,5 +1,6 @@
 #include "active_yoke/core/safety/safety_monitor.h"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +31,7 @@ SafetyMonitorConfig withSampleTime(SafetyMonitorConfig c) {
 const char* firstNonFinite(const YokeSample& s) {
   if (!std::isfinite(s.t)) return "t";
   if (!std::isfinite(s.theta_y)) return "theta_y";
+  if (!std::isfinite(s.theta_m)) return "theta_m";
   if (!std::isfinite(s.omega_y)) return "omega_y";
   if (!std::isfinite(s.torque_measured)) return "torque_measured";
   if (!std::isfinite(s.motor_current)) return "motor_current";
@@ -51,6 +53,7 @@ const char* tripReasonName(TripReason reason) {
     case TripReason::kInstability: return "instability";
     case TripReason::kNonFinite: return "nonfinite";
     case TripReason::kDriveFault: return "drive_fault";
+    case TripReason::kSensorFault: return "sensor_fault";
   }
   return "unknown";
 }
@@ -62,6 +65,8 @@ SafetyMonitor::SafetyMonitor(const SafetyMonitorConfig& config)
   requirePositive("omega_max", config_.omega_max, "rad/s");
   requirePositive("state_timeout", config_.state_timeout, "s");
   if (config_.deadline_miss_cycles < 0) refuse("deadline_miss_cycles", config_.deadline_miss_cycles, ">= 0 [cycles]");
+  if (!std::isfinite(config_.sensor_fault_time) || config_.sensor_fault_time < 0.0)
+    refuse("sensor_fault_time", config_.sensor_fault_time, "finite and >= 0 [s]");
   if (!std::isfinite(config_.rearm_i2t_fraction) || config_.rearm_i2t_fraction <= 0.0 ||
       config_.rearm_i2t_fraction > 1.0)
     refuse("rearm_i2t_fraction", config_.rearm_i2t_fraction, "in (0, 1] [-]");
@@ -79,6 +84,13 @@ TripReason SafetyMonitor::activeCondition(const YokeSample& s, bool for_reset, c
   if (s.drive_fault) {
     if (text) std::snprintf(text, n, "the drive %sreports a fault (cycle %" PRIu64 ")", still, s.cycle);
     return TripReason::kDriveFault;
+  }
+  // (1e-9 s: t is k T in floating point, and "10 ms" must mean 10 cycles at 1 kHz.)
+  if (s.sensor_fault && (for_reset || s.t - sensor_fault_since_ >= config_.sensor_fault_time - 1e-9)) {
+    if (text)
+      std::snprintf(text, n, "the hardware %sflags a sensor fault (for %.3f s, limit %.3f s)", still,
+                    s.t - sensor_fault_since_, config_.sensor_fault_time);
+    return TripReason::kSensorFault;
   }
   const CurrentMonitorConfig& cc = config_.current;
   if (for_reset ? current_.aboveLimit() : current_.peakExceeded()) {
@@ -149,12 +161,17 @@ void SafetyMonitor::latch(TripReason reason, std::uint64_t cycle, double t) {
 }
 
 bool SafetyMonitor::update(const YokeSample& s) {
+  if (has_sample_ && s.cycle <= last_.cycle) return tripped();
+  // Periods since the previous sample: a gap's cycles heat the motor too.
+  const std::uint64_t periods = has_sample_ ? std::min<std::uint64_t>(s.cycle - last_.cycle, 1000000) : 1;
   has_sample_ = true;
   clock_started_ = true;
   if (std::isfinite(s.t)) last_t_ = s.t;
   if (s.command_received) missed_commands_ = 0;
   else if (missed_commands_ < 1000000000) ++missed_commands_;
-  current_.update(s.motor_current);
+  if (s.sensor_fault && !sensor_fault_active_) sensor_fault_since_ = s.t;
+  sensor_fault_active_ = s.sensor_fault;
+  current_.update(s.motor_current, periods);
   oscillation_.update(s.omega_y);
   last_ = s;
   if (!tripped()) {

@@ -28,6 +28,8 @@ struct YokeConfig {
   double smoothing_time = 0.2;             // [s]
   double fade_in_time = 0.5;               // [s]
   bool tare_on_start = false;              // subtract the torque reading taken at start-up from C_mes
+  double enable_torque_max = 1.0;          // no enable (and no tare) while |C_mes| is above this [N.m]
+  double resume_time = 0.05;               // command ramp after an enable or a rejected input [s]
   AdmittanceParams admittance;             // start-up impedance
   AdmittanceLimits admittance_limits;
   SafetyLimits safety;

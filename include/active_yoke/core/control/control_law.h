@@ -3,6 +3,7 @@
 // Shared by the controller node and the simulator so that both run exactly the same code.
 #pragma once
 
+#include <limits>
 #include <memory>
 
 #include "active_yoke/core/control/admittance_model.h"
@@ -16,7 +17,20 @@ struct ControlLawConfig {
   double fade_in_time = 0.0;     // admittance input ramps 0 -> 1 over this time after start() [s]; 0 = none
   double smoothing_time = 0.0;   // time constant of the target -> in-force impedance filter [s]; 0 = immediate
   bool tare_on_start = false;    // subtract the torque reading taken at start() from C_mes
+  // The commanded torque ramps 0 -> 1 over this time after start() and after a rejected (non-finite) input, when
+  // the inner controller is re-seeded, so neither an enable nor a recovery kicks the motor [s]; 0 = none.
+  double resume_time = 0.0;
+  // start() refuses while |C_mes| is above this: someone holds the yoke, and taring that torque would make the
+  // yoke run away toward -tare on release [N.m]. It bounds the tare too.
+  double enable_torque_max = std::numeric_limits<double>::infinity();
 };
+
+enum class StartResult {
+  kStarted,
+  kNonFinite,    // a non-finite measurement: retry with the next sample
+  kTorqueHeld,   // |C_mes| > enable_torque_max: the yoke is held; retry once it is released
+};
+const char* startResultText(StartResult r);
 
 struct ControlLawInput {
   double theta_y = 0.0;          // [rad]
@@ -32,6 +46,7 @@ struct ControlLawOutput {
   double torque_command = 0.0;  // after the torque limit [N.m]
   double torque_input = 0.0;    // admittance input actually used [N.m]
   double fade = 0.0;            // fade-in factor in force [-]
+  double output_fade = 0.0;     // ramp on the commanded torque after start() / a recovery [-]
   bool saturated = false;       // torque limit active
   bool input_rejected = false;  // a non-finite measurement: command forced to 0, states held
   bool active = false;          // false before start() and after stop(): command is 0
@@ -46,9 +61,9 @@ class YokeControlLaw {
 
   // Bumpless enable: theta_ref and omega_ref seeded from the measured theta_y (omega 0), inner controller
   // seeded with zero tracking error, torque offset tared (if configured), fade-in restarted, target impedance
-  // put in force at once (the states are re-seeded, so there is nothing to smooth). A non-finite measurement
-  // refuses the start: the law stays inactive (check active()).
-  void start(double theta_y, double theta_m, double torque_measured);
+  // put in force at once (the states are re-seeded, so there is nothing to smooth), output fade restarted. A
+  // non-finite measurement or a held yoke refuses the start: the law stays inactive. Allocation-free.
+  StartResult start(double theta_y, double theta_m, double torque_measured);
   // Hold: states reset, command 0 until the next start().
   void stop();
   bool active() const { return active_; }
@@ -57,7 +72,9 @@ class YokeControlLaw {
   // Order: in-force impedance moves one filter step toward the target, admittance steps with
   // fade * (C_mes - tare) + external, inner controller sees (theta_ref - theta_y, theta_m, raw C_mes), limit.
   // fade used in cycle n after start() is min(1, n T / fade_in_time) (n = 0 first). A non-finite theta_y,
-  // theta_m or C_mes: torque 0, input_rejected, nothing advances (admittance, inner, fade, smoothing).
+  // theta_m or C_mes: torque 0, input_rejected, nothing advances (admittance, inner, fade, smoothing); the first
+  // finite sample after it re-seeds the inner controller at that sample and restarts the output fade, so the
+  // gap's change of theta_m is not differentiated as one sample.
   // A non-finite external torque counts as 0 and sets input_rejected; the cycle runs.
   ControlLawOutput step(const ControlLawInput& in);
 
@@ -87,6 +104,9 @@ class YokeControlLaw {
   double fade_ = 0.0;
   double fade_step_ = 1.0;          // fade increment per sample [-]
   unsigned long long fade_count_ = 0;  // samples since start(): fade = min(1, count * fade_step_), no drift
+  double output_fade_step_ = 1.0;      // output ramp increment per sample [-]
+  unsigned long long output_count_ = 0;  // samples since start() or the last recovery
+  bool resuming_ = false;              // the previous sample was rejected
   bool active_ = false;
 
   void smoothTowardTarget();

@@ -31,7 +31,10 @@ struct ImpedanceDecision {
   bool accepted() const { return impedance_accepted && smoothing_accepted; }
 };
 
-// Why a smoothing time [s] is refused (non-finite or negative), std::nullopt when valid.
+// The shortest smoothing time a live request may ask for: a live impedance change is filtered, never a step [s].
+constexpr double kMinLiveSmoothingTime = 0.05;
+
+// Why a live smoothing time [s] is refused (non-finite or below kMinLiveSmoothingTime), std::nullopt when valid.
 std::optional<std::string> checkSmoothingTime(double seconds);
 
 // The impedance triple is refused as a whole if it is not physical (non-finite, Ja <= 0, Da < 0, Ka < 0),

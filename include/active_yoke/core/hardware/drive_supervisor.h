@@ -35,8 +35,10 @@ class DriveSupervisor {
   DriveDecision update(const DriveCycleInput& in);
 
   DriveState state() const { return state_; }
-  // Why an enable request would be refused now ("" = it would be taken).
-  const char* enableRefusal(bool tripped, bool drive_fault) const;
+  // Why an enable request would be refused now ("" = it would be taken). `torque_held`: |C_mes| is above
+  // enable_torque_max, someone holds the yoke (the controller would tare that torque and the yoke would run away
+  // toward -tare on release).
+  const char* enableRefusal(bool tripped, bool drive_fault, bool torque_held = false) const;
 
  private:
   DriveState state_ = DriveState::kDisabled;

@@ -23,7 +23,7 @@ class DiscreteLti {
   void reset();                                          // x = 0
   void setState(const Eigen::Ref<const Eigen::VectorXd>& x);
   // Seeds the equilibrium for a constant input: x = (I - A)^-1 B u. Returns false (state unchanged) when
-  // (I - A) is singular (an integrator in the system). Allocates: call it off the real-time path or at start.
+  // (I - A) is singular (an integrator in the system). No allocation (the map is computed by configure()).
   bool seedSteadyState(const Eigen::Ref<const Eigen::VectorXd>& u);
 
   const Eigen::VectorXd& state() const { return x_; }
@@ -35,6 +35,8 @@ class DiscreteLti {
  private:
   StateSpace sys_;
   Eigen::VectorXd x_, x_next_, y_;
+  Eigen::MatrixXd seed_gain_;  // (I - A)^-1 B
+  bool has_equilibrium_ = true;
 };
 
 }  // namespace active_yoke

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <cstddef>
 
 namespace active_yoke {
@@ -34,7 +35,9 @@ class CurrentMonitor {
   //    t = tau (I_peak^2 - I_c^2) / (i^2 - I_c^2) within one sample (t = tau for i = I_peak).
   // A non-finite i is ignored (the caller flags it) and the previous condition is returned.
   // Peak has precedence over I2t when both hold.
-  CurrentCondition update(double current);
+  // `samples` >= 1: how many periods this reading stands for (a state the monitor never received heats the motor
+  // too: its period counts with the next reading's current).
+  CurrentCondition update(double current, std::uint64_t samples = 1);
 
   // Back to a cold motor (E = 0, empty window). Not for re-arming a trip: the thermal state is physical.
   void clear();

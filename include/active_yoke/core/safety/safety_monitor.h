@@ -26,6 +26,7 @@ enum class TripReason : std::uint8_t {
   kInstability = 8,
   kNonFinite = 9,
   kDriveFault = 10,
+  kSensorFault = 11,
 };
 // Short lower-case name, e.g. "peak_current"; "unknown" for a value outside the enum.
 const char* tripReasonName(TripReason reason);
@@ -35,11 +36,13 @@ struct YokeSample {
   double t = 0.0;                 // sampling instant [s] (same clock as checkStale's `now`)
   std::uint64_t cycle = 0;        // YokeState.cycle
   double theta_y = 0.0;           // [rad]
+  double theta_m = 0.0;           // [rad]: judged too, a motor-position dropout makes the servo go limp
   double omega_y = 0.0;           // [rad/s]
   double torque_measured = 0.0;   // C_mes [N.m]
   double motor_current = 0.0;     // [A]
   bool command_received = true;   // did a command arrive for this cycle
   bool drive_fault = false;       // the drive reports a fault (YokeState.drive_state == DRIVE_FAULT)
+  bool sensor_fault = false;      // the hardware flags a sensor fault (YokeState.fault_bits & FAULT_SENSOR)
 };
 
 struct SafetyMonitorConfig {
@@ -52,6 +55,7 @@ struct SafetyMonitorConfig {
   double omega_max = 10.0;            // |omega_y| limit [rad/s], > 0
   double state_timeout = 0.02;        // no sample for longer than this -> STALE [s], > 0
   int deadline_miss_cycles = 10;      // more than this many consecutive cycles without a command trip [-], >= 0
+  double sensor_fault_time = 0.01;    // a sensor fault lasting longer than this trips [s], >= 0
   double rearm_i2t_fraction = 0.5;    // reset() needs i2t_fraction below this [-], in (0, 1]
   double rearm_oscillation_level = 0.5;  // reset() needs the oscillation level below this [-], in (0, 1]
 };
@@ -65,8 +69,10 @@ class SafetyMonitor {
 
   // One cycle. Returns tripped() (latched). Sub-monitors keep running after a trip (the I2t model keeps
   // cooling) so that reset() can judge whether the cause has cleared. Checks in order of precedence when
-  // several fire in the same cycle: non-finite, drive fault, peak current, I2t, torque overload, position,
-  // velocity, deadline miss, instability.
+  // several fire in the same cycle: non-finite, drive fault, sensor fault, peak current, I2t, torque overload,
+  // position, velocity, deadline miss, instability. Time is counted in cycles, not in samples received: the
+  // current of a sample that follows missing cycles counts for each of them (I2t, peak tolerance). A sample
+  // older than or equal to the last one is ignored (it was judged already).
   bool update(const YokeSample& sample);
 
   // Watchdog, call periodically (e.g. from a timer): trips STALE when now - last sample time > state_timeout.
@@ -112,6 +118,8 @@ class SafetyMonitor {
   double last_t_ = 0.0;
   int missed_commands_ = 0;
   bool last_nonfinite_ = false;
+  bool sensor_fault_active_ = false;
+  double sensor_fault_since_ = 0.0;  // [s]
   TripReason reason_ = TripReason::kNone;
   std::uint64_t trip_cycle_ = 0;
   double trip_time_ = 0.0;
