@@ -43,7 +43,7 @@ ay_core_library(active_yoke_control
   SOURCES ${AY_CORE_SRC}/control/admittance_model.cpp ${AY_CORE_SRC}/control/admittance_limits.cpp
           ${AY_CORE_SRC}/control/position_controller.cpp ${AY_CORE_SRC}/control/pd_controller.cpp
           ${AY_CORE_SRC}/control/state_space_controller.cpp ${AY_CORE_SRC}/control/control_law.cpp
-          ${AY_CORE_SRC}/control/impedance_request.cpp
+          ${AY_CORE_SRC}/control/impedance_request.cpp ${AY_CORE_SRC}/control/coupling_torque_input.cpp
   LINK active_yoke_lti active_yoke_util)
 
 ay_core_library(active_yoke_safety

@@ -8,6 +8,7 @@
 // serializes when someone subscribes.
 #include "active_yoke/ros/controller_nodelet.h"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -24,8 +25,11 @@
 namespace active_yoke {
 
 namespace {
-constexpr std::uint64_t kRealtimeCouplingMaxAge = 3;  // cycles
-constexpr double kDeferralCheckPeriod = 0.005;        // wall [s]
+constexpr double kDeferralCheckPeriod = 0.005;  // wall [s]
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 ImpedanceSettings settingsFrom(const ControllerReconfigureConfig& c) {
   return ImpedanceSettings{AdmittanceParams{c.Ja, c.Da, c.Ka}, c.smoothing_time};
@@ -67,7 +71,8 @@ void ControllerNodelet::loadConfiguration() {
   const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
   wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
-  coupling_timeout_ = params::getDouble(pnh, "coupling_timeout", 1.0, 1e-3, 10.0, "s, wall clock");
+  const double coupling_timeout = params::getDouble(pnh, "coupling_timeout", 1.0, 1e-3, 10.0, "s, wall clock");
+  coupling_input_ = std::make_unique<CouplingTorqueInput>(wait_for_coupling_, coupling_timeout);
 
   // Safe live impedance (robust/safe_impedance.h): the start-up values are checked like every later request, and
   // an unsafe start-up is fatal. ~safe_impedance_check false switches the check off (e.g. to reproduce Fig. 7
@@ -188,68 +193,42 @@ void ControllerNodelet::onInit() {
 void ControllerNodelet::onSafety(const SafetyState::ConstPtr& msg) { tripped_ = msg->tripped; }
 
 void ControllerNodelet::onCoupling(const CouplingTorque::ConstPtr& msg) {
-  CouplingSample s;
-  s.cycle = msg->cycle;
-  s.torque = msg->torque;
-  s.valid = true;
-  coupling_[s.cycle % kCouplingRing] = s;
-  latest_coupling_ = s;
-  if (pending_ && pending_->cycle > 0 && s.cycle == pending_->cycle - 1) {
+  if (coupling_input_->onTorque(msg->cycle, msg->torque)) {
     YokeState::ConstPtr state;
     state.swap(pending_);
-    process(*state, s.torque);
+    process(*state, msg->torque);
   }
-}
-
-bool ControllerNodelet::couplingFor(std::uint64_t cycle, double& torque) const {
-  if (wait_for_coupling_) {
-    // Lockstep: state k uses exactly the coupling torque of cycle k-1.
-    if (cycle == 0) {
-      torque = 0.0;
-      return true;
-    }
-    const CouplingSample& s = coupling_[(cycle - 1) % kCouplingRing];
-    if (!s.valid || s.cycle != cycle - 1) return false;
-    torque = s.torque;
-    return true;
-  }
-  // Realtime: the latest torque if it is at most kRealtimeCouplingMaxAge cycles old, else none.
-  const CouplingSample& s = latest_coupling_;
-  torque = (s.valid && s.cycle <= cycle && cycle - s.cycle <= kRealtimeCouplingMaxAge) ? s.torque : 0.0;
-  return true;
 }
 
 void ControllerNodelet::onState(const YokeState::ConstPtr& state) {
-  if (last_command_ && state->cycle == last_command_->cycle) {
-    // The same state again (the lockstep clock re-sends t_0 until every node answered): answer it with the
-    // command already computed. Stepping the law again would make the run depend on how often it was re-sent.
-    command_pub_.publish(last_command_);
-    return;
-  }
-  if (pending_) {
-    // The hardware moved on without our answer (its own timeout): answer the old state now, uncoupled.
+  using Action = CouplingTorqueInput::StateDecision::Action;
+  const CouplingTorqueInput::StateDecision d = coupling_input_->onState(state->cycle, steadySeconds());
+  if (d.answer_pending_uncoupled) {
     YokeState::ConstPtr old;
     old.swap(pending_);
-    coupling_timeouts_.fetch_add(1, std::memory_order_relaxed);
+    coupling_timeouts_.store(coupling_input_->timeouts(), std::memory_order_relaxed);
     process(*old, 0.0);
   }
-  double coupling = 0.0;
-  if (!couplingFor(state->cycle, coupling)) {
-    pending_ = state;
-    pending_since_ = std::chrono::steady_clock::now();
-    return;
+  switch (d.action) {
+    case Action::kResend:
+      if (last_command_) command_pub_.publish(last_command_);
+      return;
+    case Action::kDefer:
+      pending_ = state;
+      return;
+    case Action::kAnswer:
+      process(*state, d.torque);
+      return;
   }
-  process(*state, coupling);
 }
 
 void ControllerNodelet::onDeferralTimer(const ros::WallTimerEvent&) {
-  if (!pending_) return;
-  const double waited =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - pending_since_).count();
-  if (waited < coupling_timeout_) return;
+  const double now = steadySeconds();
+  const double waited = now - coupling_input_->pendingSince();
+  if (!coupling_input_->onTimer(now)) return;
   YokeState::ConstPtr state;
   state.swap(pending_);
-  coupling_timeouts_.fetch_add(1, std::memory_order_relaxed);
+  coupling_timeouts_.store(coupling_input_->timeouts(), std::memory_order_relaxed);
   NODELET_WARN_THROTTLE(1.0, "%s: no coupling torque for cycle %llu after %.3f s (wall): using 0 N.m",
                         getName().c_str(), static_cast<unsigned long long>(state->cycle - 1), waited);
   process(*state, 0.0);

@@ -2,9 +2,7 @@
 // by hw/state, one hw/command per state, live impedance through dynamic_reconfigure, diagnostics.
 #pragma once
 
-#include <array>
 #include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -28,6 +26,7 @@
 #include "active_yoke/core/config/factories.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/control/control_law.h"
+#include "active_yoke/core/control/coupling_torque_input.h"
 #include "active_yoke/core/control/impedance_request.h"
 #include "active_yoke/core/util/triple_buffer.h"
 
@@ -44,14 +43,6 @@ class ControllerNodelet : public nodelet::Nodelet {
   void setAdditionalImpedanceCheck(AdditionalImpedanceCheck additionalImpedanceCheck);
 
  private:
-  // Coupling torque received for one cycle (lockstep needs exactly cycle k-1, so keep a few).
-  struct CouplingSample {
-    std::uint64_t cycle = 0;
-    double torque = 0.0;
-    bool valid = false;
-  };
-  static constexpr std::size_t kCouplingRing = 8;
-
   void onInit() override;
   void loadConfiguration();  // throws std::runtime_error with the loader's message
 
@@ -60,7 +51,6 @@ class ControllerNodelet : public nodelet::Nodelet {
   void onCoupling(const CouplingTorque::ConstPtr& msg);
   void onSafety(const SafetyState::ConstPtr& msg);
   void onDeferralTimer(const ros::WallTimerEvent&);
-  bool couplingFor(std::uint64_t cycle, double& torque) const;  // lockstep: exactly cycle, realtime: fresh
   void process(const YokeState& state, double coupling_torque);
 
   // Non-real-time side.
@@ -74,7 +64,6 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<YokeControlLaw> law_;
   bool wait_for_coupling_ = false;
   bool safe_impedance_check_enabled_ = true;  // ~safe_impedance_check: the hook is a SafeImpedanceCheck
-  double coupling_timeout_ = 1.0;  // wall [s]
 
   // Control-thread state (only ever touched from the control queue's single thread).
   ros::CallbackQueue control_queue_;
@@ -84,11 +73,9 @@ class ControllerNodelet : public nodelet::Nodelet {
   ros::Subscriber state_sub_, coupling_sub_, safety_sub_;
   ros::Publisher command_pub_, state_pub_, configuration_pub_;
   ros::WallTimer deferral_timer_;
-  std::array<CouplingSample, kCouplingRing> coupling_{};
-  CouplingSample latest_coupling_;
-  YokeState::ConstPtr pending_;  // state waiting for its coupling torque (lockstep)
+  std::unique_ptr<CouplingTorqueInput> coupling_input_;  // which torque each state uses, and when
+  YokeState::ConstPtr pending_;  // the state coupling_input_ holds for its coupling torque (lockstep)
   MotorCommand::ConstPtr last_command_;  // re-sent for a repeated state
-  std::chrono::steady_clock::time_point pending_since_;
   bool tripped_ = false;
   ControllerState state_msg_;  // pre-built; published by const reference (serialized only if subscribed)
 
