@@ -1,7 +1,6 @@
 // Monitor nodelet: see include/active_yoke/ros/monitor_nodelet.h and docs/safety.md (the safety chain).
 //
-// Deadline bookkeeping: state k+1 tells whether command k arrived in time (a state whose command has not
-// arrived when the next state arrives is a miss), so sample k+1 carries command_received for cycle k.
+// Deadline judging: core/safety/deadline_judge.h; the sample of a state carries its verdict on an earlier command.
 // Staleness uses ros::Timer and ros::Time::now(), i.e. sim time in lockstep and wall time in realtime, the same
 // clock as the hardware's header stamps.
 #include "active_yoke/ros/monitor_nodelet.h"
@@ -31,10 +30,9 @@ void MonitorNodelet::onInit() {
     monitor_ = std::make_unique<SafetyMonitor>(makeSafetyMonitorConfig(yoke_.safety, yoke_.samplePeriod()));
     startup_grace_ = params::getDouble(pnh, "startup_grace", 2.0, 0.0, 3600.0, "s");
     const bool lockstep = params::getBool(ros::NodeHandle(), "/active_yoke/lockstep", false);
-    command_slack_ = static_cast<std::uint64_t>(params::getInt(pnh, "command_slack_cycles", lockstep ? 200 : 2, 0,
-                                                               static_cast<int>(kCommandRing) - 2, "cycles"));
-    command_seen_.fill(kNoCycle);
-    state_seen_.fill(kNoCycle);
+    const auto command_slack = static_cast<std::uint64_t>(params::getInt(
+        pnh, "command_slack_cycles", lockstep ? 200 : 2, 0, static_cast<int>(DeadlineJudge::kRing) - 2, "cycles"));
+    deadline_ = std::make_unique<DeadlineJudge>(command_slack, startup_grace_);
     lockstep_ = lockstep;
     lockstep_stale_wall_ = params::getDouble(pnh, "lockstep_stale_wall", 0.5, 0.0, 3600.0, "s, wall clock");
   } catch (const std::exception& e) {
@@ -69,18 +67,14 @@ void MonitorNodelet::onInit() {
                                 << " s, continuous " << s.continuous_current << " A, state_timeout "
                                 << s.state_timeout << " s, deadline_miss_cycles " << s.deadline_miss_cycles
                                 << ", startup_grace " << startup_grace_ << " s, command_slack "
-                                << command_slack_ << " cycles");
+                                << deadline_->commandSlack() << " cycles");
 }
 
-void MonitorNodelet::onCommand(const MotorCommand::ConstPtr& command) {
-  if (!have_command_) first_command_cycle_ = command->cycle;
-  if (!have_command_ || command->cycle > last_command_cycle_) last_command_cycle_ = command->cycle;
-  have_command_ = true;
-  command_seen_[command->cycle % kCommandRing] = command->cycle;
-}
+void MonitorNodelet::onCommand(const MotorCommand::ConstPtr& command) { deadline_->onCommand(command->cycle); }
 
 void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
-  if (have_state_ && state->cycle == last_state_cycle_) return;  // a re-sent state (lockstep t_0): nothing new
+  const DeadlineJudge::Verdict verdict = deadline_->onState(state->cycle, state->header.stamp.toSec());
+  if (verdict == DeadlineJudge::Verdict::kRepeated) return;  // a re-sent state (lockstep t_0): nothing new
   YokeSample s;
   s.t = state->header.stamp.toSec();
   s.cycle = state->cycle;
@@ -89,27 +83,8 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   s.torque_measured = state->torque_measured;
   s.motor_current = state->motor_current;
   s.drive_fault = state->drive_state == YokeState::DRIVE_FAULT;
-  // Until the first command is seen, allow startup_grace for the controller's connection to come up (nodes
-  // and subscriptions connect in any order); after that, a missing command is a miss.
-  if (!have_state_) first_state_time_ = state->header.stamp;
-  const bool in_grace = !have_command_ && (state->header.stamp - first_state_time_).toSec() < startup_grace_;
-  // The command answering cycle j is judged when the state of cycle j + 1 + command_slack_ arrives: states and
-  // commands come over different connections (from different processes with plain nodes), so a command may be
-  // read after the next state although it was sent first. In lockstep it reached the clock before that state
-  // existed; only a clock timeout makes a real miss there, hence the large lockstep slack.
-  bool on_time = true;
-  if (have_state_ && !in_grace && state->cycle >= command_slack_ + 1) {
-    const std::uint64_t j = state->cycle - 1 - command_slack_;
-    const bool before_first = have_command_ && j < first_command_cycle_;  // the controller was not up yet
-    const bool state_seen = state_seen_[j % kCommandRing] == j;  // no state, nothing to answer (stale instead)
-    on_time = before_first || !state_seen || (have_command_ && command_seen_[j % kCommandRing] == j);
-  }
-  state_seen_[state->cycle % kCommandRing] = state->cycle;
+  s.command_received = verdict == DeadlineJudge::Verdict::kOnTime;
   last_state_wall_ = std::chrono::steady_clock::now();
-  s.command_received = on_time;
-  if (!s.command_received) ++missed_commands_total_;
-  have_state_ = true;
-  last_state_cycle_ = state->cycle;
   ++states_;
 
   monitor_->update(s);
@@ -200,7 +175,7 @@ void MonitorNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& statu
   status.add("I2t fraction [-] (1 = trip)", monitor_->i2tFraction());
   status.add("oscillation level [-] (1 = trip)", monitor_->oscillationLevel());
   status.add("consecutive cycles without command", monitor_->missedCommandCycles());
-  status.add("missed commands (total)", missed_commands_total_);
+  status.add("missed commands (total)", deadline_->missedTotal());
   status.add("states received", states_);
 }
 

@@ -2,7 +2,6 @@
 // hw/state and hw/command, a sim-time stale watchdog, latched safety/state, safety/reset, diagnostics.
 #pragma once
 
-#include <array>
 #include <chrono>
 
 #include <cstdint>
@@ -17,6 +16,7 @@
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/safety/deadline_judge.h"
 #include "active_yoke/core/safety/safety_monitor.h"
 
 namespace active_yoke {
@@ -46,21 +46,11 @@ class MonitorNodelet : public nodelet::Nodelet {
   ros::Time start_time_;
   bool grace_over_ = false;
 
-  bool have_state_ = false;
-  ros::Time first_state_time_;
-  std::uint64_t last_state_cycle_ = 0;
-  bool have_command_ = false;
-  std::uint64_t last_command_cycle_ = 0, first_command_cycle_ = 0;
-  // Commands seen, by cycle modulo the ring, for the deadline-miss judgement `command_slack_` cycles late.
-  static constexpr std::size_t kCommandRing = 1024;
-  static constexpr std::uint64_t kNoCycle = ~std::uint64_t{0};
-  std::array<std::uint64_t, kCommandRing> command_seen_{};
-  std::uint64_t command_slack_ = 2;  // [cycles]
-  std::array<std::uint64_t, kCommandRing> state_seen_{};
+  std::unique_ptr<DeadlineJudge> deadline_;
   bool lockstep_ = false;
   double lockstep_stale_wall_ = 0.5;  // [s] wall: lockstep staleness also needs this long without a state
   std::chrono::steady_clock::time_point last_state_wall_;
-  std::uint64_t states_ = 0, missed_commands_total_ = 0;
+  std::uint64_t states_ = 0;
 
   bool published_tripped_ = false;
   SafetyState state_msg_;
