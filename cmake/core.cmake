@@ -53,7 +53,7 @@ ay_core_library(active_yoke_safety
   LINK active_yoke_util)
 
 ay_core_library(active_yoke_coupling
-  SOURCES ${AY_CORE_SRC}/coupling/coupling_law.cpp
+  SOURCES ${AY_CORE_SRC}/coupling/coupling_law.cpp ${AY_CORE_SRC}/coupling/state_pairing.cpp
   LINK active_yoke_util)
 
 ay_core_library(active_yoke_hardware

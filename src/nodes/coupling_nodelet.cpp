@@ -8,6 +8,7 @@
 #include "active_yoke/ros/coupling_nodelet.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -24,8 +25,8 @@ namespace {
 constexpr double kWatchdogPeriod = 0.005;  // wall [s]
 const char* const kYokeNames[2] = {"pilot", "copilot"};
 
-bool finiteInput(const CouplingYokeInput& in) {
-  return std::isfinite(in.theta_y) && std::isfinite(in.omega_y) && std::isfinite(in.torque_measured);
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // Range checks here only catch type errors and non-finite values; the law's own checks name the real ranges.
@@ -99,6 +100,7 @@ void CouplingNodelet::onInit() {
     stale_timeout_ = params::getDouble(pnh, "stale_timeout", 0.02, 1e-4, 10.0, "s");
     lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 0.5, 1e-3, 10.0, "s, wall clock");
     lockstep_ = params::getBool(nh, "/active_yoke/lockstep", false);
+    pairing_ = std::make_unique<StatePairing>(lockstep_, stale_timeout_, lockstep_timeout_);
     const std::string initial_priority = params::getString(pnh, "priority", "");
     if (!initial_priority.empty()) {
       const auto p = parsePriority(initial_priority);
@@ -149,7 +151,6 @@ void CouplingNodelet::onInit() {
     state_subs_[i] = loop_nh.subscribe<YokeState>(std::string(kYokeNames[i]) + "/hw/state", 4, cb,
                                                   ros::VoidConstPtr(), hints);
   }
-  last_compute_ = std::chrono::steady_clock::now();
   watchdog_ = loop_nh.createWallTimer(ros::WallDuration(kWatchdogPeriod), &CouplingNodelet::onWatchdog, this);
   loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
   loop_spinner_->start();
@@ -163,68 +164,32 @@ void CouplingNodelet::onInit() {
 // ---------------------------------------------------------------- loop thread
 
 void CouplingNodelet::onState(int yoke, const YokeState::ConstPtr& s) {
-  YokeSlot& slot = slots_[yoke];
-  slot.have = true;
-  slot.cycle = s->cycle;
-  slot.stamp = s->header.stamp.toSec();
-  slot.input.theta_y = s->theta_y;
-  slot.input.omega_y = s->omega_y;
-  slot.input.torque_measured = s->torque_measured;
-  const YokeSlot& other = slots_[1 - yoke];
-
-  if (lockstep_) {
-    if (computed_any_ && s->cycle < last_computed_cycle_) return;  // late half of a timed-out pair
-    if (computed_any_ && s->cycle == last_computed_cycle_) {
-      // The same cycle again: the clock re-sent it (t_0 until every node answers) or this is the late half of
-      // a timed-out pair. Answer with the torque already computed for it; stepping the law twice would make
-      // the result depend on how often the tick was re-sent.
-      if (answered_[yoke].cycle == s->cycle) torque_pubs_[yoke].publish(answered_[yoke]);
-      return;
-    }
-    if (other.have && other.cycle == s->cycle) {
-      waiting_for_pair_ = false;
-      compute(finiteInput(slots_[kPilot].input), finiteInput(slots_[kCopilot].input));
-    } else {
-      waiting_for_pair_ = true;
-      pair_since_ = std::chrono::steady_clock::now();
-    }
-    return;
-  }
-
-  // Realtime: the pilot's states clock the law (one update per cycle), the copilot's while the pilot is stale.
-  const double now = ros::Time::now().toSec();
-  auto fresh = [&](const YokeSlot& y) {
-    return y.have && now - y.stamp <= stale_timeout_ && finiteInput(y.input);
-  };
-  const bool pilot_fresh = fresh(slots_[kPilot]);
-  if (yoke == kPilot || !pilot_fresh) compute(pilot_fresh, fresh(slots_[kCopilot]));
+  CouplingYokeInput input;
+  input.theta_y = s->theta_y;
+  input.omega_y = s->omega_y;
+  input.torque_measured = s->torque_measured;
+  act(pairing_->onState(yoke, s->cycle, s->header.stamp.toSec(), input, ros::Time::now().toSec(), steadySeconds()),
+      yoke);
 }
 
 void CouplingNodelet::onWatchdog(const ros::WallTimerEvent&) {
-  const auto now = std::chrono::steady_clock::now();
-  if (lockstep_) {
-    if (!waiting_for_pair_) return;
-    // Cycle 0 waits for both yokes however long it takes, as the clock does (it re-sends t_0): a pair that
-    // starts one node late must not begin with a link loss.
-    if (!computed_any_) return;
-    if (std::chrono::duration<double>(now - pair_since_).count() < lockstep_timeout_) return;
-    // One yoke's state of this cycle never came: treat that yoke as stale for this cycle.
-    waiting_for_pair_ = false;
-    lockstep_timeouts_.fetch_add(1, std::memory_order_relaxed);
-    const std::uint64_t k = std::max(slots_[kPilot].have ? slots_[kPilot].cycle : 0,
-                                     slots_[kCopilot].have ? slots_[kCopilot].cycle : 0);
-    compute(slots_[kPilot].have && slots_[kPilot].cycle == k && finiteInput(slots_[kPilot].input),
-            slots_[kCopilot].have && slots_[kCopilot].cycle == k && finiteInput(slots_[kCopilot].input));
-    return;
-  }
-  // Realtime: neither yoke clocks the law any more -> keep reporting the link loss at the stale rate.
-  if (std::chrono::duration<double>(now - last_compute_).count() < stale_timeout_) return;
-  const double t = ros::Time::now().toSec();
-  auto fresh = [&](const YokeSlot& y) { return y.have && t - y.stamp <= stale_timeout_ && finiteInput(y.input); };
-  compute(fresh(slots_[kPilot]), fresh(slots_[kCopilot]));
+  act(pairing_->onWatchdog(ros::Time::now().toSec(), steadySeconds()), -1);
 }
 
-void CouplingNodelet::compute(bool pilot_fresh, bool copilot_fresh) {
+void CouplingNodelet::act(const StatePairing::Decision& d, int yoke) {
+  switch (d.action) {
+    case StatePairing::Decision::Action::kNone:
+      return;
+    case StatePairing::Decision::Action::kResend:
+      torque_pubs_[yoke].publish(answered_[yoke]);
+      return;
+    case StatePairing::Decision::Action::kCompute:
+      compute(d.fresh);
+      return;
+  }
+}
+
+void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
   Request r;
   if (request_box_.read(r)) {
     law_->setMode(r.mode);
@@ -236,37 +201,23 @@ void CouplingNodelet::compute(bool pilot_fresh, bool copilot_fresh) {
     law_->setPriority(p.priority);
   }
 
-  CouplingYokeInput in[2] = {slots_[kPilot].input, slots_[kCopilot].input};
-  in[kPilot].fresh = pilot_fresh;
-  in[kCopilot].fresh = copilot_fresh;
+  CouplingYokeInput in[2] = {pairing_->slot(kPilot).input, pairing_->slot(kCopilot).input};
+  in[kPilot].fresh = fresh[kPilot];
+  in[kCopilot].fresh = fresh[kCopilot];
   const CouplingOutput out = law_->update(in[kPilot], in[kCopilot]);
-  last_compute_ = std::chrono::steady_clock::now();
+  if (pairing_->lockstep()) lockstep_timeouts_.store(pairing_->lockstepTimeouts(), std::memory_order_relaxed);
 
+  std::array<StatePairing::Answer, 2> answers;
+  const double stamp = pairing_->computed(fresh, steadySeconds(), answers);
   const double torques[2] = {out.torque_pilot, out.torque_copilot};
-  const bool fresh[2] = {pilot_fresh, copilot_fresh};
-  std::uint64_t cycle = 0;
-  double stamp = 0.0;
   for (int i : {kPilot, kCopilot}) {
-    if (!slots_[i].have) continue;
+    if (!answers[i].have) continue;
     CouplingTorque& msg = answered_[i];
-    msg.header.stamp.fromSec(slots_[i].stamp);
-    msg.cycle = slots_[i].cycle;
+    msg.header.stamp.fromSec(answers[i].stamp);
+    msg.cycle = answers[i].cycle;
     msg.torque = torques[i];
     msg.mode = static_cast<std::uint8_t>(out.mode);
-    if (lockstep_ && !fresh[i]) {
-      // Its state of this cycle has not come (yet): answered if it comes late (see onState).
-      msg.cycle = std::max(slots_[kPilot].cycle, slots_[kCopilot].cycle);
-      continue;
-    }
-    torque_pubs_[i].publish(msg);
-    if (slots_[i].cycle >= cycle) {
-      cycle = slots_[i].cycle;
-      stamp = slots_[i].stamp;
-    }
-  }
-  if (lockstep_) {
-    computed_any_ = true;
-    last_computed_cycle_ = cycle;
+    if (answers[i].publish) torque_pubs_[i].publish(msg);
   }
 
   state_msg_.header.stamp = stamp > 0.0 ? ros::Time(stamp) : ros::Time::now();
@@ -276,8 +227,8 @@ void CouplingNodelet::compute(bool pilot_fresh, bool copilot_fresh) {
   state_msg_.dual_input = out.dual_input;
   state_msg_.link_healthy = out.link_healthy;
   state_msg_.alert = out.alert.data();
-  state_msg_.torque_pilot = slots_[kPilot].input.torque_measured;
-  state_msg_.torque_copilot = slots_[kCopilot].input.torque_measured;
+  state_msg_.torque_pilot = in[kPilot].torque_measured;
+  state_msg_.torque_copilot = in[kCopilot].torque_measured;
   state_pub_.publish(state_msg_);
 
   // Events (not per cycle): link loss once per loss, dual input once per onset.

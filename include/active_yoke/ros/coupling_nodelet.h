@@ -6,7 +6,6 @@
 
 #include <array>
 #include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -24,6 +23,7 @@
 #include "active_yoke/SetPriority.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/coupling/coupling_law.h"
+#include "active_yoke/core/coupling/state_pairing.h"
 #include "active_yoke/core/util/triple_buffer.h"
 
 namespace active_yoke {
@@ -34,7 +34,7 @@ class CouplingNodelet : public nodelet::Nodelet {
   ~CouplingNodelet() override;
 
  private:
-  static constexpr int kPilot = 0, kCopilot = 1;
+  static constexpr int kPilot = StatePairing::kPilot, kCopilot = StatePairing::kCopilot;
 
   // Requests from reconfigure / the service to the loop (trivially copyable for TripleBuffer).
   struct Request {
@@ -45,19 +45,14 @@ class CouplingNodelet : public nodelet::Nodelet {
     Priority priority = Priority::kNone;
     std::uint64_t sequence = 0;  // every service call is applied, even when it repeats the last value
   };
-  struct YokeSlot {
-    bool have = false;
-    std::uint64_t cycle = 0;
-    double stamp = 0.0;  // header.stamp [s]
-    CouplingYokeInput input;
-  };
 
   void onInit() override;
 
   // Loop thread (dedicated queue).
   void onState(int yoke, const YokeState::ConstPtr& state);
   void onWatchdog(const ros::WallTimerEvent&);
-  void compute(bool pilot_fresh, bool copilot_fresh);
+  void act(const StatePairing::Decision& decision, int yoke);  // yoke: whose state it was (-1: the watchdog)
+  void compute(const std::array<bool, 2>& fresh);
 
   // Non-real-time side.
   void onReconfigure(CouplingConfig& config, uint32_t level);
@@ -76,12 +71,7 @@ class CouplingNodelet : public nodelet::Nodelet {
   ros::Publisher state_pub_;
   ros::ServiceServer priority_srv_;
   ros::WallTimer watchdog_;
-  std::array<YokeSlot, 2> slots_{};
-  bool computed_any_ = false;
-  std::uint64_t last_computed_cycle_ = 0;       // lockstep
-  bool waiting_for_pair_ = false;               // lockstep: one state of a cycle is in
-  std::chrono::steady_clock::time_point pair_since_;
-  std::chrono::steady_clock::time_point last_compute_;
+  std::unique_ptr<StatePairing> pairing_;  // when the law runs and on which states
   bool was_healthy_ = false, was_dual_ = false;
   std::uint64_t applied_priority_sequence_ = 0;
   CouplingState state_msg_;
