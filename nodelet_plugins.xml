@@ -11,4 +11,10 @@
   <class name="active_yoke/Coupling" type="active_yoke::CouplingNodelet" base_class_type="nodelet::Nodelet">
     <description>Pilot/copilot coupling laws: independent, rigid, spring, priority; dual-input detection; link-loss fallback.</description>
   </class>
+  <class name="active_yoke/LockstepClock" type="active_yoke::LockstepClockNodelet" base_class_type="nodelet::Nodelet">
+    <description>The single /clock publisher of the lockstep simulation: ticks cycle k + 1 once every yoke answered cycle k (or after ~timeout), at most ~recorder_window cycles ahead of the recorder.</description>
+  </class>
+  <class name="active_yoke/LockstepRecorder" type="active_yoke::LockstepRecorderNodelet" base_class_type="nodelet::Nodelet">
+    <description>Bag recorder taking part in the lockstep: unbounded queues, ~ack the last cycle it holds completely.</description>
+  </class>
 </library>

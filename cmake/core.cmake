@@ -64,6 +64,7 @@ ay_core_library(active_yoke_sim
   SOURCES ${AY_CORE_SRC}/sim/yoke_plant_sim.cpp ${AY_CORE_SRC}/sim/sensor_model.cpp ${AY_CORE_SRC}/sim/simulator.cpp
           ${AY_CORE_SRC}/sim/monitored_simulation.cpp ${AY_CORE_SRC}/sim/command_pipeline.cpp
           ${AY_CORE_SRC}/sim/fault_injection.cpp ${AY_CORE_SRC}/sim/simulated_drive.cpp
+          ${AY_CORE_SRC}/sim/lockstep_gate.cpp
   LINK active_yoke_model active_yoke_control active_yoke_safety active_yoke_hardware)
 
 ay_core_library(active_yoke_config

@@ -3,7 +3,8 @@
 # same nodelet class in-process, so a node and a nodelet run identical code.
 add_library(active_yoke_nodelets
   src/nodes/hardware_nodelet.cpp src/nodes/controller_nodelet.cpp src/nodes/monitor_nodelet.cpp
-  src/nodes/coupling_nodelet.cpp src/nodes/common/hardware_guard.cpp src/nodes/common/nodelet_as_node.cpp
+  src/nodes/coupling_nodelet.cpp src/nodes/lockstep_clock_nodelet.cpp src/nodes/lockstep_recorder_nodelet.cpp
+  src/nodes/common/hardware_guard.cpp src/nodes/common/nodelet_as_node.cpp
   src/nodes/common/config_params.cpp)
 target_include_directories(active_yoke_nodelets PUBLIC ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
 target_link_libraries(active_yoke_nodelets active_yoke_robust active_yoke_scenario active_yoke_coupling
