@@ -43,17 +43,17 @@ ay_core_library(active_yoke_control
   SOURCES ${AY_CORE_SRC}/control/admittance_model.cpp ${AY_CORE_SRC}/control/admittance_limits.cpp
           ${AY_CORE_SRC}/control/position_controller.cpp ${AY_CORE_SRC}/control/pd_controller.cpp
           ${AY_CORE_SRC}/control/state_space_controller.cpp ${AY_CORE_SRC}/control/control_law.cpp
-          ${AY_CORE_SRC}/control/impedance_request.cpp
+          ${AY_CORE_SRC}/control/impedance_request.cpp ${AY_CORE_SRC}/control/coupling_torque_input.cpp
   LINK active_yoke_lti active_yoke_util)
 
 ay_core_library(active_yoke_safety
   SOURCES ${AY_CORE_SRC}/safety/safety_monitor.cpp ${AY_CORE_SRC}/safety/safety_limits.cpp
           ${AY_CORE_SRC}/safety/current_monitor.cpp ${AY_CORE_SRC}/safety/oscillation_detector.cpp
-          ${AY_CORE_SRC}/safety/command_guard.cpp
+          ${AY_CORE_SRC}/safety/command_guard.cpp ${AY_CORE_SRC}/safety/deadline_judge.cpp
   LINK active_yoke_util)
 
 ay_core_library(active_yoke_coupling
-  SOURCES ${AY_CORE_SRC}/coupling/coupling_law.cpp
+  SOURCES ${AY_CORE_SRC}/coupling/coupling_law.cpp ${AY_CORE_SRC}/coupling/state_pairing.cpp
   LINK active_yoke_util)
 
 ay_core_library(active_yoke_hardware
@@ -64,6 +64,7 @@ ay_core_library(active_yoke_sim
   SOURCES ${AY_CORE_SRC}/sim/yoke_plant_sim.cpp ${AY_CORE_SRC}/sim/sensor_model.cpp ${AY_CORE_SRC}/sim/simulator.cpp
           ${AY_CORE_SRC}/sim/monitored_simulation.cpp ${AY_CORE_SRC}/sim/command_pipeline.cpp
           ${AY_CORE_SRC}/sim/fault_injection.cpp ${AY_CORE_SRC}/sim/simulated_drive.cpp
+          ${AY_CORE_SRC}/sim/lockstep_gate.cpp
   LINK active_yoke_model active_yoke_control active_yoke_safety active_yoke_hardware)
 
 ay_core_library(active_yoke_config
