@@ -29,7 +29,8 @@ if(NOT YAML_CPP_LIBRARIES)
 endif()
 
 add_message_files(FILES
-  YokeState.msg MotorCommand.msg ControllerState.msg CouplingTorque.msg CouplingState.msg SafetyState.msg)
+  YokeState.msg MotorCommand.msg ControllerState.msg CouplingTorque.msg CouplingState.msg SafetyState.msg
+  SafetyVerdict.msg)
 add_service_files(FILES SetPriority.srv)
 generate_messages(DEPENDENCIES std_msgs)
 generate_dynamic_reconfigure_options(cfg/Controller.cfg cfg/Coupling.cfg)

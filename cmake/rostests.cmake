@@ -31,6 +31,7 @@ active_yoke_add_rostest_gtest(controller_kill)  # 5. hardware watchdog after the
 active_yoke_add_rostest_gtest(command_guard)    # 6. NaN command, unauthorized publisher
 active_yoke_add_rostest_gtest(fig7_clench)      # 8. PD, Ja = 0.1, clench -> trip
 active_yoke_add_rostest_gtest(safe_impedance)   # 10. unsafe Ja refused with the limit named, safe Ja accepted
+active_yoke_add_rostest_gtest(safety_chain)     # 11. monitor killed + a fake verdict publisher -> zero torque within verdict_timeout
 
 # 7 and 9 (Python): complete sim.launch sessions run by the test node itself (own master per run), recorded bag
 # read back with the rosbag API; the runs need every node executable. The lockstep bag is written by

@@ -57,6 +57,7 @@ safety:
   deadline_miss_cycles: 10   # consecutive cycles without a command before the monitor trips [cycles]
   watchdog_cycles: 5         # hardware side: cycles without a fresh command -> zero torque [cycles], <= 50 ms worth
   sensor_fault_time: 0.01    # a sensor fault flagged by the hardware (FAULT_SENSOR) lasting longer trips [s]
+  verdict_timeout: 0.02      # hardware and controller: a monitor verdict older than this disables the drive [s]
   hard_torque_clamp: 25.0    # hardware-side clamp on any command, above torque_limit [N.m]
 
 # Pilot envelope of the safe-impedance check (include/active_yoke/core/robust/safe_impedance.h): a live or

@@ -25,6 +25,8 @@
   <arg name="hardware" default="mock" doc="backend of the hardware node: mock (= sim, the simulated yoke) | can (the CAN drive; not built into the node yet: it stops with a message saying so)"/>
   <arg name="authorized_publisher" default="$(eval ('/' + yoke + '/manager') if use_nodelets else ('/' + yoke + '/controller'))"
        doc="the only node whose hw/command the hardware accepts: the manager (nodelets) or the controller node"/>
+  <arg name="monitor_publisher" default="$(eval ('/' + yoke + '/manager') if use_nodelets else ('/' + yoke + '/monitor'))"
+       doc="the only node whose safety/verdict the hardware and the controller accept: the manager (nodelets) or the monitor node"/>
   <arg name="auto_enable" default="true" doc="the drive starts enabled (otherwise call hw/enable true)"/>
   <arg name="faults_file" default=""
        doc="optional YAML with fault-injection groups (current_spike, sensor_dropout, stuck_sensor, stale_publishing), loaded into hardware/faults"/>
@@ -53,6 +55,7 @@
       <param name="backend" value="$(eval {'mock': 'sim'}.get(hardware, hardware))"/>
       <param name="scenario_file" value="$(arg scenario_file)"/>
       <param name="authorized_publisher" value="$(arg authorized_publisher)"/>
+      <param name="monitor_publisher" value="$(arg monitor_publisher)"/>
       <param name="auto_enable" value="$(arg auto_enable)"/>
       <param name="yoke" value="$(arg yoke)"/>
       <param name="wait_for_subscriber" value="$(arg wait_for_subscriber)"/>
@@ -70,6 +73,7 @@
       <param if="$(eval Da != '')" name="Da" value="$(arg Da)"/>
       <param if="$(eval Ka != '')" name="Ka" value="$(arg Ka)"/>
       <param name="wait_for_coupling" value="$(arg wait_for_coupling)"/>
+      <param name="monitor_publisher" value="$(arg monitor_publisher)"/>
       <param name="safe_impedance_check" value="$(arg safe_impedance)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
     </node>

@@ -24,4 +24,7 @@ uint32 FAULT_TORQUE_CLAMPED = 8        # the hard torque clamp limited the comma
 uint32 FAULT_SAFETY_TRIP = 16          # the monitor has tripped: torque zero, drive disabled
 uint32 FAULT_SENSOR = 32               # a sensor reading was invalid (non-finite or dropped out)
 uint32 FAULT_DRIVE = 64                # the drive reported a fault
+uint32 FAULT_VERDICT_STALE = 128       # no fresh monitor verdict (none yet, or older than safety.verdict_timeout): drive disabled
 uint32 fault_bits
+
+uint64 verdict_cycle     # the cycle judged by the newest monitor verdict in force (its age is cycle - verdict_cycle)

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include <pluginlib/class_list_macros.hpp>
+#include <ros/names.h>
 #include <std_msgs/String.h>
 
 #include "active_yoke/core/robust/safe_impedance.h"
@@ -70,6 +71,10 @@ void ControllerNodelet::loadConfiguration() {
 
   const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
   wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
+  verdict_max_age_ = static_cast<std::uint64_t>(std::llround(yoke_.safety.verdict_timeout * yoke_.rate_hz));
+  monitor_publisher_ = params::getString(pnh, "monitor_publisher", "");
+  if (!monitor_publisher_.empty() && monitor_publisher_.front() != '/')
+    monitor_publisher_ = ros::names::append(getNodeHandle().getNamespace(), monitor_publisher_);
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   const double coupling_timeout = params::getDouble(pnh, "coupling_timeout", 1.0, 1e-3, 10.0, "s, wall clock");
   coupling_input_ = std::make_unique<CouplingTorqueInput>(wait_for_coupling_, coupling_timeout);
@@ -160,7 +165,7 @@ void ControllerNodelet::onInit() {
   ros::NodeHandle control_nh(nh);
   control_nh.setCallbackQueue(&control_queue_);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  safety_sub_ = control_nh.subscribe("safety/state", 2, &ControllerNodelet::onSafety, this, hints);
+  safety_sub_ = control_nh.subscribe("safety/verdict", kCycleTopicQueue, &ControllerNodelet::onVerdict, this, hints);
   coupling_sub_ = control_nh.subscribe("coupling/torque", 4, &ControllerNodelet::onCoupling, this, hints);
   state_sub_ = control_nh.subscribe("hw/state", 4, &ControllerNodelet::onState, this, hints);
   if (wait_for_coupling_) {
@@ -190,7 +195,16 @@ void ControllerNodelet::onInit() {
 
 // ---------------------------------------------------------------- control thread
 
-void ControllerNodelet::onSafety(const SafetyState::ConstPtr& msg) { tripped_ = msg->tripped; }
+void ControllerNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& event) {
+  if (!monitor_publisher_.empty() && event.getPublisherName() != monitor_publisher_) {
+    refused_verdicts_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  const SafetyVerdict& v = *event.getConstMessage();
+  tripped_ = v.tripped;
+  if (v.samples_judged > 0 && static_cast<std::int64_t>(v.cycle) > verdict_cycle_)
+    verdict_cycle_ = static_cast<std::int64_t>(v.cycle);
+}
 
 void ControllerNodelet::onCoupling(const CouplingTorque::ConstPtr& msg) {
   if (coupling_input_->onTorque(msg->cycle, msg->torque)) {
@@ -242,10 +256,18 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
     law_->setSmoothingTime(target.smoothing_time);
   }
 
-  const bool enabled = s.drive_state == YokeState::DRIVE_ENABLED && !tripped_ &&
-                       (s.fault_bits & YokeState::FAULT_SAFETY_TRIP) == 0;
+  // A dropped state is a cycle the law never saw: counted (diagnostics).
+  if (have_state_cycle_ && s.cycle > last_state_cycle_ + 1) state_gaps_.fetch_add(1, std::memory_order_relaxed);
+  have_state_cycle_ = true;
+  last_state_cycle_ = s.cycle;
+  // The hardware's rule, applied here too: no command without a fresh verdict of the monitor.
+  const bool verdict_fresh = verdict_cycle_ >= 0 && s.cycle <= static_cast<std::uint64_t>(verdict_cycle_) + verdict_max_age_;
+  if (!verdict_fresh) stale_verdict_cycles_.fetch_add(1, std::memory_order_relaxed);
+  const bool enabled = s.drive_state == YokeState::DRIVE_ENABLED && !tripped_ && verdict_fresh &&
+                       (s.fault_bits & (YokeState::FAULT_SAFETY_TRIP | YokeState::FAULT_VERDICT_STALE)) == 0;
   if (enabled && !law_->active()) {
-    law_->start(s.theta_y, s.theta_m, s.torque_measured);  // stays inactive on non-finite data: retried
+    // Stays inactive on non-finite data or a held yoke: retried with the next state.
+    last_start_ = law_->start(s.theta_y, s.theta_m, s.torque_measured);
   } else if (!enabled && law_->active()) {
     law_->stop();
   }
@@ -351,6 +373,10 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   status.add("coupling timeouts", timeouts);
   status.add("refused reconfigure requests", rejected_requests_.load());
   status.add("safe impedance check", safe_impedance_check_enabled_);
+  status.add("last start", startResultText(last_start_));
+  status.add("gaps in the received states", state_gaps_.load());
+  status.add("cycles without a fresh monitor verdict", stale_verdict_cycles_.load());
+  status.add("refused verdicts (not the monitor)", refused_verdicts_.load());
 }
 
 }  // namespace active_yoke

@@ -168,6 +168,14 @@ void CouplingNodelet::onState(int yoke, const YokeState::ConstPtr& s) {
   input.theta_y = s->theta_y;
   input.omega_y = s->omega_y;
   input.torque_measured = s->torque_measured;
+  // A tripped, disabled or faulted yoke is no partner: the healthy one must not be driven by its limp twin.
+  const bool healthy = s->drive_state == YokeState::DRIVE_ENABLED &&
+                       (s->fault_bits & (YokeState::FAULT_SAFETY_TRIP | YokeState::FAULT_VERDICT_STALE |
+                                         YokeState::FAULT_DRIVE)) == 0;
+  if (partner_ok_[yoke] && !healthy)
+    NODELET_WARN("%s: the %s yoke is %s: coupling falls back to independent", getName().c_str(), kYokeNames[yoke],
+                 s->drive_state == YokeState::DRIVE_FAULT ? "faulted" : (s->fault_bits & YokeState::FAULT_SAFETY_TRIP) ? "tripped" : "disabled");
+  partner_ok_[yoke] = healthy;
   act(pairing_->onState(yoke, s->cycle, s->header.stamp.toSec(), input, ros::Time::now().toSec(), steadySeconds()),
       yoke);
 }
@@ -202,8 +210,8 @@ void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
   }
 
   CouplingYokeInput in[2] = {pairing_->slot(kPilot).input, pairing_->slot(kCopilot).input};
-  in[kPilot].fresh = fresh[kPilot];
-  in[kCopilot].fresh = fresh[kCopilot];
+  in[kPilot].fresh = fresh[kPilot] && partner_ok_[kPilot];
+  in[kCopilot].fresh = fresh[kCopilot] && partner_ok_[kCopilot];
   const CouplingOutput out = law_->update(in[kPilot], in[kCopilot]);
   if (pairing_->lockstep()) lockstep_timeouts_.store(pairing_->lockstepTimeouts(), std::memory_order_relaxed);
 

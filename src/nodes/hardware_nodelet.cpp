@@ -111,9 +111,13 @@ void HardwareNodelet::setup() {
   std::string authorized = params::getString(pnh, "authorized_publisher", "");
   if (!authorized.empty() && authorized.front() != '/')
     authorized = ros::names::append(nh.getNamespace(), authorized);
+  monitor_publisher_ = params::getString(pnh, "monitor_publisher", "");
+  if (!monitor_publisher_.empty() && monitor_publisher_.front() != '/')
+    monitor_publisher_ = ros::names::append(nh.getNamespace(), monitor_publisher_);
   backend_kind_ = params::getString(pnh, "backend", "sim");
   backend_ = makeBackend(backend_kind_);
   period_ = backend_->samplePeriod();
+  verdict_max_age_ = static_cast<std::uint64_t>(std::llround(config_.safety.verdict_timeout / period_));
   const double rate_filter_hz =
       params::getDouble(pnh, "rate_filter_hz", 100.0, 1e-3, 0.5 / period_, "Hz, yoke-rate estimate cutoff");
   rate_ = std::make_unique<YokeRateEstimator>(period_, rate_filter_hz);
@@ -127,6 +131,8 @@ void HardwareNodelet::setup() {
     throw params::ParamError(source.where + ": safety: " + e.what());
   }
   if (authorized.empty()) NODELET_WARN("~authorized_publisher is empty: hw/command is accepted from ANY publisher");
+  if (monitor_publisher_.empty())
+    NODELET_WARN("~monitor_publisher is empty: safety/verdict is accepted from ANY publisher");
   supervisor_ = DriveSupervisor(auto_enable);
 
   if (lockstep_) {
@@ -152,7 +158,7 @@ void HardwareNodelet::setup() {
   control_nh.setCallbackQueue(&control_queue_);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   command_sub_ = control_nh.subscribe("hw/command", 4, &HardwareNodelet::onCommand, this, hints);
-  safety_sub_ = control_nh.subscribe("safety/state", 4, &HardwareNodelet::onSafety, this, hints);
+  verdict_sub_ = control_nh.subscribe("safety/verdict", kCycleTopicQueue, &HardwareNodelet::onVerdict, this, hints);
 
   enable_srv_ = nh.advertiseService("hw/enable", &HardwareNodelet::onEnable, this);
 
@@ -188,7 +194,18 @@ DriveDecision HardwareNodelet::decideDrive() {
   in.tripped = tripped_.load(std::memory_order_acquire) | trip_seen_.exchange(false, std::memory_order_acq_rel);
   in.request = static_cast<EnableRequest>(enable_request_.exchange(-1, std::memory_order_acq_rel));
   in.drive_fault = drive_fault_shared_.load(std::memory_order_relaxed);
+  const std::int64_t judged = verdict_cycle_.load(std::memory_order_acquire);
+  in.verdict_fresh = judged >= 0 && cycle_ <= static_cast<std::uint64_t>(judged) + verdict_max_age_;
   const DriveDecision d = supervisor_.update(in);
+  // Trip latency: from the sample that violated a limit to the cycle whose torque is zero because of it.
+  if (in.tripped && !trip_applied_) {
+    trip_applied_ = true;
+    const std::uint64_t violated = verdict_trip_cycle_.load(std::memory_order_relaxed);
+    last_trip_latency_.store(cycle_ >= violated ? static_cast<std::int64_t>(cycle_ - violated) : -1,
+                             std::memory_order_relaxed);
+  } else if (!in.tripped) {
+    trip_applied_ = false;
+  }
   if (d.armed_now) guard_->arm(cycle_);
   drive_state_shared_.store(static_cast<std::uint8_t>(d.state), std::memory_order_relaxed);
   return d;
@@ -227,11 +244,13 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   msg->motor_current = s.motor_current;
   msg->drive_state = static_cast<std::uint8_t>(drive_.state);
   msg->fault_bits = bits;
+  msg->verdict_cycle = static_cast<std::uint64_t>(std::max<std::int64_t>(0, verdict_cycle_.load(std::memory_order_relaxed)));
 
   published_current_ = s.publish;
   last_state_ = msg;
   drive_fault_shared_.store((s.fault_bits & fault::kDrive) != 0, std::memory_order_release);
   torque_measured_shared_.store(s.torque_measured, std::memory_order_relaxed);
+  last_cycle_shared_.store(s.cycle, std::memory_order_relaxed);
   if (!published_current_) return;
   state_pub_.publish(msg);
   published_.fetch_add(1, std::memory_order_relaxed);
@@ -327,7 +346,10 @@ void HardwareNodelet::onClock(const rosgraph_msgs::Clock::ConstPtr& msg) {
 void HardwareNodelet::tryProcessPending(bool timed_out) {
   while (have_pending_ && cycle_ < pending_cycle_) {
     const std::uint64_t need = cycle_;
-    const bool answered = guard_->latestCommandCycle() >= static_cast<std::int64_t>(need);
+    // The monitor takes part too: no step past a state it has not judged, so the drive decision (and a trip's
+    // latency, one cycle) does not depend on how fast the monitor ran.
+    const bool answered = guard_->latestCommandCycle() >= static_cast<std::int64_t>(need) &&
+                          verdict_cycle_.load(std::memory_order_acquire) >= static_cast<std::int64_t>(need);
     // Nobody can answer a state that was not published (stale-link fault): do not wait for it.
     if (!answered && published_current_) {
       if (!timed_out) return;
@@ -363,15 +385,34 @@ void HardwareNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& eve
   if (lockstep_ && have_pending_) tryProcessPending(false);
 }
 
-void HardwareNodelet::onSafety(const SafetyState::ConstPtr& msg) {
-  if (msg->tripped) trip_seen_.store(true, std::memory_order_release);
-  tripped_.store(msg->tripped, std::memory_order_release);
+void HardwareNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& event) {
+  if (!monitor_publisher_.empty() && event.getPublisherName() != monitor_publisher_) {
+    const std::uint64_t n = refused_verdicts_.fetch_add(1, std::memory_order_relaxed) + 1;
+    NODELET_WARN_THROTTLE(1.0, "ignored safety/verdict from '%s' (only '%s' may speak for the monitor); %llu so far",
+                          event.getPublisherName().c_str(), monitor_publisher_.c_str(),
+                          static_cast<unsigned long long>(n));
+    return;
+  }
+  const SafetyVerdict& v = *event.getConstMessage();
+  if (v.tripped) {
+    verdict_trip_cycle_.store(v.trip_cycle, std::memory_order_relaxed);
+    trip_seen_.store(true, std::memory_order_release);
+  }
+  tripped_.store(v.tripped, std::memory_order_release);
+  if (v.samples_judged > 0) {
+    const auto judged = static_cast<std::int64_t>(v.cycle);
+    if (judged > verdict_cycle_.load(std::memory_order_relaxed)) verdict_cycle_.store(judged, std::memory_order_release);
+  }
+  if (lockstep_ && have_pending_) tryProcessPending(false);
 }
 
 bool HardwareNodelet::onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
   const bool drive_fault = drive_fault_shared_.load(std::memory_order_acquire);
   const bool held = !(std::abs(torque_measured_shared_.load(std::memory_order_relaxed)) <= config_.enable_torque_max);
-  const char* refusal = supervisor_.enableRefusal(tripped_.load(std::memory_order_acquire), drive_fault, held);
+  const std::int64_t judged = verdict_cycle_.load(std::memory_order_acquire);
+  const bool fresh = judged >= 0 && static_cast<std::uint64_t>(judged) + verdict_max_age_ >=
+                                        last_cycle_shared_.load(std::memory_order_relaxed);
+  const char* refusal = supervisor_.enableRefusal(tripped_.load(std::memory_order_acquire), drive_fault, held, fresh);
   if (req.data && refusal[0] != '\0') {
     res.success = false;
     res.message = refusal;
@@ -418,6 +459,10 @@ void HardwareNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("drive_state", drive == DriveState::kEnabled ? "ENABLED" : drive == DriveState::kFault ? "FAULT"
                                                                                                     : "DISABLED");
   status.add("monitor tripped", tripped_.load() ? "true" : "false");
+  status.add("newest verdict judged cycle", verdict_cycle_.load());
+  status.add("verdict timeout [cycles]", verdict_max_age_);
+  status.add("refused verdicts (not the monitor)", refused_verdicts_.load());
+  status.add("last trip latency [cycles] (violating sample -> zero torque)", last_trip_latency_.load());
 }
 
 }  // namespace active_yoke

@@ -42,11 +42,12 @@ void MonitorNodelet::onInit() {
 
   // 16, not 1: a trip published just before a heartbeat must reach a lagging subscriber (a recorder) too.
   safety_pub_ = nh.advertise<SafetyState>("safety/state", 16, /*latch=*/true);
+  verdict_pub_ = nh.advertise<SafetyVerdict>("safety/verdict", kCycleTopicQueue);
   publishState();  // latched "not tripped" so the hardware and the controller have a verdict from the start
 
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   // Every state counts (I2t integrates them, the peak tolerance counts them): a monitor that falls behind
-  // catches up rather than drops. Nothing waits for it in lockstep, and a queue of 8 lost states under load.
+  // catches up rather than drops.
   state_sub_ = nh.subscribe("hw/state", kCycleTopicQueue, &MonitorNodelet::onState, this, hints);
   command_sub_ = nh.subscribe("hw/command", kCycleTopicQueue, &MonitorNodelet::onCommand, this, hints);
   reset_srv_ = nh.advertiseService("safety/reset", &MonitorNodelet::onReset, this);
@@ -82,19 +83,23 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   s.omega_y = state->omega_y;
   s.torque_measured = state->torque_measured;
   s.motor_current = state->motor_current;
+  s.theta_m = state->theta_m;
   s.drive_fault = state->drive_state == YokeState::DRIVE_FAULT;
+  s.sensor_fault = (state->fault_bits & YokeState::FAULT_SENSOR) != 0;
   s.command_received = verdict == DeadlineJudge::Verdict::kOnTime;
   last_state_wall_ = std::chrono::steady_clock::now();
   ++states_;
 
   monitor_->update(s);
+  ++samples_judged_;
   publishIfChanged();
+  publishVerdict();
 }
 
 void MonitorNodelet::onStaleTimer(const ros::TimerEvent& event) {
   // Judged at the time the check was due, not when this thread got to it: the states published before then are
   // already ahead of it in this queue, so a monitor thread delayed by the scheduler does not see its own delay
-  // as a stale hardware (a real-time session on a busy machine tripped on 89 ms "without a state").
+  // as a stale hardware.
   const ros::Time now = event.current_expected.isZero() ? ros::Time::now() : event.current_expected;
   // A hardware never seen is only judged after the start-up grace (nodes start in any order); checkStale()
   // starts its clock at its first call.
@@ -115,9 +120,20 @@ void MonitorNodelet::onStaleTimer(const ros::TimerEvent& event) {
 
 void MonitorNodelet::onHeartbeat(const ros::TimerEvent&) { publishState(); }
 
+void MonitorNodelet::publishVerdict() {
+  verdict_msg_.header.stamp = ros::Time::now();
+  verdict_msg_.cycle = monitor_->hasSample() ? monitor_->lastSample().cycle : 0;
+  verdict_msg_.samples_judged = samples_judged_;
+  verdict_msg_.tripped = monitor_->tripped();
+  verdict_msg_.reason = static_cast<std::uint8_t>(monitor_->reason());
+  verdict_msg_.trip_cycle = monitor_->tripped() ? monitor_->tripCycle() : 0;
+  verdict_pub_.publish(verdict_msg_);
+}
+
 void MonitorNodelet::publishIfChanged() {
   if (monitor_->tripped() == published_tripped_) return;
   publishState();
+  publishVerdict();
   if (monitor_->tripped()) {
     NODELET_ERROR_STREAM(getName() << ": TRIPPED (" << tripReasonName(monitor_->reason()) << ") at cycle "
                                    << monitor_->tripCycle() << ": " << monitor_->detail());

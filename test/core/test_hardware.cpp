@@ -195,3 +195,41 @@ TEST(SimulatedDrive, InjectedDropoutAndStaleLink) {
 
 }  // namespace
 }  // namespace active_yoke
+
+namespace active_yoke {
+namespace {
+
+DriveCycleInput verdict(bool fresh, EnableRequest r = EnableRequest::kNone) {
+  DriveCycleInput in;
+  in.verdict_fresh = fresh;
+  in.request = r;
+  return in;
+}
+
+TEST(DriveSupervisorVerdict, NoTorqueBeforeTheFirstFreshVerdict) {
+  DriveSupervisor s(true);
+  for (int k = 0; k < 5; ++k) {
+    const DriveDecision d = s.update(verdict(false));
+    EXPECT_FALSE(d.enabled()) << k;
+    EXPECT_EQ(d.fault_bits & fault::kVerdictStale, fault::kVerdictStale) << k;
+  }
+  EXPECT_FALSE(s.update(verdict(false, EnableRequest::kEnable)).enabled());  // an explicit enable is refused too
+  const DriveDecision first = s.update(verdict(true));  // the start-up enable waited for it
+  EXPECT_TRUE(first.enabled());
+  EXPECT_TRUE(first.armed_now);
+  EXPECT_EQ(first.fault_bits, 0u);
+}
+
+TEST(DriveSupervisorVerdict, AStaleVerdictDisablesAndTorqueNeedsAnEnableAfterIt) {
+  DriveSupervisor s(true);
+  s.update(verdict(true));
+  const DriveDecision stale = s.update(verdict(false));
+  EXPECT_FALSE(stale.enabled());
+  EXPECT_EQ(stale.fault_bits & fault::kVerdictStale, fault::kVerdictStale);
+  EXPECT_FALSE(s.update(verdict(true)).enabled());  // the monitor is back: still no torque by itself
+  EXPECT_TRUE(s.update(verdict(true, EnableRequest::kEnable)).enabled());
+  EXPECT_NE(std::string(s.enableRefusal(false, false, false, false)).find("verdict"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace active_yoke

@@ -20,7 +20,7 @@
 #include "active_yoke/ControllerState.h"
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/MotorCommand.h"
-#include "active_yoke/SafetyState.h"
+#include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/config/controller_config.h"
 #include "active_yoke/core/config/factories.h"
@@ -49,7 +49,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   // Control thread (dedicated callback queue).
   void onState(const YokeState::ConstPtr& state);
   void onCoupling(const CouplingTorque::ConstPtr& msg);
-  void onSafety(const SafetyState::ConstPtr& msg);
+  void onVerdict(const ros::MessageEvent<const SafetyVerdict>& event);
   void onDeferralTimer(const ros::WallTimerEvent&);
   void process(const YokeState& state, double coupling_torque);
 
@@ -76,7 +76,14 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<CouplingTorqueInput> coupling_input_;  // which torque each state uses, and when
   YokeState::ConstPtr pending_;  // the state coupling_input_ holds for its coupling torque (lockstep)
   MotorCommand::ConstPtr last_command_;  // re-sent for a repeated state
-  bool tripped_ = false;
+  bool tripped_ = false;               // the newest verdict (control thread)
+  std::int64_t verdict_cycle_ = -1;    // cycle judged by the newest verdict; -1 none that judged a sample
+  std::uint64_t verdict_max_age_ = 20;  // [cycles] safety.verdict_timeout / T
+  std::string monitor_publisher_;
+  bool have_state_cycle_ = false;
+  std::uint64_t last_state_cycle_ = 0;
+  StartResult last_start_ = StartResult::kStarted;
+  std::atomic<std::uint64_t> state_gaps_{0}, stale_verdict_cycles_{0}, refused_verdicts_{0};
   ControllerState state_msg_;  // pre-built; published by const reference (serialized only if subscribed)
 
   // Reconfigure -> loop hand-off (non-blocking for the loop).

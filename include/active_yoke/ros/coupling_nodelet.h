@@ -88,6 +88,7 @@ class CouplingNodelet : public nodelet::Nodelet {
   std::atomic<bool> healthy_{false}, dual_{false};
   std::atomic<std::uint64_t> rejected_requests_{0};
   std::string last_refusal_;  // guarded by reconfigure_mutex_
+  std::array<bool, 2> partner_ok_{{false, false}};  // loop thread: the yoke's drive is enabled, not tripped or faulted
   std::atomic<std::uint64_t> updates_{0}, link_losses_{0}, dual_events_{0}, lockstep_timeouts_{0};
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::WallTimer diagnostics_timer_;

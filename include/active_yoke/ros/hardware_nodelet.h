@@ -27,7 +27,7 @@
 #include <std_srvs/SetBool.h>
 
 #include "active_yoke/MotorCommand.h"
-#include "active_yoke/SafetyState.h"
+#include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/hardware/drive_supervisor.h"
@@ -60,7 +60,7 @@ class HardwareNodelet : public nodelet::Nodelet {
 
   // Control queue.
   void onCommand(const ros::MessageEvent<const MotorCommand>& event);
-  void onSafety(const SafetyState::ConstPtr& msg);
+  void onVerdict(const ros::MessageEvent<const SafetyVerdict>& event);
   // Normal queue.
   bool onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
@@ -93,12 +93,19 @@ class HardwareNodelet : public nodelet::Nodelet {
 
   // Cross-thread.
   std::atomic<bool> tripped_{false};     // the newest verdict
+  std::atomic<std::int64_t> verdict_cycle_{-1};  // cycle judged by the newest verdict (-1: none that judged a sample)
+  std::atomic<std::uint64_t> verdict_trip_cycle_{0}, refused_verdicts_{0};
+  std::uint64_t verdict_max_age_ = 20;   // [cycles] safety.verdict_timeout / T
+  std::string monitor_publisher_;        // the only node whose safety/verdict counts ("" = any, warned)
+  bool trip_applied_ = false;            // cycle owner: the trip was already applied (latency measured once)
+  std::atomic<std::int64_t> last_trip_latency_{-1};  // [cycles] from the violating sample to zero torque
   std::atomic<bool> trip_seen_{false};   // a trip was read since the last cycle (latched: a trip and a reset both
                                          // read within one cycle still disable the drive)
   std::atomic<int> enable_request_{-1};  // EnableRequest
   std::atomic<std::uint8_t> drive_state_shared_{0};
   std::atomic<bool> drive_fault_shared_{false};
-  std::atomic<double> torque_measured_shared_{0.0};  // C_mes of the newest sample [N.m], for hw/enable  // the backend reports a drive fault in the newest sample
+  std::atomic<double> torque_measured_shared_{0.0};
+  std::atomic<std::uint64_t> last_cycle_shared_{0};  // C_mes of the newest sample [N.m], for hw/enable  // the backend reports a drive fault in the newest sample
   std::atomic<std::uint64_t> cycles_{0}, overruns_{0}, lockstep_misses_{0}, published_{0};
   std::atomic<double> max_lateness_{0.0};  // [s] since the last diagnostics update
   std::atomic<bool> running_{false};
@@ -109,7 +116,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   ros::CallbackQueue control_queue_;
   std::unique_ptr<ros::AsyncSpinner> control_spinner_;
   ros::Publisher state_pub_, joint_pub_, wrench_pub_, configuration_pub_;
-  ros::Subscriber command_sub_, safety_sub_, clock_sub_;
+  ros::Subscriber command_sub_, verdict_sub_, clock_sub_;
   ros::ServiceServer enable_srv_;
   ros::WallTimer lockstep_timer_, diagnostics_timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -14,6 +14,7 @@
 
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyState.h"
+#include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/safety/deadline_judge.h"
@@ -38,10 +39,13 @@ class MonitorNodelet : public nodelet::Nodelet {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   void publishState();       // fills state_msg_ from the monitor and publishes it
+  void publishVerdict();  // after every judged state and every change of the latch
   void publishIfChanged();   // immediately on trip or re-arm
 
   YokeConfig yoke_;
   std::unique_ptr<SafetyMonitor> monitor_;
+  SafetyVerdict verdict_msg_;
+  std::uint64_t samples_judged_ = 0;
   double startup_grace_ = 2.0;  // [s] before a never-seen hardware counts as stale
   ros::Time start_time_;
   bool grace_over_ = false;
@@ -56,7 +60,7 @@ class MonitorNodelet : public nodelet::Nodelet {
   SafetyState state_msg_;
 
   ros::Subscriber state_sub_, command_sub_;
-  ros::Publisher safety_pub_;
+  ros::Publisher safety_pub_, verdict_pub_;
   ros::ServiceServer reset_srv_;
   ros::Timer stale_timer_, heartbeat_timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

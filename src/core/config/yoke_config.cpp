@@ -62,7 +62,7 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   const Section s = top.child("safety", {"peak_current", "peak_tolerance_time", "continuous_current",
                                          "i2t_time_constant", "torque_sensor_max", "theta_max", "omega_max",
                                          "state_timeout", "deadline_miss_cycles", "watchdog_cycles",
-                                         "hard_torque_clamp", "sensor_fault_time"});
+                                         "hard_torque_clamp", "sensor_fault_time", "verdict_timeout"});
   SafetyLimits& S = c.safety;
   S.peak_current = s.number("peak_current", positive(), "A", S.peak_current);
   S.peak_tolerance_time = s.number("peak_tolerance_time", nonNegative(), "s", S.peak_tolerance_time);
@@ -79,6 +79,8 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   S.watchdog_cycles = static_cast<int>(s.integer("watchdog_cycles", 1, static_cast<long long>(0.05 * c.rate_hz),
                                                  "cycles", S.watchdog_cycles));
   S.sensor_fault_time = s.number("sensor_fault_time", closed(0.0, 0.1), "s", S.sensor_fault_time);
+  // A few cycles, never seconds: torque must not outlive its monitor by more than this.
+  S.verdict_timeout = s.number("verdict_timeout", closed(2.0 / c.rate_hz, 0.1), "s", S.verdict_timeout);
   S.hard_torque_clamp = s.number("hard_torque_clamp", positive(), "N.m", S.hard_torque_clamp);
   requireAtMost(s, "continuous_current", S.continuous_current, s.keyPath("peak_current"), S.peak_current, "A");
   // The controller's own clamp must act before the hardware's last-resort one.

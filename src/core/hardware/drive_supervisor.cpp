@@ -8,8 +8,12 @@ DriveDecision DriveSupervisor::update(const DriveCycleInput& in) {
   DriveDecision d;
   const DriveState before = state_;
   EnableRequest request = in.request;
-  if (auto_enable_pending_ && request == EnableRequest::kNone) request = EnableRequest::kEnable;
-  auto_enable_pending_ = false;
+  // The start-up enable is one request, taken at the first cycle that has a fresh verdict.
+  if (auto_enable_pending_ && (in.verdict_fresh || had_fresh_verdict_)) {
+    if (request == EnableRequest::kNone) request = EnableRequest::kEnable;
+    auto_enable_pending_ = false;
+  }
+  had_fresh_verdict_ = had_fresh_verdict_ || in.verdict_fresh;
 
   if (in.drive_fault) {
     state_ = DriveState::kFault;
@@ -19,9 +23,13 @@ DriveDecision DriveSupervisor::update(const DriveCycleInput& in) {
     if (state_ == DriveState::kEnabled) state_ = DriveState::kDisabled;
     d.fault_bits |= fault::kSafetyTrip;
   }
+  if (!in.verdict_fresh) {
+    if (state_ == DriveState::kEnabled) state_ = DriveState::kDisabled;
+    d.fault_bits |= fault::kVerdictStale;
+  }
   if (request == EnableRequest::kDisable) {
     if (state_ != DriveState::kFault || !in.drive_fault) state_ = DriveState::kDisabled;
-  } else if (request == EnableRequest::kEnable && !in.tripped && !in.drive_fault) {
+  } else if (request == EnableRequest::kEnable && !in.tripped && !in.drive_fault && in.verdict_fresh) {
     state_ = DriveState::kEnabled;
   }
   d.state = state_;
@@ -29,7 +37,8 @@ DriveDecision DriveSupervisor::update(const DriveCycleInput& in) {
   return d;
 }
 
-const char* DriveSupervisor::enableRefusal(bool tripped, bool drive_fault, bool torque_held) const {
+const char* DriveSupervisor::enableRefusal(bool tripped, bool drive_fault, bool torque_held, bool verdict_fresh) const {
+  if (!verdict_fresh) return "refused: no fresh verdict from the monitor (not running, not judging, or late)";
   if (tripped) return "refused: the monitor is tripped; call safety/reset first (once the cause is cleared)";
   if (drive_fault) return "refused: the drive reports a fault; clear its cause first";
   if (torque_held) return "refused: the yoke is held (|C_mes| above enable_torque_max); release it, then enable";

@@ -16,18 +16,20 @@ struct DriveCycleInput {
   bool tripped = false;      // the monitor's verdict in force, or a trip seen since the last cycle
   EnableRequest request = EnableRequest::kNone;
   bool drive_fault = false;  // the backend reports a fault this cycle (FAULT_DRIVE)
+  bool verdict_fresh = true;  // the monitor's newest verdict judged a real sample and is recent enough
 };
 
 struct DriveDecision {
   DriveState state = DriveState::kDisabled;
   bool enabled() const { return state == DriveState::kEnabled; }
   bool armed_now = false;        // the drive was enabled this cycle: the command watchdog starts afresh
-  std::uint32_t fault_bits = 0;  // fault::kSafetyTrip, fault::kDrive
+  std::uint32_t fault_bits = 0;  // fault::kSafetyTrip, fault::kDrive, fault::kVerdictStale
 };
 
 // Rules: a trip disables the drive in the cycle it is seen, and so does a drive fault (state kFault, held until an
-// explicit enable after the fault is gone). Torque never comes back by itself: only an enable request, refused
-// while tripped or faulted. A disable request always wins.
+// explicit enable after the fault is gone) and a missing or stale monitor verdict (no torque without a live
+// monitor). Torque never comes back by itself: only an enable request, refused while tripped, faulted or without
+// a fresh verdict. The start-up auto-enable waits for the first fresh verdict. A disable request always wins.
 class DriveSupervisor {
  public:
   explicit DriveSupervisor(bool auto_enable = false) : auto_enable_pending_(auto_enable) {}
@@ -38,11 +40,12 @@ class DriveSupervisor {
   // Why an enable request would be refused now ("" = it would be taken). `torque_held`: |C_mes| is above
   // enable_torque_max, someone holds the yoke (the controller would tare that torque and the yoke would run away
   // toward -tare on release).
-  const char* enableRefusal(bool tripped, bool drive_fault, bool torque_held = false) const;
+  const char* enableRefusal(bool tripped, bool drive_fault, bool torque_held = false, bool verdict_fresh = true) const;
 
  private:
   DriveState state_ = DriveState::kDisabled;
   bool auto_enable_pending_;
+  bool had_fresh_verdict_ = false;
 };
 
 }  // namespace active_yoke

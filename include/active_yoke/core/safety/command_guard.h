@@ -23,6 +23,7 @@ constexpr std::uint32_t kTorqueClamped = 8;
 constexpr std::uint32_t kSafetyTrip = 16;
 constexpr std::uint32_t kSensor = 32;
 constexpr std::uint32_t kDrive = 64;
+constexpr std::uint32_t kVerdictStale = 128;
 }  // namespace fault
 
 struct CommandGuardConfig {

@@ -19,6 +19,7 @@ struct SafetyLimits {
   int watchdog_cycles = 5;             // hardware side: cycles without a fresh command -> zero torque [-]
   double hard_torque_clamp = 25.0;     // hardware-side clamp on any command [N.m]
   double sensor_fault_time = 0.01;     // a flagged sensor fault (FAULT_SENSOR) lasting longer trips [s]
+  double verdict_timeout = 0.02;       // hardware/controller: a monitor verdict older than this disables the drive [s]
 };
 
 // SafetyLimits -> the monitor's config at `sample_time` [s] (throws std::invalid_argument on a bad period).
