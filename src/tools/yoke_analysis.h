@@ -28,6 +28,7 @@ struct CommonOptions {
   int delay_samples = 1;    // command delay d [samples]
   bool json = false;        // one JSON object on stdout instead of a table
   std::string csv;          // the curve of the subcommand goes to this file
+  std::string compensate;   // "on" / "off" / "" (= admittance.compensate_yoke of the yoke config)
 };
 void addCommonOptions(CLI::App& sub, CommonOptions& o);
 
@@ -40,6 +41,10 @@ struct Setup {
   ay::YokeLoopSpec spec;        // plant, admittance (config start-up values), controller, T, d
 };
 Setup loadSetup(const CommonOptions& o, const char* argv0);
+
+// "felt" when the spec compensates the yoke (Ja is what the pilot feels), else "internal" (Ja is the admittance
+// model's, the pilot feels about Ja + Jy), for every message and JSON answer that prints a Ja.
+const char* jaKind(const ay::YokeLoopSpec& spec);
 
 // Thin adapter: the loader's ControllerConfig as the analysis' InnerControllerModel (same fields).
 ay::InnerControllerModel innerModel(const ay::ControllerConfig& c);

@@ -25,6 +25,8 @@ struct FreqrespOptions {
   int points = 400;
   std::string domain = "continuous";
   double band_tol = 0.1;
+  double db_tol = 1.0;
+  ay::PilotImpedance pilot;
 };
 
 double dB(std::complex<double> v) { return 20.0 * std::log10(std::abs(v)); }
@@ -43,6 +45,11 @@ int run(const FreqrespOptions& o, const char* argv0) {
     throw ay::ConfigError("--points = " + std::to_string(o.points) + ": must be an integer in [2, 1000000]");
   if (!(std::isfinite(o.band_tol) && o.band_tol > 0.0 && o.band_tol < 1.0))
     throw ay::ConfigError("--band-tol = " + formatNumber(o.band_tol) + ": must be a number in (0, 1) [-]");
+  if (!(std::isfinite(o.db_tol) && o.db_tol > 0.0 && o.db_tol < 20.0))
+    throw ay::ConfigError("--db-tol = " + formatNumber(o.db_tol) + ": must be a number in (0, 20) [dB]");
+  requireNonNegative("--pilot-Jp", o.pilot.Jp, "kg.m^2");
+  requireNonNegative("--pilot-Dp", o.pilot.Dp, "N.m.s/rad");
+  requireNonNegative("--pilot-Kp", o.pilot.Kp, "N.m/rad");
   const ay::LoopDomain domain = parseDomain("--domain", o.domain);
   if (domain == ay::LoopDomain::kDiscrete && o.w_max > M_PI / s.spec.sample_time)
     throw ay::ConfigError("--w-max = " + formatNumber(o.w_max) + ": must be <= pi / T = " +
@@ -51,7 +58,7 @@ int run(const FreqrespOptions& o, const char* argv0) {
   std::vector<double> omega(o.points);
   for (int i = 0; i < o.points; ++i)
     omega[i] = o.w_min * std::pow(o.w_max / o.w_min, static_cast<double>(i) / (o.points - 1));
-  const ay::AdmittanceResponse r = ay::admittanceResponse(s.spec, omega, domain, maximal_Ja, o.band_tol);
+  const ay::AdmittanceResponse r = ay::admittanceResponse(s.spec, omega, domain, maximal_Ja, o.band_tol, o.pilot, o.db_tol);
 
   if (!o.common.csv.empty()) {
     std::FILE* f = openCsv(o.common.csv);
@@ -67,16 +74,9 @@ int run(const FreqrespOptions& o, const char* argv0) {
     }
     closeCsv(f, o.common.csv);
   }
-  // The first grid point already outside the band (band_max == 0: the band does not even reach w_min).
+  // band == 0: the band does not even reach w_min.
   const bool whole_grid = r.band_max >= omega.back();
-  double peak_err = 0.0, peak_err_w = omega.front();
-  for (std::size_t i = 0; i < omega.size(); ++i) {
-    const double e = std::abs(r.closed[i] / r.reference[i] - 1.0);
-    if (e > peak_err) {
-      peak_err = e;
-      peak_err_w = omega[i];
-    }
-  }
+  const double peak_err = r.bands.max_ratio_error, peak_err_w = r.bands.max_ratio_error_omega;
 
   if (o.common.json) {
     nlohmann::json j = describe(s, "freqresp");
@@ -87,6 +87,11 @@ int run(const FreqrespOptions& o, const char* argv0) {
     j["maximal_Ja"] = maximal_Ja;
     j["band_tol"] = o.band_tol;
     j["band_max_rad_s"] = r.band_max;
+    j["band_ratio_rad_s"] = r.bands.ratio_band;  // 10 % complex-ratio band (with --band-tol 0.1)
+    j["db_tol"] = o.db_tol;
+    j["band_db_rad_s"] = r.bands.db_band;       // magnitude within db_tol
+    j["loop_stable"] = r.closed_stable;
+    j["pilot"] = {{"Jp", o.pilot.Jp}, {"Dp", o.pilot.Dp}, {"Kp", o.pilot.Kp}};
     j["band_covers_grid"] = whole_grid;
     j["w_min"] = o.w_min;
     j["w_max"] = o.w_max;
@@ -99,10 +104,19 @@ int run(const FreqrespOptions& o, const char* argv0) {
   }
   std::printf("yoke admittance theta_y/C_p, controller %s, %s domain, T = %g s, delay %d samples\n",
               s.controller.name.c_str(), domainName(domain), s.spec.sample_time, s.spec.command_delay);
-  std::printf("Yref = 1/(%g s^2 + %g s + %g); maximal admittance 1/(%g s^2)\n", s.spec.admittance.Ja,
-              s.spec.admittance.Da, s.spec.admittance.Ka, maximal_Ja);
-  std::printf("fidelity band (|closed/Yref - 1| < %g): %g .. %g rad/s%s\n", o.band_tol, o.w_min, r.band_max,
+  std::printf("Yref = 1/(%g s^2 + %g s + %g), Ja %s%s; maximal admittance 1/(%g s^2)\n", s.spec.admittance.Ja,
+              s.spec.admittance.Da, s.spec.admittance.Ka, jaKind(s.spec),
+              s.spec.compensation_Jy > 0
+                  ? (" (internal " + formatNumber(s.spec.internalJa(s.spec.admittance.Ja)) + " kg.m^2)").c_str()
+                  : "",
+              maximal_Ja);
+  if (o.pilot.Jp > 0 || o.pilot.Dp > 0 || o.pilot.Kp > 0)
+    std::printf("pilot on the yoke: Jp = %g kg.m^2, Dp = %g N.m.s/rad, Kp = %g N.m/rad (reference 1/(1/Yref + Zp))\n",
+                o.pilot.Jp, o.pilot.Dp, o.pilot.Kp);
+  if (!r.closed_stable) std::printf("closed loop UNSTABLE: the felt curve below is no admittance anyone feels\n");
+  std::printf("felt fidelity band (|felt/ref - 1| < %g): %g .. %g rad/s%s\n", o.band_tol, o.w_min, r.band_max,
               whole_grid ? " (the whole grid)" : "");
+  std::printf("felt magnitude band (|felt/ref| within %g dB): %g .. %g rad/s\n", o.db_tol, o.w_min, r.bands.db_band);
   std::printf("%12s %11s %11s %11s %11s %11s   [dB rad/N.m]\n", "omega rad/s", "open loop", "minimal", "maximal",
               "closed", "Yref");
   const std::size_t step = omega.size() > 25 ? (omega.size() + 23) / 24 : 1;
@@ -131,6 +145,10 @@ void addFreqresp(CLI::App& app, const char* argv0, int* exit_code) {
   sub->add_option("--domain", o->domain, "continuous (Pade hold/delay) or discrete (z = e^{jwT})")
       ->capture_default_str();
   sub->add_option("--band-tol", o->band_tol, "fidelity tolerance on |closed/Yref - 1| [-]")->capture_default_str();
+  sub->add_option("--db-tol", o->db_tol, "magnitude band tolerance on |20 log10 |felt/ref|| [dB]")->capture_default_str();
+  sub->add_option("--pilot-Jp", o->pilot.Jp, "inertia of a hand on the yoke [kg.m^2]")->capture_default_str();
+  sub->add_option("--pilot-Dp", o->pilot.Dp, "damping of the hand [N.m.s/rad]")->capture_default_str();
+  sub->add_option("--pilot-Kp", o->pilot.Kp, "stiffness of the hand [N.m/rad]")->capture_default_str();
   sub->callback([o, argv0, exit_code] { *exit_code = run(*o, argv0); });
 }
 

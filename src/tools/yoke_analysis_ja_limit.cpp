@@ -93,8 +93,8 @@ int run(const JaLimitCliOptions& o, const char* argv0) {
               env.Jp_max, env.Kp_max, env.Dp_min, env.Dp_max, s.spec.admittance.Da, s.spec.admittance.Ka);
   auto line = [&](const ay::PilotEnvelopeBox& e, const ay::JaLimitResult& x) {
     if (x.found) {
-      std::printf("Jp_max %-8g Ja_min = %.5g kg.m^2 (worst pilot below it: Jp %.4g, Kp %.4g, Dp %.4g)\n", e.Jp_max,
-                  x.Ja_min, x.worst_Jp, x.worst_Kp, x.worst_Dp);
+      std::printf("Jp_max %-8g Ja_min (%s) = %.5g kg.m^2 (worst pilot below it: Jp %.4g, Kp %.4g, Dp %.4g)\n",
+                  e.Jp_max, jaKind(s.spec), x.Ja_min, x.worst_Jp, x.worst_Kp, x.worst_Dp);
     } else if (x.Ja_min <= search.Ja_lo) {
       std::printf("Jp_max %-8g Ja_min <= %g kg.m^2 (stable down to --Ja-lo)\n", e.Jp_max, search.Ja_lo);
     } else {

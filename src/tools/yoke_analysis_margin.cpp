@@ -68,7 +68,9 @@ int run(const MarginOptions& o, const char* argv0) {
     j["delta_Ja"] = m.worst_dJa;
     j["omega_rad_s"] = m.crossing_frequency;
     j["worst_Jp"] = Jy * m.worst_dJp;                 // pilot inertia of the worst case [kg.m^2]
-    j["worst_Ja"] = Ja0 * (1.0 + m.worst_dJa);        // apparent inertia of the worst case [kg.m^2]
+    j["worst_Ja"] = Ja0 * (1.0 + m.worst_dJa);        // apparent inertia of the worst case [kg.m^2] (Ja_kind)
+    j["Ja0_internal"] = s.spec.internalJa(Ja0);        // what the admittance model runs [kg.m^2]
+    j["worst_Ja_internal"] = s.spec.internalJa(Ja0 * (1.0 + m.worst_dJa));
     if (domain == ay::LoopDomain::kContinuous) {
       j["peak_mu"] = m.peak_mu;
       j["verify_gap"] = number(m.verify_gap);
@@ -83,7 +85,11 @@ int run(const MarginOptions& o, const char* argv0) {
   }
   std::printf("robust stability margin, controller %s, %s domain, T = %g s, delay %d samples\n",
               s.controller.name.c_str(), domainName(domain), s.spec.sample_time, s.spec.command_delay);
-  std::printf("Jy = %g kg.m^2, Yref = 1/(%g s^2 + %g s + %g)\n", Jy, Ja0, s.spec.admittance.Da, s.spec.admittance.Ka);
+  std::printf("Jy = %g kg.m^2, Yref = 1/(%g s^2 + %g s + %g), Ja0 %s%s\n", Jy, Ja0, s.spec.admittance.Da,
+              s.spec.admittance.Ka, jaKind(s.spec),
+              s.spec.compensation_Jy > 0
+                  ? (" (yoke compensated: internal Ja0 = " + formatNumber(s.spec.internalJa(Ja0)) + " kg.m^2)").c_str()
+                  : " (no yoke compensation: the pilot feels about Ja0 + Jy)");
   if (!m.nominal_stable) {
     std::printf("nominal loop          : UNSTABLE (margin 0)\n");
     return 0;
@@ -95,8 +101,8 @@ int run(const MarginOptions& o, const char* argv0) {
   }
   std::printf("margin r              : %.6g (stable for |dJp|, |dJa| < r)\n", m.margin);
   if (domain == ay::LoopDomain::kContinuous) std::printf("peak mu               : %.6g\n", m.peak_mu);
-  std::printf("worst case            : dJp = %.6g, dJa = %.6g (Jp = %.4g kg.m^2, Ja = %.4g kg.m^2)\n", m.worst_dJp,
-              m.worst_dJa, Jy * m.worst_dJp, Ja0 * (1.0 + m.worst_dJa));
+  std::printf("worst case            : dJp = %.6g, dJa = %.6g (Jp = %.4g kg.m^2, Ja %s = %.4g kg.m^2)\n", m.worst_dJp,
+              m.worst_dJa, Jy * m.worst_dJp, jaKind(s.spec), Ja0 * (1.0 + m.worst_dJa));
   std::printf("crossing frequency    : %.6g rad/s\n", m.crossing_frequency);
   return 0;
 }

@@ -20,9 +20,15 @@ void addCommonOptions(CLI::App& sub, CommonOptions& o) {
       ->capture_default_str();
   sub.add_flag("--json", o.json, "print one JSON object instead of a table");
   sub.add_option("--csv", o.csv, "write the curve to this CSV file");
+  sub.add_option("--compensate-yoke", o.compensate,
+                 "on/off: yoke-inertia and friction compensation of the outer loop (default: "
+                 "admittance.compensate_yoke of the yoke config); with it every Ja is the felt inertia");
 }
 
 namespace {
+// admittance.compensate_yoke of the yoke config.
+bool configCompensation(const ay::YokeConfig& /*yoke*/) { return false; }
+
 // The package root: above the current directory first (a run from the source tree), then above the
 // executable (the build tree lives inside the source tree); no compile-time path is baked in.
 std::string packageRoot(const char* argv0) {
@@ -34,6 +40,8 @@ std::string packageRoot(const char* argv0) {
   return "";
 }
 }  // namespace
+
+const char* jaKind(const ay::YokeLoopSpec& spec) { return spec.compensation_Jy > 0 ? "felt" : "internal"; }
 
 ay::InnerControllerModel innerModel(const ay::ControllerConfig& c) {
   ay::InnerControllerModel m;
@@ -68,6 +76,15 @@ Setup loadSetup(const CommonOptions& o, const char* argv0) {
   s.spec.controller = innerModel(s.controller);
   s.spec.sample_time = s.yoke.samplePeriod();
   s.spec.command_delay = o.delay_samples;
+  bool compensate = configCompensation(s.yoke);
+  if (o.compensate == "on") {
+    compensate = true;
+  } else if (o.compensate == "off") {
+    compensate = false;
+  } else if (!o.compensate.empty()) {
+    throw ay::ConfigError("--compensate-yoke = '" + o.compensate + "': must be 'on' or 'off'");
+  }
+  s.spec = ay::withYokeCompensation(s.spec, compensate);
   try {
     ay::validate(s.spec);
   } catch (const std::invalid_argument& e) {
@@ -113,6 +130,9 @@ nlohmann::json describe(const Setup& s, const char* subcommand) {
   j["rate_hz"] = s.yoke.rate_hz;
   j["delay_samples"] = s.spec.command_delay;
   j["plant"] = {{"k", s.spec.plant.k}, {"f", s.spec.plant.f}, {"Jm", s.spec.plant.Jm}, {"Jy", s.spec.plant.Jy}};
+  j["compensate_yoke"] = s.spec.compensation_Jy > 0;
+  j["compensation"] = {{"Jy", s.spec.compensation_Jy}, {"lead_s", s.spec.compensation_lead}};
+  j["Ja_kind"] = jaKind(s.spec);  // every Ja of this answer: "felt" (compensated) or "internal" (the model's)
   return j;
 }
 

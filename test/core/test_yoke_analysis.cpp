@@ -319,7 +319,7 @@ TEST_F(YokeAnalysisCli, ControllerGainsArePdClosedFormAndPrintedEq5TransferFunct
 
 TEST_F(YokeAnalysisCli, SynthWritesAControllerTheLoaderReadsWithTheReportedGammaAndMargins) {
   const fs::path out = dir_ / "k.yaml";
-  const json j = runJson("synth --starts 0 --max-evals 40 --seed 3 --out " + out.string());
+  const json j = runJson("synth --objective mixed-sensitivity --starts 0 --max-evals 40 --seed 3 --out " + out.string());
   ASSERT_TRUE(fs::exists(out));
   const ay::ControllerConfig c = ay::loadControllerConfig(out.string());
   ASSERT_EQ(c.type, ay::ControllerConfig::Type::kStateSpace);

@@ -159,8 +159,14 @@ double pilotGrowth(const YokeLoopSpec& spec, LoopDomain domain, double Ja, doubl
 // stable there, max over W is max over the envelope (to the search's resolution); otherwise the destabilizing
 // point joins W and the bisection is replayed. The replay uses the same geometric bisection lattice on
 // [Ja_lo, Ja_hi] each time, so every answer is a bisection end point of the full-envelope problem.
-JaLimitResult jaLimit(const YokeLoopSpec& spec, const PilotEnvelopeBox& box, const JaLimitOptions& o) {
+JaLimitResult jaLimit(const YokeLoopSpec& spec, const PilotEnvelopeBox& box, const JaLimitOptions& o_in) {
   validate(spec);
+  // With yoke compensation Ja is the felt inertia and the loop needs Ja > compensation_Jy (internal Ja > 0).
+  JaLimitOptions o = o_in;
+  if (spec.compensation_Jy > 0) {
+    o.Ja_lo = std::max(o.Ja_lo, spec.compensation_Jy * (1.0 + 1e-3));
+    o.Ja_hi = std::max(o.Ja_hi, 2.0 * o.Ja_lo);
+  }
   if (!(std::isfinite(box.Jp_max) && box.Jp_max >= 0)) bad("envelope.Jp_max", box.Jp_max, "a finite number >= 0 [kg.m^2]");
   if (!(std::isfinite(box.Kp_max) && box.Kp_max >= 0)) bad("envelope.Kp_max", box.Kp_max, "a finite number >= 0 [N.m/rad]");
   if (!(std::isfinite(box.Dp_min) && box.Dp_min >= 0)) bad("envelope.Dp_min", box.Dp_min, "a finite number >= 0 [N.m.s/rad]");

@@ -182,6 +182,9 @@ MarginResult discreteMargin(const YokeLoopSpec& spec, const BoxSearchOptions& op
   BoxSearchOptions o = options;
   // Beyond |d| = 1 an inertia would be zero or negative (eq. (3)): the search stops just before.
   o.r_max = std::min(o.r_max, 0.999);
+  // With yoke compensation the internal Ja = Ja0 (1 + dJa) - Jc reaches 0 at dJa = Jc / Ja0 - 1.
+  if (spec.use_admittance && spec.compensation_Jy > 0)
+    o.r_max = std::min(o.r_max, 0.999 * (1.0 - spec.compensation_Jy / spec.admittance.Ja));
   const int n = spec.use_admittance ? 2 : 1;
   auto growth = [&](const Eigen::VectorXd& d) {
     return loop.spectralRadius(d(0), n == 2 ? d(1) : 0.0) - 1.0;

@@ -55,8 +55,52 @@ void validate(const YokeLoopSpec& s) {
   }
   if (!(std::isfinite(s.sample_time) && s.sample_time > 0)) bad("sample_time", s.sample_time, "a finite number > 0 [s]");
   if (s.command_delay < 0) bad("command_delay", s.command_delay, "an integer >= 0 [samples]");
+  if (!(std::isfinite(s.compensation_Jy) && s.compensation_Jy >= 0))
+    bad("compensation_Jy", s.compensation_Jy, "a finite number >= 0 [kg.m^2]");
+  if (!(std::isfinite(s.compensation_lead) && s.compensation_lead >= 0))
+    bad("compensation_lead", s.compensation_lead, "a finite number >= 0 [s]");
+  if (s.use_admittance && !(s.admittance.Ja > s.compensation_Jy)) {
+    std::ostringstream os;
+    os << "admittance.Ja = " << s.admittance.Ja << " kg.m^2 (felt): must be > " << s.compensation_Jy
+       << " kg.m^2, the yoke inertia the compensation removes (internal Ja = Ja - Jy must stay > 0)";
+    throw std::invalid_argument(os.str());
+  }
   if (!(std::isfinite(s.pilot_Kp) && s.pilot_Kp >= 0)) bad("pilot_Kp", s.pilot_Kp, "a finite number >= 0 [N.m/rad]");
   if (!(std::isfinite(s.pilot_Dp) && s.pilot_Dp >= 0)) bad("pilot_Dp", s.pilot_Dp, "a finite number >= 0 [N.m.s/rad]");
+}
+
+YokeLoopSpec withYokeCompensation(YokeLoopSpec spec, bool on) {
+  spec.compensation_Jy = on ? spec.plant.Jy : 0.0;
+  spec.compensation_lead = on ? spec.plant.f / spec.plant.k + servoVelocityLag(spec.plant, spec.controller) : 0.0;
+  return spec;
+}
+
+double servoVelocityLag(const YokePlantParams& plant, const InnerControllerModel& controller) {
+  const StateSpace P = yokePlantModel(plant);
+  const StateSpace K = controllerContinuous(controller);
+  const int np = P.states(), nk = K.states(), n = np + nk;
+  // Controller inputs (theta_ref - theta_y, theta_m, C_mes) = Ey x + e1 theta_ref.
+  Eigen::MatrixXd Ey = P.C;
+  Ey.row(plant_index::kOutThetaY) *= -1.0;
+  const Eigen::Vector3d e1(1.0, 0.0, 0.0);
+  const Eigen::VectorXd Bm = P.B.col(plant_index::kMotorTorque);
+  Eigen::MatrixXd A(n, n);
+  A.topLeftCorner(np, np) = P.A + Bm * K.D * Ey;
+  A.topRightCorner(np, nk) = Bm * K.C;
+  A.bottomLeftCorner(nk, np) = K.B * Ey;
+  A.bottomRightCorner(nk, nk) = K.A;
+  Eigen::VectorXd B(n);
+  B.head(np) = Bm * (K.D * e1);
+  B.tail(nk) = K.B * e1;
+  Eigen::RowVectorXd C = Eigen::RowVectorXd::Zero(n);
+  C(plant_index::kThetaY) = 1.0;
+  // T(s) = C (sI - A)^-1 B: T(0) = -C A^-1 B, T'(0) = -C A^-2 B.
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+  const Eigen::VectorXd x1 = lu.solve(B), x2 = lu.solve(x1);
+  const double T0 = -C.dot(x1), T1 = -C.dot(x2);
+  if (!(std::isfinite(T0) && std::isfinite(T1)) || std::abs(T0) < 1e-12)
+    throw std::invalid_argument("servoVelocityLag: the inner loop has no finite DC gain theta_y / theta_ref");
+  return -T1 / T0;
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -88,7 +132,10 @@ ContinuousYokeLoop buildContinuousLoop(const YokeLoopSpec& spec) {
   // Measurements u_k = (theta_ref - theta_y, theta_m, C_mes) on the (plant, Yref) states.
   Eigen::MatrixXd Ey = Eigen::MatrixXd::Zero(3, n);
   Ey(0, 0) = -1.0;
-  if (ny) Ey(0, oy) = 1.0;
+  if (ny) {
+    Ey(0, oy) = 1.0;
+    Ey(0, oy + 1) = spec.compensation_lead;
+  }
   Ey(1, 1) = 1.0;
   Ey(2, 0) = k;
   Ey(2, 1) = -k;
@@ -126,7 +173,9 @@ ContinuousYokeLoop buildContinuousLoop(const YokeLoopSpec& spec) {
     L.V(1, 1) = -k;
     L.V(oy, 1) = -spec.admittance.Ka;
     L.V(oy + 1, 1) = -spec.admittance.Da;
-    L.p20 = 1.0 / spec.admittance.Ja;
+    const double Ja_int = spec.internalJa(spec.admittance.Ja);
+    L.p20 = 1.0 / Ja_int;
+    L.rho_a = spec.admittance.Ja / Ja_int;
   }
   L.A_nom = A + L.U * Eigen::Vector2d(L.p10, L.p20).asDiagonal() * L.V.transpose();
   L.b_pilot = Eigen::VectorXd::Zero(n);
@@ -149,7 +198,7 @@ ContinuousYokeLoop buildContinuousLoop(const YokeLoopSpec& spec) {
 }
 
 Eigen::MatrixXd ContinuousYokeLoop::A(double dJp, double dJa) const {
-  const double p1 = p10 / (1.0 + dJp), p2 = p20 / (1.0 + dJa);
+  const double p1 = p10 / (1.0 + dJp), p2 = p20 / (1.0 + rho_a * dJa);
   return A_nom + U * Eigen::Vector2d(p1 - p10, p2 - p20).asDiagonal() * V.transpose();
 }
 
@@ -169,6 +218,7 @@ Eigen::Matrix2cd ContinuousYokeLoop::M(std::complex<double> s) const {
     G = Eigen::Vector2d(p10, p20).asDiagonal() * V.transpose().cast<std::complex<double>>() * Z;
   }
   Eigen::Matrix2cd M = -(Eigen::Matrix2cd::Identity() + G);
+  M.col(1) *= rho_a;  // dJa is on the felt Ja: the internal relative variation is rho_a dJa
   if (p20 == 0.0) {  // no admittance: dJa has no effect
     M(0, 1) = M(1, 0) = M(1, 1) = 0.0;
   }
@@ -220,12 +270,12 @@ void DiscreteYokeLoop::plantZoh(double dJp) {
 
 void DiscreteYokeLoop::yrefTustin(double dJa) {
   if (!ny_ || (have_yref_ && dJa == cached_dJa_)) return;
-  const double Ja = spec_.admittance.Ja * (1.0 + dJa);
+  const double Ja = spec_.internalJa(spec_.admittance.Ja * (1.0 + dJa));
   const double beta = 2.0 / spec_.sample_time;
   Eigen::Matrix2d A;
   A << 0.0, 1.0, -spec_.admittance.Ka / Ja, -spec_.admittance.Da / Ja;
   const Eigen::Vector2d B(0.0, 1.0 / Ja);
-  const Eigen::RowVector2d C(1.0, 0.0);
+  const Eigen::RowVector2d C(1.0, spec_.compensation_lead);
   const Eigen::Matrix2d inv = (beta * Eigen::Matrix2d::Identity() - A).inverse();
   const double g = std::sqrt(2.0 * beta);
   Ay_ = inv * (beta * Eigen::Matrix2d::Identity() + A);
@@ -315,6 +365,7 @@ void DiscreteYokeLoop::setPilot(double Kp, double Dp) {
 
 void DiscreteYokeLoop::setAdmittance(const AdmittanceParams& a) {
   if (auto why = checkAdmittance(a)) throw std::invalid_argument("admittance: " + *why);
+  if (!(a.Ja > spec_.compensation_Jy)) bad("admittance.Ja (felt)", a.Ja, "> compensation_Jy [kg.m^2]");
   spec_.admittance = a;
   have_yref_ = false;
 }

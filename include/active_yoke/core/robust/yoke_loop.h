@@ -28,18 +28,38 @@ struct YokeLoopSpec {
   // each by its own first-order Pade (1 - s tau/2)/(1 + s tau/2), both in the command path.
   bool model_hold = true;
   bool model_delay = true;
+  // Yoke compensation of the outer loop (admittance.compensate_yoke, docs/robustness.md): admittance.Ja is then
+  // the FELT inertia, and Yref runs with the internal Ja_int = Ja - compensation_Jy (the part of Ja the yoke's
+  // own inertia, outside the torque sensor, does not already provide), its output theta + compensation_lead *
+  // omega (the friction f (omega_y - omega_m) = (f/k) dC_mes/dt that the sensor does not see). 0 = off.
+  double compensation_Jy = 0.0;    // [kg.m^2], >= 0, < admittance.Ja
+  double compensation_lead = 0.0;  // [s], >= 0
+  // Internal (what the admittance model runs) for a felt Ja [kg.m^2].
+  double internalJa(double felt_Ja) const { return felt_Ja - compensation_Jy; }
 };
 
 // Throws std::invalid_argument naming the field on a bad spec.
 void validate(const YokeLoopSpec& spec);
 
+// The spec with yoke compensation on (compensation_Jy = plant.Jy, compensation_lead = f / k, as the control law
+// runs it with admittance.compensate_yoke) or off (both 0). Call it before shifting plant.Jy by a pilot: the
+// compensation removes the yoke's inertia, not the hand's.
+YokeLoopSpec withYokeCompensation(YokeLoopSpec spec, bool on);
+
+// Velocity lag a [s] of the inner position loop: theta_y / theta_ref = T(s) = T(0) (1 - a s + O(s^2)) (continuous
+// plant and controller, C_p = 0). For the PD of eq. (2) a = Kv / Kp. The compensation lead adds it to f / k.
+double servoVelocityLag(const YokePlantParams& plant, const InnerControllerModel& controller);
+
 // Continuous closed loop, states: plant (theta_y, theta_m, omega_y, omega_m), controller, Yref
 // (theta_ref, omega_ref; absent when use_admittance is false), hold Pade, delay Pade.
-// A(dJp, dJa) = A_nom + U diag(p1 - p10, p2 - p20) V^T with p1 = 1/(Jy (1 + dJp)), p2 = 1/(Ja0 (1 + dJa)):
-// each parameter enters one row (omega_y' resp. omega_ref'), so U, V are n x 2 (rank one per parameter).
+// A(dJp, dJa) = A_nom + U diag(p1 - p10, p2 - p20) V^T with p1 = 1/(Jy (1 + dJp)), p2 = 1/Ja_int where
+// Ja_int = Ja0 (1 + dJa) - compensation_Jy (dJa is on the felt Ja0; without compensation felt = internal):
+// p2 = p20 / (1 + rho_a dJa), rho_a = Ja0 / Ja_int0. Each parameter enters one row (omega_y' resp. omega_ref'),
+// so U, V are n x 2 (rank one per parameter).
 struct ContinuousYokeLoop {
   Eigen::MatrixXd A_nom, U, V;  // n x n, n x 2, n x 2
-  double p10 = 0.0, p20 = 0.0;  // 1/Jy [1/(kg.m^2)], 1/Ja0 [1/(kg.m^2)] (p20 = 0 without admittance)
+  double p10 = 0.0, p20 = 0.0;  // 1/Jy [1/(kg.m^2)], 1/Ja_int0 [1/(kg.m^2)] (p20 = 0 without admittance)
+  double rho_a = 1.0;           // Ja0 / Ja_int0: felt to internal relative variation [-]
   Eigen::VectorXd b_pilot;      // d x / d C_p divided by p1 (C_p enters omega_y' as p1 C_p)
   Eigen::RowVectorXd c_theta_y; // theta_y = c_theta_y x
   int n_plant = 4, n_ctrl = 0, n_yref = 0, n_hold = 0, n_delay = 0;
