@@ -31,7 +31,12 @@ StateSpace controllerOf(const double* x) {
     B(0, j) = kGain[j] * kW * x[5 + j];
     B(1, j) = kGain[j] * kW * kW * x[8 + j];
   }
-  return canonicalController(kW * kW * std::exp(x[0]), kW * std::exp(x[1]), B, D);
+  // No static feedback of theta_m (K_thm(0) = B(1, 1) / a0 + D(1) = 0), as the PD's rate feedback: a DC gain on
+  // the motor angle moves a real loop eigenvalue through z = 1 for small changes of Ja or of the pilot (seen:
+  // designs unstable at every Ja for some hand). x[9] is therefore not a free parameter.
+  const double a0 = kW * kW * std::exp(x[0]);
+  B(1, 1) = -a0 * D(1);
+  return canonicalController(a0, kW * std::exp(x[1]), B, D);
 }
 
 std::vector<double> paramsOf(const StateSpace& K) {
@@ -115,6 +120,7 @@ struct Problem {
   std::vector<cd> reference;
   std::vector<PilotImpedance> pilots;
   std::vector<std::pair<double, double>> box;
+  std::vector<std::vector<std::pair<double, double>>> box_witnesses;  // per margin_Ja0
   int evals = 0;
 };
 
@@ -130,6 +136,7 @@ Problem makeProblem(const YokeLoopSpec& spec, const FeltSynthOptions& o) {
   }
   p.pilots = envelopeGrid(o.envelope, o.envelope_points);
   p.box = boxPoints(o.margin_target, o.edge_points);
+  p.box_witnesses.resize(o.margin_Ja0.size());
   return p;
 }
 
@@ -138,7 +145,8 @@ FeltDesignScore score(Problem& p, const StateSpace& K, std::vector<double>* cons
   ++p.evals;
   FeltDesignScore sc;
   std::vector<double> g;
-  const double guard = 1.0 - p.o.stability_guard;
+  // Stability as a decay rate: ln(rho) / T + guard <= 0, in units of 10 1/s.
+  auto rate = [&](double rho) { return (std::log(rho) / p.spec.sample_time + p.o.stability_guard) / 10.0; };
   const double pole_limit = p.o.pole_fraction * M_PI / p.spec.sample_time;
   g.push_back(controllerPoleRadius(K) / pole_limit - 1.0);
   for (int j = 0; j < 3; ++j) g.push_back(std::abs(K.D(0, j)) / p.o.hf_gain_max[j] - 1.0);
@@ -147,7 +155,7 @@ FeltDesignScore score(Problem& p, const StateSpace& K, std::vector<double>* cons
     s.admittance = p.o.target;
     DiscreteYokeLoop loop(s);
     const double rho = loop.spectralRadius(0.0, 0.0);
-    g.push_back(rho - guard);
+    g.push_back(rate(rho));
     if (rho < 1.0) {
       const StateSpace felt = loop.pilotToYoke(0.0, 0.0);
       double e = 0.0;
@@ -157,7 +165,8 @@ FeltDesignScore score(Problem& p, const StateSpace& K, std::vector<double>* cons
     } else {
       sc.error = kInf;
     }
-    for (double Ja0 : p.o.margin_Ja0) {
+    for (std::size_t i = 0; i < p.o.margin_Ja0.size(); ++i) {
+      const double Ja0 = p.o.margin_Ja0[i];
       YokeLoopSpec m = s;
       m.admittance.Ja = Ja0;
       DiscreteYokeLoop ml(m);
@@ -165,7 +174,9 @@ FeltDesignScore score(Problem& p, const StateSpace& K, std::vector<double>* cons
       const double cap = m.compensation_Jy > 0 ? 0.999 * (1.0 - m.compensation_Jy / Ja0) : 0.999;
       double worst = ml.spectralRadius(0.0, 0.0);
       for (const auto& d : p.box) worst = std::max(worst, ml.spectralRadius(d.first, std::max(d.second, -cap)));
-      g.push_back(worst - guard);
+      for (const auto& d : p.box_witnesses[i])
+        worst = std::max(worst, ml.spectralRadius(d.first, std::max(d.second, -cap)));
+      g.push_back(rate(worst));
     }
     {
       YokeLoopSpec j = s;
@@ -176,7 +187,7 @@ FeltDesignScore score(Problem& p, const StateSpace& K, std::vector<double>* cons
         jl.setPilot(h.Kp, h.Dp);
         worst = std::max(worst, jl.spectralRadius(h.Jp / j.plant.Jy, 0.0));
       }
-      g.push_back(worst - guard);
+      g.push_back(rate(worst));
     }
   } catch (const std::exception&) {
     sc.error = kInf;
@@ -188,23 +199,27 @@ FeltDesignScore score(Problem& p, const StateSpace& K, std::vector<double>* cons
   return sc;
 }
 
-// COBYLA's callbacks: the objective and one aggregated constraint (the max of all, a valid inequality).
+// Penalized objective; remembers the best feasible point (and, while none is, the least infeasible one).
 struct Callback {
   Problem* p;
-  double last_error = kInf;
+  std::vector<double> best_x;
+  double best_error = kInf, best_violation = kInf;
 };
 
-double objective(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
+double objective(unsigned n, const double* x, double* /*grad*/, void* data) {
   auto* cb = static_cast<Callback*>(data);
   const FeltDesignScore s = score(*cb->p, controllerOf(x), nullptr);
-  // COBYLA needs finite values: an unstable nominal loop gets a large error it will move away from.
-  return std::isfinite(s.error) ? s.error : 1e3;
-}
-
-double constraint(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
-  auto* cb = static_cast<Callback*>(data);
-  const FeltDesignScore s = score(*cb->p, controllerOf(x), nullptr);
-  return std::isfinite(s.violation) ? s.violation : 1e3;
+  const bool feasible = s.violation <= 0.0 && std::isfinite(s.error);
+  const bool better = feasible ? (cb->best_violation > 0.0 || s.error < cb->best_error)
+                               : (cb->best_violation > 0.0 && s.violation < cb->best_violation);
+  if (better) {
+    cb->best_x.assign(x, x + n);
+    cb->best_error = s.error;
+    cb->best_violation = s.violation;
+  }
+  const double e = std::isfinite(s.error) ? s.error : 1e3;
+  const double v = std::isfinite(s.violation) ? s.violation : 1e3;
+  return e + cb->p->o.penalty * std::max(0.0, v);
 }
 
 void require(bool ok, const char* field, double value, const char* allowed) {
@@ -232,19 +247,24 @@ void validate(const FeltSynthOptions& o) {
   require(o.edge_points >= 2, "edge_points", o.edge_points, "an integer >= 2");
   require(std::isfinite(o.ja_limit_target) && o.ja_limit_target > 0, "ja_limit_target", o.ja_limit_target,
           "a finite number > 0 [kg.m^2]");
+  require(o.verify_rounds >= 0, "verify_rounds", o.verify_rounds, "an integer >= 0");
   require(o.envelope_points >= 2, "envelope_points", o.envelope_points, "an integer >= 2");
   require(std::isfinite(o.pole_fraction) && o.pole_fraction > 0 && o.pole_fraction <= 1, "pole_fraction",
           o.pole_fraction, "in (0, 1] [-]");
   for (double h : o.hf_gain_max) require(std::isfinite(h) && h > 0, "hf_gain_max[i]", h, "a finite number > 0");
-  require(std::isfinite(o.stability_guard) && o.stability_guard >= 0 && o.stability_guard < 0.1, "stability_guard",
-          o.stability_guard, "in [0, 0.1) [-]");
+  require(std::isfinite(o.stability_guard) && o.stability_guard >= 0, "stability_guard", o.stability_guard,
+          "a finite number >= 0 [1/s]");
+  require(std::isfinite(o.penalty) && o.penalty > 0, "penalty", o.penalty, "a finite number > 0 [-]");
 }
 
 FeltDesignScore scoreFeltDesign(const YokeLoopSpec& spec, const StateSpace& K, const FeltSynthOptions& o) {
   validate(o);
   validate(spec);
   Problem p = makeProblem(spec, o);
-  return score(p, K, nullptr);
+  std::vector<double> g;
+  FeltDesignScore sc = score(p, K, &g);
+  sc.constraints = g;
+  return sc;
 }
 
 FeltSynthResult synthesizeFelt(const YokeLoopSpec& spec, const StateSpace& start, const FeltSynthOptions& o) {
@@ -273,7 +293,7 @@ FeltSynthResult synthesizeFelt(const YokeLoopSpec& spec, const StateSpace& start
   const double pole_limit = o.pole_fraction * M_PI / spec.sample_time;
   std::vector<double> lb(kParams, -50.0), ub(kParams, 50.0);
   lb[0] = std::log(1e-8);
-  ub[0] = 2.0 * std::log(pole_limit / kW) + std::log(1.0001);
+  ub[0] = 2.0 * std::log(pole_limit / kW) - 1e-9;
   lb[1] = std::log(1e-5);
   ub[1] = std::log(2.0 * pole_limit / kW);
   for (int j = 0; j < 3; ++j) {
@@ -282,25 +302,25 @@ FeltSynthResult synthesizeFelt(const YokeLoopSpec& spec, const StateSpace& start
   }
   double best_err = kInf, best_viol = kInf;
   std::vector<double> x_best = x0;
-  for (std::size_t s = 0; s < starts.size(); ++s) {
-    std::vector<double> x = starts[s];
+  auto localRun = [&](std::vector<double> x) {
     for (int j = 0; j < kParams; ++j) x[j] = std::min(std::max(x[j], lb[j]), ub[j]);
-    Callback cb{&p};
-    nlopt::opt opt(nlopt::LN_COBYLA, kParams);
+    Callback cb{&p, x};
+    nlopt::opt opt(nlopt::LN_SBPLX, kParams);
     opt.set_lower_bounds(lb);
     opt.set_upper_bounds(ub);
     opt.set_min_objective(objective, &cb);
-    opt.add_inequality_constraint(constraint, &cb, 0.0);
     opt.set_maxeval(o.max_evals);
     opt.set_xtol_rel(1e-6);
-    std::vector<double> step(kParams, 0.05);
-    opt.set_initial_step(step);
+    opt.set_initial_step(std::vector<double>(kParams, 0.05));
     double f = 0.0;
     try {
       opt.optimize(x, f);
     } catch (const std::exception&) {
-      // roundoff or a generic failure far from a solution: keep the last iterate, judged below
     }
+    return cb.best_x;
+  };
+  for (std::size_t s = 0; s < starts.size(); ++s) {
+    const std::vector<double> x = localRun(starts[s]);
     const FeltDesignScore sc = score(p, controllerOf(x.data()), nullptr);
     const bool feasible = sc.violation <= 0.0 && std::isfinite(sc.error);
     res.start_errors.push_back(feasible ? sc.error : kInf);
@@ -313,6 +333,70 @@ FeltSynthResult synthesizeFelt(const YokeLoopSpec& spec, const StateSpace& start
       res.best_start = static_cast<int>(s);
     }
   }
+  // Verification rounds: the full discrete tools judge; what they find unstable becomes a witness.
+  auto verify = [&](const std::vector<double>& x, bool add) {
+    const YokeLoopSpec s = withController(p.spec, controllerOf(x.data()));
+    bool ok = true;
+    res.discrete_margins.clear();
+    for (std::size_t i = 0; i < o.margin_Ja0.size(); ++i) {
+      YokeLoopSpec m = s;
+      m.admittance.Ja = o.margin_Ja0[i];
+      MarginResult mr;
+      try {
+        mr = discreteMargin(m);
+      } catch (const std::exception&) {
+        mr.nominal_stable = false;
+      }
+      res.discrete_margins.push_back(mr.nominal_stable ? mr.margin : 0.0);
+      if (mr.nominal_stable && !(mr.margin < o.margin_target)) continue;
+      ok = false;
+      if (add && mr.nominal_stable) {
+        p.box_witnesses[i].emplace_back(mr.worst_dJp, mr.worst_dJa);
+        const double sc = o.margin_target / std::max(std::abs(mr.worst_dJp), std::abs(mr.worst_dJa));
+        p.box_witnesses[i].emplace_back(mr.worst_dJp * sc, mr.worst_dJa * sc);
+        res.witnesses += 2;
+      }
+    }
+    JaLimitResult jl;
+    try {
+      YokeLoopSpec j = s;
+      j.admittance.Ja = std::max(o.ja_limit_target, 1.0);
+      JaLimitOptions jo;
+      jo.rel_tol = 1e-2;
+      jl = jaLimit(j, o.envelope, jo);
+    } catch (const std::exception&) {
+      jl.Ja_min = kInf;
+    }
+    res.ja_limit = jl.Ja_min;
+    if (!(jl.Ja_min <= o.ja_limit_target)) {
+      ok = false;
+      if (add) {
+        p.pilots.push_back(PilotImpedance{jl.worst_Jp, jl.worst_Dp, jl.worst_Kp});
+        ++res.witnesses;
+      }
+    }
+    return ok;
+  };
+  for (int round = 0; round < o.verify_rounds; ++round) {
+    if (best_viol <= 0.0 && verify(x_best, true)) break;
+    if (best_viol > 0.0) break;  // not even the sampled problem is feasible: nothing to sharpen
+    // Re-optimize the best design and the start against the sharpened constraints.
+    best_err = kInf;
+    best_viol = kInf;
+    for (const std::vector<double>& x : {x_best, x0}) {
+      const std::vector<double> xr = localRun(x);
+      const FeltDesignScore sc = score(p, controllerOf(xr.data()), nullptr);
+      const bool feasible = sc.violation <= 0.0 && std::isfinite(sc.error);
+      const bool better =
+          feasible ? (best_viol > 0.0 || sc.error < best_err) : (best_viol > 0.0 && sc.violation < best_viol);
+      if (better) {
+        best_err = sc.error;
+        best_viol = sc.violation;
+        x_best = xr;
+      }
+    }
+  }
+  res.verified = best_viol <= 0.0 && verify(x_best, false);
   res.controller = controllerOf(x_best.data());
   const FeltDesignScore sc = score(p, res.controller, nullptr);
   res.error = sc.error;

@@ -7,8 +7,10 @@
 //   - stability at Ja = ja_limit_target for every pilot of a grid over the envelope (the Ja limit),
 //   - controller poles stable and below pole_fraction * pi / T (well inside Nyquist, where Tustin is faithful),
 //   - high-frequency roll-off: |K_i(jw -> inf)| = |D_i| (Tustin: the gain at Nyquist) bounded per input.
-// Solved by NLopt LN_COBYLA (derivative-free, nonlinear inequality constraints) from the start controller and
-// seeded random perturbations of it. The sampled constraints are a proxy: verifyFeltDesign() then checks the
+// Solved by NLopt LN_SBPLX (Subplex, derivative-free) on error + penalty * max(0, violation) from the start
+// controller and seeded random perturbations of it, the best feasible point ever evaluated kept (so the answer
+// meets the sampled constraints whenever any evaluated point did). Stability constraints are decay rates
+// (ln|lambda| / T), so the slow Yref and pilot modes near z = 1 count as much as the fast ones. The sampled constraints are a proxy: verifyFeltDesign() then checks the
 // result with the full tools (margins in both domains, jaLimit on the whole envelope box).
 #pragma once
 
@@ -39,7 +41,12 @@ struct FeltSynthOptions {
   int envelope_points = 3;         // grid points per ranged envelope axis [-], >= 2
   double pole_fraction = 1.0 / 3.0;  // controller poles |lambda| <= pole_fraction * pi / T [-]
   double hf_gain_max[3] = {150.0, 4800.0, 1.0};  // |D_i| bounds (error [N.m/rad], theta_m [N.m/rad], C_mes [-])
-  double stability_guard = 1e-7;   // sampled constraints require spectral radius <= 1 - guard (slow modes sit at 1 - 1e-4) [-]
+  double stability_guard = 0.01;   // sampled constraints require decay rate -ln(spectral radius) / T >= this [1/s]
+  double penalty = 10.0;           // weight of the constraint violation added to the error [-]
+  // After the multistart, the result is checked by the full tools (discreteMargin() at each margin_Ja0, jaLimit()
+  // on the envelope box); each destabilizing point they find joins the sampled constraints as a witness and
+  // the best design is re-optimized, at most this many times [-], >= 0.
+  int verify_rounds = 4;
 };
 // Throws std::invalid_argument naming the field, value and allowed range.
 void validate(const FeltSynthOptions& o);
@@ -52,7 +59,11 @@ struct FeltSynthResult {
   std::vector<double> start_errors;  // best error of each start (start controller first); +inf if infeasible
   int best_start = 0;
   int evaluations = 0;
-  bool feasible = false;
+  bool feasible = false;            // the sampled constraints (with the witnesses) are met
+  bool verified = false;            // ... and the full discrete tools agree (margins, Ja limit)
+  int witnesses = 0;                // destabilizing points added by the verification rounds [-]
+  std::vector<double> discrete_margins;  // discreteMargin() at each margin_Ja0, final design [-]
+  double ja_limit = 0.0;            // jaLimit() Ja_min over the envelope box, final design [kg.m^2]
 };
 
 // The canonical 2-state form of `start` must exist (2 states and a0, a1 > 0, or a PD turned into one by
@@ -63,7 +74,9 @@ FeltSynthResult synthesizeFelt(const YokeLoopSpec& spec, const StateSpace& start
 // The objective and the sampled constraints of a controller, as the synthesis sees them.
 struct FeltDesignScore {
   double error = 0.0;      // max |felt/ref - 1| over the band grid [-] (+inf if the nominal loop is unstable)
-  double violation = 0.0;  // max over the constraints, <= 0 when all are met [-]
+  double violation = 0.0;  // max over the constraints, <= 0 when all are met [-] (stability: decay rate / 10 1/s)
+  // Each constraint: pole radius, |D_i| (3), nominal stability, box at each margin_Ja0, envelope at the Ja limit.
+  std::vector<double> constraints;
 };
 FeltDesignScore scoreFeltDesign(const YokeLoopSpec& spec, const StateSpace& K, const FeltSynthOptions& o);
 
