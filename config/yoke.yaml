@@ -28,9 +28,14 @@ enable_torque_max: 1.0 # no enable while |C_mes| is above this: a held yoke woul
 resume_time: 0.05      # the commanded torque ramps in over this after an enable or a rejected (non-finite) input [s]
 
 admittance:            # start-up reference admittance Yref = 1 / (Ja s^2 + Da s + Ka), sec. 3.2 values
-  Ja: 1.0              # apparent inertia [kg.m^2]
+  Ja: 1.0              # apparent inertia: with compensate_yoke the inertia the pilot FEELS [kg.m^2]
   Da: 0.44             # apparent damping [N.m.s/rad]
   Ka: 1.0              # apparent stiffness [N.m/rad]
+  # The torque sensor sits between motor and yoke: without compensation the pilot feels Ja + Jy (at Ja = 0.1,
+  # 30 % more inertia than asked for), the sensor misses the friction torque, and the servo lags the reference.
+  # With it the admittance model runs Ja - plant.Jy and feeds forward its rate (lead f/k + the servo's velocity
+  # lag), so every Ja here, in admittance_limits and in live requests is the felt one (docs/robustness.md).
+  compensate_yoke: true  # [-]; false: Ja is the admittance model's, the paper's setting
 
 admittance_limits:     # what an operator may request live; the paper's objective is Ja = 0.1 kg.m^2
   Ja_min: 0.05         # half the paper's performance objective: below it the pilot coupling is unsafe [kg.m^2]

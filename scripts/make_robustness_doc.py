@@ -48,6 +48,13 @@ CASES = {  # name: (Ja0 [kg.m^2], Jy [kg.m^2], description)
 }
 
 
+FELT_CONTROLLERS = [
+    ("pd", "PD (eq. 2, Kp 150, Kv 4.8)"),
+    ("hinf", "H-inf, mixed sensitivity (config/controllers/hinf.yaml)"),
+    ("hinf_felt", "H-inf, felt objective (config/controllers/hinf_felt.yaml)"),
+]
+
+
 def run(cmd, check=True):
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     if check and p.returncode != 0:
@@ -61,6 +68,9 @@ class Tool:
         self.calls = []
 
     def json(self, *args):
+        # Sections 1-5 reproduce the paper, whose Ja is the admittance model's: no yoke compensation unless asked.
+        if "--compensate-yoke" not in args and args[0] in ("freqresp", "margin", "ja-limit", "controller", "synth"):
+            args = args + ("--compensate-yoke", "off")
         cmd = [self.path] + [str(a) for a in args] + ["--json"]
         self.calls.append(" ".join(["yoke_analysis"] + [str(a) for a in args] + ["--json"]))
         return json.loads(run(cmd).stdout)
@@ -106,6 +116,7 @@ def main():
     ap.add_argument("--build-dir", default=os.path.join(ROOT, "build"))
     ap.add_argument("--tool", default="")
     ap.add_argument("--check-synth", action="store_true")
+    ap.add_argument("--tradeoff", action="store_true", help="also redraw docs/figures/tradeoff.png (a minute)")
     args = ap.parse_args()
     tool_path = args.tool or os.path.join(args.build_dir, "devel", "lib", "active_yoke", "yoke_analysis")
     tool_path = os.path.abspath(tool_path)
@@ -177,15 +188,101 @@ def main():
     synth_check = None
     if args.check_synth:
         out = os.path.join(tmp, "hinf_regen.yaml")
-        s = tool.json("synth", "--seed", 1, "--starts", 8, "--out", out)
+        s = tool.json("synth", "--objective", "mixed-sensitivity", "--seed", 1, "--starts", 8, "--out", out)
         synth_check = dict(same=filecmp.cmp(out, os.path.join(ROOT, "config/controllers/hinf.yaml"), shallow=False),
                            gamma=s["gamma"], seconds=s["seconds"])
 
-    write_doc(margins, figs, fr, ja, ja_c, ja_full, JP_MAX, info, step, synth_check, tool.calls, tmp)
+    # ---- what the pilot feels: yoke compensation off / on, sampled loop
+    felt = {}
+    felt_ctrls = [c for c in FELT_CONTROLLERS if os.path.exists(os.path.join(ROOT, ctl(c[0])))]
+    for stem, _ in felt_ctrls:
+        for comp in ("off", "on"):
+            c = ("--controller", ctl(stem), "--compensate-yoke", comp)
+            r = dict(fr=tool.json("freqresp", *c, "--Ja", 0.1, "--Da", 0.44, "--Ka", 1, "--w-min", 0.1, "--w-max", 3000,
+                                  "--points", 600, "--domain", "discrete"),
+                     ja=tool.json("ja-limit", *c, "--Jp-max", JP_MAX, "--Dp-min", 0, "--Dp-max", 10))
+            for case, (Ja0, Jy, _) in CASES.items():
+                r[case] = tool.json("margin", *c, "--Ja0", Ja0, "--Jy", Jy, "--domain", "discrete")
+            felt[(stem, comp)] = r
+    tradeoff = os.path.exists(os.path.join(FIG, "tradeoff.png"))
+    if args.tradeoff:
+        run([sys.executable, os.path.join(ROOT, "scripts", "plot_tradeoff.py"), "--tool", tool_path])
+        tool.calls.append("scripts/plot_tradeoff.py --tool <yoke_analysis>  (docs/figures/tradeoff.png)")
+        tradeoff = True
+
+    write_doc(margins, figs, fr, ja, ja_c, ja_full, JP_MAX, info, step, synth_check, tool.calls, tmp,
+              felt=felt, felt_ctrls=felt_ctrls, tradeoff=tradeoff)
     print(f"wrote {DOC} and {len(figs) + len(CONTROLLERS)} figures in {FIG}")
 
 
-def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls, tmp):
+def write_felt(w, felt, felt_ctrls, tradeoff):
+    w("## 6. What the pilot feels: yoke compensation and the trade-off (issue 12)")
+    w("")
+    w("The torque sensor sits between the motor and the yoke, so C_mes = C_p - Jy theta_y'' - f (omega_y - omega_m):")
+    w("with a perfect servo the pilot feels 1/((Ja + Jy) s^2 + Da s + Ka) instead of Yref, the friction torque")
+    w("(f/k) dC_mes/dt is not measured, and a real servo lags a moving reference by a = Kv/Kp (PD; in general")
+    w("servoVelocityLag() of the inner law). `admittance.compensate_yoke: true` (config/yoke.yaml, the default now)")
+    w("makes every Ja the **felt** one: the admittance model runs Ja_int = Ja - Jy, and theta_ref = theta + lead")
+    w("omega of its state, lead = f/k + a (a velocity feed-forward). We chose to remove Jy inside Yref rather than")
+    w("to add an estimated Jy theta_y'' to C_mes: the latter needs the yoke acceleration, a second derivative of")
+    w("the potentiometer (noise times 1e6 at 1 kHz), while Ja - Jy is exact, costs nothing and stays bumpless")
+    w("(the state keeps its physical coordinates). Its limit: Ja must exceed Jy (0.03 kg.m^2), refused otherwise")
+    w("with the parameter, value and range named. With compensation the (dJp, dJa) box is on the felt Ja0 (the")
+    w("internal Ja0 (1 + dJa) - Jy must stay > 0, which caps the discrete box search below 1 - Jy/Ja0).")
+    w("")
+    w("Sampled loop as run (discrete domain), Yref at Ja = 0.1, Da = 0.44, Ka = 1. Bands from 0.1 rad/s on a")
+    w("600-point grid: 10 % = |felt/ref - 1| < 0.1 (complex ratio), 1 dB = |20 log10 |felt/ref|| < 1 dB. Margins")
+    w("r at cases A (Ja0 1), B (Ja0 0.1, Jy shifted to 0.0474) and C (Ja0 0.1, Jy 0.03). Ja_min over the shipped")
+    w("envelope Jp in [0, 0.06], Dp in [0, 10] (Kp = 0); the safe Ja is 1.2 Ja_min (pilot_envelope.margin_factor).")
+    w("\"Ja\" is the admittance model's without compensation (the pilot then feels about Ja + Jy) and the felt one")
+    w("with it.")
+    w("")
+    w("| controller | compensation | Ja means | 10 % band [rad/s] | 1 dB band [rad/s] | r, A | r, B | r, C | Ja_min [kg.m^2] | safe Ja [kg.m^2] |")
+    w("|---|---|---|---|---|---|---|---|---|---|")
+    for stem, label in felt_ctrls:
+        for comp in ("off", "on"):
+            r = felt[(stem, comp)]
+            fr_ = r["fr"]
+            jm = r["ja"]["Ja_min"]
+            w(f"| {label} | {comp} | {fr_['Ja_kind']} | {f(fr_['band_ratio_rad_s'], 3)} | {f(fr_['band_db_rad_s'], 3)} | "
+              f"{margin_cell(r['A'])} | {margin_cell(r['B'])} | {margin_cell(r['C'])} | {f(jm, 3)} | {f(1.2 * jm, 3)} |")
+    w("")
+    if tradeoff:
+        w("The trade-off front (`scripts/plot_tradeoff.py`, every point one `yoke_analysis` run per number, compensation")
+        w("on): the PD family (Kp, Kv) against the felt-objective H-inf family (`synth --objective felt`, error band")
+        w("upper end swept), the paper's PD circled, the shipped designs starred.")
+        w("")
+        w("![trade-off](figures/tradeoff.png)")
+        w("")
+    pd_on = felt.get(("pd", "on"))
+    hf = felt.get(("hinf_felt", "on"))
+    if pd_on and hf:
+        b_pd, b_h = pd_on["fr"]["band_ratio_rad_s"], hf["fr"]["band_ratio_rad_s"]
+        w("Against the issue's targets (both compensated, hinf_felt = `config/controllers/hinf_felt.yaml`):")
+        w("")
+        w(f"- felt 10 % band at Ja = 0.1: {f(b_h, 3)} rad/s against the PD's {f(b_pd, 3)} ({b_h / b_pd:.2f} x; target 2 x).")
+        for case in ("A", "B", "C"):
+            mp, mh = pd_on[case].get("margin"), hf[case].get("margin")
+            if mp is not None and mh is not None:
+                verdict = "met" if mh >= mp else f"missed by {100 * (1 - mh / mp):.1f} %"
+                w(f"- discrete margin, case {case}: {mh:.3f} against the PD's {mp:.3f} ({verdict}).")
+        jp, jh = pd_on["ja"]["Ja_min"], hf["ja"]["Ja_min"]
+        verdict = "met" if jh <= 0.5 * jp else f"missed: {jh / jp:.2f} x the PD's"
+        w(f"- Ja_min over the envelope: {f(jh, 3)} against the PD's {f(jp, 3)} kg.m^2 (target at most half: {verdict}).")
+        w("")
+    w("Whether our tools now reproduce the paper's conclusion (\"the structured H-inf controller is the best")
+    w("solution\"): **partly**. Once the pilot's Ja is the felt one, a structured 2nd-order controller designed on")
+    w("the felt admittance itself, on the sampled loop, beats the PD clearly on fidelity and on the Ja limit at")
+    w("equal margin at Ja0 = 1; it does not dominate the PD on every robustness axis (see the list above and the")
+    w("front): the margin at Ja0 = 0.1 is the price of the wider band, as the front shows for both families. The")
+    w("paper's printed eq. (5) is still unstable on the printed plant (section 2), so its own numbers stay")
+    w("unreproducible; and our mixed-sensitivity H-inf (hinf.yaml, the paper's method) does not beat the PD: the")
+    w("objective, not the controller order, is what made the difference.")
+    w("")
+
+
+def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls, tmp, felt=None,
+              felt_ctrls=(), tradeoff=False):
     L = []
     w = L.append
     w("# Robustness analysis: the paper's comparison, reproduced")
@@ -410,6 +507,8 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
         w("controller (this run did not re-check it; pass --check-synth to make_robustness_doc.py).")
     w("")
 
+    if felt:
+        write_felt(w, felt, felt_ctrls, tradeoff)
     w("## Commands of this run")
     w("")
     w("```")

@@ -27,7 +27,7 @@ void addCommonOptions(CLI::App& sub, CommonOptions& o) {
 
 namespace {
 // admittance.compensate_yoke of the yoke config.
-bool configCompensation(const ay::YokeConfig& /*yoke*/) { return false; }
+bool configCompensation(const ay::YokeConfig& yoke) { return yoke.compensate_yoke; }
 
 // The package root: above the current directory first (a run from the source tree), then above the
 // executable (the build tree lives inside the source tree); no compile-time path is baked in.

@@ -1,6 +1,8 @@
 // The complete yoke control law: fade-in, tare, impedance smoothing, input rejection, activity, saturation,
 // closed-loop statics and allocation-freeness of step().
 #include <cmath>
+#include <complex>
+#include <string>
 #include <cstdlib>
 #include <limits>
 #include <memory>
@@ -418,6 +420,94 @@ TEST(ControlLaw, RecoveryAfterANonFiniteBurstDoesNotKick) {
     // Kp (theta_ref - theta_y) = 150 * 0.05 = 7.5 N.m is the honest answer to a yoke that moved 0.05 rad.
     EXPECT_LE(worst, 150.0 * 0.05 + 0.5) << "resume_time " << resume << ", before " << before;
   }
+}
+
+// Yoke compensation against its closed form. With the servo replaced by an ideal one (theta_y = theta_ref, no
+// lag: a P-only law has servo lag 0), the yoke equation of eq. (1) gives the pilot torque
+//   C_p = Jy theta_y'' + C_mes + f (omega_y - omega_m) = Jy theta_y'' + (1 + (f/k) s) C_mes,
+// so with theta_ref = Y_int (1 + (f/k) s) C_mes and Y_int = 1/((Ja - Jy) s^2 + Da s + Ka) the free yoke feels
+// exactly Yref. The law is driven with a sine of C_mes; theta_ref is fitted; the felt impedance C_p/theta_y is
+// formed from the closed form above and compared with Zref (Tustin warping is O((wT)^2) = 1e-5 here).
+std::complex<double> feltWithIdealServo(bool compensate, const AdmittanceParams& p, double w) {
+  const double Jy = 0.03, f = 2.5, k = 800.0;
+  ControlLawConfig c = config();
+  c.compensate_yoke = compensate;
+  c.yoke_inertia = Jy;
+  c.friction_lead = f / k;
+  PdGains p_only;
+  p_only.Kv = 0.0;
+  YokeControlLaw law(std::make_unique<PdController>(p_only, kT), p, c);
+  EXPECT_DOUBLE_EQ(law.compensationLead(), compensate ? f / k : 0.0);
+  law.start(0.0, 0.0, 0.0);
+  const double amp = 0.5, settle = 40.0, span = 4.0 * 2.0 * M_PI / w;
+  double ss = 0, sc = 0, cs = 0, cc = 0;
+  const long n0 = std::lround(settle / kT), n1 = n0 + std::lround(span / kT);
+  for (long i = 0; i < n1; ++i) {
+    const double t = i * kT;
+    const ControlLawOutput out = law.step(measured(0.0, 0.0, amp * std::sin(w * t)));
+    if (i >= n0) {
+      ss += out.theta_ref * std::sin(w * t);
+      sc += out.theta_ref * std::cos(w * t);
+      cs += std::sin(w * t) * std::sin(w * t);
+      cc += std::cos(w * t) * std::cos(w * t);
+    }
+  }
+  // theta_ref = Re(theta e^{jwt}) with C_mes = Re(amp e^{jwt}) (sin/cos fit over whole periods).
+  const std::complex<double> theta(ss / cs, sc / cc);
+  const std::complex<double> s(0.0, w);
+  const std::complex<double> Cp = Jy * s * s * theta + (1.0 + (f / k) * s) * amp;
+  return Cp / theta;
+}
+
+TEST(ControlLaw, YokeCompensationWithAnIdealServoFeelsExactlyYref) {
+  const AdmittanceParams p{0.1, 0.44, 1.0};
+  for (double w : {1.0, 3.0, 10.0}) {
+    const std::complex<double> s(0.0, w);
+    const std::complex<double> zref = p.Ja * s * s + p.Da * s + p.Ka;
+    const std::complex<double> z = feltWithIdealServo(true, p, w);
+    EXPECT_LT(std::abs(z / zref - 1.0), 2e-3) << "w " << w << " felt " << z << " ref " << zref;
+    // Without compensation the yoke is felt on top (and the unseen friction adds (f/k) s (Da s + Ka)).
+    const std::complex<double> z_off = feltWithIdealServo(false, p, w);
+    const std::complex<double> zoff_ref = 0.03 * s * s + (1.0 + 2.5 / 800.0 * s) * zref;
+    EXPECT_LT(std::abs(z_off / zoff_ref - 1.0), 2e-3) << "w " << w;
+    EXPECT_GT(std::abs(z_off / zref - 1.0), 0.02) << "w " << w;  // the test can tell the two apart (3 % at 1 rad/s)
+  }
+}
+
+TEST(ControlLaw, YokeCompensationRefusesJaAtOrBelowTheYokeAndIsBumpless) {
+  ControlLawConfig c = config();
+  c.compensate_yoke = true;
+  c.yoke_inertia = 0.03;
+  c.friction_lead = 2.5 / 800.0;
+  try {
+    YokeControlLaw bad(std::make_unique<PdController>(PdGains{}, kT), AdmittanceParams{0.02, 0.44, 1.0}, c);
+    ADD_FAILURE() << "Ja 0.02 below Jy 0.03 was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("admittance.Ja = 0.02"), std::string::npos) << m;
+    EXPECT_NE(m.find("0.03"), std::string::npos) << m;
+    EXPECT_NE(m.find("felt"), std::string::npos) << m;
+  }
+  auto law = std::make_unique<YokeControlLaw>(std::make_unique<PdController>(PdGains{}, kT),
+                                              AdmittanceParams{0.2, 0.44, 1.0}, c);
+  // PD lag Kv/Kp = 0.032 s on top of f/k.
+  EXPECT_NEAR(law->compensationLead(), 2.5 / 800.0 + 4.8 / 150.0, 1e-15);
+  EXPECT_FALSE(law->setTarget(AdmittanceParams{0.03, 0.44, 1.0}));
+  EXPECT_TRUE(law->setTarget(AdmittanceParams{0.031, 0.44, 1.0}));
+  EXPECT_TRUE(law->setTarget(AdmittanceParams{0.2, 0.44, 1.0}));
+  law->start(0.0, 0.0, 0.0);
+  double prev = 0.0, max_jump = 0.0;
+  for (int i = 0; i < 3000; ++i) {
+    if (i == 1500) ASSERT_TRUE(law->setTarget(AdmittanceParams{0.05, 0.44, 1.0}));  // live change mid-motion
+    const ControlLawOutput out = law->step(measured(prev, prev, 1.0));
+    if (i > 0) max_jump = std::max(max_jump, std::abs(out.theta_ref - prev));
+    prev = out.theta_ref;
+  }
+  // In force: felt Ja (the target), the model running Ja - Jy.
+  EXPECT_NEAR(law->inForce().Ja, 0.05, 1e-9);
+  EXPECT_NEAR(law->internalInForce().Ja, 0.02, 1e-9);
+  // Bumpless: no sample-to-sample step in theta_ref beyond what the motion itself makes (|omega| T < 5e-3 rad).
+  EXPECT_LT(max_jump, 5e-3);
 }
 
 }  // namespace

@@ -11,10 +11,10 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 #include "active_yoke/core/robust/admittance_response.h"
 #include "active_yoke/core/robust/safe_impedance.h"
-#include "active_yoke/core/simulator.h"
+#include "active_yoke/core/sim/simulator.h"
 
 namespace ay = active_yoke;
 using cd = std::complex<double>;
@@ -111,7 +111,9 @@ TEST(FeltAdmittance, MatchesSimulatedSinesWithinTwoPercent) {
         EXPECT_LT(phase_err, std::max(0.02 * std::abs(std::arg(an)), 0.2 * M_PI / 180)) << c.controller << " w "
                                                                                            << omegas[i];
         // The exact sampled loop must do much better than the 2 % the continuous Pade model is allowed.
-        if (dom == ay::LoopDomain::kDiscrete) EXPECT_LT(std::abs(sim / an - 1.0), 1e-3);
+        if (dom == ay::LoopDomain::kDiscrete) {
+          EXPECT_LT(std::abs(sim / an - 1.0), 1e-3);
+        }
       }
     }
   }
@@ -154,4 +156,30 @@ TEST(FeltAdmittance, HandIsInTheReference) {
   // DC: the hand spring in parallel with (Yref + the servo compliance 1/Kp of the PD) in series.
   const double expected = 1.0 / (9.0 + 1.0 / (1.0 + 1.0 / 150.0));
   EXPECT_NEAR(std::abs(r.closed[0]), expected, 1e-4);
+}
+
+TEST(FeltAdmittance, CompensatedLoopFeelsJaAtLowFrequency) {
+  // Felt impedance Z = 1 / felt = Ka' + j w Da' - Ja' w^2 + O(w^3): Ja' from Re Z at two low frequencies.
+  const ay::YokeConfig yoke = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  ASSERT_TRUE(yoke.compensate_yoke);  // shipped default
+  const double w1 = 0.2, w2 = 0.4;
+  for (const char* name : {"pd", "hinf"}) {
+    const ay::ControllerConfig ctrl = ay::loadControllerConfig(kRoot + "/config/controllers/" + name + ".yaml");
+    for (bool on : {true, false}) {
+      ay::YokeLoopSpec spec = ay::withYokeCompensation(ay::safeImpedanceLoop(yoke, ctrl), on);
+      for (double Ja : {1.0, 0.3, 0.1}) {
+        spec.admittance = {Ja, 0.44, 1.0};
+        const ay::AdmittanceResponse r = ay::admittanceResponse(spec, {w1, w2}, ay::LoopDomain::kDiscrete, Ja);
+        ASSERT_TRUE(r.closed_stable);
+        const double felt_Ja = ((1.0 / r.closed[0]).real() - (1.0 / r.closed[1]).real()) / (w2 * w2 - w1 * w1);
+        std::printf("[felt inertia %s compensation %s] Ja %.2g: felt %.5g (%+.2f %%)\n", name, on ? "on " : "off", Ja,
+                    felt_Ja, 100.0 * (felt_Ja / Ja - 1.0));
+        if (on) {
+          EXPECT_NEAR(felt_Ja / Ja, 1.0, 0.05) << name << " Ja " << Ja;
+        } else if (Ja <= 0.1) {
+          EXPECT_GT(felt_Ja / Ja, 1.25) << name << " Ja " << Ja;  // the yoke's 0.03 (and the servo lag) on top
+        }
+      }
+    }
+  }
 }

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "active_yoke/core/config.h"
+#include "active_yoke/core/config/config.h"
 #include "active_yoke/core/robust/felt_synth.h"
 #include "active_yoke/core/robust/ja_limit.h"
 #include "active_yoke/core/robust/margin.h"

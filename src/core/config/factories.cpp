@@ -41,6 +41,9 @@ ControlLawConfig makeControlLawConfig(const YokeConfig& yoke) {
   c.tare_on_start = yoke.tare_on_start;
   c.enable_torque_max = yoke.enable_torque_max;
   c.resume_time = yoke.resume_time;
+  c.compensate_yoke = yoke.compensate_yoke;
+  c.yoke_inertia = yoke.compensate_yoke ? yoke.plant.Jy : 0.0;
+  c.friction_lead = yoke.compensate_yoke ? yoke.plant.f / yoke.plant.k : 0.0;
   return c;
 }
 

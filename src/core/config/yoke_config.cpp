@@ -55,9 +55,19 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   requireAtMost(lim, "Da_min", L.Da_min, lim.keyPath("Da_max"), L.Da_max, "N.m.s/rad");
   requireAtMost(lim, "Ka_min", L.Ka_min, lim.keyPath("Ka_max"), L.Ka_max, "N.m/rad");
 
-  const Section adm = top.child("admittance", {"Ja", "Da", "Ka"});
+  const Section adm = top.child("admittance", {"Ja", "Da", "Ka", "compensate_yoke"});
   c.admittance = readAdmittance(adm, c.admittance);
+  c.compensate_yoke = adm.boolean("compensate_yoke", c.compensate_yoke);
   if (auto why = checkAdmittance(c.admittance, L)) top.fail("admittance." + *why + " (admittance_limits)");
+  if (c.compensate_yoke) {
+    // With the yoke compensated the pilot feels at least the yoke: no Ja at or below plant.Jy can be rendered.
+    const std::string why = " kg.m^2: must be > plant.Jy = " + formatNumber(c.plant.Jy) +
+                            " kg.m^2 with admittance.compensate_yoke: true (Ja is the felt inertia, the yoke's own "
+                            "is the least the pilot can feel); allowed range (" + formatNumber(c.plant.Jy) +
+                            ", inf) kg.m^2";
+    if (!(L.Ja_min > c.plant.Jy)) top.fail("admittance_limits.Ja_min = " + formatNumber(L.Ja_min) + why);
+    if (!(c.admittance.Ja > c.plant.Jy)) top.fail("admittance.Ja = " + formatNumber(c.admittance.Ja) + why);
+  }
 
   const Section s = top.child("safety", {"peak_current", "peak_tolerance_time", "continuous_current",
                                          "i2t_time_constant", "torque_sensor_max", "theta_max", "omega_max",

@@ -34,6 +34,25 @@ const AdmittanceParams& checked(const AdmittanceParams& p) {
   return p;
 }
 
+// The admittance model's parameters for the initial (felt) impedance.
+AdmittanceParams internalOf(const AdmittanceParams& felt, const ControlLawConfig& c) {
+  AdmittanceParams p = checked(felt);
+  if (!c.compensate_yoke) return p;
+  require(std::isfinite(c.yoke_inertia) && c.yoke_inertia >= 0.0, "yoke_inertia", c.yoke_inertia,
+          "a finite number >= 0 [kg.m^2]");
+  require(std::isfinite(c.friction_lead) && c.friction_lead >= 0.0, "friction_lead", c.friction_lead,
+          "a finite number >= 0 [s]");
+  if (!(felt.Ja > c.yoke_inertia)) {
+    std::ostringstream os;
+    os << "YokeControlLaw: initial impedance: admittance.Ja = " << felt.Ja << " kg.m^2 (felt): must be > "
+       << c.yoke_inertia << " kg.m^2, the yoke inertia that yoke compensation removes (the pilot feels at least "
+       << "the yoke itself); allowed range (" << c.yoke_inertia << ", inf) kg.m^2";
+    throw std::invalid_argument(os.str());
+  }
+  p.Ja -= c.yoke_inertia;
+  return p;
+}
+
 double alphaFor(double smoothing_time, double T) {
   return smoothing_time > 0.0 ? 1.0 - std::exp(-T / smoothing_time) : 1.0;
 }
@@ -51,10 +70,11 @@ bool finite(double v) { return std::isfinite(v); }
 YokeControlLaw::YokeControlLaw(std::unique_ptr<PositionController> inner, const AdmittanceParams& initial,
                                const ControlLawConfig& config)
     : inner_(std::move(inner)),
-      admittance_(checked(config).sample_time, checked(initial)),
+      admittance_(checked(config).sample_time, internalOf(initial, config)),
       config_(config),
       limit_(config.torque_limit),
-      target_(initial) {
+      target_(initial),
+      in_force_(initial) {
   if (!inner_) throw std::invalid_argument("YokeControlLaw: the inner position controller is missing");
   const double Ti = inner_->sampleTime();
   if (!(std::abs(Ti - config.sample_time) <= 1e-9 * config.sample_time)) {
@@ -64,6 +84,19 @@ YokeControlLaw::YokeControlLaw(std::unique_ptr<PositionController> inner, const 
     throw std::invalid_argument(os.str());
   }
   smoothing_alpha_ = alphaFor(config.smoothing_time, config.sample_time);
+  if (config.compensate_yoke) {
+    jc_ = config.yoke_inertia;
+    double servo_lag = 0.0;
+    try {
+      servo_lag = servoVelocityLag(inner_->lowFrequencyGains());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("YokeControlLaw: compensate_yoke with inner controller '") +
+                                  inner_->name() + "': " + e.what());
+    }
+    lead_ = config.friction_lead + servo_lag;
+    require(std::isfinite(lead_) && lead_ >= 0.0, "compensation lead (friction_lead + servo velocity lag)", lead_,
+            "a finite number >= 0 [s] (an inner law that leads the reference cannot be compensated)");
+  }
   fade_step_ = config.fade_in_time > 0.0 ? config.sample_time / config.fade_in_time : 1.0;
   output_fade_step_ = config.resume_time > 0.0 ? config.sample_time / config.resume_time : 1.0;
 }
@@ -86,7 +119,8 @@ StartResult YokeControlLaw::start(double theta_y, double theta_m, double torque_
     active_ = false;
     return StartResult::kTorqueHeld;
   }
-  admittance_.setParams(target_);
+  in_force_ = target_;
+  admittance_.setParams(internal(target_));
   tare_ = config_.tare_on_start ? torque_measured : 0.0;
   fade_count_ = 0;
   fade_ = config_.fade_in_time > 0.0 ? 0.0 : 1.0;
@@ -113,7 +147,7 @@ void YokeControlLaw::stop() {
 }
 
 bool YokeControlLaw::setTarget(const AdmittanceParams& target) {
-  if (checkAdmittance(target)) return false;
+  if (!acceptable(target)) return false;
   target_ = target;
   return true;
 }
@@ -126,14 +160,16 @@ bool YokeControlLaw::setSmoothingTime(double seconds) {
 }
 
 void YokeControlLaw::smoothTowardTarget() {
-  const AdmittanceParams& now = admittance_.params();
+  const AdmittanceParams& now = in_force_;
   if (now.Ja == target_.Ja && now.Da == target_.Da && now.Ka == target_.Ka) return;
   AdmittanceParams next;
   next.Ja = approach(now.Ja, target_.Ja, smoothing_alpha_);
   next.Da = approach(now.Da, target_.Da, smoothing_alpha_);
   next.Ka = approach(now.Ka, target_.Ka, smoothing_alpha_);
-  // A convex combination of two valid sets is valid, so this cannot be refused.
-  admittance_.setParams(next);
+  // A convex combination of two valid sets (each felt Ja > Jc) is valid, so this cannot be refused; the state
+  // stays in physical coordinates, so the change is bumpless (theta_ref keeps theta + lead omega).
+  in_force_ = next;
+  admittance_.setParams(internal(next));
 }
 
 ControlLawOutput YokeControlLaw::step(const ControlLawInput& in) {
@@ -148,7 +184,7 @@ ControlLawOutput YokeControlLaw::step(const ControlLawInput& in) {
   if (!measurements_ok) {
     resuming_ = true;
     out.input_rejected = true;
-    out.theta_ref = admittance_.theta();
+    out.theta_ref = admittance_.theta() + lead_ * admittance_.omega();
     out.omega_ref = admittance_.omega();
     return out;  // torque 0, every state (admittance, inner, fade, smoothing) held
   }
@@ -162,6 +198,7 @@ ControlLawOutput YokeControlLaw::step(const ControlLawInput& in) {
   out.torque_input = fade_ * (in.torque_measured - tare_) + external;
   out.theta_ref = admittance_.step(out.torque_input);
   out.omega_ref = admittance_.omega();
+  out.theta_ref += lead_ * out.omega_ref;  // compensation: friction and servo-lag feed-forward (0 without)
   out.tracking_error = out.theta_ref - in.theta_y;
 
   PositionControllerInput ci;

@@ -46,4 +46,11 @@ void PdController::seed(const PositionControllerInput& in) {
 
 std::unique_ptr<PositionController> PdController::clone() const { return std::make_unique<PdController>(*this); }
 
+LowFrequencyGains PdController::lowFrequencyGains() const {
+  LowFrequencyGains g;
+  g.k0[0] = gains_.Kp;
+  g.k1[1] = -gains_.Kv;
+  return g;
+}
+
 }  // namespace active_yoke

@@ -64,4 +64,23 @@ std::unique_ptr<PositionController> StateSpaceController::clone() const {
   return std::make_unique<StateSpaceController>(*this);
 }
 
+LowFrequencyGains StateSpaceController::lowFrequencyGains() const {
+  const StateSpace& d = lti_.system();
+  LowFrequencyGains g;
+  const int n = d.states();
+  Eigen::RowVector3d k0 = d.D.row(0), k1 = Eigen::RowVector3d::Zero();
+  if (n > 0) {
+    // K(z) = C (zI - A)^-1 B + D: K(1) = C (I - A)^-1 B + D, dK/dz(1) = -C (I - A)^-2 B, dK/ds = T dK/dz.
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(n, n) - d.A);
+    const Eigen::MatrixXd X1 = lu.solve(d.B), X2 = lu.solve(X1);
+    k0 += (d.C * X1).row(0);
+    k1 = -T_ * (d.C * X2).row(0);
+  }
+  for (int j = 0; j < 3; ++j) {
+    g.k0[j] = spec_.output_scale * k0(j) * spec_.input_scale(j);
+    g.k1[j] = spec_.output_scale * k1(j) * spec_.input_scale(j);
+  }
+  return g;
+}
+
 }  // namespace active_yoke

@@ -350,9 +350,10 @@ FeltSynthResult synthesizeFelt(const YokeLoopSpec& spec, const StateSpace& start
       res.discrete_margins.push_back(mr.nominal_stable ? mr.margin : 0.0);
       if (mr.nominal_stable && !(mr.margin < o.margin_target)) continue;
       ok = false;
-      if (add && mr.nominal_stable) {
+      const double norm = std::max(std::abs(mr.worst_dJp), std::abs(mr.worst_dJa));
+      if (add && mr.nominal_stable && std::isfinite(norm) && norm > 1e-9) {
         p.box_witnesses[i].emplace_back(mr.worst_dJp, mr.worst_dJa);
-        const double sc = o.margin_target / std::max(std::abs(mr.worst_dJp), std::abs(mr.worst_dJa));
+        const double sc = o.margin_target / norm;  // the same direction at the required radius
         p.box_witnesses[i].emplace_back(mr.worst_dJp * sc, mr.worst_dJa * sc);
         res.witnesses += 2;
       }
@@ -370,7 +371,7 @@ FeltSynthResult synthesizeFelt(const YokeLoopSpec& spec, const StateSpace& start
     res.ja_limit = jl.Ja_min;
     if (!(jl.Ja_min <= o.ja_limit_target)) {
       ok = false;
-      if (add) {
+      if (add && std::isfinite(jl.worst_Jp) && std::isfinite(jl.worst_Dp) && std::isfinite(jl.worst_Kp)) {
         p.pilots.push_back(PilotImpedance{jl.worst_Jp, jl.worst_Dp, jl.worst_Kp});
         ++res.witnesses;
       }

@@ -54,7 +54,7 @@ YokeLoopSpec safeImpedanceLoop(const YokeConfig& yoke, const ControllerConfig& c
   s.controller = innerControllerModel(controller);
   s.sample_time = yoke.samplePeriod();
   s.command_delay = yoke.command_delay;
-  return s;
+  return withYokeCompensation(s, yoke.compensate_yoke);
 }
 
 SafeImpedanceCheck::SafeImpedanceCheck(const YokeConfig& yoke, const ControllerConfig& controller,
@@ -123,14 +123,16 @@ std::optional<std::string> SafeImpedanceCheck::check(const AdmittanceParams& p) 
   const double safe = (!r.found && r.Ja_min >= search_.Ja_hi) ? kInf : margin_factor_ * r.Ja_min;
   if (p.Ja >= safe) return std::nullopt;
   std::ostringstream os;
+  // Which Ja the message speaks of: with yoke compensation every Ja is the felt one.
+  const char* kind = loop_.compensation_Jy > 0 ? " (felt)" : " (of the admittance model; the pilot also feels the yoke)";
   if (!std::isfinite(safe)) {
-    os << "no Ja up to " << margin_factor_ * search_.Ja_hi << " kg.m^2 is safe for Da = " << p.Da
+    os << "no Ja" << kind << " up to " << margin_factor_ * search_.Ja_hi << " kg.m^2 is safe for Da = " << p.Da
        << " N.m.s/rad, Ka = " << p.Ka << " N.m/rad with controller " << controller_name_
        << ": the loop is unstable even at Ja = " << search_.Ja_hi << " kg.m^2 for the pilot Jp = " << r.worst_Jp
        << " kg.m^2, Kp = " << r.worst_Kp << " N.m/rad, Dp = " << r.worst_Dp << " N.m.s/rad ("
        << envelopeText(box_, margin_factor_) << ")";
   } else {
-    os << "Ja = " << p.Ja << " kg.m^2 is below the smallest safe Ja = " << ceil3(safe) << " kg.m^2 for Da = " << p.Da
+    os << "Ja" << kind << " = " << p.Ja << " kg.m^2 is below the smallest safe Ja = " << ceil3(safe) << " kg.m^2 for Da = " << p.Da
        << " N.m.s/rad, Ka = " << p.Ka << " N.m/rad (controller " << controller_name_ << "; "
        << envelopeText(box_, margin_factor_) << " on Ja_min = " << r.Ja_min << " kg.m^2, unstable below it for Jp = "
        << r.worst_Jp << " kg.m^2, Kp = " << r.worst_Kp << " N.m/rad, Dp = " << r.worst_Dp << " N.m.s/rad)";

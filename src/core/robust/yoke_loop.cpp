@@ -1,10 +1,13 @@
 #include "active_yoke/core/robust/yoke_loop.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <unsupported/Eigen/MatrixFunctions>
+
+#include "active_yoke/core/control/position_controller.h"
 
 namespace active_yoke {
 namespace {
@@ -76,31 +79,23 @@ YokeLoopSpec withYokeCompensation(YokeLoopSpec spec, bool on) {
 }
 
 double servoVelocityLag(const YokePlantParams& plant, const InnerControllerModel& controller) {
-  const StateSpace P = yokePlantModel(plant);
+  validate(plant);
+  // The runtime's formula (position_controller.h) on the continuous law: k0 = K(0) = D - C A^-1 B,
+  // k1 = K'(0) = -C A^-2 B. The Tustin law the runtime runs has the same k0 and k1 (s' = (2/T) tanh(sT/2)).
   const StateSpace K = controllerContinuous(controller);
-  const int np = P.states(), nk = K.states(), n = np + nk;
-  // Controller inputs (theta_ref - theta_y, theta_m, C_mes) = Ey x + e1 theta_ref.
-  Eigen::MatrixXd Ey = P.C;
-  Ey.row(plant_index::kOutThetaY) *= -1.0;
-  const Eigen::Vector3d e1(1.0, 0.0, 0.0);
-  const Eigen::VectorXd Bm = P.B.col(plant_index::kMotorTorque);
-  Eigen::MatrixXd A(n, n);
-  A.topLeftCorner(np, np) = P.A + Bm * K.D * Ey;
-  A.topRightCorner(np, nk) = Bm * K.C;
-  A.bottomLeftCorner(nk, np) = K.B * Ey;
-  A.bottomRightCorner(nk, nk) = K.A;
-  Eigen::VectorXd B(n);
-  B.head(np) = Bm * (K.D * e1);
-  B.tail(nk) = K.B * e1;
-  Eigen::RowVectorXd C = Eigen::RowVectorXd::Zero(n);
-  C(plant_index::kThetaY) = 1.0;
-  // T(s) = C (sI - A)^-1 B: T(0) = -C A^-1 B, T'(0) = -C A^-2 B.
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
-  const Eigen::VectorXd x1 = lu.solve(B), x2 = lu.solve(x1);
-  const double T0 = -C.dot(x1), T1 = -C.dot(x2);
-  if (!(std::isfinite(T0) && std::isfinite(T1)) || std::abs(T0) < 1e-12)
-    throw std::invalid_argument("servoVelocityLag: the inner loop has no finite DC gain theta_y / theta_ref");
-  return -T1 / T0;
+  LowFrequencyGains g;
+  Eigen::RowVector3d k0 = K.D.row(0), k1 = Eigen::RowVector3d::Zero();
+  if (K.states() > 0) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(K.A);
+    const Eigen::MatrixXd X1 = lu.solve(K.B), X2 = lu.solve(X1);
+    k0 -= (K.C * X1).row(0);
+    k1 = -(K.C * X2).row(0);
+  }
+  for (int j = 0; j < 3; ++j) {
+    g.k0[j] = k0(j);
+    g.k1[j] = k1(j);
+  }
+  return servoVelocityLag(g);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -331,12 +326,16 @@ const Eigen::MatrixXd& DiscreteYokeLoop::transition(double dJp, double dJa) {
 }
 
 double DiscreteYokeLoop::spectralRadius(double dJp, double dJa) {
-  eig_.compute(transition(dJp, dJa), false);
+  // Eigen's real Schur iteration need not terminate on non-finite entries: such a loop counts as unstable.
+  if (!transition(dJp, dJa).allFinite()) return std::numeric_limits<double>::infinity();
+  eig_.compute(Phi_, false);
   return eig_.eigenvalues().cwiseAbs().maxCoeff();
 }
 
 std::complex<double> DiscreteYokeLoop::dominantEigenvalue(double dJp, double dJa) {
-  eig_.compute(transition(dJp, dJa), false);
+  if (!transition(dJp, dJa).allFinite())
+    return std::complex<double>(std::numeric_limits<double>::infinity(), 0.0);
+  eig_.compute(Phi_, false);
   int i = 0;
   eig_.eigenvalues().cwiseAbs().maxCoeff(&i);
   return eig_.eigenvalues()(i);

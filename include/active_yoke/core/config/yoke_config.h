@@ -31,6 +31,10 @@ struct YokeConfig {
   double enable_torque_max = 1.0;          // no enable (and no tare) while |C_mes| is above this [N.m]
   double resume_time = 0.05;               // command ramp after an enable or a rejected input [s]
   AdmittanceParams admittance;             // start-up impedance
+  // admittance.compensate_yoke: every Ja (start-up, limits, requests) is the FELT inertia and the loop removes the
+  // yoke's own (ControlLawConfig::compensate_yoke); then admittance.Ja and admittance_limits.Ja_min must exceed
+  // plant.Jy.
+  bool compensate_yoke = true;
   AdmittanceLimits admittance_limits;
   SafetyLimits safety;
   PilotEnvelope pilot_envelope;

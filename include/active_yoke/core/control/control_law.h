@@ -23,6 +23,15 @@ struct ControlLawConfig {
   // start() refuses while |C_mes| is above this: someone holds the yoke, and taring that torque would make the
   // yoke run away toward -tare on release [N.m]. It bounds the tare too.
   double enable_torque_max = std::numeric_limits<double>::infinity();
+  // Yoke compensation (admittance.compensate_yoke, docs/robustness.md "What the pilot feels"): the torque sensor
+  // sits between the motor and the yoke, so the pilot feels the yoke's own inertia on top of whatever Yref
+  // renders, the sensor misses the friction torque f (omega_y - omega_m) = (f/k) dC_mes/dt, and the servo lags
+  // a moving reference by a = servoVelocityLag() of the inner law. With compensation every Ja (target, in
+  // force) is the FELT inertia: Yref runs with Ja_int = Ja - yoke_inertia, and theta_ref = theta + lead omega
+  // of Yref's state, lead = friction_lead + a (a velocity feed-forward).
+  bool compensate_yoke = false;
+  double yoke_inertia = 0.0;     // Jy [kg.m^2], >= 0; with compensation every Ja must exceed it
+  double friction_lead = 0.0;    // f / k [s], >= 0
 };
 
 enum class StartResult {
@@ -78,7 +87,7 @@ class YokeControlLaw {
   // A non-finite external torque counts as 0 and sets input_rejected; the cycle runs.
   ControlLawOutput step(const ControlLawInput& in);
 
-  // New requested impedance; the loop moves toward it with the rate-independent first-order filter
+  // New requested impedance (felt Ja with compensation, which must then exceed yoke_inertia); the loop moves toward it with the rate-independent first-order filter
   // alpha = 1 - exp(-T / smoothing_time), snapping onto it within 1e-12 relative (absolute floor 1e-12 SI
   // for a zero target). Returns false (target unchanged) if checkAdmittance() fails (that path allocates the
   // message string, the accepting path does not).
@@ -88,7 +97,10 @@ class YokeControlLaw {
   void setAdmittanceMode(AdmittanceMode mode) { admittance_.setMode(mode); }
 
   const AdmittanceParams& target() const { return target_; }
-  const AdmittanceParams& inForce() const { return admittance_.params(); }
+  // The impedance in force as set (felt Ja with compensation); the admittance model runs internalInForce().
+  const AdmittanceParams& inForce() const { return in_force_; }
+  const AdmittanceParams& internalInForce() const { return admittance_.params(); }
+  double compensationLead() const { return lead_; }  // [s], 0 without compensation
   const PositionController& inner() const { return *inner_; }
   const ControlLawConfig& config() const { return config_; }
   double tare() const { return tare_; }
@@ -99,6 +111,9 @@ class YokeControlLaw {
   ControlLawConfig config_;
   TorqueLimit limit_;
   AdmittanceParams target_;
+  AdmittanceParams in_force_;       // felt (= internal without compensation)
+  double jc_ = 0.0;                 // inertia removed from every Ja [kg.m^2]
+  double lead_ = 0.0;               // theta_ref = theta + lead_ omega [s]
   double smoothing_alpha_ = 1.0;
   double tare_ = 0.0;
   double fade_ = 0.0;
@@ -110,6 +125,8 @@ class YokeControlLaw {
   bool active_ = false;
 
   void smoothTowardTarget();
+  AdmittanceParams internal(const AdmittanceParams& felt) const { return {felt.Ja - jc_, felt.Da, felt.Ka}; }
+  bool acceptable(const AdmittanceParams& felt) const { return !checkAdmittance(felt) && felt.Ja > jc_; }
 };
 
 }  // namespace active_yoke

@@ -24,6 +24,8 @@ class PdController final : public PositionController {
   const std::string& name() const override { return name_; }
   double sampleTime() const override { return T_; }
   std::unique_ptr<PositionController> clone() const override;
+  // Kp on the error, -Kv s on theta_m (the rate filter and Tustin change only the O(s^2) terms).
+  LowFrequencyGains lowFrequencyGains() const override;
   const PdGains& gains() const { return gains_; }
 
  private:

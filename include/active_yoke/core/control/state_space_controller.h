@@ -32,6 +32,8 @@ class StateSpaceController final : public PositionController {
   const std::string& name() const override { return spec_.name; }
   double sampleTime() const override { return T_; }
   std::unique_ptr<PositionController> clone() const override;
+  // From the discrete system with the scales: K(1) and T dK/dz(1) (z = e^{sT}).
+  LowFrequencyGains lowFrequencyGains() const override;
 
   const StateSpaceControllerSpec& spec() const { return spec_; }
   const StateSpace& discreteSystem() const { return lti_.system(); }

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "active_yoke/core/robust/yoke_loop.h"
-#include "active_yoke/core/yoke_plant.h"
+#include "active_yoke/core/model/yoke_plant.h"
 
 namespace active_yoke {
 

@@ -20,7 +20,7 @@
 #include "active_yoke/core/robust/ja_limit.h"
 #include "active_yoke/core/robust/margin.h"
 #include "active_yoke/core/robust/yoke_loop.h"
-#include "active_yoke/core/state_space.h"
+#include "active_yoke/core/lti/state_space.h"
 
 namespace active_yoke {
 

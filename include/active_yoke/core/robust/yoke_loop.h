@@ -46,8 +46,9 @@ void validate(const YokeLoopSpec& spec);
 // compensation removes the yoke's inertia, not the hand's.
 YokeLoopSpec withYokeCompensation(YokeLoopSpec spec, bool on);
 
-// Velocity lag a [s] of the inner position loop: theta_y / theta_ref = T(s) = T(0) (1 - a s + O(s^2)) (continuous
-// plant and controller, C_p = 0). For the PD of eq. (2) a = Kv / Kp. The compensation lead adds it to f / k.
+// Velocity lag a [s] of the inner position loop: theta_y / theta_ref = T(s) = T(0) (1 - a s + O(s^2)), by the
+// runtime's servoVelocityLag(LowFrequencyGains) on the continuous law (the plant only enters at O(s^2)). For the
+// PD of eq. (2) a = Kv / Kp. The compensation lead adds it to f / k, as YokeControlLaw does.
 double servoVelocityLag(const YokePlantParams& plant, const InnerControllerModel& controller);
 
 // Continuous closed loop, states: plant (theta_y, theta_m, omega_y, omega_m), controller, Yref
