@@ -23,7 +23,14 @@ namespace {
 
 const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
 
-ay::YokeConfig shippedYoke() { return ay::loadYokeConfig(kRoot + "/config/yoke.yaml"); }
+// The independent oracle below builds the loop of eq. (2) without yoke compensation, so the check is run on the
+// shipped config with compensation off (the compensated loop is checked against simulation in
+// test_felt_admittance).
+ay::YokeConfig shippedYoke() {
+  ay::YokeConfig y = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  y.compensate_yoke = false;
+  return y;
+}
 ay::ControllerConfig shippedController(const std::string& name) {
   return ay::loadControllerConfig(kRoot + "/config/controllers/" + name + ".yaml");
 }
