@@ -126,7 +126,7 @@ std::optional<std::string> SafeImpedanceCheck::check(const AdmittanceParams& p) 
   // Which Ja the message speaks of: with yoke compensation every Ja is the felt one.
   const char* kind = loop_.compensation_Jy > 0 ? " (felt)" : " (of the admittance model; the pilot also feels the yoke)";
   if (!std::isfinite(safe)) {
-    os << "no Ja" << kind << " up to " << margin_factor_ * search_.Ja_hi << " kg.m^2 is safe for Da = " << p.Da
+    os << "no Ja up to " << margin_factor_ * search_.Ja_hi << " kg.m^2" << kind << " is safe for Da = " << p.Da
        << " N.m.s/rad, Ka = " << p.Ka << " N.m/rad with controller " << controller_name_
        << ": the loop is unstable even at Ja = " << search_.Ja_hi << " kg.m^2 for the pilot Jp = " << r.worst_Jp
        << " kg.m^2, Kp = " << r.worst_Kp << " N.m/rad, Dp = " << r.worst_Dp << " N.m.s/rad ("
