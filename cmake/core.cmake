@@ -10,7 +10,7 @@
 #   coupling  coupling laws                                   util             (real time)
 #   hardware  backend interface, drive supervisor, rate estimate  safety        (real time)
 #   sim       plant simulation, simulated drive backend       model control safety hardware
-#   config    YAML schemas (yoke, controller) + factories     model control safety  + yaml-cpp
+#   config    YAML schemas (yoke, controller, bench) + factories  model control safety can + yaml-cpp
 #   scenario  the scenario schema (config/scenario_config)    config sim
 #   robust    mu, margins, H-inf, synthesis, safe impedance   config + NLopt
 # The real-time libraries (lti, control, safety, coupling, hardware) link neither yaml-cpp, NLopt nor the simulator.
@@ -70,8 +70,8 @@ ay_core_library(active_yoke_sim
 ay_core_library(active_yoke_config
   SOURCES ${AY_CORE_SRC}/config/config_reader.cpp ${AY_CORE_SRC}/config/yoke_config.cpp
           ${AY_CORE_SRC}/config/controller_config.cpp ${AY_CORE_SRC}/config/factories.cpp
-          ${AY_CORE_SRC}/config/package_root.cpp
-  LINK active_yoke_model active_yoke_control active_yoke_safety ${YAML_CPP_LIBRARIES})
+          ${AY_CORE_SRC}/config/package_root.cpp ${AY_CORE_SRC}/config/bench_config.cpp
+  LINK active_yoke_model active_yoke_control active_yoke_safety active_yoke_can ${YAML_CPP_LIBRARIES})
 target_include_directories(active_yoke_config PRIVATE ${YAML_CPP_INCLUDE_DIR})
 
 ay_core_library(active_yoke_scenario

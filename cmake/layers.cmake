@@ -10,7 +10,7 @@ set(AY_LAYER_coupling "util")
 set(AY_LAYER_can "util")
 set(AY_LAYER_hardware "util;safety")
 set(AY_LAYER_sim "util;lti;model;control;safety;hardware")
-set(AY_LAYER_config "util;lti;model;control;safety")
+set(AY_LAYER_config "util;lti;model;control;safety;can")  # can: bench.yaml is checked by the PDO/SDO validators
 set(AY_LAYER_robust "util;lti;model;control;config")
 # The scenario schema is the one file of config/ that describes a simulated session.
 set(AY_LAYER_EXTRA_scenario_config "sim")
