@@ -34,6 +34,15 @@ install(TARGETS active_yoke_can
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 
+# The hardware node's CAN backend (core/can_hardware/): real time, ROS-free, no yaml-cpp.
+add_library(active_yoke_can_hardware src/core/can_hardware/can_drive_backend.cpp)
+target_include_directories(active_yoke_can_hardware PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(active_yoke_can_hardware PUBLIC active_yoke_can active_yoke_hardware)
+install(TARGETS active_yoke_can_hardware
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+
 # can_hub unix:<path> (the virtual bus) and can_dump (candump -L lines), ROS-free programs.
 add_executable(can_hub src/tools/can_hub.cpp)
 target_link_libraries(can_hub active_yoke_can CLI11::CLI11)
@@ -79,4 +88,19 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND AND NOT TARGET bench_can_cycle)
   add_executable(bench_can_cycle test/benchmark/bench_can_cycle.cpp)
   target_link_libraries(bench_can_cycle active_yoke_can benchmark::benchmark)
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  # The CAN backend against the virtual devices on a hub (config/bench.yaml and config/yoke.yaml).
+  catkin_add_gtest(test_can_drive_backend test/core/can_hardware/test_can_drive_backend.cpp
+                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(TARGET test_can_drive_backend)
+    target_link_libraries(test_can_drive_backend active_yoke_can_hardware active_yoke_config)
+    if(TARGET GTest::gtest_main)
+      target_link_libraries(test_can_drive_backend GTest::gtest_main)
+    else()
+      target_link_libraries(test_can_drive_backend gtest_main)
+    endif()
+    target_compile_definitions(test_can_drive_backend PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
 endif()

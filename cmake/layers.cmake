@@ -9,6 +9,9 @@ set(AY_LAYER_safety "util")
 set(AY_LAYER_coupling "util")
 set(AY_LAYER_can "util")
 set(AY_LAYER_hardware "util;safety")
+# The CAN backend of the hardware node: the CAN layer behind the hardware interface; bench.yaml's structs
+# (header only: it does not link yaml-cpp).
+set(AY_LAYER_can_hardware "util;safety;hardware;can;config")
 set(AY_LAYER_sim "util;lti;model;control;safety;hardware")
 set(AY_LAYER_config "util;lti;model;control;safety;can")  # can: bench.yaml is checked by the PDO/SDO validators
 set(AY_LAYER_robust "util;lti;model;control;config")

@@ -8,6 +8,7 @@ add_library(active_yoke_nodelets
   src/nodes/common/config_params.cpp)
 target_include_directories(active_yoke_nodelets PUBLIC ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
 target_link_libraries(active_yoke_nodelets active_yoke_robust active_yoke_scenario active_yoke_coupling
+  active_yoke_can_hardware
   ${catkin_LIBRARIES})
 add_dependencies(active_yoke_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 install(TARGETS active_yoke_nodelets

@@ -84,10 +84,39 @@ std::unique_ptr<HardwareBackend> HardwareNodelet::makeBackend(const std::string&
       throw params::ParamError(pnh.getNamespace() + ": plant simulation: " + e.what());
     }
   }
-  if (kind == "can")
-    throw params::ParamError(pnh.resolveName("backend") +
-                             " = 'can': the CAN backend (CiA 402 drive over SocketCAN) is not built into this "
-                             "node yet (see README, 'Running on the real bench'); use backend 'sim'");
+  if (kind == "can") {
+    params::ConfigSource bench_source;
+    const BenchConfig bench = params::loadBenchConfigParam(pnh, &bench_source);
+    CanDriveBackendConfig c;
+    try {
+      c.bus = bench.yoke(yoke_, bench_source.where);
+      c.startup_writes = benchDriveStartupWrites(bench, c.bus, config_);
+    } catch (const ConfigError& e) {
+      throw params::ParamError(e.what());
+    }
+    // sim_can.launch puts the bus on a hub: ~can_interface overrides bench.yaml's (e.g. unix:/tmp/active_yoke_pilot.can).
+    c.bus.can_interface = params::getString(pnh, "can_interface", c.bus.can_interface);
+    c.master_node_id = bench.master_node_id;
+    c.master_heartbeat_ms = bench.master_heartbeat_ms;
+    c.gear_ratio = config_.plant.gear_ratio;
+    c.sample_period = config_.samplePeriod();
+    c.tare_on_enable = config_.tare_on_start;
+    // Lockstep: wait (wall time) for a SYNC's TPDOs however loaded the machine is; real time: bench.yaml's deadline.
+    if (lockstep_)
+      c.receive_timeout = params::getDouble(pnh, "lockstep_receive_timeout", 0.5, 1e-3, 60.0, "s, wall");
+    try {
+      auto backend = std::make_unique<CanDriveBackend>(c);
+      can_backend_ = backend.get();
+      const can::BusLoad& load = backend->busLoad();
+      NODELET_INFO("%s: CAN backend on %s (drive node %u, sensor node %u, %zu start-up SDO writes done), bus load "
+                   "%.1f %% worst case at %.0f bit/s", getName().c_str(), c.bus.can_interface.c_str(),
+                   c.bus.drive.node_id, c.bus.sensor.node_id, c.startup_writes.size(), 100.0 * load.load_worst,
+                   c.bus.bitrate);
+      return backend;
+    } catch (const std::exception& e) {
+      throw params::ParamError(pnh.getNamespace() + ": CAN backend (" + bench_source.where + "): " + e.what());
+    }
+  }
   throw params::ParamError(pnh.resolveName("backend") + " = '" + kind + "': must be one of sim, can");
 }
 
@@ -159,6 +188,7 @@ void HardwareNodelet::setup() {
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   updater_->setHardwareID(yoke_ + "_" + backend_->name() + "_drive");
   updater_->add("loop", this, &HardwareNodelet::diagnose);
+  if (can_backend_) updater_->add("can", this, &HardwareNodelet::diagnoseCan);
   diag_last_time_ = std::chrono::steady_clock::now();
   diagnostics_timer_ =
       nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) { updater_->update(); });
@@ -418,6 +448,41 @@ void HardwareNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("drive_state", drive == DriveState::kEnabled ? "ENABLED" : drive == DriveState::kFault ? "FAULT"
                                                                                                     : "DISABLED");
   status.add("monitor tripped", tripped_.load() ? "true" : "false");
+}
+
+void HardwareNodelet::diagnoseCan(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  const CanDiagnostics d = can_backend_->diagnostics();
+  // The log says why, once per new cause (never from the cycle).
+  if (d.fault_active && can_fault_logged_ != d.fault_text) {
+    can_fault_logged_ = d.fault_text;
+    NODELET_ERROR("%s: %s", yoke_.c_str(), d.fault_text);
+  } else if (!d.fault_active) {
+    can_fault_logged_.clear();
+  }
+  if (d.fault_active)
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, d.fault_text);
+  else if (d.load.load_worst > 0.7)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "bus load above 70 % (worst case)");
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "CAN running");
+  status.add("CiA 402 state", d.drive_state);
+  status.add("last fault", d.fault_text);
+  status.add("frames sent", d.transport.sent);
+  status.add("frames received", d.transport.received);
+  status.add("TPDOs in time", d.cycle.tpdos);
+  status.add("TPDOs late", d.cycle.late);
+  status.add("TPDOs missing (dropped)", d.cycle.missing);
+  status.add("duplicate TPDOs", d.cycle.duplicates);
+  status.add("malformed / unknown frames ignored", d.malformed_ignored);
+  status.add("error frames", d.transport.error_frames);
+  status.add("TX queue full", d.transport.tx_full);
+  status.add("kernel RX drops", d.transport.rx_dropped);
+  status.add("EMCY received", d.emcy);
+  status.add("heartbeat losses", d.heartbeat_losses);
+  status.add("bus load worst case [%]", 100.0 * d.load.load_worst);
+  status.add("bus load nominal [%]", 100.0 * d.load.load_nominal);
+  status.add("bits per cycle worst case", d.load.bits_per_cycle_worst);
+  status.add("bitrate [bit/s]", d.bitrate);
 }
 
 }  // namespace active_yoke

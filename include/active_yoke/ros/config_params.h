@@ -16,6 +16,7 @@
 
 #include <ros/ros.h>
 
+#include "active_yoke/core/config/bench_config.h"
 #include "active_yoke/core/config/controller_config.h"
 #include "active_yoke/core/config/yoke_config.h"
 
@@ -48,6 +49,9 @@ struct ConfigSource {
 // Throws ParamError naming the parameter, the value and the allowed range.
 YokeConfig loadYokeConfigParam(const ros::NodeHandle& pnh, ConfigSource* source = nullptr);
 ControllerConfig loadControllerConfigParam(const ros::NodeHandle& pnh, ConfigSource* source = nullptr);
+// config/bench.yaml (the CAN side): ~bench_config_file, else `bench_config` searched upwards (the launch files
+// load it to /bench_config), else <package>/config/bench.yaml.
+BenchConfig loadBenchConfigParam(const ros::NodeHandle& pnh, ConfigSource* source = nullptr);
 
 }  // namespace params
 }  // namespace active_yoke

@@ -29,6 +29,7 @@
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
+#include "active_yoke/core/can_hardware/can_drive_backend.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/hardware/drive_supervisor.h"
 #include "active_yoke/core/hardware/hardware_backend.h"
@@ -64,6 +65,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   // Normal queue.
   bool onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void diagnoseCan(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   // Configuration.
   std::string yoke_;
@@ -77,6 +79,8 @@ class HardwareNodelet : public nodelet::Nodelet {
 
   // Cycle state (cycle owner only).
   std::unique_ptr<HardwareBackend> backend_;
+  CanDriveBackend* can_backend_ = nullptr;  // backend_ when it is the CAN one (diagnostics)
+  std::string can_fault_logged_;          // the last CAN fault cause written to the log (diagnostics thread)
   std::unique_ptr<HardwareGuard> guard_;
   std::unique_ptr<YokeRateEstimator> rate_;
   DriveSupervisor supervisor_;

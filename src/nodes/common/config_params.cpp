@@ -188,5 +188,17 @@ ControllerConfig loadControllerConfigParam(const ros::NodeHandle& pnh, ConfigSou
   return config;
 }
 
+BenchConfig loadBenchConfigParam(const ros::NodeHandle& pnh, ConfigSource* source) {
+  const Document d = findDocument(pnh, "bench_config_file", "bench_config", true, "config/bench.yaml");
+  BenchConfig config;
+  try {
+    config = parseBenchConfig(d.node, d.where);
+  } catch (const std::exception& e) {
+    throw ParamError(d.file_key.empty() ? std::string(e.what()) : d.file_key + ": " + e.what());
+  }
+  if (source) *source = ConfigSource{d.where, dump(d.node)};
+  return config;
+}
+
 }  // namespace params
 }  // namespace active_yoke

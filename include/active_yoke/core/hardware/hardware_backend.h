@@ -19,6 +19,7 @@ struct BackendSample {
   double torque_applied = 0.0;   // motor torque acting over the coming period, as the drive reports it [N.m]
   double motor_current = 0.0;    // as the drive reports it [A]
   std::uint32_t fault_bits = 0;  // fault:: bits the backend raised for this sample (sensor, drive)
+  const char* fault_text = "";   // why, when fault_bits != 0 (storage owned by the backend, valid until its next cycle)
   bool publish = true;           // false: this sample is not published (a fault-injected stale link)
 };
 

@@ -1,0 +1,424 @@
+#include "active_yoke/core/can_hardware/can_drive_backend.h"
+
+#include <poll.h>
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "active_yoke/core/can/cob_id.h"
+#include "active_yoke/core/can/emcy.h"
+#include "active_yoke/core/can/error_frame.h"
+#include "active_yoke/core/can/nmt.h"
+#include "active_yoke/core/safety/command_guard.h"
+
+namespace active_yoke {
+
+using namespace can;
+
+namespace {
+
+double monotonicS() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Waits until `fd` is readable or the monotonic time `deadline_s` passes (sub-millisecond resolution).
+bool waitUntil(int fd, double deadline_s) {
+  const double left = deadline_s - monotonicS();
+  if (left <= 0.0) return false;
+  pollfd p{fd, POLLIN, 0};
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(left);
+  ts.tv_nsec = static_cast<long>((left - static_cast<double>(ts.tv_sec)) * 1e9);
+  return ::ppoll(&p, 1, &ts, nullptr) > 0;
+}
+
+DriveScaling withGear(DriveScaling s, double gear) {
+  s.gear_ratio = gear;
+  return s;
+}
+
+std::string where(const CanDriveBackendConfig& c) {
+  return "yoke " + c.bus.yoke + " on " + c.bus.can_interface;
+}
+
+// A hub started by the same launch may not listen yet: retry a unix: bus until `timeout_s`; SocketCAN at once.
+CanTransport openBus(const std::string& can_interface, double timeout_s) {
+  const double until = monotonicS() + timeout_s;
+  for (;;) {
+    try {
+      return CanTransport::open(can_interface);
+    } catch (const std::runtime_error&) {
+      if (can_interface.compare(0, 5, "unix:") != 0 || monotonicS() > until) throw;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+}  // namespace
+
+CanDriveBackend::CanDriveBackend(const CanDriveBackendConfig& config)
+    : c_(config),
+      units_(withGear(config.bus.drive.scaling, config.gear_ratio)),
+      torque_in_(config.bus.sensor.torque),
+      pot_in_(config.bus.sensor.potentiometer),
+      drive_hb_(config.bus.drive.node_id, config.bus.drive.heartbeat_ms * 1e-3, config.bus.drive.heartbeat_timeout),
+      sensor_hb_(config.bus.sensor.node_id, config.bus.sensor.heartbeat_ms * 1e-3,
+                 config.bus.sensor.heartbeat_timeout),
+      sdo_(config.bus.drive.node_id, config.bus.sdo_timeout) {
+  std::vector<PdoConfig> tpdos = c_.bus.drive.tpdos;
+  tpdos.insert(tpdos.end(), c_.bus.sensor.tpdos.begin(), c_.bus.sensor.tpdos.end());
+  cycle_ = std::make_unique<SyncCycle>(compilePdoSet(tpdos), compilePdoSet(c_.bus.drive.rpdos));
+  for (std::size_t i = 0; i < cycle_->tpdoCount(); ++i) {
+    const PdoCodec& p = cycle_->tpdo(i);
+    const bool is_drive = i < c_.bus.drive.tpdos.size();
+    (is_drive ? drive_mask_ : sensor_mask_) |= 1u << i;
+    const std::pair<const char*, Slot*> slots[] = {
+        {"statusword", &statusword_}, {"mode_display", &mode_},       {"position_actual", &position_},
+        {"velocity_actual", &velocity_}, {"torque_actual", &torque_actual_}, {"current_actual", &current_},
+        {"torque_sensor", &torque_sensor_}, {"potentiometer", &pot_}};
+    for (const auto& s : slots) {
+      const int f = p.fieldIndex(s.first);
+      if (f >= 0) *s.second = Slot{static_cast<int>(i), f};
+    }
+  }
+  for (std::size_t i = 0; i < cycle_->rpdoCount(); ++i) {
+    const int cw = cycle_->rpdo(i).fieldIndex("controlword");
+    const int tq = cycle_->rpdo(i).fieldIndex("target_torque");
+    if (cw >= 0 && tq >= 0) {
+      rpdo_index_ = static_cast<int>(i);
+      rpdo_cw_field_ = cw;
+      rpdo_torque_field_ = tq;
+    }
+  }
+  if (statusword_.pdo < 0 || mode_.pdo < 0 || position_.pdo < 0 || torque_actual_.pdo < 0 || current_.pdo < 0 ||
+      torque_sensor_.pdo < 0 || pot_.pdo < 0 || cycle_->rpdo(rpdo_index_).fieldIndex("controlword") < 0)
+    throw std::invalid_argument(where(c_) + ": the PDO mapping lacks a required field (config/bench.yaml)");
+  receive_window_ = c_.receive_timeout > 0.0 ? c_.receive_timeout : c_.bus.receive_deadline;
+  const double background = heartbeatBitsPerSecond(c_.bus.drive.heartbeat_ms * 1e-3) +
+                            heartbeatBitsPerSecond(c_.bus.sensor.heartbeat_ms * 1e-3) +
+                            heartbeatBitsPerSecond(c_.master_heartbeat_ms * 1e-3);
+  load_ = estimateBusLoad(*cycle_, 1.0 / c_.sample_period, c_.bus.bitrate, background);
+  port_ = openBus(c_.bus.can_interface, c_.bus.boot_timeout);
+  hb_running_ = true;
+  hb_thread_ = std::thread(&CanDriveBackend::heartbeatLoop, this);
+  try {
+    startUp();
+  } catch (...) {
+    hb_running_ = false;
+    hb_thread_.join();
+    throw;
+  }
+}
+
+CanDriveBackend::~CanDriveBackend() {
+  if (port_.isOpen() && !starting_) {
+    // Normal stop: zero torque and the drive disabled, applied at a SYNC, before the heartbeat stops.
+    for (int i = 0; i < 3; ++i) {
+      sendCommand(controlword::kDisableVoltage.apply(cia402_.controlword()), 0.0);
+      cycle_->beginCycle(port_);
+      drain();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    port_.send(nmtFrame(NmtCommand::kEnterPreOperational, c_.bus.drive.node_id));
+    port_.send(nmtFrame(NmtCommand::kEnterPreOperational, c_.bus.sensor.node_id));
+  }
+  hb_running_ = false;
+  if (hb_thread_.joinable()) hb_thread_.join();
+}
+
+void CanDriveBackend::heartbeatLoop() {
+  CanTransport hb;
+  try {
+    hb = openBus(c_.bus.can_interface, 1.0);
+  } catch (const std::exception&) {
+    return;  // the main port opened; a second failure leaves the drive's consumer to stop it
+  }
+  HeartbeatProducer producer(c_.master_node_id, c_.master_heartbeat_ms * 1e-3);
+  CanFrame f;
+  while (hb_running_.load(std::memory_order_relaxed)) {
+    producer.poll(monotonicS(), NmtState::kOperational, hb);
+    while (hb.receive(f) == ReceiveResult::kFrame) {
+    }  // this connection only sends; what the bus delivers to it is discarded
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void CanDriveBackend::startUp() {
+  const double t0 = monotonicS();
+  const BenchDriveConfig& d = c_.bus.drive;
+  const BenchSensorConfig& s = c_.bus.sensor;
+  SdoClient* active_sdo = nullptr;
+  auto pump = [&](double until_s) {
+    waitUntil(port_.fd(), until_s);
+    CanFrame f;
+    while (port_.receive(f) == ReceiveResult::kFrame) {
+      const double now = monotonicS();
+      if (active_sdo && active_sdo->onFrame(f, now, port_)) continue;
+      handleFrame(f, now);
+    }
+  };
+  // 1. Both nodes alive (boot-up or heartbeat).
+  while ((drive_hb_.status() != HeartbeatStatus::kAlive || sensor_hb_.status() != HeartbeatStatus::kAlive) &&
+         monotonicS() - t0 < c_.bus.boot_timeout) {
+    pump(monotonicS() + 0.01);
+    drive_hb_.poll(monotonicS());
+    sensor_hb_.poll(monotonicS());
+  }
+  if (drive_hb_.status() != HeartbeatStatus::kAlive || sensor_hb_.status() != HeartbeatStatus::kAlive) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s: node %u (%s): no heartbeat within boot_timeout = %.3g s",
+                  where(c_).c_str(),
+                  drive_hb_.status() != HeartbeatStatus::kAlive ? d.node_id : s.node_id,
+                  drive_hb_.status() != HeartbeatStatus::kAlive ? "drive" : "sensor module", c_.bus.boot_timeout);
+    throw std::runtime_error(buf);
+  }
+  drive_hb_.takeBootUp();
+  sensor_hb_.takeBootUp();
+  // 2. Configuration by SDO, in pre-operational.
+  port_.send(nmtFrame(NmtCommand::kEnterPreOperational, d.node_id));
+  port_.send(nmtFrame(NmtCommand::kEnterPreOperational, s.node_id));
+  auto runSequence = [&](SdoClient& client, const std::vector<SdoWrite>& writes, const char* what) {
+    SdoSequence seq(client, writes);
+    active_sdo = &client;
+    while (seq.poll(monotonicS(), port_)) pump(monotonicS() + 0.002);
+    active_sdo = nullptr;
+    if (seq.failed())
+      throw std::runtime_error(where(c_) + ": " + what + " start-up configuration failed: " + seq.error() +
+                               "; the drive was not enabled");
+  };
+  validateSdoWrites(c_.startup_writes);
+  runSequence(sdo_, c_.startup_writes, "drive");
+  SdoClient sensor_sdo(s.node_id, c_.bus.sdo_timeout);
+  runSequence(sensor_sdo, s.startup_sdo, "sensor module");
+  // 3. Operational; the first SYNCs give sample 0 and confirm the mode (0x6061 in the TPDO).
+  port_.send(nmtFrame(NmtCommand::kStart, d.node_id));
+  port_.send(nmtFrame(NmtCommand::kStart, s.node_id));
+  bool ok = false;
+  for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
+    sendCommand(controlword::kDisableVoltage.apply(0), 0.0);
+    cycle_->beginCycle(port_);
+    const double until = monotonicS() + std::max(receive_window_, 0.05);
+    while (!cycle_->allArrived() && monotonicS() < until) pump(until);
+    ok = cycle_->endReceive() == (drive_mask_ | sensor_mask_);
+  }
+  if (!ok) throw std::runtime_error(where(c_) + ": no TPDOs from the drive or the sensor module after NMT start");
+  const int mode = static_cast<int>(cycle_->values(mode_.pdo)[mode_.field]);
+  if (mode != kModeCyclicSynchronousTorque) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s: node %u 0x6061:00 modes of operation display = %d after 0x6060:00 = 10: "
+                  "the drive does not confirm cyclic synchronous torque; the drive was not enabled",
+                  where(c_).c_str(), d.node_id, mode);
+    throw std::runtime_error(buf);
+  }
+  starting_ = false;
+  k_ = 0;
+  decodeSample();
+}
+
+void CanDriveBackend::sendCommand(std::uint16_t controlword, double torque) {
+  rpdo_values_[rpdo_cw_field_] = controlword;
+  bool saturated = false;
+  rpdo_values_[rpdo_torque_field_] = units_.targetTorque(torque, &saturated);
+  cycle_->sendRpdo(static_cast<std::size_t>(rpdo_index_), rpdo_values_, cycle_->rpdo(rpdo_index_).fieldCount(),
+                   port_);
+}
+
+void CanDriveBackend::raise(std::uint32_t bit, const char* text) {
+  latched_ |= bit;
+  if (!fault_active_ || std::strncmp(fault_text_, text, sizeof fault_text_) != 0) {
+    std::snprintf(fault_text_, sizeof fault_text_, "%s", text);
+  }
+  fault_active_ = true;
+}
+
+void CanDriveBackend::handleFrame(const CanFrame& f, double now_s) {
+  if (isErrorFrame(f)) {
+    CanErrorInfo info;
+    decodeErrorFrame(f, info);
+    if (info.fatal()) {
+      bus_off_ = true;
+      char buf[120];
+      char text[160];
+      std::snprintf(text, sizeof text, "CAN %s on %s: zero torque, drive disabled",
+                    describeErrorFrame(f, buf, sizeof buf), c_.bus.can_interface.c_str());
+      raise(fault::kDrive, text);
+    } else if (info.restarted || info.back_to_active) {
+      bus_off_ = false;  // the bus is back; torque still needs a new enable
+    }
+    return;
+  }
+  if (cycle_->onFrame(f) != FrameUse::kNotPdo) return;
+  if (drive_hb_.onFrame(f, now_s) || sensor_hb_.onFrame(f, now_s)) return;
+  EmcyMessage m;
+  if (decodeEmcy(f, m)) {
+    const bool drive = m.node_id == c_.bus.drive.node_id;
+    if (!drive && m.node_id != c_.bus.sensor.node_id) return;
+    bool& latch = drive ? emcy_latched_ : sensor_emcy_latched_;
+    if (m.isErrorReset()) {
+      latch = false;
+      return;
+    }
+    ++emcy_count_;
+    latch = true;
+    char buf[160];
+    raise(drive ? fault::kDrive : fault::kSensor, describeEmcy(m, buf, sizeof buf));
+    return;
+  }
+  const std::uint32_t id = frameId(f);
+  std::uint8_t node = 0;
+  NmtState st;
+  if (decodeHeartbeat(f, node, st)) return;  // the master's own, or another node's
+  if (id == 0 || id == kSyncCobId || (id >= 0x580 && id <= 0x67F)) return;  // NMT, SYNC, SDO traffic
+  ++malformed_;  // a frame of no service this master knows (unknown COB-ID, wrong DLC): ignored, counted
+}
+
+void CanDriveBackend::drain() {
+  CanFrame f;
+  while (port_.receive(f) == ReceiveResult::kFrame) handleFrame(f, monotonicS());
+}
+
+void CanDriveBackend::collect(double deadline_s) {
+  CanFrame f;
+  while (!cycle_->allArrived()) {
+    if (!waitUntil(port_.fd(), deadline_s)) break;
+    while (port_.receive(f) == ReceiveResult::kFrame) handleFrame(f, monotonicS());
+  }
+  // Frames that came with the last TPDO (EMCY, heartbeats) are taken now, not a cycle late.
+  while (port_.receive(f) == ReceiveResult::kFrame) handleFrame(f, monotonicS());
+}
+
+void CanDriveBackend::decodeSample() {
+  auto v = [&](const Slot& s) { return cycle_->values(s.pdo)[s.field]; };
+  const double now = monotonicS();
+  std::uint32_t bits = 0;
+  char text[160];
+  text[0] = '\0';
+  sample_.cycle = k_;
+  sample_.t = static_cast<double>(k_) * c_.sample_period;
+  sample_.theta_m = units_.positionFromDrive(static_cast<std::int32_t>(v(position_)));
+  sample_.omega_m = velocity_.pdo >= 0 ? units_.velocityFromDrive(static_cast<std::int32_t>(v(velocity_))) : 0.0;
+  sample_.torque_applied = units_.torqueFromDrive(static_cast<std::int16_t>(v(torque_actual_)));
+  sample_.motor_current = units_.currentFromDrive(static_cast<std::int16_t>(v(current_)));
+  const AnalogReading tq = torque_in_.convert(static_cast<std::int16_t>(v(torque_sensor_)));
+  const AnalogReading pot = pot_in_.convert(static_cast<std::int16_t>(v(pot_)));
+  sample_.torque_measured = tq.value;
+  sample_.theta_y = pot.value;
+
+  const std::uint16_t sw = static_cast<std::uint16_t>(v(statusword_));
+  const DriveState ds = driveStateFromStatusword(sw);
+  const bool faulted = ds == DriveState::kFault || ds == DriveState::kFaultReactionActive;
+  if (!faulted) reset_requested_ = false;
+  if (was_faulted_ && !faulted) emcy_latched_ = false;  // reset done: the EMCY's cause is gone
+  was_faulted_ = faulted;
+
+  if (faulted || emcy_latched_) {
+    bits |= fault::kDrive;
+    if (!emcy_latched_) std::snprintf(text, sizeof text, "drive node %u in %s (statusword 0x%04X)",
+                                      c_.bus.drive.node_id, driveStateName(ds), sw);
+  }
+  if (sensor_emcy_latched_) bits |= fault::kSensor;
+  if (drive_hb_.poll(now) == HeartbeatStatus::kLost) {
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "drive node %u heartbeat lost (none for %.3f s)", c_.bus.drive.node_id,
+                  drive_hb_.deadlineS());
+  }
+  if (sensor_hb_.poll(now) == HeartbeatStatus::kLost) {
+    bits |= fault::kSensor;
+    std::snprintf(text, sizeof text, "sensor module node %u heartbeat lost (none for %.3f s)",
+                  c_.bus.sensor.node_id, sensor_hb_.deadlineS());
+  }
+  if (drive_hb_.takeBootUp() || sensor_hb_.takeBootUp()) rebooted_ = true;
+  if (rebooted_) {
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "a node on %s rebooted (boot-up seen): restart the hardware node to "
+                  "configure it again", c_.bus.can_interface.c_str());
+  }
+  if (bus_off_) bits |= fault::kDrive;
+  if (drive_missing_run_ >= c_.missing_cycles_fault) {
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "no TPDO from drive node %u for %d cycles", c_.bus.drive.node_id,
+                  drive_missing_run_);
+  }
+  if (!tq.in_range || !pot.in_range) {
+    bits |= fault::kSensor;
+    std::snprintf(text, sizeof text, "%s out of range: %.4g (allowed %.4g .. %.4g)",
+                  !tq.in_range ? "torque sensor" : "potentiometer", !tq.in_range ? tq.value : pot.value,
+                  !tq.in_range ? torque_in_.config().min : pot_in_.config().min,
+                  !tq.in_range ? torque_in_.config().max : pot_in_.config().max);
+  }
+  if (text[0] != '\0') raise(bits, text);
+  if (bits != 0) {
+    latched_ |= bits;
+    fault_active_ = true;
+  } else {
+    fault_active_ = false;
+  }
+  // On any fault: zero torque and the drive disabled now, by the backend itself.
+  if (bits != 0) cia402_.requestDisable();
+  // One fault reset per fault entry, only while the node has the drive disabled (torque needs a new enable).
+  if (faulted && !enable_wish_ && !reset_requested_) {
+    cia402_.requestFaultReset();
+    reset_requested_ = true;
+  }
+  sample_.fault_bits = bits;
+  sample_.fault_text = bits != 0 ? fault_text_ : "";
+  sample_.publish = true;
+  publishDiagnostics();
+}
+
+BackendSample CanDriveBackend::measure() { return sample_; }
+
+void CanDriveBackend::apply(double torque, bool drive_enabled) {
+  if (drive_enabled && !enable_wish_ && sample_.fault_bits == 0) {
+    cia402_.requestEnable();
+    if (c_.tare_on_enable)
+      torque_in_.tare(static_cast<std::int16_t>(cycle_->values(torque_sensor_.pdo)[torque_sensor_.field]));
+  }
+  if (!drive_enabled && enable_wish_) cia402_.requestDisable();
+  // A wish while faulted is not taken: the node must send a new one once the cause is gone.
+  enable_wish_ = drive_enabled && (enable_wish_ || sample_.fault_bits == 0);
+  torque_ = std::isfinite(torque) ? torque : 0.0;
+}
+
+void CanDriveBackend::advance() {
+  drain();  // late TPDOs, heartbeats and EMCY since the receive deadline
+  const std::uint16_t sw = static_cast<std::uint16_t>(cycle_->values(statusword_.pdo)[statusword_.field]);
+  const std::int8_t mode = static_cast<std::int8_t>(cycle_->values(mode_.pdo)[mode_.field]);
+  const std::uint16_t cw = cia402_.update(sw, mode);
+  const bool torque_on = enable_wish_ && sample_.fault_bits == 0 && cia402_.torqueActive();
+  sendCommand(cw, torque_on ? torque_ : 0.0);
+  cycle_->beginCycle(port_);
+  collect(monotonicS() + receive_window_);
+  const std::uint32_t arrived = cycle_->endReceive();
+  drive_missing_run_ = (arrived & drive_mask_) == drive_mask_ ? 0 : drive_missing_run_ + 1;
+  ++k_;
+  decodeSample();
+}
+
+void CanDriveBackend::publishDiagnostics() {
+  std::unique_lock<std::mutex> lock(diag_mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) return;  // the diagnostics thread is copying: next cycle
+  diag_.transport = port_.counters();
+  diag_.cycle = cycle_->counters();
+  diag_.emcy = emcy_count_;
+  diag_.heartbeat_losses = drive_hb_.lostEvents() + sensor_hb_.lostEvents();
+  diag_.malformed_ignored = malformed_ + cycle_->counters().malformed;
+  diag_.load = load_;
+  diag_.bitrate = c_.bus.bitrate;
+  std::snprintf(diag_.drive_state, sizeof diag_.drive_state, "%s", driveStateName(cia402_.state()));
+  std::memcpy(diag_.fault_text, fault_text_, sizeof diag_.fault_text);
+  diag_.fault_active = fault_active_;
+}
+
+CanDiagnostics CanDriveBackend::diagnostics() const {
+  std::lock_guard<std::mutex> lock(diag_mutex_);
+  return diag_;
+}
+
+}  // namespace active_yoke

@@ -1,0 +1,288 @@
+// CanDriveBackend against a virtual drive and sensor module on a real hub (sockets, threads): start-up, enable,
+// command, and every fault path of issue 10 at the backend level: start-up SDO abort and SDO silence (the named
+// error, the drive never enabled), EMCY, heartbeat loss, bus-off, malformed frames, the normal stop and the
+// drive's own reaction to a lost master. The receive window is wide (lockstep-like) so load cannot make it flaky.
+#include <gtest/gtest.h>
+
+#include <linux/can/error.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include "active_yoke/core/can/can_hub.h"
+#include "active_yoke/core/can/cob_id.h"
+#include "active_yoke/core/can/error_frame.h"
+#include "active_yoke/core/can/virtual_drive.h"
+#include "active_yoke/core/can/virtual_sensor_module.h"
+#include "active_yoke/core/can_hardware/can_drive_backend.h"
+#include "active_yoke/core/config/bench_config.h"
+#include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/safety/command_guard.h"
+
+namespace active_yoke {
+namespace {
+
+using namespace can;
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
+
+// A hub and, in their own thread, the virtual drive and sensor module with fixed feedback.
+class VirtualBus {
+ public:
+  std::atomic<bool> emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
+  std::atomic<bool> ever_enabled{false};
+  std::atomic<int> state{-1};
+  std::atomic<std::uint64_t> master_losses{0};
+  std::function<void(VirtualCanDrive&)> before_power_on;
+
+  VirtualBus() : path_("/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + "_" + std::to_string(n_++) + ".can"),
+                 hub_(path_, 4096) {
+    hub_thread_ = std::thread([this] { hub_.run(); });
+  }
+  void start() {
+    dev_thread_ = std::thread([this] { run(); });
+    while (hub_.peerCount() < 1) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ~VirtualBus() {
+    stop_ = true;
+    if (dev_thread_.joinable()) dev_thread_.join();
+    hub_.stop();
+    hub_thread_.join();
+  }
+  std::string iface() const { return "unix:" + path_; }
+
+ private:
+  void run() {
+    CanTransport port = CanTransport::open(iface());
+    VirtualDriveConfig dc;
+    dc.rated_torque_mnm = 320;
+    dc.rated_current_ma = 3000;
+    VirtualCanDrive drive(dc);
+    for (std::uint16_t idx : {0x1400, 0x1800, 0x1801}) drive.od().addInteger(idx, 2, 1, OdAccess::kReadWrite, 0xFF);
+    VirtualSensorConfig sc;
+    sc.node_id = 17;
+    VirtualSensorModule sensor(sc);
+    if (before_power_on) before_power_on(drive);
+    drive.powerOn(now(), port);
+    sensor.powerOn(now(), port);
+    drive.setFeedback(0, 0, 0);
+    sensor.setInputs(80, 1600);  // 0.1 N.m, 0.1 rad
+    CanFrame f;
+    bool emcy_sent = false, bus_off_sent = false;
+    while (!stop_) {
+      port.waitReadable(1);
+      while (port.receive(f) == ReceiveResult::kFrame) {
+        if (deaf_to_master && frameId(f) == heartbeatCobId(0x7F)) continue;
+        drive.onFrame(f, now(), port);
+        sensor.onFrame(f, now(), port);
+        if (frameId(f) == kSyncCobId && malformed) {
+          port.send(makeFrame(tpdoCobId(1, 1), {0x37, 0x06, 0x00}));
+          port.send(makeFrame(0x3F0, {1, 2, 3, 4, 5, 6, 7, 8}));
+        }
+      }
+      if (emcy && !emcy_sent) {
+        emcy_sent = true;
+        drive.injectFault(0x2310, now(), port);
+      }
+      if (bus_off && !bus_off_sent) {
+        bus_off_sent = true;
+        port.send(makeErrorFrame(CAN_ERR_BUSOFF));
+      }
+      drive.setHeartbeatStopped(heartbeat_stop);
+      drive.poll(now(), port);
+      sensor.poll(now(), port);
+      if (drive.state() == DriveState::kOperationEnabled) ever_enabled = true;
+      state = static_cast<int>(drive.state());
+      master_losses = drive.masterHeartbeatLosses();
+    }
+  }
+  static inline int n_ = 0;
+  std::string path_;
+  CanHub hub_;
+  std::thread hub_thread_, dev_thread_;
+  std::atomic<bool> stop_{false};
+};
+
+CanDriveBackendConfig configFor(const std::string& iface) {
+  const BenchConfig bench = loadBenchConfig(kRoot + "/config/bench.yaml");
+  const YokeConfig yc = loadYokeConfig(kRoot + "/config/yoke.yaml");
+  CanDriveBackendConfig c;
+  c.bus = bench.yoke("pilot", "bench.yaml");
+  c.bus.can_interface = iface;
+  c.bus.boot_timeout = 3.0;
+  c.startup_writes = benchDriveStartupWrites(bench, c.bus, yc);
+  c.gear_ratio = yc.plant.gear_ratio;
+  c.receive_timeout = 0.2;
+  return c;
+}
+
+// Runs cycles with `torque` and `enabled` until `done` (checked after each cycle) or `max` cycles.
+int cycles(CanDriveBackend& b, double torque, bool enabled, int max, const std::function<bool(const BackendSample&)>& done) {
+  for (int i = 0; i < max; ++i) {
+    b.measure();
+    b.apply(torque, enabled);
+    b.advance();
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+    if (done && done(b.measure())) return i + 1;
+  }
+  return -1;
+}
+
+TEST(CanDriveBackend, StartsDisabledThenEnablesAndCommandsTorque) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  const BackendSample s0 = b.measure();
+  EXPECT_EQ(s0.cycle, 0u);
+  EXPECT_NEAR(s0.theta_y, 0.1, 1e-12);           // 1600 counts * 6.25e-5 rad
+  EXPECT_NEAR(s0.torque_measured, 0.1, 1e-12);   // 80 counts * 1.25e-3 N.m
+  EXPECT_EQ(s0.fault_bits, 0u);
+  EXPECT_EQ(cycles(b, 0.0, false, 20, nullptr), -1);
+  EXPECT_FALSE(bus.ever_enabled.load()) << "never enabled by itself";
+  // Enabled on request within a few cycles; then the drive reports 1 N.m (quantized to 32 mN.m at the yoke).
+  const int n = cycles(b, 1.0, true, 50, [](const BackendSample& s) { return std::fabs(s.torque_applied - 1.0) < 0.033; });
+  ASSERT_GT(n, 0);
+  EXPECT_LE(n, 8);
+  EXPECT_NEAR(b.measure().torque_applied, 32.0 * 31.0 / 1000.0, 1e-9);  // round(1000 / 32) = 31 per mille
+  EXPECT_EQ(b.measure().cycle, static_cast<std::uint64_t>(20 + n));
+  const CanDiagnostics d = b.diagnostics();
+  EXPECT_EQ(d.cycle.missing, 0u);
+  // docs/can.md: 505 bits per ms worst case, plus three heartbeats (2 x 650 + 1300 bit/s).
+  EXPECT_NEAR(d.load.load_worst, 0.505 + 0.0026, 0.0005);
+}
+
+TEST(CanDriveBackend, StartupSdoAbortNamesNodeObjectAndAbortTextAndNeverEnables) {
+  VirtualBus bus;
+  bus.before_power_on = [](VirtualCanDrive& d) { d.sdoServer().setAbort(0x6060, 0, 0x06090030); };
+  bus.start();
+  try {
+    CanDriveBackend b(configFor(bus.iface()));
+    ADD_FAILURE() << "expected the start-up to fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("node 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("0x6060:00"), std::string::npos) << m;
+    EXPECT_NE(m.find("0x06090030"), std::string::npos) << m;
+    EXPECT_NE(m.find("invalid value for parameter"), std::string::npos) << m;
+    EXPECT_NE(m.find("not enabled"), std::string::npos) << m;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(bus.ever_enabled.load());
+}
+
+TEST(CanDriveBackend, StartupSdoSilenceIsATimeoutNamingTheObject) {
+  VirtualBus bus;
+  bus.before_power_on = [](VirtualCanDrive& d) { d.sdoServer().setSilent(true); };
+  bus.start();
+  try {
+    CanDriveBackend b(configFor(bus.iface()));
+    ADD_FAILURE() << "expected the start-up to fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("node 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("0x1800:02"), std::string::npos) << m;  // the first write of bench.yaml's list
+    EXPECT_NE(m.find("timed out"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(bus.ever_enabled.load());
+}
+
+TEST(CanDriveBackend, EmcyGivesDriveFaultWithTheDecodedCauseZeroTorqueAndNoAutomaticReenable) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.emcy = true;
+  ASSERT_GT(cycles(b, 1.0, true, 200, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  const BackendSample f = b.measure();
+  EXPECT_NE(std::strstr(f.fault_text, "0x2310"), nullptr) << f.fault_text;
+  EXPECT_NE(std::strstr(f.fault_text, "over-current"), nullptr) << f.fault_text;
+  EXPECT_EQ(f.torque_applied, 0.0);
+  // Still asked to be enabled: the backend keeps the drive off while the wish persists from before the fault.
+  EXPECT_EQ(cycles(b, 1.0, true, 30, [](const BackendSample& s) { return s.torque_applied != 0.0; }), -1);
+  // The node disables: one fault reset, the fault clears; torque only after a new enable.
+  ASSERT_GT(cycles(b, 0.0, false, 50, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  EXPECT_EQ(cycles(b, 0.0, false, 10, [](const BackendSample& s) { return s.torque_applied != 0.0; }), -1);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  EXPECT_EQ(b.diagnostics().emcy, 1u);
+}
+
+TEST(CanDriveBackend, DriveHeartbeatLossIsAFaultWithinThreePeriodsAndDisablesTheDrive) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.heartbeat_stop = true;
+  const double t0 = now();
+  ASSERT_GT(cycles(b, 1.0, true, 5000, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  const double dt = now() - t0;
+  EXPECT_LE(dt, 0.3 + 0.1 + 0.05) << "three periods of 100 ms plus the last heartbeat's age";
+  EXPECT_NE(std::strstr(b.measure().fault_text, "heartbeat lost"), nullptr) << b.measure().fault_text;
+  cycles(b, 1.0, true, 5, nullptr);
+  EXPECT_EQ(b.measure().torque_applied, 0.0);
+  EXPECT_NE(bus.state.load(), static_cast<int>(DriveState::kOperationEnabled));
+}
+
+TEST(CanDriveBackend, BusOffIsADriveFaultWithoutAutomaticReenable) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.bus_off = true;
+  ASSERT_GT(cycles(b, 1.0, true, 200, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "bus-off"), nullptr) << b.measure().fault_text;
+  EXPECT_EQ(cycles(b, 1.0, true, 20, [](const BackendSample& s) { return s.torque_applied != 0.0; }), -1);
+  EXPECT_EQ(b.diagnostics().transport.error_frames, 1u);
+}
+
+TEST(CanDriveBackend, MalformedFramesAreIgnoredAndCounted) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.malformed = true;
+  EXPECT_EQ(cycles(b, 1.0, true, 20, [](const BackendSample& s) { return s.fault_bits != 0 || s.torque_applied < 0.9; }), -1);
+  bus.malformed = false;
+  cycles(b, 1.0, true, 3, nullptr);
+  const CanDiagnostics d = b.diagnostics();
+  EXPECT_GE(d.malformed_ignored, 40u);  // a short TPDO and an unknown COB-ID after each of 20 SYNCs
+  EXPECT_EQ(d.cycle.missing, 0u);
+  EXPECT_NEAR(b.measure().theta_y, 0.1, 1e-12);
+}
+
+TEST(CanDriveBackend, NormalStopDisablesTheDriveBeforeTheHeartbeatStops) {
+  VirtualBus bus;
+  bus.start();
+  {
+    CanDriveBackend b(configFor(bus.iface()));
+    ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(bus.state.load(), static_cast<int>(DriveState::kSwitchOnDisabled));
+  EXPECT_EQ(bus.master_losses.load(), 0u) << "disabled by the master, not by its own consumer";
+}
+
+TEST(CanDriveBackend, TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.deaf_to_master = true;  // as if the hardware node were killed: its heartbeat no longer reaches the drive
+  const double t0 = now();
+  while (bus.master_losses.load() == 0 && now() - t0 < 2.0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const double dt = now() - t0;
+  EXPECT_EQ(bus.master_losses.load(), 1u);
+  EXPECT_LE(dt, 0.15 + 0.05 + 0.05) << "0x1016 consumer time 150 ms after the last heartbeat (50 ms period)";
+  const int s = bus.state.load();
+  EXPECT_TRUE(s == static_cast<int>(DriveState::kQuickStopActive) || s == static_cast<int>(DriveState::kSwitchOnDisabled))
+      << driveStateName(static_cast<DriveState>(s));
+}
+
+}  // namespace
+}  // namespace active_yoke
