@@ -48,6 +48,10 @@ add_executable(can_hub src/tools/can_hub.cpp)
 target_link_libraries(can_hub active_yoke_can CLI11::CLI11)
 add_executable(can_dump src/tools/can_dump.cpp)
 target_link_libraries(can_dump active_yoke_can CLI11::CLI11)
+# The virtual CAN bench: one yoke's drive and sensor module on a bus, with the plant simulator behind them.
+add_executable(virtual_can_bench src/tools/virtual_can_bench.cpp)
+target_link_libraries(virtual_can_bench active_yoke_scenario active_yoke_config active_yoke_can CLI11::CLI11)
+install(TARGETS virtual_can_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS can_hub can_dump RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
