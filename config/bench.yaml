@@ -20,7 +20,7 @@ yokes:
       node_id: 1
       heartbeat_ms: 100        # the drive's heartbeat producer 0x1017 [ms]
       heartbeat_timeout: 0.3   # the master declares the drive lost after this [s] (0: three periods)
-      master_heartbeat_consumer_ms: 150   # 0x1016:1: the drive quick-stops (0x6007) 150 ms after the master's last heartbeat [ms]
+      master_heartbeat_consumer_ms: 300   # 0x1016:1: the drive quick-stops (0x6007) 300 ms after the master's last heartbeat (six 50 ms periods: room for a loaded host) [ms]
       rated_torque: 0.32       # 0x6076 / 1000: motor rated torque, motor side [N.m] (32 N.m at the yoke with n = 100)
       rated_current: 3.0       # 0x6075 / 1000: motor rated current [A]
       counts_per_rev: 16384    # position encoder counts per motor revolution (14 bit) [counts]

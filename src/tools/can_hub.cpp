@@ -3,7 +3,9 @@
 // Runs until SIGINT/SIGTERM, then prints its counters.
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -22,6 +24,12 @@ int main(int argc, char** argv) {
   std::size_t queue = 4096;
   app.add_option("bus", where, "unix:<path> of the socket to create")->required();
   app.add_option("--queue", queue, "frames kept for a peer that does not read, before its drops start [frames]");
+  // roslaunch appends __name:= and __log:= to a <node>'s command line: not ours to parse.
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i)
+    if (std::strncmp(argv[i], "__", 2) != 0 || std::strstr(argv[i], ":=") == nullptr) args.push_back(argv[i]);
+  argc = static_cast<int>(args.size());
+  argv = args.data();
   CLI11_PARSE(app, argc, argv);
   const std::string prefix = "unix:";
   if (where.compare(0, prefix.size(), prefix) != 0) {

@@ -15,7 +15,9 @@
 #include <csignal>
 #include <filesystem>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -112,6 +114,12 @@ int main(int argc, char** argv) {
                  "the drive stops hearing the master's heartbeat from this wall time after start-up [s]");
   app.add_option("--sensor-out-of-range-at", f.sensor_out_of_range_at,
                  "the torque-sensor converter sits at its end stop from this time [s]");
+  // roslaunch appends __name:= and __log:= to a <node>'s command line: not ours to parse.
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i)
+    if (std::strncmp(argv[i], "__", 2) != 0 || std::strstr(argv[i], ":=") == nullptr) args.push_back(argv[i]);
+  argc = static_cast<int>(args.size());
+  argv = args.data();
   CLI11_PARSE(app, argc, argv);
 
   try {

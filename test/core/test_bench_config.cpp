@@ -79,7 +79,7 @@ TEST(BenchConfig, StartupWritesCarryTheYokeClamp) {
   // 25 N.m / (100 * 0.1 N.m/A) = 2.5 A = 833.3 per mille of 3 A, rounded down.
   EXPECT_EQ(find(0x6073)->value, 833u);
   EXPECT_EQ(find(0x6007)->value, 3u);                         // quick stop
-  EXPECT_EQ(find(0x1016)->value, (127u << 16) | 150u);        // consumer of the master, 150 ms
+  EXPECT_EQ(find(0x1016)->value, (127u << 16) | 300u);        // consumer of the master, 300 ms
   EXPECT_EQ(find(0x6060)->value, 10u);                        // cyclic synchronous torque
   EXPECT_EQ(w.front().index, 0x1800);                         // the drive model's own writes first
   ay::YokeConfig big = y;

@@ -278,7 +278,7 @@ TEST(CanDriveBackend, TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
   while (bus.master_losses.load() == 0 && now() - t0 < 2.0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   const double dt = now() - t0;
   EXPECT_EQ(bus.master_losses.load(), 1u);
-  EXPECT_LE(dt, 0.15 + 0.05 + 0.05) << "0x1016 consumer time 150 ms after the last heartbeat (50 ms period)";
+  EXPECT_LE(dt, 0.3 + 0.05 + 0.05) << "0x1016 consumer time 300 ms after the last heartbeat (50 ms period)";
   const int s = bus.state.load();
   EXPECT_TRUE(s == static_cast<int>(DriveState::kQuickStopActive) || s == static_cast<int>(DriveState::kSwitchOnDisabled))
       << driveStateName(static_cast<DriveState>(s));

@@ -28,7 +28,7 @@ struct BenchDriveConfig {
   std::uint8_t node_id = 1;
   std::uint16_t heartbeat_ms = 100;                  // the drive's producer time 0x1017 [ms]
   double heartbeat_timeout = 0.0;                    // master's consumer time of the drive [s]; 0: 3 periods
-  std::uint16_t master_heartbeat_consumer_ms = 150;  // the drive's 0x1016 consumer time of the master [ms]
+  std::uint16_t master_heartbeat_consumer_ms = 300;  // the drive's 0x1016 consumer time of the master [ms]
   can::DriveScaling scaling;                         // rated torque/current, counts per rev (gear from yoke.yaml)
   std::vector<can::PdoConfig> tpdos;                 // keys: statusword, torque_actual, position_actual,
                                                      // velocity_actual, current_actual, mode_display
