@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
-<!-- Both yokes on the REAL bench: the same stacks as sim.launch with hardware:=can.
-     The CAN hardware interface (can_hardware) is not implemented yet: this launch fails loudly at start
-     ("active_yoke: the CAN hardware interface is not implemented yet (see README)") instead of pretending.
-     Real time only (no lockstep on real hardware). -->
+<!-- Both yokes on the REAL bench: the same stacks as sim.launch with hardware:=can, pilot on can0 and copilot
+     on can1 (config/bench.yaml; bring the interfaces up first, docs/can.md). The drives are configured at start-up
+     (a drive that cannot be configured stops the launch with the node ID, the object and the abort text) and
+     enabled only by `rosservice call /pilot/hw/enable true`. Real time only (no lockstep on real hardware). -->
 <launch>
   <arg name="controller" default="pd" doc="inner position controller: pd | hinf_paper | hinf (config/controllers/CONTROLLER.yaml)"/>
   <arg name="config_file" default="$(find active_yoke)/config/yoke.yaml" doc="yoke configuration of the bench"/>
@@ -14,6 +14,7 @@
   <arg name="bag" default="/tmp/active_yoke_bench.bag" doc="bag file path for record:=true"/>
   <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
   <arg name="auto_enable" default="false" doc="the drives start enabled; on the real bench enable explicitly with hw/enable"/>
+  <arg name="bench_config_file" default="$(find active_yoke)/config/bench.yaml" doc="the CAN side of the bench"/>
   <arg name="realtime_priority" default="50"
        doc="SCHED_FIFO priority of each yoke's hardware loop and controller thread (0 = normal scheduling; without the right to it: a warning and normal priority)"/>
 
@@ -25,6 +26,7 @@
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="pilot"/>
     <arg name="hardware" value="can"/>
+    <arg name="bench_config_file" value="$(arg bench_config_file)"/>
     <arg name="config_file" value="$(arg config_file)"/>
     <arg name="controller_file" value="$(arg _controller_file)"/>
     <arg name="Ja" value="$(arg Ja)"/>
@@ -37,6 +39,7 @@
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="copilot"/>
     <arg name="hardware" value="can"/>
+    <arg name="bench_config_file" value="$(arg bench_config_file)"/>
     <arg name="config_file" value="$(arg config_file)"/>
     <arg name="controller_file" value="$(arg _controller_file)"/>
     <arg name="Ja" value="$(arg Ja)"/>

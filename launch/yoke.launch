@@ -22,7 +22,10 @@
   <arg name="safe_impedance" default="true"
        doc="check every start-up and live (Ja, Da, Ka) against the pilot envelope of config_file (an unsafe start-up is fatal); false: unchecked, only the monitor guards (e.g. Fig. 7 on purpose)"/>
   <arg name="use_nodelets" default="true" doc="true: nodelets in manager `manager`; false: plain nodes"/>
-  <arg name="hardware" default="mock" doc="backend of the hardware node: mock (= sim, the simulated yoke) | can (the CAN drive; not built into the node yet: it stops with a message saying so)"/>
+  <arg name="hardware" default="mock" doc="backend of the hardware node: mock (= sim, the simulated yoke) | can (the CiA 402 drive and CiA 401 sensor module on CAN, docs/can.md)"/>
+  <arg name="bench_config_file" default="$(find active_yoke)/config/bench.yaml"
+       doc="hardware:=can: the CAN side (bus, node IDs, PDO mapping, start-up SDO writes), loaded as hardware/bench_config"/>
+  <arg name="can_interface" default="" doc="hardware:=can: overrides bench.yaml's can_interface (can0, or unix:PATH of a can_hub); empty = bench.yaml's"/>
   <arg name="authorized_publisher" default="$(eval ('/' + yoke + '/manager') if use_nodelets else ('/' + yoke + '/controller'))"
        doc="the only node whose hw/command the hardware accepts: the manager (nodelets) or the controller node"/>
   <arg name="auto_enable" default="true" doc="the drive starts enabled (otherwise call hw/enable true)"/>
@@ -58,6 +61,8 @@
       <param name="wait_for_subscriber" value="$(arg wait_for_subscriber)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
       <rosparam if="$(eval faults_file != '')" command="load" file="$(arg faults_file)" ns="faults"/>
+      <rosparam if="$(eval hardware == 'can')" command="load" file="$(arg bench_config_file)" ns="bench_config"/>
+      <param if="$(eval can_interface != '')" name="can_interface" value="$(arg can_interface)"/>
     </node>
 
     <!-- controller -->
