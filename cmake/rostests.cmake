@@ -7,7 +7,7 @@ find_package(roslaunch REQUIRED)
 
 # Everything a suite launch starts: nodelet library (also loaded by the plain nodes), node executables.
 set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets hardware controller monitor coupling lockstep_clock
-    lockstep_recorder)
+    lockstep_recorder can_hub virtual_can_bench)
 
 # gtest rostest: test/ros/<name>.test starts the stack and the C++ test node rostest_<name> (test/ros/<name>.cpp).
 function(active_yoke_add_rostest_gtest name)
@@ -31,6 +31,8 @@ active_yoke_add_rostest_gtest(controller_kill)  # 5. hardware watchdog after the
 active_yoke_add_rostest_gtest(command_guard)    # 6. NaN command, unauthorized publisher
 active_yoke_add_rostest_gtest(fig7_clench)      # 8. PD, Ja = 0.1, clench -> trip
 active_yoke_add_rostest_gtest(safe_impedance)   # 10. unsafe Ja refused with the limit named, safe Ja accepted
+active_yoke_add_rostest_gtest(can_free_step)    # issue 10: free step over CAN = over the sim backend
+active_yoke_add_rostest_gtest(can_faults)       # issue 10: EMCY, heartbeat loss, malformed frames over CAN
 
 # 7 and 9 (Python): complete sim.launch sessions run by the test node itself (own master per run), recorded bag
 # read back with the rosbag API; the runs need every node executable. The lockstep bag is written by
@@ -41,6 +43,6 @@ add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} $
 # Static checks of every shipped launch file (node executables must exist, hence the dependencies).
 # yoke.launch: its required arg `yoke` (no default) feeds $(eval), which IGNORE_UNSET_ARGS cannot skip, so it is
 # checked through test/ros/yoke_check.launch (both the nodelet and the plain-node form).
-foreach(launch_file launch/sim.launch launch/bench.launch launch/record.launch test/ros/yoke_check.launch)
+foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch launch/record.launch test/ros/yoke_check.launch)
   roslaunch_add_file_check(${launch_file} DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 endforeach()
