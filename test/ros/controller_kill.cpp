@@ -7,8 +7,6 @@
 // hardware's defence alone.
 #include "suite_fixture.h"
 
-#include <ros/master.h>
-#include <xmlrpcpp/XmlRpc.h>
 
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyState.h"
@@ -17,30 +15,6 @@
 using namespace active_yoke;
 using namespace active_yoke::rostest;
 
-namespace {
-bool killNode(const std::string& node, std::string& why) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, false)) {
-    why = "lookupNode failed";
-    return false;
-  }
-  const std::string uri = payload;  // http://host:port/
-  const auto host_begin = uri.find("://") + 3, colon = uri.rfind(':'), slash = uri.find('/', colon);
-  const std::string host = uri.substr(host_begin, colon - host_begin);
-  const int port = std::stoi(uri.substr(colon + 1, slash - colon - 1));
-  XmlRpc::XmlRpcClient client(host.c_str(), port, "/");
-  XmlRpc::XmlRpcValue params, reply;
-  params[0] = ros::this_node::getName();
-  params[1] = "rostest: controller killed on purpose";
-  if (!client.execute("shutdown", params, reply)) {
-    why = "shutdown call to " + uri + " failed";
-    return false;
-  }
-  return true;
-}
-}  // namespace
 
 TEST(ControllerKill, HardwareWatchdogZeroesTheTorque) {
   ros::NodeHandle nh;
@@ -57,7 +31,7 @@ TEST(ControllerKill, HardwareWatchdogZeroesTheTorque) {
 
   ASSERT_TRUE(waitCycle(hw, 1200, simBudget(1.2)));
   std::string why;
-  ASSERT_TRUE(killNode("/pilot/controller", why)) << why;
+  ASSERT_TRUE(killNode("/pilot/controller", "rostest: controller killed on purpose", why)) << why;
 
   // Wait until the commands stopped for good and the hardware ran 30 cycles past the last one.
   std::uint64_t c = 0;

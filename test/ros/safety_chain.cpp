@@ -1,9 +1,7 @@
 // Issue 9, monitor killed: no torque without a live monitor, whatever else speaks for it. See safety_chain.test.
 #include "suite_fixture.h"
 
-#include <ros/master.h>
 #include <std_srvs/SetBool.h>
-#include <xmlrpcpp/XmlRpc.h>
 
 #include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
@@ -11,29 +9,6 @@
 using namespace active_yoke;
 using namespace active_yoke::rostest;
 
-namespace {
-bool killNode(const std::string& node, std::string& why) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, false)) {
-    why = "lookupNode failed";
-    return false;
-  }
-  const std::string uri = payload;
-  const auto host_begin = uri.find("://") + 3, colon = uri.rfind(':'), slash = uri.find('/', colon);
-  XmlRpc::XmlRpcClient client(uri.substr(host_begin, colon - host_begin).c_str(),
-                              std::stoi(uri.substr(colon + 1, slash - colon - 1)), "/");
-  XmlRpc::XmlRpcValue params, reply;
-  params[0] = ros::this_node::getName();
-  params[1] = "rostest: monitor killed on purpose";
-  if (!client.execute("shutdown", params, reply)) {
-    why = "shutdown call to " + uri + " failed";
-    return false;
-  }
-  return true;
-}
-}  // namespace
 
 TEST(SafetyChain, MonitorKilledMeansZeroTorqueWithinTheVerdictTimeout) {
   ros::NodeHandle nh;
@@ -51,7 +26,7 @@ TEST(SafetyChain, MonitorKilledMeansZeroTorqueWithinTheVerdictTimeout) {
   // A second "not tripped" voice on the verdict topic, as a debugging monitor would be.
   ros::Publisher fake = nh.advertise<SafetyVerdict>("/pilot/safety/verdict", 100);
   std::string why;
-  ASSERT_TRUE(killNode("/pilot/monitor", why)) << why;
+  ASSERT_TRUE(killNode("/pilot/monitor", "rostest: monitor killed on purpose", why)) << why;
   ros::Timer lie = nh.createTimer(ros::Duration(0.001), [&](const ros::TimerEvent&) {
     SafetyVerdict v;
     v.cycle = hw.last() ? hw.last()->cycle : 0;

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <ros/master.h>
 #include <ros/ros.h>
+#include <xmlrpcpp/XmlRpc.h>
 #include <rosgraph_msgs/Clock.h>
 
 #include <atomic>
@@ -121,6 +123,29 @@ class LockstepGate {
 
 // Rough wall budget for `sim_seconds` of lockstep at a conservative 100 cycles per wall second.
 inline double simBudget(double sim_seconds) { return 30.0 + sim_seconds * 10.0; }
+
+// Kills a node's process: XML-RPC shutdown at the URI the master's lookupNode gives. `why` says what failed.
+inline bool killNode(const std::string& node, const std::string& reason, std::string& why) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = node;
+  if (!ros::master::execute("lookupNode", args, result, payload, false)) {
+    why = "lookupNode failed";
+    return false;
+  }
+  const std::string uri = payload;  // http://host:port/
+  const auto host_begin = uri.find("://") + 3, colon = uri.rfind(':'), slash = uri.find('/', colon);
+  XmlRpc::XmlRpcClient client(uri.substr(host_begin, colon - host_begin).c_str(),
+                              std::stoi(uri.substr(colon + 1, slash - colon - 1)), "/");
+  XmlRpc::XmlRpcValue params, reply;
+  params[0] = ros::this_node::getName();
+  params[1] = reason;
+  if (!client.execute("shutdown", params, reply)) {
+    why = "shutdown call to " + uri + " failed";
+    return false;
+  }
+  return true;
+}
 
 }  // namespace rostest
 }  // namespace active_yoke

@@ -8,17 +8,7 @@
 
 namespace active_yoke {
 
-using config_detail::anyNumber;
-using config_detail::atLeast;
-using config_detail::Bound;
-using config_detail::closed;
-using config_detail::formatNumber;
-using config_detail::nonNegative;
-using config_detail::positive;
-using config_detail::loadYamlFile;
-using config_detail::readAdmittance;
-using config_detail::requireAtMost;
-using config_detail::Section;
+using namespace config_detail;  // the checked readers of config_reader.h
 
 YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   const Section top(node, source, "",
