@@ -188,7 +188,9 @@ TEST(ControlLaw, NonFiniteMeasurementGivesZeroTorqueAndHoldsState) {
     const ControlLawOutput a = law->step(input(k)), b = twin->step(input(k));
     EXPECT_EQ(a.theta_ref, b.theta_ref) << k;
     EXPECT_EQ(a.fade, b.fade) << k;
-    if (k >= 70) EXPECT_NEAR(a.torque_command, b.torque_command, 1e-9) << k;
+    if (k >= 70) {
+      EXPECT_NEAR(a.torque_command, b.torque_command, 1e-9) << k;
+    }
     EXPECT_FALSE(a.input_rejected);
   }
 }
@@ -498,7 +500,9 @@ TEST(ControlLaw, YokeCompensationRefusesJaAtOrBelowTheYokeAndIsBumpless) {
   law->start(0.0, 0.0, 0.0);
   double prev = 0.0, max_jump = 0.0;
   for (int i = 0; i < 3000; ++i) {
-    if (i == 1500) ASSERT_TRUE(law->setTarget(AdmittanceParams{0.05, 0.44, 1.0}));  // live change mid-motion
+    if (i == 1500) {
+      ASSERT_TRUE(law->setTarget(AdmittanceParams{0.05, 0.44, 1.0}));  // live change mid-motion
+    }
     const ControlLawOutput out = law->step(measured(prev, prev, 1.0));
     if (i > 0) max_jump = std::max(max_jump, std::abs(out.theta_ref - prev));
     prev = out.theta_ref;

@@ -62,7 +62,9 @@ TEST(CanFaults, EmcyHeartbeatLossAndMalformedFrames) {
   const auto e = byCycle(emcy.snapshot());
   std::uint64_t k_fault = 0;
   for (const auto& [k, s] : e) {
-    if (k < 1500) ASSERT_EQ(s->fault_bits & YokeState::FAULT_DRIVE, 0u) << k;
+    if (k < 1500) {
+      ASSERT_EQ(s->fault_bits & YokeState::FAULT_DRIVE, 0u) << k;
+    }
     if (!k_fault && (s->fault_bits & YokeState::FAULT_DRIVE)) k_fault = k;
   }
   ASSERT_GT(k_fault, 0u) << "no FAULT_DRIVE";
