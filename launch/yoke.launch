@@ -28,8 +28,8 @@
   <arg name="can_interface" default="" doc="hardware:=can: overrides bench.yaml's can_interface (can0, or unix:PATH of a can_hub); empty = bench.yaml's"/>
   <arg name="authorized_publisher" default="$(eval ('/' + yoke + '/manager') if use_nodelets else ('/' + yoke + '/controller'))"
        doc="the only node whose hw/command the hardware accepts: the manager (nodelets) or the controller node"/>
-  <arg name="monitor_publisher" default="$(eval ('/' + yoke + '/manager') if use_nodelets else ('/' + yoke + '/monitor'))"
-       doc="the only node whose safety/verdict the hardware and the controller accept: the manager (nodelets) or the monitor node"/>
+  <arg name="monitor_publisher" default="$(eval 'manager' if use_nodelets else 'monitor')"
+       doc="the only node whose safety/verdict the hardware and the controller accept: the manager (nodelets) or the monitor node; relative to the yoke's namespace (so it holds inside an outer group ns too)"/>
   <arg name="auto_enable" default="true" doc="the drive starts enabled (otherwise call hw/enable true)"/>
   <arg name="faults_file" default=""
        doc="optional YAML with fault-injection groups (current_spike, sensor_dropout, stuck_sensor, stale_publishing), loaded into hardware/faults"/>

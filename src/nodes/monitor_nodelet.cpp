@@ -42,7 +42,9 @@ void MonitorNodelet::onInit() {
 
   // 16, not 1: a trip published just before a heartbeat must reach a lagging subscriber (a recorder) too.
   safety_pub_ = nh.advertise<SafetyState>("safety/state", 16, /*latch=*/true);
-  verdict_pub_ = nh.advertise<SafetyVerdict>("safety/verdict", kCycleTopicQueue);
+  // Latched: a hardware or controller whose subscription connects after a verdict was sent gets the newest one at
+  // once (in lockstep nothing else would come: the hardware waits for it before the next state).
+  verdict_pub_ = nh.advertise<SafetyVerdict>("safety/verdict", kCycleTopicQueue, /*latch=*/true);
   publishState();  // latched "not tripped" so the hardware and the controller have a verdict from the start
 
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -75,7 +77,10 @@ void MonitorNodelet::onCommand(const MotorCommand::ConstPtr& command) { deadline
 
 void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   const DeadlineJudge::Verdict verdict = deadline_->onState(state->cycle, state->header.stamp.toSec());
-  if (verdict == DeadlineJudge::Verdict::kRepeated) return;  // a re-sent state (lockstep t_0): nothing new
+  if (verdict == DeadlineJudge::Verdict::kRepeated) {  // a re-sent state (lockstep t_0): answered, not re-judged
+    publishVerdict();
+    return;
+  }
   YokeSample s;
   s.t = state->header.stamp.toSec();
   s.cycle = state->cycle;
