@@ -132,7 +132,7 @@ std::optional<std::string> SafeImpedanceCheck::check(const AdmittanceParams& p) 
        << " kg.m^2, Kp = " << r.worst_Kp << " N.m/rad, Dp = " << r.worst_Dp << " N.m.s/rad ("
        << envelopeText(box_, margin_factor_) << ")";
   } else {
-    os << "Ja" << kind << " = " << p.Ja << " kg.m^2 is below the smallest safe Ja = " << ceil3(safe) << " kg.m^2 for Da = " << p.Da
+    os << "Ja = " << p.Ja << " kg.m^2" << kind << " is below the smallest safe Ja = " << ceil3(safe) << " kg.m^2 for Da = " << p.Da
        << " N.m.s/rad, Ka = " << p.Ka << " N.m/rad (controller " << controller_name_ << "; "
        << envelopeText(box_, margin_factor_) << " on Ja_min = " << r.Ja_min << " kg.m^2, unstable below it for Jp = "
        << r.worst_Jp << " kg.m^2, Kp = " << r.worst_Kp << " N.m/rad, Dp = " << r.worst_Dp << " N.m.s/rad)";
