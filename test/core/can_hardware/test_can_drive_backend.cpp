@@ -203,7 +203,10 @@ TEST(CanDriveBackend, EmcyGivesDriveFaultWithTheDecodedCauseZeroTorqueAndNoAutom
   const BackendSample f = b.measure();
   EXPECT_NE(std::strstr(f.fault_text, "0x2310"), nullptr) << f.fault_text;
   EXPECT_NE(std::strstr(f.fault_text, "over-current"), nullptr) << f.fault_text;
-  EXPECT_EQ(f.torque_applied, 0.0);
+  // The EMCY may come in the same cycle as a TPDO sent before the fault: the backend commands zero from the
+  // fault on, and the drive reports zero torque in one of the next cycles (a TPDO late under load is taken a
+  // cycle later).
+  EXPECT_GT(cycles(b, 1.0, true, 3, [](const BackendSample& s) { return s.torque_applied == 0.0; }), 0);
   // Still asked to be enabled: the backend keeps the drive off while the wish persists from before the fault.
   EXPECT_EQ(cycles(b, 1.0, true, 30, [](const BackendSample& s) { return s.torque_applied != 0.0; }), -1);
   // The node disables: one fault reset, the fault clears; torque only after a new enable.
