@@ -32,6 +32,9 @@ active_yoke_add_rostest_gtest(command_guard)    # 6. NaN command, unauthorized p
 active_yoke_add_rostest_gtest(fig7_clench)      # 8. PD, Ja = 0.1, clench -> trip
 active_yoke_add_rostest_gtest(safe_impedance)   # 10. unsafe Ja refused with the limit named, safe Ja accepted
 active_yoke_add_rostest_gtest(safety_chain)     # 11. monitor killed + a fake verdict publisher -> zero torque within verdict_timeout
+# 11b, 11c: the same test binary on other stacks (the .test files choose the test by --gtest_filter)
+add_rostest(test/ros/safety_chain_unload.test DEPENDENCIES rostest_safety_chain)  # unloaded + a second monitor nodelet
+add_rostest(test/ros/safety_chain_stop.test DEPENDENCIES rostest_safety_chain)    # SIGSTOP, then SIGCONT
 active_yoke_add_rostest_gtest(can_free_step)    # issue 10: free step over CAN = over the sim backend
 active_yoke_add_rostest_gtest(can_faults)       # issue 10: EMCY, heartbeat loss, malformed frames over CAN
 

@@ -26,10 +26,10 @@
   <arg name="bench_config_file" default="$(find active_yoke)/config/bench.yaml"
        doc="hardware:=can: the CAN side (bus, node IDs, PDO mapping, start-up SDO writes), loaded as hardware/bench_config"/>
   <arg name="can_interface" default="" doc="hardware:=can: overrides bench.yaml's can_interface (can0, or unix:PATH of a can_hub); empty = bench.yaml's"/>
-  <arg name="authorized_publisher" default="$(eval ('/' + yoke + '/manager') if use_nodelets else ('/' + yoke + '/controller'))"
-       doc="the only node whose hw/command the hardware accepts: the manager (nodelets) or the controller node"/>
-  <arg name="monitor_publisher" default="$(eval 'manager' if use_nodelets else 'monitor')"
-       doc="the only node whose safety/verdict the hardware and the controller accept: the manager (nodelets) or the monitor node; relative to the yoke's namespace (so it holds inside an outer group ns too)"/>
+  <arg name="authorized_publisher" default="controller"
+       doc="the only controller whose hw/command the hardware (and the monitor's deadline check) accept: its nodelet or node name, relative to the yoke's namespace; another nodelet in the same manager is refused too (docs/safety.md)"/>
+  <arg name="monitor_publisher" default="monitor"
+       doc="the only monitor whose safety/verdict the hardware and the controller accept: its nodelet or node name, relative to the yoke's namespace (so it holds inside an outer group ns too)"/>
   <arg name="auto_enable" default="true" doc="the drive starts enabled (otherwise call hw/enable true)"/>
   <arg name="faults_file" default=""
        doc="optional YAML with fault-injection groups (current_spike, sensor_dropout, stuck_sensor, stale_publishing), loaded into hardware/faults"/>
@@ -88,6 +88,7 @@
           pkg="$(eval 'nodelet' if use_nodelets else 'active_yoke')"
           type="$(eval 'nodelet' if use_nodelets else 'monitor')"
           args="$(eval 'load active_yoke/Monitor manager' if use_nodelets else '')">
+      <param name="controller_publisher" value="$(arg authorized_publisher)"/>
       <!-- while the hardware waits for the recorder, a never-seen hardware is not yet stale -->
       <param if="$(eval wait_for_subscriber != '')" name="startup_grace" value="60.0"/>
     </node>

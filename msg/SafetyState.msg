@@ -20,3 +20,6 @@ uint64 cycle             # YokeState.cycle at which the trip happened (0 when no
 float64 current_rms      # RMS motor current over the monitor window [A]
 float64 i2t_fraction     # thermal model state, 1.0 = trip level [-]
 float64 oscillation_energy # band-pass energy of the yoke rate relative to its threshold, 1.0 = trip level [-]
+int64 latency_cycles     # this trip's latency as the hardware measured it (YokeState.trip_latency_cycles): violating
+                         # sample -> zero torque [cycles]; -1 while not tripped or not yet applied
+float64 latency          # the same in seconds [s]

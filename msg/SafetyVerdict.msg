@@ -7,3 +7,4 @@ uint64 samples_judged    # states judged since the monitor started (0: it has no
 bool tripped             # latched trip in force
 uint8 reason             # SafetyState.REASON_*
 uint64 trip_cycle        # the cycle of the sample that violated the limit (when tripped)
+uint32 sender            # senderId() of the publishing monitor's resolved name: only ~monitor_publisher's count

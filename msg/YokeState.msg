@@ -28,3 +28,5 @@ uint32 FAULT_VERDICT_STALE = 128       # no fresh monitor verdict (none yet, or 
 uint32 fault_bits
 
 uint64 verdict_cycle     # the cycle judged by the newest monitor verdict in force (its age is cycle - verdict_cycle)
+int64 trip_latency_cycles  # newest trip: cycles from the sample that violated a limit to the cycle the hardware zeroed
+                          # the torque in because of it (-1: no trip applied yet); copied into safety/state

@@ -22,6 +22,7 @@
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/realtime_priority.h"
 #include "active_yoke/ros/topic_queues.h"
+#include "active_yoke/ros/sender_param.h"
 
 namespace active_yoke {
 
@@ -72,9 +73,9 @@ void ControllerNodelet::loadConfiguration() {
   const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
   wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
   verdict_max_age_ = static_cast<std::uint64_t>(std::llround(yoke_.safety.verdict_timeout * yoke_.rate_hz));
-  monitor_publisher_ = params::getString(pnh, "monitor_publisher", "");
-  if (!monitor_publisher_.empty() && monitor_publisher_.front() != '/')
-    monitor_publisher_ = ros::names::append(getNodeHandle().getNamespace(), monitor_publisher_);
+  monitor_ = std::make_unique<SenderIdentity>(
+      params::senderIdentityParam(pnh, getNodeHandle().getNamespace(), "monitor_publisher"));
+  sender_id_ = senderId(getName());
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   const double coupling_timeout = params::getDouble(pnh, "coupling_timeout", 1.0, 1e-3, 10.0, "s, wall clock");
   coupling_input_ = std::make_unique<CouplingTorqueInput>(wait_for_coupling_, coupling_timeout);
@@ -196,7 +197,7 @@ void ControllerNodelet::onInit() {
 // ---------------------------------------------------------------- control thread
 
 void ControllerNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& event) {
-  if (!monitor_publisher_.empty() && event.getPublisherName() != monitor_publisher_) {
+  if (!monitor_->accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
     refused_verdicts_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
@@ -283,6 +284,7 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   cmd->header.stamp = s.header.stamp;
   cmd->cycle = s.cycle;
   cmd->torque = out.active ? out.torque_command : 0.0;
+  cmd->sender = sender_id_;
   command_pub_.publish(cmd);
   last_command_ = cmd;
 

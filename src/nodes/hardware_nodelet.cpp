@@ -20,6 +20,7 @@
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/realtime_priority.h"
 #include "active_yoke/ros/scenario_params.h"
+#include "active_yoke/ros/sender_param.h"
 #include "active_yoke/ros/topic_queues.h"
 #include "active_yoke/ros/wait_for_subscriber.h"
 
@@ -137,12 +138,10 @@ void HardwareNodelet::setup() {
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   // Real time: node (e.g. /record) that must subscribe hw/state before sample 0 ("" = start at once).
   wait_for_subscriber_ = params::getString(pnh, "wait_for_subscriber", "");
-  std::string authorized = params::getString(pnh, "authorized_publisher", "");
-  if (!authorized.empty() && authorized.front() != '/')
-    authorized = ros::names::append(nh.getNamespace(), authorized);
-  monitor_publisher_ = params::getString(pnh, "monitor_publisher", "");
-  if (!monitor_publisher_.empty() && monitor_publisher_.front() != '/')
-    monitor_publisher_ = ros::names::append(nh.getNamespace(), monitor_publisher_);
+  // Who may speak (core/safety/sender_identity.h): the controller's and the monitor's own names, not their
+  // manager's, so another nodelet in the same manager cannot command or clear the drive.
+  SenderIdentity authorized = params::senderIdentityParam(pnh, nh.getNamespace(), "authorized_publisher");
+  monitor_ = std::make_unique<SenderIdentity>(params::senderIdentityParam(pnh, nh.getNamespace(), "monitor_publisher"));
   backend_kind_ = params::getString(pnh, "backend", "sim");
   backend_ = makeBackend(backend_kind_);
   period_ = backend_->samplePeriod();
@@ -159,8 +158,8 @@ void HardwareNodelet::setup() {
   } catch (const std::exception& e) {
     throw params::ParamError(source.where + ": safety: " + e.what());
   }
-  if (authorized.empty()) NODELET_WARN("~authorized_publisher is empty: hw/command is accepted from ANY publisher");
-  if (monitor_publisher_.empty())
+  if (guard_->open()) NODELET_WARN("~authorized_publisher is empty: hw/command is accepted from ANY publisher");
+  if (monitor_->open())
     NODELET_WARN("~monitor_publisher is empty: safety/verdict is accepted from ANY publisher");
   supervisor_ = DriveSupervisor(auto_enable);
 
@@ -202,7 +201,7 @@ void HardwareNodelet::setup() {
   NODELET_INFO("%s: hardware for '%s' on backend '%s', %s mode, %.1f Hz, rate filter %.1f Hz, configuration %s, "
                "authorized publisher '%s'", getName().c_str(), yoke_.c_str(), backend_->name(),
                lockstep_ ? "lockstep" : "realtime", 1.0 / period_, rate_filter_hz, source.where.c_str(),
-               authorized.c_str());
+               authorized.allowed().c_str());
 
   control_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &control_queue_);
   if (lockstep_) {
@@ -275,6 +274,7 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   msg->drive_state = static_cast<std::uint8_t>(drive_.state);
   msg->fault_bits = bits;
   msg->verdict_cycle = static_cast<std::uint64_t>(std::max<std::int64_t>(0, verdict_cycle_.load(std::memory_order_relaxed)));
+  msg->trip_latency_cycles = last_trip_latency_.load(std::memory_order_relaxed);
 
   published_current_ = s.publish;
   last_state_ = msg;
@@ -416,10 +416,11 @@ void HardwareNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& eve
 }
 
 void HardwareNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& event) {
-  if (!monitor_publisher_.empty() && event.getPublisherName() != monitor_publisher_) {
+  if (!monitor_->accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
     const std::uint64_t n = refused_verdicts_.fetch_add(1, std::memory_order_relaxed) + 1;
-    NODELET_WARN_THROTTLE(1.0, "ignored safety/verdict from '%s' (only '%s' may speak for the monitor); %llu so far",
-                          event.getPublisherName().c_str(), monitor_publisher_.c_str(),
+    NODELET_WARN_THROTTLE(1.0, "ignored safety/verdict from '%s' (sender 0x%08X; only '%s' may speak for the "
+                          "monitor); %llu so far", event.getPublisherName().c_str(),
+                          event.getConstMessage()->sender, monitor_->allowed().c_str(),
                           static_cast<unsigned long long>(n));
     return;
   }

@@ -1,8 +1,8 @@
 // Monitor nodelet: see include/active_yoke/ros/monitor_nodelet.h and docs/safety.md (the safety chain).
 //
 // Deadline judging: core/safety/deadline_judge.h; the sample of a state carries its verdict on an earlier command.
-// Staleness uses ros::Timer and ros::Time::now(), i.e. sim time in lockstep and wall time in realtime, the same
-// clock as the hardware's header stamps.
+// Staleness: in lockstep a ros::Timer on sim time against the states' header stamps (both /clock); in real time
+// a steady timer on CLOCK_MONOTONIC against each state's monotonic arrival time (the header stamps are wall time).
 #include "active_yoke/ros/monitor_nodelet.h"
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 
 #include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/sender_param.h"
 #include "active_yoke/ros/topic_queues.h"
 
 namespace active_yoke {
@@ -35,6 +36,10 @@ void MonitorNodelet::onInit() {
     deadline_ = std::make_unique<DeadlineJudge>(command_slack, startup_grace_);
     lockstep_ = lockstep;
     lockstep_stale_wall_ = params::getDouble(pnh, "lockstep_stale_wall", 0.5, 0.0, 3600.0, "s, wall clock");
+    // A stray hw/command publisher must not answer for a dead controller (its deadline trip).
+    controller_ = std::make_unique<SenderIdentity>(
+        params::senderIdentityParam(pnh, nh.getNamespace(), "controller_publisher"));
+    verdict_msg_.sender = senderId(getName());
   } catch (const std::exception& e) {
     params::reportFatal(getName(), e);
     throw;
@@ -54,9 +59,20 @@ void MonitorNodelet::onInit() {
   command_sub_ = nh.subscribe("hw/command", kCycleTopicQueue, &MonitorNodelet::onCommand, this, hints);
   reset_srv_ = nh.advertiseService("safety/reset", &MonitorNodelet::onReset, this);
 
-  start_time_ = ros::Time::now();
+  start_time_ = now();
   const double stale_period = std::max(yoke_.safety.state_timeout / 4.0, yoke_.samplePeriod());
-  stale_timer_ = nh.createTimer(ros::Duration(stale_period), &MonitorNodelet::onStaleTimer, this);
+  // Judged at the time the check was due, not when this thread got to it: the states published before then are
+  // already ahead of it in this queue, so a monitor thread delayed by the scheduler does not see its own delay
+  // as a stale hardware.
+  if (lockstep_) {
+    stale_timer_ = nh.createTimer(ros::Duration(stale_period), [this](const ros::TimerEvent& e) {
+      onStaleTimer((e.current_expected.isZero() ? ros::Time::now() : e.current_expected).toSec());
+    });
+  } else {
+    stale_steady_timer_ = nh.createSteadyTimer(ros::WallDuration(stale_period), [this](const ros::SteadyTimerEvent& e) {
+      onStaleTimer(e.current_expected.isZero() ? now() : e.current_expected.toSec());
+    });
+  }
   heartbeat_timer_ = nh.createTimer(ros::Duration(kHeartbeatPeriod), &MonitorNodelet::onHeartbeat, this);
 
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
@@ -73,16 +89,30 @@ void MonitorNodelet::onInit() {
                                 << deadline_->commandSlack() << " cycles");
 }
 
-void MonitorNodelet::onCommand(const MotorCommand::ConstPtr& command) { deadline_->onCommand(command->cycle); }
+double MonitorNodelet::now() const {
+  return lockstep_ ? ros::Time::now().toSec() : ros::SteadyTime::now().toSec();
+}
+
+void MonitorNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& event) {
+  if (!controller_->accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
+    ++refused_commands_;
+    NODELET_WARN_THROTTLE(1.0, "%s: hw/command from '%s' not counted (only '%s' answers for the controller); "
+                          "%llu so far", getName().c_str(), event.getPublisherName().c_str(),
+                          controller_->allowed().c_str(), static_cast<unsigned long long>(refused_commands_));
+    return;
+  }
+  deadline_->onCommand(event.getConstMessage()->cycle);
+}
 
 void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
-  const DeadlineJudge::Verdict verdict = deadline_->onState(state->cycle, state->header.stamp.toSec());
+  const double t = lockstep_ ? state->header.stamp.toSec() : now();
+  const DeadlineJudge::Verdict verdict = deadline_->onState(state->cycle, t);
   if (verdict == DeadlineJudge::Verdict::kRepeated) {  // a re-sent state (lockstep t_0): answered, not re-judged
     publishVerdict();
     return;
   }
   YokeSample s;
-  s.t = state->header.stamp.toSec();
+  s.t = t;
   s.cycle = state->cycle;
   s.theta_y = state->theta_y;
   s.omega_y = state->omega_y;
@@ -97,19 +127,21 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
 
   monitor_->update(s);
   ++samples_judged_;
+  // The trip's latency as the hardware measured it: the first state that carries the trip after it latched.
+  if (monitor_->tripped() && latency_cycles_ < 0 && (state->fault_bits & YokeState::FAULT_SAFETY_TRIP) &&
+      state->cycle > monitor_->tripCycle() && state->trip_latency_cycles >= 0) {
+    latency_cycles_ = state->trip_latency_cycles;
+    publishState();
+  }
   publishIfChanged();
   publishVerdict();
 }
 
-void MonitorNodelet::onStaleTimer(const ros::TimerEvent& event) {
-  // Judged at the time the check was due, not when this thread got to it: the states published before then are
-  // already ahead of it in this queue, so a monitor thread delayed by the scheduler does not see its own delay
-  // as a stale hardware.
-  const ros::Time now = event.current_expected.isZero() ? ros::Time::now() : event.current_expected;
+void MonitorNodelet::onStaleTimer(double due) {
   // A hardware never seen is only judged after the start-up grace (nodes start in any order); checkStale()
   // starts its clock at its first call.
   if (!monitor_->hasSample() && !grace_over_) {
-    if ((now - start_time_).toSec() < startup_grace_) return;
+    if (due - start_time_ < startup_grace_) return;
     grace_over_ = true;
   }
   // Lockstep: /clock reaches this node over its own connection and may run ahead of hw/state still in flight
@@ -119,7 +151,7 @@ void MonitorNodelet::onStaleTimer(const ros::TimerEvent& event) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - last_state_wall_).count() <
           lockstep_stale_wall_)
     return;
-  monitor_->checkStale(now.toSec());
+  monitor_->checkStale(due);
   publishIfChanged();
 }
 
@@ -155,6 +187,9 @@ void MonitorNodelet::publishState() {
   state_msg_.current_rms = monitor_->currentRms();
   state_msg_.i2t_fraction = monitor_->i2tFraction();
   state_msg_.oscillation_energy = monitor_->oscillationLevel();
+  if (!tripped) latency_cycles_ = -1;
+  state_msg_.latency_cycles = latency_cycles_;
+  state_msg_.latency = latency_cycles_ >= 0 ? static_cast<double>(latency_cycles_) * yoke_.samplePeriod() : 0.0;
   safety_pub_.publish(state_msg_);
   published_tripped_ = tripped;
 }
@@ -166,7 +201,7 @@ bool MonitorNodelet::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Res
     return true;
   }
   const std::string reason = tripReasonName(monitor_->reason());
-  if (monitor_->reset(ros::Time::now().toSec())) {
+  if (monitor_->reset(now())) {
     res.success = true;
     res.message = "re-armed after " + reason + "; re-enable the drive with hw/enable";
     NODELET_WARN_STREAM(getName() << ": " << res.message);
@@ -190,6 +225,7 @@ void MonitorNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& statu
   status.add("trip reason", tripReasonName(monitor_->reason()));
   status.add("trip detail", monitor_->detail());
   status.add("trip cycle", monitor_->tripCycle());
+  status.add("trip latency [cycles] (violating sample -> zero torque, from the hardware)", latency_cycles_);
   status.add("current RMS [A]", monitor_->currentRms());
   status.add("continuous current limit [A]", lim.continuous_current);
   status.add("peak current limit [A]", lim.peak_current);
@@ -198,6 +234,8 @@ void MonitorNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& statu
   status.add("consecutive cycles without command", monitor_->missedCommandCycles());
   status.add("missed commands (total)", deadline_->missedTotal());
   status.add("states received", states_);
+  status.add("refused commands (not the controller)", refused_commands_);
+  status.add("clock", lockstep_ ? "sim time (/clock)" : "CLOCK_MONOTONIC");
 }
 
 }  // namespace active_yoke

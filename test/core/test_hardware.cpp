@@ -193,6 +193,30 @@ TEST(SimulatedDrive, InjectedDropoutAndStaleLink) {
   }
 }
 
+TEST(FaultInjection, DropoutOfOneChannelLeavesTheOthersAndFlagsASensorFault) {
+  for (const auto ch : {FaultInjection::Channel::kThetaY, FaultInjection::Channel::kThetaM,
+                        FaultInjection::Channel::kTorque, FaultInjection::Channel::kAll}) {
+    FaultInjection f;
+    f.sensor_dropout.enabled = true;
+    f.sensor_dropout.t_start = 1.0;
+    f.sensor_dropout.duration = 0.5;
+    f.dropout_channel = ch;
+    InjectedMeasurement before{0.1, 10.0, 0.2, 1.0};
+    EXPECT_EQ(f.apply(0.999, before), 0u);
+    EXPECT_EQ(before.theta_m, 10.0);
+    InjectedMeasurement m{0.1, 10.0, 0.2, 1.0};
+    EXPECT_EQ(f.apply(1.2, m), fault::kSensor);
+    const bool all = ch == FaultInjection::Channel::kAll;
+    EXPECT_EQ(std::isnan(m.theta_y), all || ch == FaultInjection::Channel::kThetaY);
+    EXPECT_EQ(std::isnan(m.theta_m), all || ch == FaultInjection::Channel::kThetaM);
+    EXPECT_EQ(std::isnan(m.torque_measured), all || ch == FaultInjection::Channel::kTorque);
+    EXPECT_EQ(m.motor_current, 1.0);
+    InjectedMeasurement after{0.1, 10.0, 0.2, 1.0};
+    EXPECT_EQ(f.apply(1.5, after), 0u);
+    EXPECT_EQ(after.theta_m, 10.0);
+  }
+}
+
 }  // namespace
 }  // namespace active_yoke
 

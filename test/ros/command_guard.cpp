@@ -9,6 +9,7 @@
 #include <set>
 
 #include "active_yoke/MotorCommand.h"
+#include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
 
@@ -33,6 +34,7 @@ TEST(CommandGuard, NonFiniteRejectedAndUnauthorizedIgnored) {
     c.header.stamp = s->header.stamp;
     c.cycle = s->cycle;
     c.torque = bad.count(s->cycle) ? bad.at(s->cycle) : good;
+    c.sender = senderId(ros::this_node::getName());  // the test node is /nan's authorized controller
     nan_cmd.publish(c);
   }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
 
@@ -49,6 +51,7 @@ TEST(CommandGuard, NonFiniteRejectedAndUnauthorizedIgnored) {
   MotorCommand intrusion;
   intrusion.cycle = 0;
   intrusion.torque = 5.0;
+  intrusion.sender = senderId("/pilot/controller");  // claims the controller's name from another process
   ASSERT_TRUE(waitUntil([&] {
     intruder.publish(intrusion);
     ros::WallDuration(0.02).sleep();

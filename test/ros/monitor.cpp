@@ -57,7 +57,7 @@ class Monitor : public ::testing::Test {
  protected:
   static void SetUpTestCase() {
     nh_ = new ros::NodeHandle;
-    for (const char* ns : {"spike", "spike_hold", "i2t", "peak_ok", "stale"}) yokes_[ns] = new Yoke(*nh_, ns);
+    for (const char* ns : {"spike", "spike_hold", "i2t", "peak_ok", "stale", "theta_m", "nan_burst"}) yokes_[ns] = new Yoke(*nh_, ns);
     gate_ = new LockstepGate(*nh_, [] {
       for (const auto& y : yokes_) if (!y.second->connected()) return false;
       return true;
@@ -164,6 +164,98 @@ TEST_F(Monitor, StaleStateTrips) {
   for (std::uint64_t k = 840; k <= kEnd; ++k) {
     ASSERT_EQ(hw.at(k)->drive_state, YokeState::DRIVE_DISABLED) << k;
     ASSERT_EQ(hw.at(k)->torque_applied, 0.0) << k;
+  }
+}
+
+namespace {
+// A limit of the configuration in force, as yoke.launch put it on the parameter server.
+double configValue(const std::string& ns, const std::string& key) {
+  double v = 0.0;
+  if (!ros::param::get("/" + ns + "/yoke_config/" + key, v)) ADD_FAILURE() << "no /" << ns << "/yoke_config/" << key;
+  return v;
+}
+}  // namespace
+
+TEST_F(Monitor, ThetaMDropoutTripsAfterTheSensorFaultTimeAndAHeldYokeIsNotEnabled) {
+  const double T = 1.0 / configValue("theta_m", "rate_hz");
+  const auto n_fault = static_cast<std::uint64_t>(std::llround(configValue("theta_m", "safety/sensor_fault_time") / T));
+  auto trip = y("theta_m").firstTrip();
+  ASSERT_TRUE(trip) << "no trip while theta_m read NaN for 0.5 s";
+  EXPECT_EQ(trip->reason, SafetyState::REASON_SENSOR_FAULT) << trip->detail;
+  // The dropout starts at sample 1000; the fault has lasted sensor_fault_time at sample 1000 + n_fault.
+  EXPECT_GE(trip->cycle, 1000 + n_fault) << "tripped before sensor_fault_time";
+  EXPECT_LE(trip->cycle, 1000 + n_fault + 1) << "tripped later than sensor_fault_time";
+  const auto hw = byCycle(y("theta_m").hw.snapshot());
+  for (std::uint64_t k = 1000; k < 1010; ++k)
+    ASSERT_TRUE(std::isnan(hw.at(k)->theta_m) && (hw.at(k)->fault_bits & YokeState::FAULT_SENSOR)) << k;
+  EXPECT_TRUE(std::isfinite(hw.at(1000)->theta_y)) << "only theta_m should drop out";
+  for (std::uint64_t k = trip->cycle + 2; k <= kEnd; ++k) {
+    ASSERT_EQ(hw.at(k)->torque_applied, 0.0) << k;
+    ASSERT_NE(hw.at(k)->drive_state, YokeState::DRIVE_ENABLED) << k;
+  }
+
+  // The dropout ended at 1.5 s: the monitor re-arms, but the pilot still pushes 2 N.m, above enable_torque_max,
+  // so the hardware refuses to enable (a tare of the held torque would run the yoke away on release).
+  const double held_max = configValue("theta_m", "enable_torque_max");
+  ASSERT_GT(std::fabs(hw.at(kEnd)->torque_measured), held_max) << "the pilot should still hold the yoke";
+  std::string msg;
+  EXPECT_TRUE(callTrigger("/theta_m/safety/reset", msg)) << msg;
+  EXPECT_FALSE(callEnable("/theta_m/hw/enable", true, msg)) << "enabled with the yoke held: " << msg;
+  EXPECT_NE(msg.find("enable_torque_max"), std::string::npos) << msg;
+  const std::uint64_t k0 = y("theta_m").hw.last()->cycle;
+  ASSERT_TRUE(waitCycle(y("theta_m").hw, k0 + 100, simBudget(0.1)));
+  EXPECT_NE(y("theta_m").hw.last()->drive_state, YokeState::DRIVE_ENABLED);
+  EXPECT_EQ(y("theta_m").hw.last()->torque_applied, 0.0);
+}
+
+TEST_F(Monitor, NanBurstShorterThanTheSensorFaultTimeResumesWithoutAKick) {
+  EXPECT_FALSE(y("nan_burst").firstTrip()) << y("nan_burst").firstTrip()->detail;
+  const auto hw = byCycle(y("nan_burst").hw.snapshot());
+  for (std::uint64_t k = 1000; k < 1005; ++k) ASSERT_TRUE(std::isnan(hw.at(k)->theta_m)) << "burst not injected " << k;
+  double before = 0.0;
+  for (std::uint64_t k = 900; k < 1000; ++k) before = std::max(before, std::fabs(hw.at(k)->torque_applied));
+  ASSERT_GT(before, 0.5) << "no torque to kick from: the test would prove nothing";
+  // After the burst the law re-seeds and ramps its output back in over resume_time: never above what the push
+  // needed before (plus a small margin), and no step between cycles. A PD that took the whole gap's theta_m
+  // change as one sample would command the torque limit (20 N.m) here.
+  double after = 0.0, step = 0.0;
+  for (std::uint64_t k = 1005; k <= 1300; ++k) {
+    after = std::max(after, std::fabs(hw.at(k)->torque_applied));
+    step = std::max(step, std::fabs(hw.at(k)->torque_applied) - std::fabs(hw.at(k - 1)->torque_applied));
+    ASSERT_EQ(hw.at(k)->drive_state, YokeState::DRIVE_ENABLED) << k;
+  }
+  EXPECT_LE(after, before + 0.1) << "torque above what the push needed after the burst";
+  const double ramp = before / (configValue("nan_burst", "resume_time") * configValue("nan_burst", "rate_hz"));
+  EXPECT_LE(step, 2.0 * ramp + 0.02) << "a torque step after the burst (the resume ramp is " << ramp << " N.m/cycle)";
+}
+
+TEST_F(Monitor, TripLatencyInCyclesForEachLimit) {
+  // Bound per limit, in cycles from the sample that violated it to the one whose torque is zero because of it.
+  // Lockstep: the monitor judges state k before the hardware leaves cycle k, so the trip acts in k + 1, or k + 2
+  // when the verdict comes with the command. The stale trip has no violating sample: it counts from the last
+  // state seen, so its bound adds state_timeout and the stale timer's period (state_timeout / 4).
+  const double rate = configValue("stale", "rate_hz");
+  const auto stale_bound = static_cast<std::int64_t>(
+      std::llround(configValue("stale", "safety/state_timeout") * rate * 1.25)) + 2;
+  const std::map<std::string, std::int64_t> bound{
+      {"spike", 2}, {"spike_hold", 2}, {"i2t", 2}, {"theta_m", 2}, {"stale", stale_bound}};
+  for (const auto& [ns, max_cycles] : bound) {
+    SafetyState::ConstPtr reported;
+    for (const auto& s : y(ns).safety.snapshot())
+      if (s->tripped && s->latency_cycles >= 0 && !reported) reported = s;
+    ASSERT_TRUE(reported) << ns << ": no safety/state with the trip's latency";
+    EXPECT_GE(reported->latency_cycles, 1) << ns;
+    EXPECT_LE(reported->latency_cycles, max_cycles) << ns << ": " << reported->detail;
+    EXPECT_NEAR(reported->latency, reported->latency_cycles / rate, 1e-9) << ns;
+    // The reported latency is what hw/state shows: the first cycle with the trip applied and zero torque.
+    const auto hw = byCycle(y(ns).hw.snapshot());
+    const std::uint64_t applied = reported->cycle + static_cast<std::uint64_t>(reported->latency_cycles);
+    ASSERT_TRUE(hw.count(applied)) << ns << " " << applied;
+    EXPECT_TRUE(hw.at(applied)->fault_bits & YokeState::FAULT_SAFETY_TRIP) << ns;
+    EXPECT_EQ(hw.at(applied)->trip_latency_cycles, reported->latency_cycles) << ns;
+    if (hw.count(applied - 1)) EXPECT_FALSE(hw.at(applied - 1)->fault_bits & YokeState::FAULT_SAFETY_TRIP) << ns;
+    std::printf("[ trip latency ] %-10s %s: %lld cycles (bound %lld)\n", ns.c_str(), reported->detail.c_str(),
+                static_cast<long long>(reported->latency_cycles), static_cast<long long>(max_cycles));
   }
 }
 

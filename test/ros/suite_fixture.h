@@ -125,26 +125,45 @@ class LockstepGate {
 inline double simBudget(double sim_seconds) { return 30.0 + sim_seconds * 10.0; }
 
 // Kills a node's process: XML-RPC shutdown at the URI the master's lookupNode gives. `why` says what failed.
-inline bool killNode(const std::string& node, const std::string& reason, std::string& why) {
+// Calls `method` of a node's XML-RPC API (ROS slave API) with the caller id and `extra` as parameters.
+inline bool callNodeApi(const std::string& node, const std::string& method, const XmlRpc::XmlRpcValue* extra,
+                        XmlRpc::XmlRpcValue& reply, std::string& why) {
   XmlRpc::XmlRpcValue args, result, payload;
   args[0] = ros::this_node::getName();
   args[1] = node;
   if (!ros::master::execute("lookupNode", args, result, payload, false)) {
-    why = "lookupNode failed";
+    why = "lookupNode " + node + " failed";
     return false;
   }
   const std::string uri = payload;  // http://host:port/
   const auto host_begin = uri.find("://") + 3, colon = uri.rfind(':'), slash = uri.find('/', colon);
   XmlRpc::XmlRpcClient client(uri.substr(host_begin, colon - host_begin).c_str(),
                               std::stoi(uri.substr(colon + 1, slash - colon - 1)), "/");
-  XmlRpc::XmlRpcValue params, reply;
+  XmlRpc::XmlRpcValue params;
   params[0] = ros::this_node::getName();
-  params[1] = reason;
-  if (!client.execute("shutdown", params, reply)) {
-    why = "shutdown call to " + uri + " failed";
+  if (extra) params[1] = *extra;
+  if (!client.execute(method.c_str(), params, reply)) {
+    why = method + " call to " + uri + " failed";
     return false;
   }
   return true;
+}
+
+// Asks a node to shut down, as `rosnode kill` does.
+inline bool killNode(const std::string& node, const std::string& reason, std::string& why) {
+  XmlRpc::XmlRpcValue r(reason), reply;
+  return callNodeApi(node, "shutdown", &r, reply, why);
+}
+
+// The process id of a node (slave API getPid), for signals (SIGSTOP: a hung or starved node).
+inline int nodePid(const std::string& node, std::string& why) {
+  XmlRpc::XmlRpcValue reply;
+  if (!callNodeApi(node, "getPid", nullptr, reply, why)) return -1;
+  if (reply.getType() != XmlRpc::XmlRpcValue::TypeArray || reply.size() < 3) {
+    why = "getPid of " + node + ": unexpected reply";
+    return -1;
+  }
+  return static_cast<int>(reply[2]);
 }
 
 }  // namespace rostest

@@ -21,6 +21,7 @@
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyVerdict.h"
+#include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/config/controller_config.h"
 #include "active_yoke/core/config/factories.h"
@@ -79,7 +80,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   bool tripped_ = false;               // the newest verdict (control thread)
   std::int64_t verdict_cycle_ = -1;    // cycle judged by the newest verdict; -1 none that judged a sample
   std::uint64_t verdict_max_age_ = 20;  // [cycles] safety.verdict_timeout / T
-  std::string monitor_publisher_;
+  std::unique_ptr<SenderIdentity> monitor_;  // the only monitor whose verdicts count (open = any)
+  std::uint32_t sender_id_ = 0;               // senderId(getName()), stamped on every hw/command
   bool have_state_cycle_ = false;
   std::uint64_t last_state_cycle_ = 0;
   StartResult last_start_ = StartResult::kStarted;

@@ -39,6 +39,14 @@ inline bool readWindow(const ros::NodeHandle& nh, const std::string& group, Faul
   return true;
 }
 
+inline FaultInjection::Channel channel(const ros::NodeHandle& nh, const std::string& param, const std::string& ch) {
+  if (ch == "theta_y") return FaultInjection::Channel::kThetaY;
+  if (ch == "theta_m") return FaultInjection::Channel::kThetaM;
+  if (ch == "torque") return FaultInjection::Channel::kTorque;
+  throw params::ParamError(nh.resolveName(param) + " = '" + ch + "': must be one of theta_y, theta_m, torque" +
+                           (param.find("dropout") != std::string::npos ? ", all" : ""));
+}
+
 }  // namespace detail
 
 // `nh` is the private node handle; the groups live under ~faults/.
@@ -52,17 +60,16 @@ inline FaultInjection readFaultInjection(const ros::NodeHandle& nh) {
       throw params::ParamError(nh.resolveName("faults/current_spike/amplitude") + ": required [A]");
     f.spike_amplitude = params::getDouble(nh, "faults/current_spike/amplitude", 0.0, -1e6, 1e6, "A");
   }
-  if (detail::readWindow(nh, "faults/sensor_dropout", f.sensor_dropout, true))
-    detail::checkKeys(nh, "faults/sensor_dropout", {"t_start", "duration"});
+  if (detail::readWindow(nh, "faults/sensor_dropout", f.sensor_dropout, true)) {
+    detail::checkKeys(nh, "faults/sensor_dropout", {"t_start", "duration", "channel"});
+    const std::string ch = params::getString(nh, "faults/sensor_dropout/channel", "all");
+    if (ch == "all") f.dropout_channel = FaultInjection::Channel::kAll;
+    else f.dropout_channel = detail::channel(nh, "faults/sensor_dropout/channel", ch);
+  }
   if (detail::readWindow(nh, "faults/stuck_sensor", f.stuck_sensor, false)) {
     detail::checkKeys(nh, "faults/stuck_sensor", {"t_start", "duration", "channel"});
-    const std::string ch = params::getString(nh, "faults/stuck_sensor/channel", "");
-    if (ch == "theta_y") f.stuck_channel = FaultInjection::Channel::kThetaY;
-    else if (ch == "theta_m") f.stuck_channel = FaultInjection::Channel::kThetaM;
-    else if (ch == "torque") f.stuck_channel = FaultInjection::Channel::kTorque;
-    else
-      throw params::ParamError(nh.resolveName("faults/stuck_sensor/channel") + " = '" + ch +
-                               "': must be one of theta_y, theta_m, torque");
+    f.stuck_channel = detail::channel(nh, "faults/stuck_sensor/channel",
+                                      params::getString(nh, "faults/stuck_sensor/channel", ""));
   }
   if (detail::readWindow(nh, "faults/stale_publishing", f.stale_publishing, true))
     detail::checkKeys(nh, "faults/stale_publishing", {"t_start", "duration"});

@@ -15,16 +15,17 @@
 
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/core/safety/command_guard.h"
+#include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/core/util/triple_buffer.h"
 
 namespace active_yoke {
 
 class HardwareGuard {
  public:
-  // `authorized_publisher`: fully resolved node name (e.g. "/pilot/manager" for a controller nodelet in
-  // that manager, "/pilot/controller" for the plain node); "" accepts every publisher (the caller warns).
+  // `authorized`: the controller's resolved nodelet/node name (e.g. "/pilot/controller") with the rule of
+  // core/safety/sender_identity.h; an open identity accepts every publisher (the caller warns).
   // Throws std::invalid_argument on a bad CommandGuardConfig.
-  HardwareGuard(const CommandGuardConfig& config, const std::string& authorized_publisher);
+  HardwareGuard(const CommandGuardConfig& config, SenderIdentity authorized);
 
   // Subscriber callback side. Returns false if the command was ignored (unauthorized publisher): it is
   // counted and flagged FAULT_UNAUTHORIZED_COMMAND on the next step(); the caller warns (throttled).
@@ -42,12 +43,13 @@ class HardwareGuard {
   std::uint64_t nonfiniteCount() const { return nonfinite_.load(std::memory_order_relaxed); }
   std::uint64_t timeoutCycles() const { return timeout_cycles_.load(std::memory_order_relaxed); }
   std::uint64_t clampedCycles() const { return clamped_cycles_.load(std::memory_order_relaxed); }
-  const std::string& authorizedPublisher() const { return authorized_; }
+  const std::string& authorizedPublisher() const { return authorized_.allowed(); }
+  bool open() const { return authorized_.open(); }
   const CommandGuardConfig& config() const { return guard_.config(); }
 
  private:
   CommandGuard guard_;
-  const std::string authorized_;
+  const SenderIdentity authorized_;
   TripleBuffer<CommandSample> latest_;
   std::atomic<std::uint32_t> pending_faults_{0};
   std::atomic<std::int64_t> latest_cycle_{-1};

@@ -34,6 +34,7 @@
 #include "active_yoke/core/hardware/drive_supervisor.h"
 #include "active_yoke/core/hardware/hardware_backend.h"
 #include "active_yoke/core/hardware/rate_estimator.h"
+#include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/ros/hardware_guard.h"
 
 namespace active_yoke {
@@ -100,7 +101,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   std::atomic<std::int64_t> verdict_cycle_{-1};  // cycle judged by the newest verdict (-1: none that judged a sample)
   std::atomic<std::uint64_t> verdict_trip_cycle_{0}, refused_verdicts_{0};
   std::uint64_t verdict_max_age_ = 20;   // [cycles] safety.verdict_timeout / T
-  std::string monitor_publisher_;        // the only node whose safety/verdict counts ("" = any, warned)
+  std::unique_ptr<SenderIdentity> monitor_;  // the only monitor whose safety/verdict counts (open = any, warned)
   bool trip_applied_ = false;            // cycle owner: the trip was already applied (latency measured once)
   std::atomic<std::int64_t> last_trip_latency_{-1};  // [cycles] from the violating sample to zero torque
   std::atomic<bool> trip_seen_{false};   // a trip was read since the last cycle (latched: a trip and a reset both

@@ -19,6 +19,7 @@
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/safety/deadline_judge.h"
 #include "active_yoke/core/safety/safety_monitor.h"
+#include "active_yoke/core/safety/sender_identity.h"
 
 namespace active_yoke {
 
@@ -32,11 +33,15 @@ class MonitorNodelet : public nodelet::Nodelet {
   void onInit() override;
 
   void onState(const YokeState::ConstPtr& state);
-  void onCommand(const MotorCommand::ConstPtr& command);
-  void onStaleTimer(const ros::TimerEvent&);
+  void onCommand(const ros::MessageEvent<const MotorCommand>& event);
+  void onStaleTimer(double due);  // `due`: the check's due time on now()'s clock [s]
   void onHeartbeat(const ros::TimerEvent&);
   bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  // The monitor's clock: sim time in lockstep (/clock), CLOCK_MONOTONIC in real time, so a step of the wall
+  // clock (NTP, an operator's `date -s`) neither hides a stale hardware nor trips a live one.
+  double now() const;
 
   void publishState();       // fills state_msg_ from the monitor and publishes it
   void publishVerdict();  // after every judged state and every change of the latch
@@ -47,7 +52,7 @@ class MonitorNodelet : public nodelet::Nodelet {
   SafetyVerdict verdict_msg_;
   std::uint64_t samples_judged_ = 0;
   double startup_grace_ = 2.0;  // [s] before a never-seen hardware counts as stale
-  ros::Time start_time_;
+  double start_time_ = 0.0;  // [s] now() at start-up
   bool grace_over_ = false;
 
   std::unique_ptr<DeadlineJudge> deadline_;
@@ -55,14 +60,18 @@ class MonitorNodelet : public nodelet::Nodelet {
   double lockstep_stale_wall_ = 0.5;  // [s] wall: lockstep staleness also needs this long without a state
   std::chrono::steady_clock::time_point last_state_wall_;
   std::uint64_t states_ = 0;
+  std::unique_ptr<SenderIdentity> controller_;  // the only controller whose hw/command counts (open = any)
+  std::uint64_t refused_commands_ = 0;
 
   bool published_tripped_ = false;
+  std::int64_t latency_cycles_ = -1;  // the current trip's latency reported by the hardware (-1 unknown)
   SafetyState state_msg_;
 
   ros::Subscriber state_sub_, command_sub_;
   ros::Publisher safety_pub_, verdict_pub_;
   ros::ServiceServer reset_srv_;
   ros::Timer stale_timer_, heartbeat_timer_;
+  ros::SteadyTimer stale_steady_timer_;  // real time: the stale check on CLOCK_MONOTONIC
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::WallTimer diagnostics_timer_;
 };

@@ -19,9 +19,10 @@ std::uint32_t FaultInjection::apply(double t, InjectedMeasurement& m) {
   }
   if (sensor_dropout.contains(t)) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    m.theta_y = nan;
-    m.theta_m = nan;
-    m.torque_measured = nan;
+    const bool all = dropout_channel == Channel::kAll;
+    if (all || dropout_channel == Channel::kThetaY) m.theta_y = nan;
+    if (all || dropout_channel == Channel::kThetaM) m.theta_m = nan;
+    if (all || dropout_channel == Channel::kTorque) m.torque_measured = nan;
     bits |= fault::kSensor;
   }
   return bits;

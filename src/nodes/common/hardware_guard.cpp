@@ -1,5 +1,7 @@
 #include "active_yoke/ros/hardware_guard.h"
 
+#include <utility>
+
 #include "active_yoke/YokeState.h"
 
 namespace active_yoke {
@@ -12,11 +14,11 @@ static_assert(fault::kSafetyTrip == YokeState::FAULT_SAFETY_TRIP, "fault bit mis
 static_assert(fault::kSensor == YokeState::FAULT_SENSOR, "fault bit mismatch");
 static_assert(fault::kDrive == YokeState::FAULT_DRIVE, "fault bit mismatch");
 
-HardwareGuard::HardwareGuard(const CommandGuardConfig& config, const std::string& authorized_publisher)
-    : guard_(config), authorized_(authorized_publisher) {}
+HardwareGuard::HardwareGuard(const CommandGuardConfig& config, SenderIdentity authorized)
+    : guard_(config), authorized_(std::move(authorized)) {}
 
 bool HardwareGuard::onCommand(const ros::MessageEvent<const MotorCommand>& event) {
-  if (!authorized_.empty() && event.getPublisherName() != authorized_) {
+  if (!authorized_.accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
     unauthorized_.fetch_add(1, std::memory_order_relaxed);
     pending_faults_.fetch_or(fault::kUnauthorizedCommand, std::memory_order_relaxed);
     return false;

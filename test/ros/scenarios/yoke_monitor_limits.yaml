@@ -28,6 +28,8 @@ torque_limit: 20.0     # [N.m]
 smoothing_time: 0.2    # time constant of live impedance changes, so a new Ja/Da/Ka is never a step [s]
 fade_in_time: 0.5      # the admittance input ramps in over this time after enable (no jump at start) [s]
 tare_on_start: true    # remove the torque-sensor offset read at enable (the yoke must be released then) [-]
+enable_torque_max: 1.0 # no enable while |C_mes| is above this (read by the monitor rostest) [N.m]
+resume_time: 0.05      # the commanded torque ramps in over this after a rejected input [s]
 
 admittance:            # start-up reference admittance Yref = 1 / (Ja s^2 + Da s + Ka), sec. 3.2 values
   Ja: 1.0              # apparent inertia [kg.m^2]
@@ -54,6 +56,7 @@ safety:
   deadline_miss_cycles: 10   # consecutive cycles without a command before the monitor trips [cycles]
   watchdog_cycles: 5         # hardware side: cycles without a fresh command -> zero torque [cycles]
   hard_torque_clamp: 25.0    # hardware-side clamp on any command, above torque_limit [N.m]
+  sensor_fault_time: 0.01    # FAULT_SENSOR lasting this long trips (read by the monitor rostest) [s]
 
 pilot_envelope:
   Jp_max: 0.06         # worst-case arm inertia found by the paper's mu analysis (sec. 4.3) [kg.m^2]

@@ -1,7 +1,8 @@
 // Faults the simulated hardware can inject, for tests (times in sim seconds, sample time k T, the same in real time
 // and lockstep):
 //   current_spike:    {t_start, duration, amplitude [A]}  added to the reported motor current
-//   sensor_dropout:   {t_start, duration}  theta_y, theta_m, torque_measured reported NaN (FAULT_SENSOR)
+//   sensor_dropout:   {t_start, duration, channel: all|theta_y|theta_m|torque (default all)}  the channel(s)
+//                     reported NaN, flagged FAULT_SENSOR (a lost encoder, a broken potentiometer wire)
 //   stuck_sensor:     {t_start, channel: theta_y|theta_m|torque, duration (default forever)}  the channel keeps
 //                     the value it had at t_start
 //   stale_publishing: {t_start, duration}  the sample is not published, the plant keeps running
@@ -24,10 +25,11 @@ struct InjectedMeasurement {
 };
 
 struct FaultInjection {
-  enum class Channel { kThetaY, kThetaM, kTorque };
+  enum class Channel { kThetaY, kThetaM, kTorque, kAll };
   FaultWindow current_spike;
   double spike_amplitude = 0.0;  // [A]
   FaultWindow sensor_dropout;
+  Channel dropout_channel = Channel::kAll;
   FaultWindow stuck_sensor;
   Channel stuck_channel = Channel::kThetaY;
   FaultWindow stale_publishing;
