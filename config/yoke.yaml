@@ -25,7 +25,7 @@ smoothing_time: 0.2    # time constant of live impedance changes, so a new Ja/Da
 fade_in_time: 0.5      # the admittance input ramps in over this time after enable (no jump at start) [s]
 tare_on_start: true    # remove the torque-sensor offset read at enable (the yoke must be released then) [-]
 enable_torque_max: 1.0 # no enable while |C_mes| is above this: a held yoke would be tared and run away on release [N.m]
-resume_time: 0.05      # the commanded torque ramps in over this after an enable or a rejected (non-finite) input [s]
+resume_time: 0.05      # the commanded torque ramps in over this after an enable, and after a rejected (non-finite) input over as long as the gap lasted, this at most [s]
 
 admittance:            # start-up reference admittance Yref = 1 / (Ja s^2 + Da s + Ka), sec. 3.2 values
   Ja: 1.0              # apparent inertia: with compensate_yoke the inertia the pilot FEELS [kg.m^2]

@@ -226,11 +226,13 @@ DriveDecision HardwareNodelet::decideDrive() {
   const std::int64_t judged = verdict_cycle_.load(std::memory_order_acquire);
   in.verdict_fresh = judged >= 0 && cycle_ <= static_cast<std::uint64_t>(judged) + verdict_max_age_;
   const DriveDecision d = supervisor_.update(in);
-  // Trip latency: from the sample that violated a limit to the cycle whose torque is zero because of it.
+  // Trip latency: from the sample that violated a limit to the cycle whose torque is zero because of it. The
+  // decision taken now, after sample cycle_, sets the torque applied up to sample cycle_ + 1, which is the first
+  // state to show the trip and zero torque.
   if (in.tripped && !trip_applied_) {
     trip_applied_ = true;
     const std::uint64_t violated = verdict_trip_cycle_.load(std::memory_order_relaxed);
-    last_trip_latency_.store(cycle_ >= violated ? static_cast<std::int64_t>(cycle_ - violated) : -1,
+    last_trip_latency_.store(cycle_ >= violated ? static_cast<std::int64_t>(cycle_ + 1 - violated) : -1,
                              std::memory_order_relaxed);
   } else if (!in.tripped) {
     trip_applied_ = false;

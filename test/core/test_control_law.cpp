@@ -424,6 +424,33 @@ TEST(ControlLaw, RecoveryAfterANonFiniteBurstDoesNotKick) {
   }
 }
 
+TEST(ControlLaw, AfterAGapTheOutputRampsBackOverTheGapsLengthResumeTimeAtMost) {
+  // resume_time 50 ms = 50 samples. The output fade reported by the law is the oracle: (n + 1) / ramp samples.
+  for (const int gap : {1, 5, 20, 200}) {
+    ControlLawConfig c = config();
+    c.resume_time = 0.05;
+    auto law = pdLaw(c);
+    law->start(0.0, 0.0, 0.0);
+    for (int k = 0; k < 100; ++k) law->step(measured(0.0, 0.0, 0.0));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (int k = 0; k < gap; ++k) law->step(measured(nan, nan, nan));
+    const int ramp = std::min(gap, 50);
+    for (int n = 0; n < ramp + 2; ++n) {
+      const ControlLawOutput o = law->step(measured(0.0, 0.0, 0.0));
+      EXPECT_NEAR(o.output_fade, std::min(1.0, (n + 1.0) / ramp), 1e-12) << "gap " << gap << ", sample " << n;
+    }
+  }
+  // After start() the ramp is the whole resume_time, whatever gap came before.
+  ControlLawConfig c = config();
+  c.resume_time = 0.05;
+  auto law = pdLaw(c);
+  law->start(0.0, 0.0, 0.0);
+  law->step(measured(std::nan(""), 0.0, 0.0));
+  law->stop();
+  law->start(0.0, 0.0, 0.0);
+  EXPECT_NEAR(law->step(measured(0.0, 0.0, 0.0)).output_fade, 1.0 / 50.0, 1e-12);
+}
+
 // Yoke compensation against its closed form. With the servo replaced by an ideal one (theta_y = theta_ref, no
 // lag: a P-only law has servo lag 0), the yoke equation of eq. (1) gives the pilot torque
 //   C_p = Jy theta_y'' + C_mes + f (omega_y - omega_m) = Jy theta_y'' + (1 + (f/k) s) C_mes,

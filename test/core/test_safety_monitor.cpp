@@ -396,6 +396,50 @@ TEST(SafetyMonitorChannels, SensorFaultTripsOnceItLastsLongerThanItsTime) {
   EXPECT_FALSE(m2.tripped());
 }
 
+TEST(SafetyMonitorChannels, AFlaggedDropoutIsASensorFaultTolerantForItsTimeAnUnflaggedNanIsNot) {
+  SafetyMonitorConfig c = config();
+  c.sensor_fault_time = 0.01;  // 10 cycles
+  // theta_m lost and flagged (FAULT_SENSOR): tolerated for 10 ms, then SENSOR_FAULT, not NONFINITE.
+  SafetyMonitor m(c);
+  Feeder f{m};
+  f.quiet(5);
+  YokeSample lost;
+  lost.theta_m = std::nan("");
+  lost.sensor_fault = true;
+  for (int i = 0; i < 10; ++i) ASSERT_FALSE(f.feed(lost)) << i;
+  EXPECT_TRUE(f.feed(lost));
+  EXPECT_EQ(m.reason(), TripReason::kSensorFault) << m.detail();
+  EXPECT_EQ(m.tripCycle(), 15u);
+  // A flagged burst of every sensor channel shorter than its time: no trip, and no channel poisoned after it
+  // (the oscillation detector and the current monitor still judge: an oscillation afterwards still trips).
+  SafetyMonitor m2(c);
+  Feeder g{m2};
+  g.quiet(5);
+  YokeSample burst;
+  burst.theta_y = burst.theta_m = burst.omega_y = burst.torque_measured = std::nan("");
+  burst.sensor_fault = true;
+  for (int i = 0; i < 5; ++i) ASSERT_FALSE(g.feed(burst)) << i;
+  g.quiet(5);
+  EXPECT_FALSE(m2.tripped());
+  EXPECT_TRUE(std::isfinite(m2.oscillationLevel()));
+  YokeSample fast;
+  fast.theta_y = 2.0 * c.theta_max;
+  EXPECT_TRUE(g.feed(fast));
+  EXPECT_EQ(m2.reason(), TripReason::kPositionLimit);
+  // Flagged or not, a non-finite motor current (the drive's own report) trips at once; so does an unflagged NaN.
+  for (const bool flagged : {true, false}) {
+    SafetyMonitor m3(c);
+    Feeder h{m3};
+    h.quiet(5);
+    YokeSample bad;
+    bad.sensor_fault = flagged;
+    if (flagged) bad.motor_current = std::nan("");
+    else bad.torque_measured = std::nan("");
+    EXPECT_TRUE(h.feed(bad)) << flagged;
+    EXPECT_EQ(m3.reason(), TripReason::kNonFinite) << flagged;
+  }
+}
+
 TEST(SafetyMonitorChannels, MissingCyclesHeatTheMotorToo) {
   // 9 A against Ic = 5 A: E_trip = (12^2 - 5^2) * 2 = 238 A^2 s at 56 A^2 per second: 4.25 s, i.e. cycle 4250.
   // Fed only every 10th cycle, the monitor must trip at the same time, not ten times later.

@@ -57,7 +57,7 @@ class Monitor : public ::testing::Test {
  protected:
   static void SetUpTestCase() {
     nh_ = new ros::NodeHandle;
-    for (const char* ns : {"spike", "spike_hold", "i2t", "peak_ok", "stale", "theta_m", "nan_burst"}) yokes_[ns] = new Yoke(*nh_, ns);
+    for (const char* ns : {"spike", "spike_hold", "i2t", "peak_ok", "stale", "theta_m", "nan_burst", "held"}) yokes_[ns] = new Yoke(*nh_, ns);
     gate_ = new LockstepGate(*nh_, [] {
       for (const auto& y : yokes_) if (!y.second->connected()) return false;
       return true;
@@ -176,7 +176,7 @@ double configValue(const std::string& ns, const std::string& key) {
 }
 }  // namespace
 
-TEST_F(Monitor, ThetaMDropoutTripsAfterTheSensorFaultTimeAndAHeldYokeIsNotEnabled) {
+TEST_F(Monitor, ThetaMDropoutTripsAfterTheSensorFaultTime) {
   const double T = 1.0 / configValue("theta_m", "rate_hz");
   const auto n_fault = static_cast<std::uint64_t>(std::llround(configValue("theta_m", "safety/sensor_fault_time") / T));
   auto trip = y("theta_m").firstTrip();
@@ -186,47 +186,63 @@ TEST_F(Monitor, ThetaMDropoutTripsAfterTheSensorFaultTimeAndAHeldYokeIsNotEnable
   EXPECT_GE(trip->cycle, 1000 + n_fault) << "tripped before sensor_fault_time";
   EXPECT_LE(trip->cycle, 1000 + n_fault + 1) << "tripped later than sensor_fault_time";
   const auto hw = byCycle(y("theta_m").hw.snapshot());
-  for (std::uint64_t k = 1000; k < 1010; ++k)
+  for (std::uint64_t k = 1000; k < 1000 + n_fault; ++k)
     ASSERT_TRUE(std::isnan(hw.at(k)->theta_m) && (hw.at(k)->fault_bits & YokeState::FAULT_SENSOR)) << k;
   EXPECT_TRUE(std::isfinite(hw.at(1000)->theta_y)) << "only theta_m should drop out";
   for (std::uint64_t k = trip->cycle + 2; k <= kEnd; ++k) {
     ASSERT_EQ(hw.at(k)->torque_applied, 0.0) << k;
     ASSERT_NE(hw.at(k)->drive_state, YokeState::DRIVE_ENABLED) << k;
   }
-
-  // The dropout ended at 1.5 s: the monitor re-arms, but the pilot still pushes 2 N.m, above enable_torque_max,
-  // so the hardware refuses to enable (a tare of the held torque would run the yoke away on release).
-  const double held_max = configValue("theta_m", "enable_torque_max");
-  ASSERT_GT(std::fabs(hw.at(kEnd)->torque_measured), held_max) << "the pilot should still hold the yoke";
+  // The dropout ended at 1.5 s: the trip can be reset (a sensor fault still present would refuse it).
   std::string msg;
   EXPECT_TRUE(callTrigger("/theta_m/safety/reset", msg)) << msg;
-  EXPECT_FALSE(callEnable("/theta_m/hw/enable", true, msg)) << "enabled with the yoke held: " << msg;
-  EXPECT_NE(msg.find("enable_torque_max"), std::string::npos) << msg;
-  const std::uint64_t k0 = y("theta_m").hw.last()->cycle;
-  ASSERT_TRUE(waitCycle(y("theta_m").hw, k0 + 100, simBudget(0.1)));
-  EXPECT_NE(y("theta_m").hw.last()->drive_state, YokeState::DRIVE_ENABLED);
-  EXPECT_EQ(y("theta_m").hw.last()->torque_applied, 0.0);
 }
 
 TEST_F(Monitor, NanBurstShorterThanTheSensorFaultTimeResumesWithoutAKick) {
   EXPECT_FALSE(y("nan_burst").firstTrip()) << y("nan_burst").firstTrip()->detail;
   const auto hw = byCycle(y("nan_burst").hw.snapshot());
-  for (std::uint64_t k = 1000; k < 1005; ++k) ASSERT_TRUE(std::isnan(hw.at(k)->theta_m)) << "burst not injected " << k;
-  double before = 0.0;
-  for (std::uint64_t k = 900; k < 1000; ++k) before = std::max(before, std::fabs(hw.at(k)->torque_applied));
-  ASSERT_GT(before, 0.5) << "no torque to kick from: the test would prove nothing";
-  // After the burst the law re-seeds and ramps its output back in over resume_time: never above what the push
-  // needed before (plus a small margin), and no step between cycles. A PD that took the whole gap's theta_m
-  // change as one sample would command the torque limit (20 N.m) here.
-  double after = 0.0, step = 0.0;
-  for (std::uint64_t k = 1005; k <= 1300; ++k) {
-    after = std::max(after, std::fabs(hw.at(k)->torque_applied));
+  // The spike yoke runs the same configuration and pilot without the burst (its own fault starts at 1.0 s).
+  const auto ref = byCycle(y("spike").hw.snapshot());
+  for (std::uint64_t k = 800; k < 805; ++k) ASSERT_TRUE(std::isnan(hw.at(k)->theta_m)) << "burst not injected " << k;
+  ASSERT_GT(std::fabs(ref.at(799)->torque_applied), 0.5) << "no torque to kick from: the test would prove nothing";
+  // After the burst the law re-seeds its inner controller and ramps its output back in over as many cycles as the
+  // gap lasted (n = 5). Bounds from the torque the push needed, tau0: a rise per cycle of at most 2 tau0 / n (the
+  // ramp and the servo's catching up), and never more than tau0 / 2 above the run without the burst (the servo
+  // makes up for n cycles without torque). A PD that took the whole gap's theta_m change as one sample would
+  // command the 20 N.m limit; a 50 ms ramp after a 5 ms gap overshot the unfaulted run by 0.97 N.m.
+  const double tau0 = std::fabs(ref.at(799)->torque_applied);
+  const double n = 5.0;
+  double excess = -1e9, step = 0.0;
+  for (std::uint64_t k = 805; k < 1000; ++k) {
+    excess = std::max(excess, std::fabs(hw.at(k)->torque_applied) - std::fabs(ref.at(k)->torque_applied));
     step = std::max(step, std::fabs(hw.at(k)->torque_applied) - std::fabs(hw.at(k - 1)->torque_applied));
     ASSERT_EQ(hw.at(k)->drive_state, YokeState::DRIVE_ENABLED) << k;
   }
-  EXPECT_LE(after, before + 0.1) << "torque above what the push needed after the burst";
-  const double ramp = before / (configValue("nan_burst", "resume_time") * configValue("nan_burst", "rate_hz"));
-  EXPECT_LE(step, 2.0 * ramp + 0.02) << "a torque step after the burst (the resume ramp is " << ramp << " N.m/cycle)";
+  EXPECT_LE(excess, 0.5 * tau0) << "torque above the run without the burst (tau0 = " << tau0 << " N.m)";
+  EXPECT_LE(step, 2.0 * tau0 / n) << "a torque step after the burst (tau0 = " << tau0 << " N.m)";
+  std::printf("[ nan burst ] tau0 %.3f N.m, largest excess over the unfaulted run %.3f N.m, largest rise %.3f N.m/cycle\n",
+              tau0, excess, step);
+  // And it does come back: the law is not left holding zero.
+  EXPECT_NEAR(hw.at(999)->torque_applied, ref.at(999)->torque_applied, 0.1);
+}
+
+TEST_F(Monitor, EnableRefusedWhileTheYokeIsHeld) {
+  // Never enabled; the pilot pushes the limp yoke from 1.65 s: C_mes is about Jm / (Jm + Jy) x 2 N.m.
+  ASSERT_TRUE(waitCycle(y("held").hw, 1700, simBudget(0.2)));
+  const double held_max = configValue("held", "enable_torque_max");
+  ASSERT_GT(std::fabs(y("held").hw.last()->torque_measured), held_max) << "the pilot should hold the yoke now";
+  ASSERT_FALSE(y("held").firstTrip()) << y("held").firstTrip()->detail;
+  std::string msg;
+  EXPECT_FALSE(callEnable("/held/hw/enable", true, msg)) << "enabled with the yoke held: " << msg;
+  EXPECT_NE(msg.find("enable_torque_max"), std::string::npos) << msg;
+  const std::uint64_t k0 = y("held").hw.last()->cycle;
+  ASSERT_TRUE(waitCycle(y("held").hw, k0 + 50, simBudget(0.1)));
+  const auto hw = byCycle(y("held").hw.snapshot());
+  for (std::uint64_t k = 1; k <= k0 + 50; ++k) {
+    if (!hw.count(k)) continue;
+    ASSERT_NE(hw.at(k)->drive_state, YokeState::DRIVE_ENABLED) << k;
+    ASSERT_EQ(hw.at(k)->torque_applied, 0.0) << k;
+  }
 }
 
 TEST_F(Monitor, TripLatencyInCyclesForEachLimit) {
@@ -247,15 +263,20 @@ TEST_F(Monitor, TripLatencyInCyclesForEachLimit) {
     EXPECT_GE(reported->latency_cycles, 1) << ns;
     EXPECT_LE(reported->latency_cycles, max_cycles) << ns << ": " << reported->detail;
     EXPECT_NEAR(reported->latency, reported->latency_cycles / rate, 1e-9) << ns;
+    std::printf("[ trip latency ] %-10s %s: %lld cycles (bound %lld)\n", ns.c_str(), reported->detail.c_str(),
+                static_cast<long long>(reported->latency_cycles), static_cast<long long>(max_cycles));
     // The reported latency is what hw/state shows: the first cycle with the trip applied and zero torque.
     const auto hw = byCycle(y(ns).hw.snapshot());
     const std::uint64_t applied = reported->cycle + static_cast<std::uint64_t>(reported->latency_cycles);
-    ASSERT_TRUE(hw.count(applied)) << ns << " " << applied;
+    if (!hw.count(applied)) {  // the stale yoke's trip falls inside the window its states were not published
+      EXPECT_EQ(ns, "stale") << applied;
+      continue;
+    }
     EXPECT_TRUE(hw.at(applied)->fault_bits & YokeState::FAULT_SAFETY_TRIP) << ns;
     EXPECT_EQ(hw.at(applied)->trip_latency_cycles, reported->latency_cycles) << ns;
-    if (hw.count(applied - 1)) EXPECT_FALSE(hw.at(applied - 1)->fault_bits & YokeState::FAULT_SAFETY_TRIP) << ns;
-    std::printf("[ trip latency ] %-10s %s: %lld cycles (bound %lld)\n", ns.c_str(), reported->detail.c_str(),
-                static_cast<long long>(reported->latency_cycles), static_cast<long long>(max_cycles));
+    if (hw.count(applied - 1)) {
+      EXPECT_FALSE(hw.at(applied - 1)->fault_bits & YokeState::FAULT_SAFETY_TRIP) << ns;
+    }
   }
 }
 

@@ -133,7 +133,9 @@ StartResult YokeControlLaw::start(double theta_y, double theta_m, double torque_
   seed.torque_measured = torque_measured;
   inner_->seed(seed);
   output_count_ = 0;
+  ramp_step_ = output_fade_step_;
   resuming_ = false;
+  rejected_run_ = 0;
   active_ = true;
   return StartResult::kStarted;
 }
@@ -183,6 +185,7 @@ ControlLawOutput YokeControlLaw::step(const ControlLawInput& in) {
   out.fade = fade_;
   if (!measurements_ok) {
     resuming_ = true;
+    ++rejected_run_;
     out.input_rejected = true;
     out.theta_ref = admittance_.theta() + lead_ * admittance_.omega();
     out.omega_ref = admittance_.omega();
@@ -208,10 +211,17 @@ ControlLawOutput YokeControlLaw::step(const ControlLawInput& in) {
   if (resuming_) {
     inner_->seed(ci);
     output_count_ = 0;
+    // After a gap of n rejected samples the output ramps back over n samples, resume_time at most: the state is
+    // off by what n samples without torque let happen, and a longer ramp would let the pilot push the weakened
+    // servo further than the gap did (a 5-sample burst with the full 50 ms ramp overshot the unfaulted run by
+    // 1 N.m in the monitor rostest).
+    const double gap = static_cast<double>(std::max<unsigned long long>(rejected_run_, 1));
+    ramp_step_ = std::max(output_fade_step_, 1.0 / gap);
     resuming_ = false;
+    rejected_run_ = 0;
   }
-  // Sample n (0 first) after start or recovery gets (n + 1) T / resume_time, capped at 1.
-  out.output_fade = std::min(1.0, static_cast<double>(output_count_ + 1) * output_fade_step_);
+  // Sample n (0 first) after start or recovery gets (n + 1) x the ramp step, capped at 1.
+  out.output_fade = std::min(1.0, static_cast<double>(output_count_ + 1) * ramp_step_);
   if (out.output_fade < 1.0) ++output_count_;
   out.torque_command = limit_.apply(out.output_fade * inner_->update(ci), &out.saturated);
 

@@ -28,13 +28,17 @@ SafetyMonitorConfig withSampleTime(SafetyMonitorConfig c) {
   return c;
 }
 
+// A non-finite measurement that the hardware flags as a sensor fault (a dropout it knows of: the control law
+// outputs zero torque on it) is that sensor fault, tolerated for sensor_fault_time like any other; a non-finite
+// value the hardware does not account for means the chain itself is broken and trips at once.
 const char* firstNonFinite(const YokeSample& s) {
   if (!std::isfinite(s.t)) return "t";
+  if (!std::isfinite(s.motor_current)) return "motor_current";
+  if (s.sensor_fault) return nullptr;
   if (!std::isfinite(s.theta_y)) return "theta_y";
   if (!std::isfinite(s.theta_m)) return "theta_m";
   if (!std::isfinite(s.omega_y)) return "omega_y";
   if (!std::isfinite(s.torque_measured)) return "torque_measured";
-  if (!std::isfinite(s.motor_current)) return "motor_current";
   return nullptr;
 }
 

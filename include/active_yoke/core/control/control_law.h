@@ -119,9 +119,11 @@ class YokeControlLaw {
   double fade_ = 0.0;
   double fade_step_ = 1.0;          // fade increment per sample [-]
   unsigned long long fade_count_ = 0;  // samples since start(): fade = min(1, count * fade_step_), no drift
-  double output_fade_step_ = 1.0;      // output ramp increment per sample [-]
+  double output_fade_step_ = 1.0;      // output ramp increment per sample after start() [-]
+  double ramp_step_ = 1.0;             // the ramp in use: output_fade_step_, or a shorter one after a gap [-]
   unsigned long long output_count_ = 0;  // samples since start() or the last recovery
   bool resuming_ = false;              // the previous sample was rejected
+  unsigned long long rejected_run_ = 0;  // consecutive rejected samples (the gap being recovered from)
   bool active_ = false;
 
   void smoothTowardTarget();
