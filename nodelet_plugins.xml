@@ -17,4 +17,10 @@
   <class name="active_yoke/LockstepRecorder" type="active_yoke::LockstepRecorderNodelet" base_class_type="nodelet::Nodelet">
     <description>Bag recorder taking part in the lockstep: unbounded queues, ~ack the last cycle it holds completely.</description>
   </class>
+  <class name="active_yoke/BaselinePing" type="active_yoke::BaselinePing" base_class_type="nodelet::Nodelet">
+    <description>scripts/loop_benchmark's naive baseline: a stamped header on ping at 1 kHz, each answer timed.</description>
+  </class>
+  <class name="active_yoke/BaselineEcho" type="active_yoke::BaselineEcho" base_class_type="nodelet::Nodelet">
+    <description>scripts/loop_benchmark's naive baseline: answers every ping with a pong.</description>
+  </class>
 </library>

@@ -5,7 +5,8 @@ add_library(active_yoke_nodelets
   src/nodes/hardware_nodelet.cpp src/nodes/controller_nodelet.cpp src/nodes/monitor_nodelet.cpp
   src/nodes/coupling_nodelet.cpp src/nodes/lockstep_clock_nodelet.cpp src/nodes/lockstep_recorder_nodelet.cpp
   src/nodes/common/hardware_guard.cpp src/nodes/common/nodelet_as_node.cpp
-  src/nodes/common/config_params.cpp)
+  src/nodes/common/config_params.cpp
+  src/benchmark/loop_baseline_nodelets.cpp)
 target_include_directories(active_yoke_nodelets PUBLIC ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
 target_link_libraries(active_yoke_nodelets active_yoke_robust active_yoke_scenario active_yoke_coupling
   active_yoke_can_hardware
@@ -16,7 +17,11 @@ install(TARGETS active_yoke_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 function(ay_node name)
-  add_executable(${name} src/nodes/${name}_main.cpp)
+  set(src src/nodes/${name}_main.cpp)
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/${src})
+    set(src src/benchmark/${name}_main.cpp)
+  endif()
+  add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
   target_link_libraries(${name} active_yoke_nodelets ${ARGN} ${catkin_LIBRARIES})
   add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
@@ -28,6 +33,8 @@ ay_node(monitor)
 ay_node(coupling)
 ay_node(lockstep_clock)
 ay_node(lockstep_recorder)
+ay_node(baseline_ping)  # scripts/loop_benchmark's naive two-process baseline
+ay_node(baseline_echo)
 
 catkin_install_python(PROGRAMS
   scripts/plot_csv.py scripts/session_report.py scripts/plot_analysis.py

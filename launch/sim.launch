@@ -22,6 +22,8 @@
   <arg name="bag" default="/tmp/active_yoke_sim.bag" doc="bag file path for record:=true"/>
   <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
   <arg name="output" default="screen" doc="roslaunch output of the suite nodes: screen | log"/>
+  <arg name="latency_report_dir" default=""
+       doc="real time: each yoke's hardware writes its loop figures to DIR/pilot.json and DIR/copilot.json at shutdown (scripts/loop_benchmark); empty = none"/>
   <arg name="rviz" default="false" doc="true: start RViz with config/yokes.rviz (both yokes, their frames, the measured torques)"/>
   <arg name="realtime_priority" default="$(eval 0 if lockstep else 50)"
        doc="SCHED_FIFO priority of each yoke's hardware loop and controller thread in real time (0 = normal scheduling; without the right to it: a warning and normal priority). On a busy 2-core machine normal scheduling delays them by tens of ms, which the monitor trips on"/>
@@ -67,6 +69,7 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="latency_report" value="$(eval '' if latency_report_dir == '' else latency_report_dir + '/pilot.json')"/>
   </include>
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="copilot"/>
@@ -83,6 +86,7 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="latency_report" value="$(eval '' if latency_report_dir == '' else latency_report_dir + '/copilot.json')"/>
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">

@@ -39,6 +39,8 @@
   <arg name="realtime_priority" default="0"
        doc="SCHED_FIFO priority of the hardware loop and controller threads (1-99; 0 = normal scheduling; refused without the right: warning, normal priority)"/>
   <arg name="output" default="screen" doc="roslaunch output of the nodes: screen | log"/>
+  <arg name="latency_report" default=""
+       doc="real time: the hardware writes its loop figures (command latency percentiles, late commands, wake-up lateness) as JSON to this file at shutdown (scripts/loop_benchmark); empty = none"/>
 
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
 
@@ -63,6 +65,7 @@
       <param name="yoke" value="$(arg yoke)"/>
       <param name="wait_for_subscriber" value="$(arg wait_for_subscriber)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
+      <param name="latency_report" value="$(arg latency_report)"/>
       <rosparam if="$(eval faults_file != '')" command="load" file="$(arg faults_file)" ns="faults"/>
       <rosparam if="$(eval hardware == 'can')" command="load" file="$(arg bench_config_file)" ns="bench_config"/>
       <param if="$(eval can_interface != '')" name="can_interface" value="$(arg can_interface)"/>

@@ -4,7 +4,9 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include <boost/make_shared.hpp>
@@ -26,6 +28,12 @@
 
 namespace active_yoke {
 namespace {
+
+std::int64_t monotonicNs() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000LL + t.tv_nsec;
+}
 
 // Sample instant of cycle k in lockstep: k T exactly, in integer nanoseconds (the lockstep clock uses the
 // same formula, so k = round(t / T) is exact).
@@ -59,6 +67,29 @@ HardwareNodelet::~HardwareNodelet() {
   running_ = false;
   if (loop_thread_.joinable()) loop_thread_.join();
   if (control_spinner_) control_spinner_->stop();
+  if (!latency_report_.empty()) writeLatencyReport();
+}
+
+void HardwareNodelet::writeLatencyReport() const {
+  std::FILE* f = std::fopen(latency_report_.c_str(), "w");
+  if (!f) {
+    ROS_ERROR("cannot write ~latency_report %s: %s", latency_report_.c_str(), std::strerror(errno));
+    return;
+  }
+  const LatencyHistogram& h = command_latency_;
+  const double n = static_cast<double>(std::max<std::uint64_t>(1, cycles_.load()));
+  std::fprintf(f,
+               "{\"yoke\": \"%s\", \"cycles\": %llu, \"commands_timed\": %llu, \"p50_us\": %.1f, \"p90_us\": %.1f, "
+               "\"p99_us\": %.1f, \"p999_us\": %.1f, \"max_us\": %.1f, \"misses_per_1e5\": %.2f, "
+               "\"late_applied_per_1e5\": %.2f, \"wake_p99_us\": %.1f, \"wake_p999_us\": %.1f, "
+               "\"wake_max_us\": %.1f, \"overruns\": %llu, \"realtime_priority\": %d}\n",
+               yoke_.c_str(), static_cast<unsigned long long>(cycles_.load()),
+               static_cast<unsigned long long>(h.count()), h.percentileUs(0.5), h.percentileUs(0.9),
+               h.percentileUs(0.99), h.percentileUs(0.999), h.maxUs(),
+               1e5 * static_cast<double>(late_commands_.load()) / n, 1e5 * static_cast<double>(late_applied_.load()) / n,
+               wake_lateness_.percentileUs(0.99), wake_lateness_.percentileUs(0.999), wake_lateness_.maxUs(),
+               static_cast<unsigned long long>(overruns_.load()), realtime_priority_);
+  std::fclose(f);
 }
 
 void HardwareNodelet::onInit() {
@@ -136,6 +167,8 @@ void HardwareNodelet::setup() {
   // /joint_states feeds robot_state_publisher and RViz, for which 100 Hz is plenty; hw/state has every cycle.
   joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 10, 1, 1000, "cycles");
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
+  // Real time: the loop's latency figures as JSON at shutdown (scripts/loop_benchmark reads them).
+  latency_report_ = params::getString(pnh, "latency_report", "");
   // Real time: node (e.g. /record) that must subscribe hw/state before sample 0 ("" = start at once).
   wait_for_subscriber_ = params::getString(pnh, "wait_for_subscriber", "");
   // Who may speak (core/safety/sender_identity.h): the controller's and the monitor's own names, not their
@@ -244,6 +277,9 @@ DriveDecision HardwareNodelet::decideDrive() {
 
 void HardwareNodelet::stepAndPublish(const ros::Time& stamp) {
   drive_ = decideDrive();
+  // The command for the sample just taken has not come: the guard holds an older one, later than command_delay.
+  if (!lockstep_ && drive_.enabled() && guard_->latestCommandCycle() < static_cast<std::int64_t>(cycle_))
+    late_applied_.fetch_add(1, std::memory_order_relaxed);
   const GuardOutput out = guard_->step(cycle_, drive_.enabled());
   drive_.fault_bits |= out.fault_bits;
   backend_->apply(out.torque, drive_.enabled());
@@ -284,6 +320,10 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   torque_measured_shared_.store(s.torque_measured, std::memory_order_relaxed);
   last_cycle_shared_.store(s.cycle, std::memory_order_relaxed);
   if (!published_current_) return;
+  if (!lockstep_) {
+    sample_ns_[s.cycle % kSampleRing].store(monotonicNs(), std::memory_order_relaxed);
+    sampled_cycle_.store(s.cycle, std::memory_order_release);  // before publishing: a command can come at once
+  }
   state_pub_.publish(msg);
   published_.fetch_add(1, std::memory_order_relaxed);
   if (joint_pub_ && s.cycle % static_cast<std::uint64_t>(joint_state_divider_) == 0) {
@@ -342,6 +382,7 @@ void HardwareNodelet::realtimeLoop() {
       overruns_.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
       addNanoseconds(next, missed * period_ns);
     }
+    wake_lateness_.record(late_ns);
     const double late_s = static_cast<double>(late_ns) * 1e-9;
     if (late_s > max_lateness_.load(std::memory_order_relaxed)) max_lateness_.store(late_s, std::memory_order_relaxed);
     stepAndPublish(ros::Time::now());
@@ -410,6 +451,16 @@ void HardwareNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& eve
                           event.getPublisherName().c_str(), guard_->authorizedPublisher().c_str(),
                           static_cast<unsigned long long>(guard_->unauthorizedCount()));
     return;
+  }
+  if (!lockstep_) {
+    // Latency of this command: from the publication of the state it answers (within the ring) to now.
+    const std::uint64_t k = event.getConstMessage()->cycle;
+    const std::uint64_t newest = sampled_cycle_.load(std::memory_order_acquire);
+    if (k <= newest && newest - k < kSampleRing - 1) {
+      const std::int64_t ns = monotonicNs() - sample_ns_[k % kSampleRing].load(std::memory_order_relaxed);
+      command_latency_.record(ns);
+      if (ns > std::llround(period_ * 1e9)) late_commands_.fetch_add(1, std::memory_order_relaxed);
+    }
   }
   if (!std::isfinite(event.getConstMessage()->torque))
     NODELET_WARN_THROTTLE(1.0, "rejected a non-finite hw/command torque (cycle %llu): zero torque",
@@ -488,6 +539,14 @@ void HardwareNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("watchdog timeout cycles", guard_->timeoutCycles());
   status.add("clamped cycles", guard_->clampedCycles());
   status.add("unauthorized commands", guard_->unauthorizedCount());
+  if (!lockstep_) {
+    status.add("command latency p99 [us] (state sampled -> command here)", command_latency_.percentileUs(0.99));
+    status.add("command latency max [us]", command_latency_.maxUs());
+    status.add("commands after the next cycle started", late_commands_.load());
+    status.add("cycles that applied an older command", late_applied_.load());
+    status.add("wake-up lateness p99 [us]", wake_lateness_.percentileUs(0.99));
+  }
+  status.add("commands dropped as older than one taken", guard_->olderCount());
   status.add("non-finite commands", guard_->nonfiniteCount());
   status.add("drive_state", drive == DriveState::kEnabled ? "ENABLED" : drive == DriveState::kFault ? "FAULT"
                                                                                                     : "DISABLED");

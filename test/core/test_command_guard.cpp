@@ -121,6 +121,20 @@ TEST(CommandGuard, DisabledDriveGivesZeroAndKeepsReceptionFaults) {
 }  // namespace
 }  // namespace active_yoke
 
+namespace active_yoke {
+namespace {
+
+TEST(CommandGuardOrder, TheNewestCycleWinsAndALateOlderCommandIsDropped) {
+  EXPECT_TRUE(CommandGuard::supersedes(0, -1));   // the first command
+  EXPECT_TRUE(CommandGuard::supersedes(7, 7));    // the same cycle again (lockstep re-sends a state's answer)
+  EXPECT_TRUE(CommandGuard::supersedes(8, 7));
+  EXPECT_FALSE(CommandGuard::supersedes(6, 7));   // delivered after cycle 7's: dropped
+  EXPECT_FALSE(CommandGuard::supersedes(0, 1000000));
+}
+
+}  // namespace
+}  // namespace active_yoke
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

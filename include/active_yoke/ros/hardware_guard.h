@@ -39,6 +39,7 @@ class HardwareGuard {
 
   // Any thread.
   std::int64_t latestCommandCycle() const { return latest_cycle_.load(std::memory_order_acquire); }
+  std::uint64_t olderCount() const { return older_.load(std::memory_order_relaxed); }
   std::uint64_t unauthorizedCount() const { return unauthorized_.load(std::memory_order_relaxed); }
   std::uint64_t nonfiniteCount() const { return nonfinite_.load(std::memory_order_relaxed); }
   std::uint64_t timeoutCycles() const { return timeout_cycles_.load(std::memory_order_relaxed); }
@@ -53,6 +54,7 @@ class HardwareGuard {
   TripleBuffer<CommandSample> latest_;
   std::atomic<std::uint32_t> pending_faults_{0};
   std::atomic<std::int64_t> latest_cycle_{-1};
+  std::atomic<std::uint64_t> older_{0};  // commands dropped for answering an older cycle than one taken
   std::atomic<std::uint64_t> unauthorized_{0};
   std::atomic<std::uint64_t> nonfinite_{0};
   std::atomic<std::uint64_t> timeout_cycles_{0};  // mirrors of the core counters, readable from any thread

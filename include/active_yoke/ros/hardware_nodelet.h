@@ -12,6 +12,7 @@
 // nodelet's normal queue and talk to the cycle through atomics only.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -33,6 +34,7 @@
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/hardware/drive_supervisor.h"
 #include "active_yoke/core/hardware/hardware_backend.h"
+#include "active_yoke/core/hardware/latency_histogram.h"
 #include "active_yoke/core/hardware/rate_estimator.h"
 #include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/ros/hardware_guard.h"
@@ -113,6 +115,16 @@ class HardwareNodelet : public nodelet::Nodelet {
   std::atomic<std::uint64_t> last_cycle_shared_{0};  // C_mes of the newest sample [N.m], for hw/enable  // the backend reports a drive fault in the newest sample
   std::atomic<std::uint64_t> cycles_{0}, overruns_{0}, lockstep_misses_{0}, published_{0};
   std::atomic<double> max_lateness_{0.0};  // [s] since the last diagnostics update
+
+  // Real-time figures of the loop (issue 11), measured here so the probe adds no hop of its own: the latency from
+  // each state's sample instant to its command's arrival, the loop's wake-up lateness, commands that came after
+  // the next cycle had started, and cycles that had to apply an older command (later than command_delay).
+  void writeLatencyReport() const;
+  static constexpr std::size_t kSampleRing = 1024;
+  std::array<std::atomic<std::int64_t>, kSampleRing> sample_ns_{};  // CLOCK_MONOTONIC of state k's publication
+  LatencyHistogram command_latency_, wake_lateness_;
+  std::atomic<std::uint64_t> late_commands_{0}, late_applied_{0}, sampled_cycle_{0};
+  std::string latency_report_;  // ~latency_report: JSON written here at shutdown ("" = none)
   std::atomic<bool> running_{false};
   std::string wait_for_subscriber_;
   std::thread loop_thread_;

@@ -24,6 +24,10 @@ bool HardwareGuard::onCommand(const ros::MessageEvent<const MotorCommand>& event
     return false;
   }
   const MotorCommand& msg = *event.getConstMessage();
+  if (!CommandGuard::supersedes(msg.cycle, latest_cycle_.load(std::memory_order_acquire))) {
+    older_.fetch_add(1, std::memory_order_relaxed);
+    return true;  // the controller's own, only late: not an intruder
+  }
   CommandSample sample;
   const std::uint32_t bits = CommandGuard::screen(msg.torque, msg.cycle, sample);
   if (bits) {

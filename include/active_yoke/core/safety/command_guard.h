@@ -53,6 +53,12 @@ class CommandGuard {
   // is no torque rather than the previous command) and returns kNonfiniteCommand; otherwise 0.
   static std::uint32_t screen(double torque, std::uint64_t cycle, CommandSample& out);
 
+  // The newest cycle wins: a command for a cycle older than one already taken (a late duplicate, a delivery out
+  // of order) is dropped, so the guard never goes back to an older answer. `newest_taken` < 0: none taken yet.
+  static bool supersedes(std::uint64_t cycle, std::int64_t newest_taken) {
+    return newest_taken < 0 || cycle >= static_cast<std::uint64_t>(newest_taken);
+  }
+
   // Once per hardware cycle (real-time: no allocation). `latest` is the newest screened command,
   // `reception_faults` the bits screen()/the ROS layer raised since the previous call. With the drive
   // disabled the torque is zero and the watchdog is not evaluated.
