@@ -194,6 +194,11 @@ void CanDriveBackend::startUp() {
   };
   validateSdoWrites(c_.startup_writes);
   runSequence(sdo_, c_.startup_writes, "drive");
+  // A CiA 301 heartbeat consumer starts with the first heartbeat it receives after 0x1016 is set. The producer
+  // thread's next one may come a whole period later, after the drive is already enabled: a master that died in
+  // that window would leave the drive running. One heartbeat now, on this connection and so in order before
+  // NMT start, arms the drive's consumer (and its 0x6007 reaction) before it can ever be enabled.
+  port_.send(heartbeatFrame(c_.master_node_id, NmtState::kOperational));
   SdoClient sensor_sdo(s.node_id, c_.bus.sdo_timeout);
   runSequence(sensor_sdo, s.startup_sdo, "sensor module");
   // 3. Operational; the first SYNCs give sample 0 and confirm the mode (0x6061 in the TPDO).

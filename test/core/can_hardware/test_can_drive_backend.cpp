@@ -40,6 +40,9 @@ class VirtualBus {
   std::atomic<bool> ever_enabled{false};
   std::atomic<int> state{-1};
   std::atomic<std::uint64_t> master_losses{0};
+  std::atomic<int> applied_torque{0};          // the drive's torque in effect [per mille]
+  std::atomic<double> last_master_hb{0.0};     // when the drive last received the master's heartbeat [s]
+  std::atomic<double> master_loss_at{0.0};     // when the drive's consumer declared the master lost [s]
   std::function<void(VirtualCanDrive&)> before_power_on;
 
   VirtualBus() : path_("/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + "_" + std::to_string(n_++) + ".can"),
@@ -79,7 +82,10 @@ class VirtualBus {
     while (!stop_) {
       port.waitReadable(1);
       while (port.receive(f) == ReceiveResult::kFrame) {
-        if (deaf_to_master && frameId(f) == heartbeatCobId(0x7F)) continue;
+        if (frameId(f) == heartbeatCobId(0x7F)) {
+          if (deaf_to_master) continue;
+          last_master_hb = now();
+        }
         drive.onFrame(f, now(), port);
         sensor.onFrame(f, now(), port);
         if (frameId(f) == kSyncCobId && malformed) {
@@ -100,6 +106,8 @@ class VirtualBus {
       sensor.poll(now(), port);
       if (drive.state() == DriveState::kOperationEnabled) ever_enabled = true;
       state = static_cast<int>(drive.state());
+      applied_torque = drive.appliedTorque();
+      if (drive.masterHeartbeatLosses() != master_losses) master_loss_at = now();
       master_losses = drive.masterHeartbeatLosses();
     }
   }
@@ -271,24 +279,27 @@ TEST(CanDriveBackend, NormalStopDisablesTheDriveBeforeTheHeartbeatStops) {
   EXPECT_EQ(bus.master_losses.load(), 0u) << "disabled by the master, not by its own consumer";
 }
 
-// DISABLED: fails deterministically in this fixture (the drive never reports the loss although the master's
-// heartbeats are filtered out); it passed once under heavy load, so the filter or the fixture is suspect, not yet
-// understood. sim_can.launch shows the reaction at a real node exit ("the master's heartbeat was lost: drive
-// reaction (0x6007 = 3), state quick stop active").
-TEST(CanDriveBackend, DISABLED_TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
+// The drive's own safety: 0x1016 consumes the master's heartbeat (300 ms, bench.yaml) and 0x6007 = quick stop.
+// The master is enabled within a few milliseconds of start-up, before its heartbeat thread's next heartbeat:
+// the start-up itself must have armed the consumer (CiA 301: it starts with the first heartbeat received).
+TEST(CanDriveBackend, TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
   VirtualBus bus;
   bus.start();
   CanDriveBackend b(configFor(bus.iface()));
   ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  EXPECT_EQ(bus.applied_torque.load(), 31);
   bus.deaf_to_master = true;  // as if the hardware node were killed: its heartbeat no longer reaches the drive
   const double t0 = now();
   while (bus.master_losses.load() == 0 && now() - t0 < 2.0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  const double dt = now() - t0;
-  EXPECT_EQ(bus.master_losses.load(), 1u);
-  EXPECT_LE(dt, 0.3 + 0.05 + 0.05) << "0x1016 consumer time 300 ms after the last heartbeat (50 ms period)";
+  ASSERT_EQ(bus.master_losses.load(), 1u) << "the drive's consumer never declared the master lost";
+  // Not before the consumer time after the last heartbeat the drive received, and not much after (the
+  // virtual drive polls every millisecond; a loaded host delays it by a few).
+  const double after_last = bus.master_loss_at.load() - bus.last_master_hb.load();
+  EXPECT_GE(after_last, 0.3);
+  EXPECT_LE(after_last, 0.3 + 0.05);
+  EXPECT_EQ(bus.applied_torque.load(), 0);
   const int s = bus.state.load();
-  EXPECT_TRUE(s == static_cast<int>(DriveState::kQuickStopActive) || s == static_cast<int>(DriveState::kSwitchOnDisabled))
-      << driveStateName(static_cast<DriveState>(s));
+  EXPECT_EQ(s, static_cast<int>(DriveState::kQuickStopActive)) << driveStateName(static_cast<DriveState>(s));
 }
 
 }  // namespace
