@@ -34,6 +34,12 @@ active_yoke_add_rostest_gtest(safe_impedance)   # 10. unsafe Ja refused with the
 active_yoke_add_rostest_gtest(safety_chain)     # 11. monitor killed + a fake verdict publisher -> zero torque within verdict_timeout
 active_yoke_add_rostest_gtest(can_free_step)    # issue 10: free step over CAN = over the sim backend
 active_yoke_add_rostest_gtest(can_faults)       # issue 10: EMCY, heartbeat loss, malformed frames over CAN
+active_yoke_add_rostest_gtest(can_bus_off_kill) # issue 10: bus-off, no re-enable; hardware killed -> the drive quick-stops itself
+active_yoke_add_rostest_gtest(can_startup)      # issue 10: start-up SDO abort / SDO timeout -> named error, drive never enabled
+# The CAN rostests watch the bus themselves (test/ros/can_spy.h).
+foreach(t can_faults can_bus_off_kill can_startup)
+  target_link_libraries(rostest_${t} active_yoke_can)
+endforeach()
 
 # 7 and 9 (Python): complete sim.launch sessions run by the test node itself (own master per run), recorded bag
 # read back with the rosbag API; the runs need every node executable. The lockstep bag is written by

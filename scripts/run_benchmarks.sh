@@ -126,7 +126,15 @@ lines += [
     "At 1 kHz the cycle budget is 1 ms = 1e6 ns: the control step uses a tiny fraction of it.",
     "",
 ]
-open(doc, "w").write("\n".join(lines))
+# Sections measured by other means (e.g. the CAN cycle and sim_can.launch, issue 10) follow this marker in
+# the file; a regeneration keeps them as they are.
+MARKER = "<!-- hand-measured sections below: kept by run_benchmarks.sh --write-doc -->"
+kept = ""
+if os.path.exists(doc):
+    old = open(doc).read()
+    if MARKER in old:
+        kept = old[old.index(MARKER):]
+open(doc, "w").write("\n".join(lines) + kept)
 PY
   echo "wrote $ROOT/docs/performance.md"
 fi

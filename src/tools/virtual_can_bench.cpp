@@ -64,6 +64,7 @@ struct Faults {
   std::string emcy_code = "0x2310";
   double heartbeat_stop_at = -1.0;
   double bus_off_at = -1.0;
+  double bus_restart_at = -1.0;
   std::string sdo_abort;  // "0x6060:00" or "0x6060:00=0x06090030"
   bool sdo_silence = false;
   double malformed_at = -1.0;
@@ -104,6 +105,8 @@ int main(int argc, char** argv) {
   app.add_option("--emcy-code", f.emcy_code, "EMCY error code of --emcy-at (hex), e.g. 0x2310 over-current");
   app.add_option("--heartbeat-stop-at", f.heartbeat_stop_at, "the drive's heartbeat stops at this time [s]");
   app.add_option("--bus-off-at", f.bus_off_at, "a bus-off error frame on the bus at this time [s]");
+  app.add_option("--bus-restart-at", f.bus_restart_at,
+                 "a 'controller restarted' error frame at this time (the bus is back after --bus-off-at) [s]");
   app.add_option("--sdo-abort", f.sdo_abort, "the drive aborts SDO access to index:sub[=code], e.g. 0x6060:00");
   app.add_flag("--sdo-silence", f.sdo_silence, "the drive answers no SDO request");
   app.add_option("--malformed-at", f.malformed_at, "send malformed frames (short TPDO, unknown COB-ID) from [s]");
@@ -199,7 +202,7 @@ int main(int argc, char** argv) {
     const double rad_to_counts = d.scaling.counts_per_rev * yc.plant.gear_ratio / (2.0 * M_PI);
     const double torque_per_mille = 1.0 / (d.scaling.rated_torque * yc.plant.gear_ratio / 1000.0);  // [1/N.m]
     std::uint64_t syncs = 0;
-    bool emcy_done = false, bus_off_done = false, master_lost_reported = false;
+    bool emcy_done = false, bus_off_done = false, bus_restart_done = false, master_lost_reported = false;
     int malformed_left = 0, drop_left = 0;
     std::uint64_t master_hb_ignored = 0;
     DriveState last_state = drive.state();
@@ -249,6 +252,11 @@ int main(int argc, char** argv) {
             bus_off_done = true;
             sink.send(makeErrorFrame(CAN_ERR_BUSOFF));
             std::fprintf(stderr, "virtual_can_bench: t = %.3f s: bus-off error frame\n", t);
+          }
+          if (f.bus_restart_at >= 0.0 && !bus_restart_done && t >= f.bus_restart_at) {
+            bus_restart_done = true;
+            sink.send(makeErrorFrame(CAN_ERR_RESTARTED));
+            std::fprintf(stderr, "virtual_can_bench: t = %.3f s: controller-restarted error frame\n", t);
           }
           if (f.drop_tpdos_at >= 0.0 && t >= f.drop_tpdos_at && drop_left == 0 && f.drop_tpdos_count > 0) {
             drop_left = f.drop_tpdos_count;

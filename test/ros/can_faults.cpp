@@ -5,6 +5,9 @@
 
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
+#include "active_yoke/core/can/cia402.h"
+#include "active_yoke/core/can/cob_id.h"
+#include "can_spy.h"
 
 using namespace active_yoke;
 using namespace active_yoke::rostest;
@@ -51,6 +54,7 @@ TEST(CanFaults, EmcyHeartbeatLossAndMalformedFrames) {
   WallRecorder hb(nh, "/hbloss/hw/state");
   Recorder<YokeState> bad(nh, "/malformed/hw/state");
   Recorder<diagnostic_msgs::DiagnosticArray> diag(nh, "/diagnostics");
+  CanSpy hb_bus("unix:/tmp/active_yoke_rt_hbloss.can");
   LockstepGate gate(nh, [&] { return emcy.connected() && hb.connected() && bad.connected() && emcy_safety.connected(); });
   const std::uint64_t k_end = 3000;
   ASSERT_TRUE(waitCycle(emcy, k_end, simBudget(3.0)));
@@ -101,6 +105,34 @@ TEST(CanFaults, EmcyHeartbeatLossAndMalformedFrames) {
   const YokeState::ConstPtr last = h.back().s;
   EXPECT_NE(last->drive_state, YokeState::DRIVE_ENABLED);
   EXPECT_EQ(last->torque_applied, 0.0);
+  // On the bus, from the drive's last heartbeat (0x701): the master's RPDO turns to zero torque and a disabling
+  // controlword not before the 0.3 s heartbeat_timeout (three 100 ms periods), and the drive's TPDO reports it
+  // disabled with zero torque soon after.
+  const auto frames = hb_bus.snapshot();
+  double t_last_hb = -1.0, t_master_off = -1.0, t_drive_off = -1.0;
+  for (const auto& x : frames)
+    if (can::frameId(x.f) == can::heartbeatCobId(1)) t_last_hb = x.t;
+  ASSERT_GT(t_last_hb, 0.0) << "no heartbeat of the drive on the bus";
+  for (const auto& x : frames) {
+    if (x.t <= t_last_hb) continue;
+    const std::uint32_t id = can::frameId(x.f);
+    if (t_master_off < 0.0 && id == can::rpdoCobId(1, 1) && x.f.len >= 4) {
+      const std::uint16_t cw = x.f.data[0] | (x.f.data[1] << 8);
+      const std::int16_t target = static_cast<std::int16_t>(x.f.data[2] | (x.f.data[3] << 8));
+      if ((cw & 0x000F) != 0x000F && target == 0) t_master_off = x.t;
+    }
+    if (t_drive_off < 0.0 && id == can::tpdoCobId(1, 1) && x.f.len == 8) {
+      const std::uint16_t sw = x.f.data[0] | (x.f.data[1] << 8);
+      const std::int16_t torque = static_cast<std::int16_t>(x.f.data[2] | (x.f.data[3] << 8));
+      if (can::driveStateFromStatusword(sw) != can::DriveState::kOperationEnabled && torque == 0) t_drive_off = x.t;
+    }
+  }
+  ASSERT_GT(t_master_off, 0.0) << "the master never commanded the drive off after its heartbeat stopped";
+  ASSERT_GT(t_drive_off, 0.0) << "the drive never reported itself disabled with zero torque";
+  std::printf("can_faults: after the drive's last heartbeat: master commands it off at %.3f s, drive off at %.3f s\n",
+              t_master_off - t_last_hb, t_drive_off - t_last_hb);
+  EXPECT_GE(t_master_off - t_last_hb, 0.3 - 0.002) << "off before the heartbeat timeout: not the heartbeat loss";
+  EXPECT_LE(t_drive_off - t_last_hb, 0.3 + 0.1) << "three heartbeat periods, plus lockstep cycles on a loaded host";
 
   // Malformed frames: ignored and counted; the yoke runs on without a fault.
   for (const auto& [k, s] : byCycle(bad.snapshot()))

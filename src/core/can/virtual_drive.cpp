@@ -210,6 +210,11 @@ void VirtualCanDrive::onSync(FrameSink& sink) {
 
 void VirtualCanDrive::onFrame(const CanFrame& f, double now_s, FrameSink& sink) {
   if (!powered_ || isErrorFrame(f) || isExtended(f)) return;
+  handleFrame(f, now_s, sink);
+  od_.set(0x6041, 0, statusword());  // an SDO upload of 0x6041 reads the state now, SYNC or not
+}
+
+void VirtualCanDrive::handleFrame(const CanFrame& f, double now_s, FrameSink& sink) {
   const std::uint32_t id = frameId(f);
   const NmtSlave::Event e = nmt_.onFrame(f);
   if (e == NmtSlave::Event::kReset) bootUp(now_s, sink);
@@ -260,7 +265,9 @@ void VirtualCanDrive::poll(double now_s, FrameSink& sink) {
       }
     }
     applied_torque_ = 0;
+    od_.set(0x6077, 0, 0);  // what an SDO upload reads now, with no SYNC coming from the lost master
   }
+  od_.set(0x6041, 0, statusword());
 }
 
 }  // namespace can

@@ -9,8 +9,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -45,21 +47,28 @@ class VirtualBus {
   std::atomic<double> master_loss_at{0.0};     // when the drive's consumer declared the master lost [s]
   std::function<void(VirtualCanDrive&)> before_power_on;
 
-  VirtualBus() : path_("/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + "_" + std::to_string(n_++) + ".can"),
-                 hub_(path_, 4096) {
-    hub_thread_ = std::thread([this] { hub_.run(); });
+  // On a hub of its own, or (socketcan_interface, e.g. "vcan0") on a SocketCAN interface.
+  explicit VirtualBus(const std::string& socketcan_interface = "")
+      : path_("/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + "_" + std::to_string(n_++) + ".can"),
+        socketcan_(socketcan_interface) {
+    if (socketcan_.empty()) {
+      hub_ = std::make_unique<CanHub>(path_, 4096);
+      hub_thread_ = std::thread([this] { hub_->run(); });
+    }
   }
   void start() {
     dev_thread_ = std::thread([this] { run(); });
-    while (hub_.peerCount() < 1) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (!powered_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ~VirtualBus() {
     stop_ = true;
     if (dev_thread_.joinable()) dev_thread_.join();
-    hub_.stop();
-    hub_thread_.join();
+    if (hub_) {
+      hub_->stop();
+      hub_thread_.join();
+    }
   }
-  std::string iface() const { return "unix:" + path_; }
+  std::string iface() const { return socketcan_.empty() ? "unix:" + path_ : socketcan_; }
 
  private:
   void run() {
@@ -75,6 +84,7 @@ class VirtualBus {
     if (before_power_on) before_power_on(drive);
     drive.powerOn(now(), port);
     sensor.powerOn(now(), port);
+    powered_ = true;
     drive.setFeedback(0, 0, 0);
     sensor.setInputs(80, 1600);  // 0.1 N.m, 0.1 rad
     CanFrame f;
@@ -113,9 +123,10 @@ class VirtualBus {
   }
   static inline int n_ = 0;
   std::string path_;
-  CanHub hub_;
+  std::string socketcan_;
+  std::unique_ptr<CanHub> hub_;
   std::thread hub_thread_, dev_thread_;
-  std::atomic<bool> stop_{false};
+  std::atomic<bool> stop_{false}, powered_{false};
 };
 
 CanDriveBackendConfig configFor(const std::string& iface) {
@@ -300,6 +311,29 @@ TEST(CanDriveBackend, TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
   EXPECT_EQ(bus.applied_torque.load(), 0);
   const int s = bus.state.load();
   EXPECT_EQ(s, static_cast<int>(DriveState::kQuickStopActive)) << driveStateName(static_cast<DriveState>(s));
+}
+
+// The same start-up, enable and torque over a real SocketCAN vcan0 (CAN_RAW, kernel loopback between the
+// backend's sockets and the virtual devices'), where the kernel has one (`ip link add dev vcan0 type vcan`,
+// `ip link set vcan0 up`); skipped, saying why, where not (this machine's kernel has no AF_CAN).
+TEST(CanDriveBackend, StartsEnablesAndCommandsTorqueOverARealVcan0WhereTheKernelHasIt) {
+  try {
+    CanTransport probe = CanTransport::open("vcan0");
+  } catch (const std::exception& e) {
+    std::printf("SKIPPED: CanDriveBackend over vcan0: the kernel gives no vcan0 here (%s)\n", e.what());
+    GTEST_SKIP() << "no vcan0 in this kernel: " << e.what();
+  }
+  VirtualBus bus("vcan0");
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  EXPECT_NEAR(b.measure().theta_y, 0.1, 1e-12);
+  EXPECT_EQ(cycles(b, 0.0, false, 20, nullptr), -1);
+  EXPECT_FALSE(bus.ever_enabled.load());
+  const int n = cycles(b, 1.0, true, 50, [](const BackendSample& s) { return std::fabs(s.torque_applied - 1.0) < 0.033; });
+  ASSERT_GT(n, 0);
+  EXPECT_LE(n, 8);
+  EXPECT_EQ(b.diagnostics().cycle.missing, 0u);
+  EXPECT_EQ(bus.applied_torque.load(), 31);
 }
 
 }  // namespace

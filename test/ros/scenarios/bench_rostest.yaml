@@ -51,3 +51,20 @@ yokes:
     can_interface: unix:/tmp/active_yoke_rt_malformed.can
     drive: *drive
     sensor: *sensor
+  sdoabort:
+    can_interface: unix:/tmp/active_yoke_rt_sdoabort.can
+    sdo_timeout: 0.5           # the answers before the abort must not time out on a loaded host [s]
+    drive: *drive
+    sensor: *sensor
+  sdosilence:
+    can_interface: unix:/tmp/active_yoke_rt_sdosilence.can
+    drive: *drive
+    sensor: *sensor
+  busoff:
+    can_interface: unix:/tmp/active_yoke_rt_busoff.can
+    drive: *drive
+    sensor: *sensor
+  killed:
+    can_interface: unix:/tmp/active_yoke_rt_killed.can
+    drive: *drive
+    sensor: *sensor

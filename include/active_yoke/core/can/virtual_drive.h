@@ -67,6 +67,7 @@ class VirtualCanDrive {
 
  private:
   void bootUp(double now_s, FrameSink& sink);
+  void handleFrame(const CanFrame& frame, double now_s, FrameSink& sink);
   void onSync(FrameSink& sink);
   void applyControlword(std::uint16_t cw, FrameSink& sink);
   void sendEmcy(std::uint16_t code, std::uint8_t reg, FrameSink& sink);
