@@ -63,13 +63,16 @@
     <param name="duration" value="$(arg duration)"/>
   </node>
 
-  <!-- The virtual buses and benches: one per yoke, as the real bench has can0 and can1. -->
-  <node pkg="active_yoke" type="can_hub" name="can_hub_pilot" args="unix:/tmp/active_yoke_pilot.can" required="true" output="$(arg output)"/>
-  <node pkg="active_yoke" type="can_hub" name="can_hub_copilot" args="unix:/tmp/active_yoke_copilot.can" required="true" output="$(arg output)"/>
+  <!-- The virtual buses and benches: one per yoke, as the real bench has can0 and can1. They stand for hardware
+       that always answers, so in real time they run at the hardware node's SCHED_FIFO priority: at normal
+       priority behind the real-time master, a busy machine stalls them for over 10 cycles and the master
+       rightly raises "no TPDO from drive node 1 for 10 cycles" (FAULT_DRIVE, a monitor trip). -->
+  <node pkg="active_yoke" type="can_hub" name="can_hub_pilot" args="unix:/tmp/active_yoke_pilot.can --realtime-priority $(arg realtime_priority)" required="true" output="$(arg output)"/>
+  <node pkg="active_yoke" type="can_hub" name="can_hub_copilot" args="unix:/tmp/active_yoke_copilot.can --realtime-priority $(arg realtime_priority)" required="true" output="$(arg output)"/>
   <node pkg="active_yoke" type="virtual_can_bench" name="virtual_can_bench_pilot" required="true" output="$(arg output)"
-        args="unix:/tmp/active_yoke_pilot.can --yoke pilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _pilot_bench_scenario) $(arg pilot_bench_args)"/>
+        args="unix:/tmp/active_yoke_pilot.can --realtime-priority $(arg realtime_priority) --yoke pilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _pilot_bench_scenario) $(arg pilot_bench_args)"/>
   <node pkg="active_yoke" type="virtual_can_bench" name="virtual_can_bench_copilot" required="true" output="$(arg output)"
-        args="unix:/tmp/active_yoke_copilot.can --yoke copilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _copilot_bench_scenario) $(arg copilot_bench_args)"/>
+        args="unix:/tmp/active_yoke_copilot.can --realtime-priority $(arg realtime_priority) --yoke copilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _copilot_bench_scenario) $(arg copilot_bench_args)"/>
 
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="pilot"/>

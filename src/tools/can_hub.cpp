@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "active_yoke/core/can/can_hub.h"
+#include "active_yoke/ros/realtime_priority.h"  // ROS-free: pthread only
 
 namespace {
 active_yoke::can::CanHub* g_hub = nullptr;
@@ -24,6 +25,11 @@ int main(int argc, char** argv) {
   std::size_t queue = 4096;
   app.add_option("bus", where, "unix:<path> of the socket to create")->required();
   app.add_option("--queue", queue, "frames kept for a peer that does not read, before its drops start [frames]");
+  int priority = 0;
+  app.add_option("--realtime-priority", priority,
+                 "SCHED_FIFO priority of the hub (1-99; 0 = normal scheduling): in real time, the bus must not stall "
+                 "behind a real-time master on a busy machine")
+      ->check(CLI::Range(0, 99));
   // roslaunch appends __name:= and __log:= to a <node>'s command line: not ours to parse.
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i)
@@ -42,6 +48,10 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::fprintf(stderr, "can_hub: listening on %s\n", hub.path().c_str());
+    const std::string refused = active_yoke::setRealtimePriority(priority);
+    if (!refused.empty())
+      std::fprintf(stderr, "can_hub: cannot set SCHED_FIFO priority %d: %s (running at normal priority)\n", priority,
+                   refused.c_str());
     hub.run();
     const auto& c = hub.counters();
     std::fprintf(stderr,

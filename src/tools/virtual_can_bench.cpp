@@ -32,6 +32,7 @@
 #include "active_yoke/core/config/scenario_config.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/sim/yoke_plant_sim.h"
+#include "active_yoke/ros/realtime_priority.h"  // ROS-free: pthread only
 
 using namespace active_yoke;
 using namespace active_yoke::can;
@@ -117,6 +118,12 @@ int main(int argc, char** argv) {
                  "the drive stops hearing the master's heartbeat from this wall time after start-up [s]");
   app.add_option("--sensor-out-of-range-at", f.sensor_out_of_range_at,
                  "the torque-sensor converter sits at its end stop from this time [s]");
+  int priority = 0;
+  app.add_option("--realtime-priority", priority,
+                 "SCHED_FIFO priority (1-99; 0 = normal scheduling). In real time the virtual drive stands for "
+                 "hardware that always answers: at normal priority behind a SCHED_FIFO master on a busy machine "
+                 "it stalls, and the master rightly reports its TPDOs missing")
+      ->check(CLI::Range(0, 99));
   // roslaunch appends __name:= and __log:= to a <node>'s command line: not ours to parse.
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i)
@@ -190,6 +197,10 @@ int main(int argc, char** argv) {
       }
     }
     CountingSink sink(port);
+    const std::string refused = setRealtimePriority(priority);
+    if (!refused.empty())
+      std::fprintf(stderr, "virtual_can_bench: cannot set SCHED_FIFO priority %d: %s (running at normal priority)\n",
+                   priority, refused.c_str());
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     const double t_start = monotonicS();
