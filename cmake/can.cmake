@@ -25,6 +25,7 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/nmt_slave.cpp
   src/core/can/virtual_drive.cpp
   src/core/can/virtual_sensor_module.cpp
+  src/core/can/eds.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -80,6 +81,10 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_can_tools)
   active_yoke_can_gtest(test_virtual_drive)
   active_yoke_can_gtest(test_can_over_hub)
+  active_yoke_can_gtest(test_eds)
+  if(TARGET test_eds)
+    target_link_libraries(test_eds active_yoke_config)  # config/bench.yaml's writes against the shipped EDS
+  endif()
   if(TARGET test_can_tools)
     add_dependencies(test_can_tools can_hub can_dump)
     target_compile_definitions(test_can_tools PRIVATE CAN_HUB_BIN="$<TARGET_FILE:can_hub>"
