@@ -25,6 +25,7 @@ yokes:
       rated_current: 3.0       # 0x6075 / 1000: motor rated current [A]
       counts_per_rev: 16384    # position encoder counts per motor revolution (14 bit) [counts]
       velocity_per_count: 1.0  # 0x606C unit in encoder counts per second [counts/s]
+      eds_file: ""             # the drive's EDS (INI), package-relative or absolute: each start-up write and mapped object is checked against it before any frame; "" = no check (the hardware node's ~eds_file overrides it; sim_can.launch gives config/eds/virtual_cia402_drive.eds)
       tpdos:                   # transmission type 1 (every SYNC); raw values, converted by the drive scalings above
         - cob_id: 0x181
           fields:

@@ -79,6 +79,7 @@
     <arg name="hardware" value="can"/>
     <arg name="bench_config_file" value="$(arg bench_config_file)"/>
     <arg name="can_interface" value="unix:/tmp/active_yoke_pilot.can"/>
+    <arg name="eds_file" value="$(find active_yoke)/config/eds/virtual_cia402_drive.eds"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="config_file" value="$(arg config_file)"/>
     <arg name="controller_file" value="$(arg _controller_file)"/>
@@ -99,6 +100,7 @@
     <arg name="hardware" value="can"/>
     <arg name="bench_config_file" value="$(arg bench_config_file)"/>
     <arg name="can_interface" value="unix:/tmp/active_yoke_copilot.can"/>
+    <arg name="eds_file" value="$(find active_yoke)/config/eds/virtual_cia402_drive.eds"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="config_file" value="$(arg config_file)"/>
     <arg name="controller_file" value="$(arg _controller_file)"/>

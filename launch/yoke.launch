@@ -25,6 +25,7 @@
   <arg name="hardware" default="mock" doc="backend of the hardware node: mock (= sim, the simulated yoke) | can (the CiA 402 drive and CiA 401 sensor module on CAN, docs/can.md)"/>
   <arg name="bench_config_file" default="$(find active_yoke)/config/bench.yaml"
        doc="hardware:=can: the CAN side (bus, node IDs, PDO mapping, start-up SDO writes), loaded as hardware/bench_config"/>
+  <arg name="eds_file" default="" doc="hardware:=can: the drive's EDS to check the configuration against at start-up (overrides bench.yaml's drive.eds_file); empty = bench.yaml's"/>
   <arg name="can_interface" default="" doc="hardware:=can: overrides bench.yaml's can_interface (can0, or unix:PATH of a can_hub); empty = bench.yaml's"/>
   <arg name="authorized_publisher" default="$(eval ('/' + yoke + '/manager') if use_nodelets else ('/' + yoke + '/controller'))"
        doc="the only node whose hw/command the hardware accepts: the manager (nodelets) or the controller node"/>
@@ -66,6 +67,7 @@
       <rosparam if="$(eval faults_file != '')" command="load" file="$(arg faults_file)" ns="faults"/>
       <rosparam if="$(eval hardware == 'can')" command="load" file="$(arg bench_config_file)" ns="bench_config"/>
       <param if="$(eval can_interface != '')" name="can_interface" value="$(arg can_interface)"/>
+      <param if="$(eval eds_file != '')" name="eds_file" value="$(arg eds_file)"/>
     </node>
 
     <!-- controller -->

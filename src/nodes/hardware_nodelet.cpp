@@ -96,6 +96,9 @@ std::unique_ptr<HardwareBackend> HardwareNodelet::makeBackend(const std::string&
     }
     // sim_can.launch puts the bus on a hub: ~can_interface overrides bench.yaml's (e.g. unix:/tmp/active_yoke_pilot.can).
     c.bus.can_interface = params::getString(pnh, "can_interface", c.bus.can_interface);
+    // ~eds_file overrides bench.yaml's drive.eds_file (sim_can.launch: the virtual drive's EDS).
+    c.bus.drive.eds_file = params::getString(pnh, "eds_file", c.bus.drive.eds_file);
+    if (!c.bus.drive.eds_file.empty()) c.bus.drive.eds_file = params::resolvePackagePath(c.bus.drive.eds_file);
     c.master_node_id = bench.master_node_id;
     c.master_heartbeat_ms = bench.master_heartbeat_ms;
     c.gear_ratio = config_.plant.gear_ratio;

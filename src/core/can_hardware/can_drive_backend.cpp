@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "active_yoke/core/can/cob_id.h"
+#include "active_yoke/core/can/eds.h"
 #include "active_yoke/core/can/emcy.h"
 #include "active_yoke/core/can/error_frame.h"
 #include "active_yoke/core/can/nmt.h"
@@ -100,6 +101,16 @@ CanDriveBackend::CanDriveBackend(const CanDriveBackendConfig& config)
       torque_sensor_.pdo < 0 || pot_.pdo < 0 || cycle_->rpdo(rpdo_index_).fieldIndex("controlword") < 0)
     throw std::invalid_argument(where(c_) + ": the PDO mapping lacks a required field (config/bench.yaml)");
   receive_window_ = c_.receive_timeout > 0.0 ? c_.receive_timeout : c_.bus.receive_deadline;
+  // The drive's EDS, before any frame: every object the start-up writes or the PDOs map must be there.
+  if (!c_.bus.drive.eds_file.empty()) {
+    const auto problems = checkAgainstEds(Eds::load(c_.bus.drive.eds_file), c_.bus.drive.node_id, c_.startup_writes,
+                                          c_.bus.drive.tpdos, c_.bus.drive.rpdos);
+    if (!problems.empty()) {
+      std::string m = where(c_) + ": the configuration does not fit the drive's EDS (drive.eds_file):";
+      for (const auto& p : problems) m += "\n  " + p;
+      throw std::runtime_error(m + "\nthe drive was not enabled");
+    }
+  }
   const double background = heartbeatBitsPerSecond(c_.bus.drive.heartbeat_ms * 1e-3) +
                             heartbeatBitsPerSecond(c_.bus.sensor.heartbeat_ms * 1e-3) +
                             heartbeatBitsPerSecond(c_.master_heartbeat_ms * 1e-3);

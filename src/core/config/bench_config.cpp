@@ -124,7 +124,7 @@ BenchYokeConfig readYoke(const Section& y, const std::string& name) {
 
   const Section d = y.child("drive", {"node_id", "heartbeat_ms", "heartbeat_timeout", "master_heartbeat_consumer_ms",
                                       "rated_torque", "rated_current", "counts_per_rev", "velocity_per_count",
-                                      "tpdos", "rpdos", "startup_sdo"});
+                                      "tpdos", "rpdos", "startup_sdo", "eds_file"});
   BenchDriveConfig& D = c.drive;
   d.requireKey("node_id", "1..127");
   D.node_id = static_cast<std::uint8_t>(d.integer("node_id", 1, 127, "CANopen node ID", 1));
@@ -141,6 +141,7 @@ BenchYokeConfig readYoke(const Section& y, const std::string& name) {
   requireMapped(d, "tpdos", D.tpdos, {"statusword", "mode_display", "position_actual", "torque_actual", "current_actual"});
   requireMapped(d, "rpdos", D.rpdos, {"controlword", "target_torque"});
   D.startup_sdo = readSdoWrites(d);
+  D.eds_file = d.string("eds_file", "");
 
   const Section s = y.child("sensor", {"node_id", "heartbeat_ms", "heartbeat_timeout", "tpdos", "torque_sensor",
                                        "potentiometer", "startup_sdo"});

@@ -11,7 +11,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -311,6 +313,48 @@ TEST(CanDriveBackend, TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
   EXPECT_EQ(bus.applied_torque.load(), 0);
   const int s = bus.state.load();
   EXPECT_EQ(s, static_cast<int>(DriveState::kQuickStopActive)) << driveStateName(static_cast<DriveState>(s));
+}
+
+// drive.eds_file: the shipped EDS of the virtual drive lets the start-up through; an EDS where a configured
+// object is missing or of another size stops it before any frame, naming node and object, the drive never enabled.
+TEST(CanDriveBackend, StartupChecksTheConfigurationAgainstTheDrivesEds) {
+  {
+    VirtualBus bus;
+    bus.start();
+    CanDriveBackendConfig c = configFor(bus.iface());
+    c.bus.drive.eds_file = kRoot + "/config/eds/virtual_cia402_drive.eds";
+    CanDriveBackend b(c);
+    EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  }
+  const std::string eds = "/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + ".eds";
+  {
+    std::ifstream in(kRoot + "/config/eds/virtual_cia402_drive.eds");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string t = text.str();
+    const auto at = t.find("[6072]\nParameterName=Max torque\nObjectType=0x7\nDataType=0x0006");
+    ASSERT_NE(at, std::string::npos);
+    t.replace(t.find("DataType=0x0006", at), 15, "DataType=0x0007");  // max torque as UNSIGNED32
+    t.replace(t.find("[6007]"), 6, "[6008]");                          // 0x6007 missing
+    std::ofstream(eds) << t;
+  }
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  c.bus.drive.eds_file = eds;
+  try {
+    CanDriveBackend b(c);
+    ADD_FAILURE() << "expected the start-up to fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("node 1 0x6072:00 (max torque): 2 bytes configured, but DataType 0x0007 has 4 bytes"),
+              std::string::npos) << m;
+    EXPECT_NE(m.find("node 1 0x6007:00 (abort connection option = quick stop): not in " + eds), std::string::npos) << m;
+    EXPECT_NE(m.find("the drive was not enabled"), std::string::npos) << m;
+  }
+  std::remove(eds.c_str());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(bus.ever_enabled.load());
 }
 
 // The same start-up, enable and torque over a real SocketCAN vcan0 (CAN_RAW, kernel loopback between the

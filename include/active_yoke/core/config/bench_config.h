@@ -34,6 +34,7 @@ struct BenchDriveConfig {
                                                      // velocity_actual, current_actual, mode_display
   std::vector<can::PdoConfig> rpdos;                 // keys: controlword, target_torque
   std::vector<can::SdoWrite> startup_sdo;            // extra writes of this drive model, before the safety ones
+  std::string eds_file;                              // the drive's EDS; "" = no check (package-relative or absolute)
 };
 
 struct BenchSensorConfig {
