@@ -32,6 +32,7 @@
 #include "active_yoke/core/config/scenario_config.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/sim/yoke_plant_sim.h"
+#include "active_yoke/ros/realtime_priority.h"  // ROS-free: pthread only
 
 using namespace active_yoke;
 using namespace active_yoke::can;
@@ -64,6 +65,7 @@ struct Faults {
   std::string emcy_code = "0x2310";
   double heartbeat_stop_at = -1.0;
   double bus_off_at = -1.0;
+  double bus_restart_at = -1.0;
   std::string sdo_abort;  // "0x6060:00" or "0x6060:00=0x06090030"
   bool sdo_silence = false;
   double malformed_at = -1.0;
@@ -104,6 +106,8 @@ int main(int argc, char** argv) {
   app.add_option("--emcy-code", f.emcy_code, "EMCY error code of --emcy-at (hex), e.g. 0x2310 over-current");
   app.add_option("--heartbeat-stop-at", f.heartbeat_stop_at, "the drive's heartbeat stops at this time [s]");
   app.add_option("--bus-off-at", f.bus_off_at, "a bus-off error frame on the bus at this time [s]");
+  app.add_option("--bus-restart-at", f.bus_restart_at,
+                 "a 'controller restarted' error frame at this time (the bus is back after --bus-off-at) [s]");
   app.add_option("--sdo-abort", f.sdo_abort, "the drive aborts SDO access to index:sub[=code], e.g. 0x6060:00");
   app.add_flag("--sdo-silence", f.sdo_silence, "the drive answers no SDO request");
   app.add_option("--malformed-at", f.malformed_at, "send malformed frames (short TPDO, unknown COB-ID) from [s]");
@@ -114,6 +118,12 @@ int main(int argc, char** argv) {
                  "the drive stops hearing the master's heartbeat from this wall time after start-up [s]");
   app.add_option("--sensor-out-of-range-at", f.sensor_out_of_range_at,
                  "the torque-sensor converter sits at its end stop from this time [s]");
+  int priority = 0;
+  app.add_option("--realtime-priority", priority,
+                 "SCHED_FIFO priority (1-99; 0 = normal scheduling). In real time the virtual drive stands for "
+                 "hardware that always answers: at normal priority behind a SCHED_FIFO master on a busy machine "
+                 "it stalls, and the master rightly reports its TPDOs missing")
+      ->check(CLI::Range(0, 99));
   // roslaunch appends __name:= and __log:= to a <node>'s command line: not ours to parse.
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i)
@@ -187,6 +197,10 @@ int main(int argc, char** argv) {
       }
     }
     CountingSink sink(port);
+    const std::string refused = setRealtimePriority(priority);
+    if (!refused.empty())
+      std::fprintf(stderr, "virtual_can_bench: cannot set SCHED_FIFO priority %d: %s (running at normal priority)\n",
+                   priority, refused.c_str());
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     const double t_start = monotonicS();
@@ -199,7 +213,7 @@ int main(int argc, char** argv) {
     const double rad_to_counts = d.scaling.counts_per_rev * yc.plant.gear_ratio / (2.0 * M_PI);
     const double torque_per_mille = 1.0 / (d.scaling.rated_torque * yc.plant.gear_ratio / 1000.0);  // [1/N.m]
     std::uint64_t syncs = 0;
-    bool emcy_done = false, bus_off_done = false, master_lost_reported = false;
+    bool emcy_done = false, bus_off_done = false, bus_restart_done = false, master_lost_reported = false;
     int malformed_left = 0, drop_left = 0;
     std::uint64_t master_hb_ignored = 0;
     DriveState last_state = drive.state();
@@ -249,6 +263,11 @@ int main(int argc, char** argv) {
             bus_off_done = true;
             sink.send(makeErrorFrame(CAN_ERR_BUSOFF));
             std::fprintf(stderr, "virtual_can_bench: t = %.3f s: bus-off error frame\n", t);
+          }
+          if (f.bus_restart_at >= 0.0 && !bus_restart_done && t >= f.bus_restart_at) {
+            bus_restart_done = true;
+            sink.send(makeErrorFrame(CAN_ERR_RESTARTED));
+            std::fprintf(stderr, "virtual_can_bench: t = %.3f s: controller-restarted error frame\n", t);
           }
           if (f.drop_tpdos_at >= 0.0 && t >= f.drop_tpdos_at && drop_left == 0 && f.drop_tpdos_count > 0) {
             drop_left = f.drop_tpdos_count;

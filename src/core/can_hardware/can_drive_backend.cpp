@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "active_yoke/core/can/cob_id.h"
+#include "active_yoke/core/can/eds.h"
 #include "active_yoke/core/can/emcy.h"
 #include "active_yoke/core/can/error_frame.h"
 #include "active_yoke/core/can/nmt.h"
@@ -100,6 +101,16 @@ CanDriveBackend::CanDriveBackend(const CanDriveBackendConfig& config)
       torque_sensor_.pdo < 0 || pot_.pdo < 0 || cycle_->rpdo(rpdo_index_).fieldIndex("controlword") < 0)
     throw std::invalid_argument(where(c_) + ": the PDO mapping lacks a required field (config/bench.yaml)");
   receive_window_ = c_.receive_timeout > 0.0 ? c_.receive_timeout : c_.bus.receive_deadline;
+  // The drive's EDS, before any frame: every object the start-up writes or the PDOs map must be there.
+  if (!c_.bus.drive.eds_file.empty()) {
+    const auto problems = checkAgainstEds(Eds::load(c_.bus.drive.eds_file), c_.bus.drive.node_id, c_.startup_writes,
+                                          c_.bus.drive.tpdos, c_.bus.drive.rpdos);
+    if (!problems.empty()) {
+      std::string m = where(c_) + ": the configuration does not fit the drive's EDS (drive.eds_file):";
+      for (const auto& p : problems) m += "\n  " + p;
+      throw std::runtime_error(m + "\nthe drive was not enabled");
+    }
+  }
   const double background = heartbeatBitsPerSecond(c_.bus.drive.heartbeat_ms * 1e-3) +
                             heartbeatBitsPerSecond(c_.bus.sensor.heartbeat_ms * 1e-3) +
                             heartbeatBitsPerSecond(c_.master_heartbeat_ms * 1e-3);
@@ -194,6 +205,11 @@ void CanDriveBackend::startUp() {
   };
   validateSdoWrites(c_.startup_writes);
   runSequence(sdo_, c_.startup_writes, "drive");
+  // A CiA 301 heartbeat consumer starts with the first heartbeat it receives after 0x1016 is set. The producer
+  // thread's next one may come a whole period later, after the drive is already enabled: a master that died in
+  // that window would leave the drive running. One heartbeat now, on this connection and so in order before
+  // NMT start, arms the drive's consumer (and its 0x6007 reaction) before it can ever be enabled.
+  port_.send(heartbeatFrame(c_.master_node_id, NmtState::kOperational));
   SdoClient sensor_sdo(s.node_id, c_.bus.sdo_timeout);
   runSequence(sensor_sdo, s.startup_sdo, "sensor module");
   // 3. Operational; the first SYNCs give sample 0 and confirm the mode (0x6061 in the TPDO).

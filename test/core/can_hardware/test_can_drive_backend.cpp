@@ -9,8 +9,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
+#include <sstream>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -40,23 +44,33 @@ class VirtualBus {
   std::atomic<bool> ever_enabled{false};
   std::atomic<int> state{-1};
   std::atomic<std::uint64_t> master_losses{0};
+  std::atomic<int> applied_torque{0};          // the drive's torque in effect [per mille]
+  std::atomic<double> last_master_hb{0.0};     // when the drive last received the master's heartbeat [s]
+  std::atomic<double> master_loss_at{0.0};     // when the drive's consumer declared the master lost [s]
   std::function<void(VirtualCanDrive&)> before_power_on;
 
-  VirtualBus() : path_("/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + "_" + std::to_string(n_++) + ".can"),
-                 hub_(path_, 4096) {
-    hub_thread_ = std::thread([this] { hub_.run(); });
+  // On a hub of its own, or (socketcan_interface, e.g. "vcan0") on a SocketCAN interface.
+  explicit VirtualBus(const std::string& socketcan_interface = "")
+      : path_("/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + "_" + std::to_string(n_++) + ".can"),
+        socketcan_(socketcan_interface) {
+    if (socketcan_.empty()) {
+      hub_ = std::make_unique<CanHub>(path_, 4096);
+      hub_thread_ = std::thread([this] { hub_->run(); });
+    }
   }
   void start() {
     dev_thread_ = std::thread([this] { run(); });
-    while (hub_.peerCount() < 1) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (!powered_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ~VirtualBus() {
     stop_ = true;
     if (dev_thread_.joinable()) dev_thread_.join();
-    hub_.stop();
-    hub_thread_.join();
+    if (hub_) {
+      hub_->stop();
+      hub_thread_.join();
+    }
   }
-  std::string iface() const { return "unix:" + path_; }
+  std::string iface() const { return socketcan_.empty() ? "unix:" + path_ : socketcan_; }
 
  private:
   void run() {
@@ -72,6 +86,7 @@ class VirtualBus {
     if (before_power_on) before_power_on(drive);
     drive.powerOn(now(), port);
     sensor.powerOn(now(), port);
+    powered_ = true;
     drive.setFeedback(0, 0, 0);
     sensor.setInputs(80, 1600);  // 0.1 N.m, 0.1 rad
     CanFrame f;
@@ -79,7 +94,10 @@ class VirtualBus {
     while (!stop_) {
       port.waitReadable(1);
       while (port.receive(f) == ReceiveResult::kFrame) {
-        if (deaf_to_master && frameId(f) == heartbeatCobId(0x7F)) continue;
+        if (frameId(f) == heartbeatCobId(0x7F)) {
+          if (deaf_to_master) continue;
+          last_master_hb = now();
+        }
         drive.onFrame(f, now(), port);
         sensor.onFrame(f, now(), port);
         if (frameId(f) == kSyncCobId && malformed) {
@@ -100,14 +118,17 @@ class VirtualBus {
       sensor.poll(now(), port);
       if (drive.state() == DriveState::kOperationEnabled) ever_enabled = true;
       state = static_cast<int>(drive.state());
+      applied_torque = drive.appliedTorque();
+      if (drive.masterHeartbeatLosses() != master_losses) master_loss_at = now();
       master_losses = drive.masterHeartbeatLosses();
     }
   }
   static inline int n_ = 0;
   std::string path_;
-  CanHub hub_;
+  std::string socketcan_;
+  std::unique_ptr<CanHub> hub_;
   std::thread hub_thread_, dev_thread_;
-  std::atomic<bool> stop_{false};
+  std::atomic<bool> stop_{false}, powered_{false};
 };
 
 CanDriveBackendConfig configFor(const std::string& iface) {
@@ -271,24 +292,92 @@ TEST(CanDriveBackend, NormalStopDisablesTheDriveBeforeTheHeartbeatStops) {
   EXPECT_EQ(bus.master_losses.load(), 0u) << "disabled by the master, not by its own consumer";
 }
 
-// DISABLED: fails deterministically in this fixture (the drive never reports the loss although the master's
-// heartbeats are filtered out); it passed once under heavy load, so the filter or the fixture is suspect, not yet
-// understood. sim_can.launch shows the reaction at a real node exit ("the master's heartbeat was lost: drive
-// reaction (0x6007 = 3), state quick stop active").
-TEST(CanDriveBackend, DISABLED_TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
+// The drive's own safety: 0x1016 consumes the master's heartbeat (300 ms, bench.yaml) and 0x6007 = quick stop.
+// The master is enabled within a few milliseconds of start-up, before its heartbeat thread's next heartbeat:
+// the start-up itself must have armed the consumer (CiA 301: it starts with the first heartbeat received).
+TEST(CanDriveBackend, TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
   VirtualBus bus;
   bus.start();
   CanDriveBackend b(configFor(bus.iface()));
   ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  EXPECT_EQ(bus.applied_torque.load(), 31);
   bus.deaf_to_master = true;  // as if the hardware node were killed: its heartbeat no longer reaches the drive
   const double t0 = now();
   while (bus.master_losses.load() == 0 && now() - t0 < 2.0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  const double dt = now() - t0;
-  EXPECT_EQ(bus.master_losses.load(), 1u);
-  EXPECT_LE(dt, 0.3 + 0.05 + 0.05) << "0x1016 consumer time 300 ms after the last heartbeat (50 ms period)";
+  ASSERT_EQ(bus.master_losses.load(), 1u) << "the drive's consumer never declared the master lost";
+  // Not before the consumer time after the last heartbeat the drive received, and not much after (the
+  // virtual drive polls every millisecond; a loaded host delays it by a few).
+  const double after_last = bus.master_loss_at.load() - bus.last_master_hb.load();
+  EXPECT_GE(after_last, 0.3);
+  EXPECT_LE(after_last, 0.3 + 0.05);
+  EXPECT_EQ(bus.applied_torque.load(), 0);
   const int s = bus.state.load();
-  EXPECT_TRUE(s == static_cast<int>(DriveState::kQuickStopActive) || s == static_cast<int>(DriveState::kSwitchOnDisabled))
-      << driveStateName(static_cast<DriveState>(s));
+  EXPECT_EQ(s, static_cast<int>(DriveState::kQuickStopActive)) << driveStateName(static_cast<DriveState>(s));
+}
+
+// drive.eds_file: the shipped EDS of the virtual drive lets the start-up through; an EDS where a configured
+// object is missing or of another size stops it before any frame, naming node and object, the drive never enabled.
+TEST(CanDriveBackend, StartupChecksTheConfigurationAgainstTheDrivesEds) {
+  {
+    VirtualBus bus;
+    bus.start();
+    CanDriveBackendConfig c = configFor(bus.iface());
+    c.bus.drive.eds_file = kRoot + "/config/eds/virtual_cia402_drive.eds";
+    CanDriveBackend b(c);
+    EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  }
+  const std::string eds = "/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + ".eds";
+  {
+    std::ifstream in(kRoot + "/config/eds/virtual_cia402_drive.eds");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string t = text.str();
+    const auto at = t.find("[6072]\nParameterName=Max torque\nObjectType=0x7\nDataType=0x0006");
+    ASSERT_NE(at, std::string::npos);
+    t.replace(t.find("DataType=0x0006", at), 15, "DataType=0x0007");  // max torque as UNSIGNED32
+    t.replace(t.find("[6007]"), 6, "[6008]");                          // 0x6007 missing
+    std::ofstream(eds) << t;
+  }
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  c.bus.drive.eds_file = eds;
+  try {
+    CanDriveBackend b(c);
+    ADD_FAILURE() << "expected the start-up to fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("node 1 0x6072:00 (max torque): 2 bytes configured, but DataType 0x0007 has 4 bytes"),
+              std::string::npos) << m;
+    EXPECT_NE(m.find("node 1 0x6007:00 (abort connection option = quick stop): not in " + eds), std::string::npos) << m;
+    EXPECT_NE(m.find("the drive was not enabled"), std::string::npos) << m;
+  }
+  std::remove(eds.c_str());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(bus.ever_enabled.load());
+}
+
+// The same start-up, enable and torque over a real SocketCAN vcan0 (CAN_RAW, kernel loopback between the
+// backend's sockets and the virtual devices'), where the kernel has one (`ip link add dev vcan0 type vcan`,
+// `ip link set vcan0 up`); skipped, saying why, where not (this machine's kernel has no AF_CAN).
+TEST(CanDriveBackend, StartsEnablesAndCommandsTorqueOverARealVcan0WhereTheKernelHasIt) {
+  try {
+    CanTransport probe = CanTransport::open("vcan0");
+  } catch (const std::exception& e) {
+    std::printf("SKIPPED: CanDriveBackend over vcan0: the kernel gives no vcan0 here (%s)\n", e.what());
+    GTEST_SKIP() << "no vcan0 in this kernel: " << e.what();
+  }
+  VirtualBus bus("vcan0");
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  EXPECT_NEAR(b.measure().theta_y, 0.1, 1e-12);
+  EXPECT_EQ(cycles(b, 0.0, false, 20, nullptr), -1);
+  EXPECT_FALSE(bus.ever_enabled.load());
+  const int n = cycles(b, 1.0, true, 50, [](const BackendSample& s) { return std::fabs(s.torque_applied - 1.0) < 0.033; });
+  ASSERT_GT(n, 0);
+  EXPECT_LE(n, 8);
+  EXPECT_EQ(b.diagnostics().cycle.missing, 0u);
+  EXPECT_EQ(bus.applied_torque.load(), 31);
 }
 
 }  // namespace
