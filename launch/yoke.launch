@@ -30,6 +30,8 @@
        doc="the only node whose hw/command the hardware accepts: the manager (nodelets) or the controller node"/>
   <arg name="monitor_publisher" default="$(eval 'manager' if use_nodelets else 'monitor')"
        doc="the only node whose safety/verdict the hardware and the controller accept: the manager (nodelets) or the monitor node; relative to the yoke's namespace (so it holds inside an outer group ns too)"/>
+  <arg name="coupling_publisher" default="coupling"
+       doc="the only node whose coupling/torque the controller accepts: the coupling node; a relative name is resolved in the namespace holding the yoke's group (/coupling, or /PAIR/coupling inside an outer group); empty = any publisher"/>
   <arg name="auto_enable" default="true" doc="the drive starts enabled (otherwise call hw/enable true)"/>
   <arg name="faults_file" default=""
        doc="optional YAML with fault-injection groups (current_spike, sensor_dropout, stuck_sensor, stale_publishing), loaded into hardware/faults"/>
@@ -79,6 +81,7 @@
       <param if="$(eval Ka != '')" name="Ka" value="$(arg Ka)"/>
       <param name="wait_for_coupling" value="$(arg wait_for_coupling)"/>
       <param name="monitor_publisher" value="$(arg monitor_publisher)"/>
+      <param name="coupling_publisher" value="$(arg coupling_publisher)"/>
       <param name="safe_impedance_check" value="$(arg safe_impedance)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
     </node>

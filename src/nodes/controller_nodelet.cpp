@@ -8,6 +8,7 @@
 // serializes when someone subscribes.
 #include "active_yoke/ros/controller_nodelet.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -77,7 +78,16 @@ void ControllerNodelet::loadConfiguration() {
     monitor_publisher_ = ros::names::append(getNodeHandle().getNamespace(), monitor_publisher_);
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   const double coupling_timeout = params::getDouble(pnh, "coupling_timeout", 1.0, 1e-3, 10.0, "s, wall clock");
-  coupling_input_ = std::make_unique<CouplingTorqueInput>(wait_for_coupling_, coupling_timeout);
+  // A late coupling torque is held and faded over this time, never dropped at once (coupling_torque_input.h).
+  const double coupling_fade_time = params::getDouble(pnh, "coupling_fade_time", 0.1, 0.01, 1.0, "s");
+  const auto fade_cycles = static_cast<std::uint64_t>(std::max(1LL, std::llround(coupling_fade_time * yoke_.rate_hz)));
+  coupling_input_ = std::make_unique<CouplingTorqueInput>(wait_for_coupling_, coupling_timeout, fade_cycles);
+  // Who may speak: coupling/torque only from the coupling node. A relative name is resolved in the namespace
+  // that holds the yoke's group, where the coupling node runs (/coupling, /<pair>/coupling); "" accepts any.
+  coupling_publisher_ = params::getString(pnh, "coupling_publisher", "");
+  if (!coupling_publisher_.empty() && coupling_publisher_.front() != '/')
+    coupling_publisher_ =
+        ros::names::append(ros::names::parentNamespace(getNodeHandle().getNamespace()), coupling_publisher_);
 
   // Safe live impedance (robust/safe_impedance.h): the start-up values are checked like every later request, and
   // an unsafe start-up is fatal. ~safe_impedance_check false switches the check off (e.g. to reproduce Fig. 7
@@ -206,11 +216,21 @@ void ControllerNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& 
     verdict_cycle_ = static_cast<std::int64_t>(v.cycle);
 }
 
-void ControllerNodelet::onCoupling(const CouplingTorque::ConstPtr& msg) {
-  if (coupling_input_->onTorque(msg->cycle, msg->torque)) {
+void ControllerNodelet::onCoupling(const ros::MessageEvent<const CouplingTorque>& event) {
+  if (!coupling_publisher_.empty() && event.getPublisherName() != coupling_publisher_) {
+    refused_couplings_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  const CouplingTorque& msg = *event.getConstMessage();
+  if (!std::isfinite(msg.torque)) {  // a non-finite torque is no torque: the held one fades
+    refused_couplings_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  double answer = 0.0;
+  if (coupling_input_->onTorque(msg.cycle, msg.torque, answer)) {
     YokeState::ConstPtr state;
     state.swap(pending_);
-    process(*state, msg->torque);
+    process(*state, answer);
   }
 }
 
@@ -221,7 +241,7 @@ void ControllerNodelet::onState(const YokeState::ConstPtr& state) {
     YokeState::ConstPtr old;
     old.swap(pending_);
     coupling_timeouts_.store(coupling_input_->timeouts(), std::memory_order_relaxed);
-    process(*old, 0.0);
+    process(*old, d.pending_torque);
   }
   switch (d.action) {
     case Action::kResend:
@@ -238,14 +258,12 @@ void ControllerNodelet::onState(const YokeState::ConstPtr& state) {
 
 void ControllerNodelet::onDeferralTimer(const ros::WallTimerEvent&) {
   const double now = steadySeconds();
-  const double waited = now - coupling_input_->pendingSince();
-  if (!coupling_input_->onTimer(now)) return;
+  double answer = 0.0;
+  if (!coupling_input_->onTimer(now, answer)) return;
   YokeState::ConstPtr state;
   state.swap(pending_);
   coupling_timeouts_.store(coupling_input_->timeouts(), std::memory_order_relaxed);
-  NODELET_WARN_THROTTLE(1.0, "%s: no coupling torque for cycle %llu after %.3f s (wall): using 0 N.m",
-                        getName().c_str(), static_cast<unsigned long long>(state->cycle - 1), waited);
-  process(*state, 0.0);
+  process(*state, answer);  // the held torque, fading (reported in diagnostics, not logged from the loop)
 }
 
 void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
@@ -304,6 +322,8 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   state_pub_.publish(state_msg_);
 
   cycles_.fetch_add(1, std::memory_order_relaxed);
+  late_couplings_.store(coupling_input_->lateAnswers(), std::memory_order_relaxed);
+  coupling_weight_.store(coupling_input_->weight(), std::memory_order_relaxed);
   if (out.saturated) saturations_.fetch_add(1, std::memory_order_relaxed);
   if (out.input_rejected) rejected_inputs_.fetch_add(1, std::memory_order_relaxed);
   in_force_Ja_.store(p.Ja, std::memory_order_relaxed);
@@ -346,15 +366,22 @@ void ControllerNodelet::onReconfigure(ControllerReconfigureConfig& config, uint3
 void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   // Warn when something went wrong since the previous report (counters only ever grow).
   const std::uint64_t rejected = rejected_inputs_.load(), timeouts = coupling_timeouts_.load();
+  const std::uint64_t late = late_couplings_.load(), refused_couplings = refused_couplings_.load();
   const bool active = active_.load();
-  if (rejected != diag_last_rejected_ || timeouts != diag_last_timeouts_) {
+  if (rejected != diag_last_rejected_ || timeouts != diag_last_timeouts_ || late != diag_last_late_ ||
+      refused_couplings != diag_last_refused_couplings_) {
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                   rejected != diag_last_rejected_ ? "non-finite measurements rejected" : "coupling torque timeouts");
+                   rejected != diag_last_rejected_ ? "non-finite measurements rejected"
+                   : late != diag_last_late_      ? "late coupling torques held and faded"
+                   : timeouts != diag_last_timeouts_ ? "coupling torque timeouts"
+                                                     : "coupling torques refused (not the coupling node)");
   } else {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, active ? "active" : "holding (drive disabled or tripped)");
   }
   diag_last_rejected_ = rejected;
   diag_last_timeouts_ = timeouts;
+  diag_last_late_ = late;
+  diag_last_refused_couplings_ = refused_couplings;
   status.add("controller", controller_name_);
   status.add("active", active);
   status.add("Ja in force [kg.m^2]", in_force_Ja_.load());
@@ -371,6 +398,10 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   status.add("saturated cycles", saturations_.load());
   status.add("rejected inputs (non-finite)", rejected);
   status.add("coupling timeouts", timeouts);
+  status.add("late coupling torques (held, faded)", late);
+  status.add("coupling torque weight in force [-]", coupling_weight_.load());
+  status.add("refused coupling torques (not the coupling node, non-finite)", refused_couplings);
+  status.add("coupling publisher", coupling_publisher_.empty() ? std::string("any") : coupling_publisher_);
   status.add("refused reconfigure requests", rejected_requests_.load());
   status.add("safe impedance check", safe_impedance_check_enabled_);
   status.add("last start", startResultText(last_start_));

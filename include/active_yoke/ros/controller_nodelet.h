@@ -48,7 +48,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // Control thread (dedicated callback queue).
   void onState(const YokeState::ConstPtr& state);
-  void onCoupling(const CouplingTorque::ConstPtr& msg);
+  void onCoupling(const ros::MessageEvent<const CouplingTorque>& event);
   void onVerdict(const ros::MessageEvent<const SafetyVerdict>& event);
   void onDeferralTimer(const ros::WallTimerEvent&);
   void process(const YokeState& state, double coupling_torque);
@@ -97,6 +97,10 @@ class ControllerNodelet : public nodelet::Nodelet {
   // Loop -> diagnostics (relaxed atomics: each value is coherent on its own, which is all diagnostics need).
   std::atomic<double> in_force_Ja_{0.0}, in_force_Da_{0.0}, in_force_Ka_{0.0};
   std::atomic<std::uint64_t> cycles_{0}, saturations_{0}, rejected_inputs_{0}, coupling_timeouts_{0};
+  std::atomic<std::uint64_t> late_couplings_{0}, refused_couplings_{0};
+  std::atomic<double> coupling_weight_{1.0};
+  std::uint64_t diag_last_late_ = 0, diag_last_refused_couplings_ = 0;  // diagnostics thread
+  std::string coupling_publisher_;  // the only node whose coupling/torque is taken ("" = any)
   std::atomic<std::uint64_t> rejected_requests_{0};
   std::atomic<bool> active_{false};
   std::uint64_t diag_last_rejected_ = 0, diag_last_timeouts_ = 0;  // diagnostics thread only
