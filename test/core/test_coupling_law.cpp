@@ -16,6 +16,7 @@ using active_yoke::CouplingLawConfig;
 using active_yoke::CouplingMode;
 using active_yoke::CouplingOutput;
 using active_yoke::CouplingYokeInput;
+using active_yoke::PartnerHealth;
 using active_yoke::Priority;
 
 namespace {
@@ -27,6 +28,7 @@ CouplingLawConfig config() {
   c.sample_time = kDt;
   c.link_recovery_time = 0.0;
   c.engage_time = 0.0;  // formula tests look at the fully engaged law
+  c.release_time = 0.0;  // and at the immediate fall-back (the fade has its own tests)
   c.dual_input_time = 0.1;
   c.takeover_threshold = 8.0;
   c.takeover_time = 0.5;
@@ -271,4 +273,194 @@ TEST(CouplingLaw, CouplingTorqueFadesInLinearlyAfterEngaging) {
     ASSERT_NEAR(o.torque_pilot, full * k / 100.0, 1e-12) << k;
   }
   EXPECT_NEAR(law.update(yoke(0, 0, 0), yoke(0.5, 0, 0)).torque_pilot, full, 1e-12);
+}
+
+namespace {
+CouplingYokeInput unhealthy(double theta, PartnerHealth h) {
+  CouplingYokeInput y = yoke(theta, 0, 0);
+  y.health = h;
+  return y;
+}
+}  // namespace
+
+TEST(CouplingLaw, LinkLossFadesTheTorqueInForceOutOverTheReleaseTime) {
+  auto c = config();
+  c.release_time = 0.1;  // 100 samples
+  c.gains.Kc = 20.0;
+  c.gains.Dc = 0.0;
+  CouplingLaw law(c);
+  law.setMode(CouplingMode::kSpring);
+  const auto p = yoke(0.0, 0, 0), cp = yoke(0.5, 0, 0);
+  for (int k = 0; k < 10; ++k) law.update(p, cp);
+  const double full = 20.0 * 0.5;
+  ASSERT_NEAR(law.update(p, cp).torque_pilot, full, 1e-12);
+  double previous = full;
+  for (int k = 0; k < 120; ++k) {
+    const auto o = law.update(p, yoke(0.5, 0, 0, false));
+    const double expected = k >= 100 ? 0.0 : full * (1.0 - k / 100.0);
+    ASSERT_NEAR(o.torque_pilot, expected, 1e-12) << k;
+    ASSERT_NEAR(o.torque_copilot, -expected, 1e-12) << k;
+    ASSERT_LE(previous - o.torque_pilot, full / 100.0 + 1e-12) << "a step at " << k;
+    ASSERT_EQ(o.mode, CouplingMode::kIndependent);
+    ASSERT_FALSE(o.link_healthy);
+    previous = o.torque_pilot;
+  }
+}
+
+TEST(CouplingLaw, ATrippedDisabledOrFaultedPartnerIsALostLinkWithTheSameFadeAndAlert) {
+  auto c = config();
+  c.release_time = 0.05;  // 50 samples
+  c.link_recovery_time = 0.02;
+  CouplingLaw stale_law(c), tripped_law(c);
+  for (CouplingLaw* law : {&stale_law, &tripped_law}) law->setMode(CouplingMode::kRigid);
+  const auto p = yoke(0.0, 0, 3.0), cp = yoke(0.1, 0, 4.0);  // rigid: pilot gets C_c + sync = 4 + 10 * 0.1
+  for (int k = 0; k < 30; ++k) {
+    stale_law.update(p, cp);
+    tripped_law.update(p, cp);
+  }
+  ASSERT_NEAR(tripped_law.update(p, cp).torque_pilot, 5.0, 1e-12);
+  stale_law.update(p, cp);
+  for (int k = 0; k < 60; ++k) {
+    const auto stale = stale_law.update(p, yoke(0.1, 0, 4.0, false));
+    const auto tripped = tripped_law.update(p, unhealthy(0.1, PartnerHealth::kTripped));
+    ASSERT_EQ(tripped.torque_pilot, stale.torque_pilot) << "not the link loss's fade at " << k;
+    ASSERT_EQ(tripped.torque_copilot, stale.torque_copilot) << k;
+    ASSERT_EQ(tripped.mode, CouplingMode::kIndependent);
+    ASSERT_EQ(tripped.requested_mode, CouplingMode::kRigid);
+    ASSERT_FALSE(tripped.link_healthy);
+    ASSERT_EQ(alert(tripped), "link lost: copilot yoke tripped");
+  }
+  EXPECT_EQ(tripped_law.update(p, cp).torque_pilot, 0.0) << "faded out after release_time";
+  EXPECT_EQ(alert(tripped_law.update(p, unhealthy(0.1, PartnerHealth::kDisabled))), "link lost: copilot yoke disabled");
+  EXPECT_EQ(alert(tripped_law.update(unhealthy(0, PartnerHealth::kFaulted), cp)), "link lost: pilot yoke faulted");
+  EXPECT_EQ(alert(tripped_law.update(unhealthy(0, PartnerHealth::kTripped), yoke(0.1, 0, 0, false))),
+            "link lost: pilot yoke tripped, copilot state stale");
+  // Healthy again: the requested mode returns after the recovery time, fading in from 0.
+  for (int k = 0; k < 19; ++k) ASSERT_FALSE(tripped_law.update(p, cp).link_healthy) << k;
+  const auto back = tripped_law.update(p, cp);
+  EXPECT_TRUE(back.link_healthy);
+  EXPECT_EQ(back.mode, CouplingMode::kRigid);
+}
+
+TEST(CouplingLaw, AModeSwitchCrossFadesWithoutAStep) {
+  auto c = config();
+  c.engage_time = 0.1;  // 100 samples
+  c.gains.Kc = 20.0;
+  c.gains.Dc = 0.0;
+  CouplingLaw law(c);
+  law.setMode(CouplingMode::kRigid);
+  const auto p = yoke(0.0, 0, 2.0), cp = yoke(0.5, 0, 10.0);
+  for (int k = 0; k < 150; ++k) law.update(p, cp);
+  const double rigid = 10.0 + c.gains.sync_stiffness * 0.5, spring = 20.0 * 0.5;
+  ASSERT_NEAR(law.update(p, cp).torque_pilot, rigid, 1e-12);
+  law.setMode(CouplingMode::kSpring);
+  double previous = rigid;
+  for (int k = 0; k < 100; ++k) {
+    const auto o = law.update(p, cp);
+    ASSERT_NEAR(o.torque_pilot, rigid + (spring - rigid) * k / 100.0, 1e-12) << k;
+    ASSERT_LE(std::fabs(o.torque_pilot - previous), std::fabs(spring - rigid) / 100.0 + 1e-12) << k;
+    previous = o.torque_pilot;
+  }
+  EXPECT_NEAR(law.update(p, cp).torque_pilot, spring, 1e-12);
+}
+
+TEST(CouplingLaw, ALiveGainChangeIsFilteredTowardItsTargetNotStepped) {
+  auto c = config();
+  c.gain_smoothing_time = 0.2;
+  c.gains.Kc = 20.0;
+  c.gains.Dc = 0.0;
+  CouplingLaw law(c);
+  law.setMode(CouplingMode::kSpring);
+  const auto p = yoke(0.0, 0, 0), cp = yoke(0.5, 0, 0);  // the case: the yokes 0.5 rad apart
+  for (int k = 0; k < 10; ++k) law.update(p, cp);
+  CouplingGains g = law.gains();
+  g.Kc = 200.0;
+  ASSERT_TRUE(law.setGains(g));
+  EXPECT_EQ(law.gains().Kc, 200.0);          // the target at once
+  EXPECT_EQ(law.gainsInForce().Kc, 20.0);    // the gain in force not yet
+  const double alpha = 1.0 - std::exp(-kDt / 0.2);
+  double previous = 10.0, kc = 20.0, worst_step = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = law.update(p, cp).torque_pilot;
+    kc += alpha * (200.0 - kc);
+    ASSERT_NEAR(t, kc * 0.5, 1e-9) << k;
+    worst_step = std::max(worst_step, std::fabs(t - previous));
+    previous = t;
+  }
+  // 90 N.m in one cycle without the filter; with it at most alpha * 90 N.m (0.45 N.m).
+  EXPECT_LE(worst_step, alpha * 90.0 + 1e-9);
+  EXPECT_GT(worst_step, 0.9 * alpha * 90.0);
+  EXPECT_NEAR(law.gainsInForce().Kc, 200.0, 180.0 * std::exp(-2.0 / 0.2) + 1e-9);
+}
+
+TEST(CouplingLaw, GainsBeyondTheirBoundsAreRefusedNamingTheRange) {
+  CouplingLaw law(config());
+  const struct {
+    double CouplingGains::*field;
+    double value;
+    const char* text;
+  } cases[] = {
+      {&CouplingGains::sync_stiffness, 50.0, "sync_stiffness = 50: must be in [0, 40] N.m/rad"},
+      {&CouplingGains::sync_damping, 6.0, "sync_damping = 6: must be in [0, 5] N.m.s/rad"},
+      {&CouplingGains::Kc, 501.0, "Kc = 501: must be in [0, 500] N.m/rad"},
+      {&CouplingGains::Dc, -1.0, "Dc = -1: must be in [0, 20] N.m.s/rad"},
+      {&CouplingGains::follow_stiffness, 1e9, "follow_stiffness = 1e+09: must be in [0, 200] N.m/rad"},
+      {&CouplingGains::follow_torque_max, 11.0, "follow_torque_max = 11: must be in [0, 10] N.m"},
+      {&CouplingGains::dual_input_threshold, 0.0, "dual_input_threshold = 0: must be in (0, 20] N.m"},
+  };
+  for (const auto& tc : cases) {
+    CouplingGains g;
+    g.*(tc.field) = tc.value;
+    std::string why;
+    EXPECT_FALSE(law.setGains(g, &why)) << tc.text;
+    EXPECT_NE(why.find(tc.text), std::string::npos) << why;
+    auto c = config();
+    c.gains = g;
+    EXPECT_THROW(CouplingLaw{c}, std::invalid_argument) << tc.text;
+  }
+  EXPECT_EQ(law.gains().Kc, CouplingGains{}.Kc);  // old gains kept
+  CouplingGains edge;
+  edge.sync_stiffness = 40.0;
+  edge.Kc = 500.0;
+  EXPECT_TRUE(law.setGains(edge)) << "the bounds themselves are allowed";
+}
+
+TEST(CouplingLaw, TheTakeoverThresholdMustStayAboveTheFollowTorqueLimit) {
+  auto c = config();  // takeover_threshold 8 N.m
+  c.gains.follow_torque_max = 8.0;
+  try {
+    CouplingLaw law(c);
+    ADD_FAILURE() << "follow_torque_max = takeover_threshold accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("follow_torque_max = 8 N.m: must be below takeover_threshold = 8 N.m"),
+              std::string::npos) << e.what();
+  }
+  CouplingLaw law(config());
+  CouplingGains g;
+  g.follow_torque_max = 9.0;
+  std::string why;
+  EXPECT_FALSE(law.setGains(g, &why));
+  EXPECT_NE(why.find("takeover_threshold"), std::string::npos) << why;
+  EXPECT_EQ(law.gains().follow_torque_max, CouplingGains{}.follow_torque_max);
+  g.follow_torque_max = 7.9;
+  EXPECT_TRUE(law.setGains(g));
+}
+
+TEST(CouplingLaw, ReleaseAndGainSmoothingTimesOutsideTheirRangeAreRefused) {
+  for (double bad : {-0.1, 1.5, std::nan("")}) {
+    auto c = config();
+    c.release_time = bad;
+    EXPECT_THROW(CouplingLaw{c}, std::invalid_argument) << bad;
+  }
+  for (double bad : {0.0, 0.005, 11.0}) {
+    auto c = config();
+    c.gain_smoothing_time = bad;
+    try {
+      CouplingLaw law(c);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("gain_smoothing_time"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[0.01, 10] [s]"), std::string::npos) << e.what();
+    }
+  }
 }

@@ -68,24 +68,56 @@ std::optional<CouplingMode> couplingModeFromInt(int value) {
   return static_cast<CouplingMode>(value);
 }
 
+const char* partnerHealthName(PartnerHealth h) {
+  switch (h) {
+    case PartnerHealth::kHealthy: return "healthy";
+    case PartnerHealth::kTripped: return "tripped";
+    case PartnerHealth::kDisabled: return "disabled";
+    case PartnerHealth::kFaulted: return "faulted";
+  }
+  return "unknown";
+}
+
+// Upper bounds: what a person's hands can be asked to fight, and below what is known to go wrong. 50 N.m/rad of
+// sync spring made the rigid pair's differential mode unstable at Ja = 0.2 kg.m^2 (coupling rostest), so 40 is
+// the schema's ceiling and the coupled-pair stability check decides below it; a follow torque beyond 10 N.m
+// would not be "bounded so a follower can always overpower it"; 500 N.m/rad of cross-shaft is far stiffer than
+// the admittances it links (Ka <= 200 N.m/rad in admittance_limits).
+const std::array<CouplingGainRange, 7>& couplingGainRanges() {
+  static const std::array<CouplingGainRange, 7> ranges{{
+      {"sync_stiffness", 0.0, 40.0, false, "N.m/rad"},
+      {"sync_damping", 0.0, 5.0, false, "N.m.s/rad"},
+      {"Kc", 0.0, 500.0, false, "N.m/rad"},
+      {"Dc", 0.0, 20.0, false, "N.m.s/rad"},
+      {"follow_stiffness", 0.0, 200.0, false, "N.m/rad"},
+      {"follow_torque_max", 0.0, 10.0, false, "N.m"},
+      {"dual_input_threshold", 0.0, 20.0, true, "N.m"},
+  }};
+  return ranges;
+}
+
 std::optional<std::string> checkCouplingGains(const CouplingGains& g) {
-  const struct {
-    const char* name;
-    double value;
-    const char* range;
-  } fields[] = {
-      {"sync_stiffness", g.sync_stiffness, "finite and >= 0 [N.m/rad]"},
-      {"sync_damping", g.sync_damping, "finite and >= 0 [N.m.s/rad]"},
-      {"Kc", g.Kc, "finite and >= 0 [N.m/rad]"},
-      {"Dc", g.Dc, "finite and >= 0 [N.m.s/rad]"},
-      {"follow_stiffness", g.follow_stiffness, "finite and >= 0 [N.m/rad]"},
-      {"follow_torque_max", g.follow_torque_max, "finite and >= 0 [N.m]"},
-  };
-  for (const auto& f : fields)
-    if (!std::isfinite(f.value) || f.value < 0.0) return "coupling gain " + describe(f.name, f.value, f.range);
-  if (!std::isfinite(g.dual_input_threshold) || g.dual_input_threshold <= 0.0)
-    return "coupling gain " + describe("dual_input_threshold", g.dual_input_threshold, "finite and > 0 [N.m]");
+  const double values[7] = {g.sync_stiffness, g.sync_damping,      g.Kc, g.Dc, g.follow_stiffness,
+                            g.follow_torque_max, g.dual_input_threshold};
+  const auto& ranges = couplingGainRanges();
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const CouplingGainRange& r = ranges[i];
+    const double v = values[i];
+    const bool low_ok = r.min_open ? v > r.min : v >= r.min;
+    if (std::isfinite(v) && low_ok && v <= r.max) continue;
+    std::ostringstream range;
+    range << (r.min_open ? "in (" : "in [") << r.min << ", " << r.max << "] " << r.unit;
+    return "coupling gain " + describe(r.name, v, range.str().c_str());
+  }
   return std::nullopt;
+}
+
+std::optional<std::string> checkCouplingRules(const CouplingGains& g, double takeover_threshold) {
+  if (g.follow_torque_max < takeover_threshold) return std::nullopt;
+  std::ostringstream os;
+  os << "follow_torque_max = " << g.follow_torque_max << " N.m: must be below takeover_threshold = "
+     << takeover_threshold << " N.m (a pilot resisting the follow spring would otherwise take over by accident)";
+  return os.str();
 }
 
 CouplingLaw::CouplingLaw(const CouplingLawConfig& c) : config_(c) {
@@ -100,6 +132,16 @@ CouplingLaw::CouplingLaw(const CouplingLawConfig& c) : config_(c) {
   requireNonNegative("takeover_time", c.takeover_time, "finite and >= 0 [s]");
   requireNonNegative("link_recovery_time", c.link_recovery_time, "finite and >= 0 [s]");
   requireNonNegative("engage_time", c.engage_time, "finite and >= 0 [s]");
+  if (!std::isfinite(c.release_time) || c.release_time < 0.0 || c.release_time > 1.0)
+    refuse("release_time", c.release_time, "in [0, 1] [s]");
+  if (!std::isfinite(c.gain_smoothing_time) || c.gain_smoothing_time < 0.01 || c.gain_smoothing_time > 10.0)
+    refuse("gain_smoothing_time", c.gain_smoothing_time, "in [0.01, 10] [s]");
+  if (c.takeover_threshold > 30.0) refuse("takeover_threshold", c.takeover_threshold, "in (0, 30] [N.m]");
+  if (auto why = checkCouplingRules(c.gains, c.takeover_threshold))
+    throw std::invalid_argument("CouplingLawConfig: " + *why);
+  in_force_gains_ = c.gains;
+  gain_alpha_ = 1.0 - std::exp(-c.sample_time / c.gain_smoothing_time);
+  release_needed_ = countFor(c.release_time, c.sample_time, 0);
   recovery_needed_ = countFor(c.link_recovery_time, c.sample_time, 1);
   dual_needed_ = countFor(c.dual_input_time, c.sample_time, 1);
   takeover_needed_ = countFor(c.takeover_time, c.sample_time, 1);
@@ -109,12 +151,44 @@ CouplingLaw::CouplingLaw(const CouplingLawConfig& c) : config_(c) {
 void CouplingLaw::setMode(CouplingMode mode) { requested_ = mode; }
 
 bool CouplingLaw::setGains(const CouplingGains& gains, std::string* why) {
-  if (auto reason = checkCouplingGains(gains)) {
+  auto reason = checkCouplingGains(gains);
+  if (!reason) reason = checkCouplingRules(gains, config_.takeover_threshold);
+  if (reason) {
     if (why) *why = *reason;
     return false;
   }
   config_.gains = gains;
+  // Thresholds are not impedance: they apply at once. The rest is filtered toward the target in update().
+  in_force_gains_.dual_input_threshold = gains.dual_input_threshold;
   return true;
+}
+
+void CouplingLaw::smoothGains() {
+  const CouplingGains& t = config_.gains;
+  CouplingGains& g = in_force_gains_;
+  const double a = gain_alpha_;
+  g.sync_stiffness += a * (t.sync_stiffness - g.sync_stiffness);
+  g.sync_damping += a * (t.sync_damping - g.sync_damping);
+  g.Kc += a * (t.Kc - g.Kc);
+  g.Dc += a * (t.Dc - g.Dc);
+  g.follow_stiffness += a * (t.follow_stiffness - g.follow_stiffness);
+  // The bound only ever tightens at once (the safe direction); it loosens through the filter.
+  g.follow_torque_max = std::min(t.follow_torque_max, g.follow_torque_max + a * (t.follow_torque_max - g.follow_torque_max));
+}
+
+void CouplingLaw::beginTransition(CouplingMode to) {
+  from_pilot_ = last_pilot_;
+  from_copilot_ = last_copilot_;
+  fade_count_ = 0;
+  fade_needed_ = to == CouplingMode::kIndependent ? release_needed_ : engage_needed_;
+}
+
+void CouplingLaw::fade(double& t1, double& t2) {
+  if (fade_count_ >= fade_needed_) return;
+  const double r = static_cast<double>(fade_count_) / static_cast<double>(fade_needed_);
+  t1 = (1.0 - r) * from_pilot_ + r * t1;
+  t2 = (1.0 - r) * from_copilot_ + r * t2;
+  ++fade_count_;
 }
 
 void CouplingLaw::setPriority(Priority p) {
@@ -150,19 +224,37 @@ void CouplingLaw::updateTakeover(double c1, double c2) {
 CouplingOutput CouplingLaw::update(const CouplingYokeInput& pilot, const CouplingYokeInput& copilot) {
   CouplingOutput out;
   out.requested_mode = requested_;
-  const bool pilot_ok = pilot.fresh && finiteInput(pilot);
-  const bool copilot_ok = copilot.fresh && finiteInput(copilot);
+  smoothGains();
+  const bool pilot_fresh = pilot.fresh && finiteInput(pilot);
+  const bool copilot_fresh = copilot.fresh && finiteInput(copilot);
+  const bool pilot_ok = pilot_fresh && pilot.health == PartnerHealth::kHealthy;
+  const bool copilot_ok = copilot_fresh && copilot.health == PartnerHealth::kHealthy;
 
   if (!pilot_ok || !copilot_ok) {
     link_healthy_ = false;
     fresh_count_ = 0;
+    if (in_force_ != CouplingMode::kIndependent) beginTransition(CouplingMode::kIndependent);
     in_force_ = CouplingMode::kIndependent;
     dual_input_ = false;
     dual_count_ = takeover_pilot_ = takeover_copilot_ = 0;
     out.priority = priority_;
-    setAlert(out, !pilot_ok && !copilot_ok ? "link lost: pilot and copilot states stale"
-                  : !pilot_ok              ? "link lost: pilot state stale"
-                                           : "link lost: copilot state stale");
+    // What is lost: a stale state, or a yoke that is no partner (tripped, disabled, faulted).
+    const auto why = [](bool fresh, const CouplingYokeInput& y) {
+      return !fresh ? "state stale" : y.health == PartnerHealth::kTripped ? "yoke tripped"
+                                    : y.health == PartnerHealth::kDisabled ? "yoke disabled" : "yoke faulted";
+    };
+    if (!pilot_ok && !copilot_ok)
+      std::snprintf(out.alert.data(), out.alert.size(), "link lost: pilot %s, copilot %s", why(pilot_fresh, pilot),
+                    why(copilot_fresh, copilot));
+    else if (!pilot_ok)
+      std::snprintf(out.alert.data(), out.alert.size(), "link lost: pilot %s", why(pilot_fresh, pilot));
+    else
+      std::snprintf(out.alert.data(), out.alert.size(), "link lost: copilot %s", why(copilot_fresh, copilot));
+    // The torque in force fades out (release_time) rather than dropping within one cycle.
+    double t1 = 0.0, t2 = 0.0;
+    fade(t1, t2);
+    out.torque_pilot = last_pilot_ = t1;
+    out.torque_copilot = last_copilot_ = t2;
     return out;
   }
   if (!link_healthy_) {
@@ -172,11 +264,15 @@ CouplingOutput CouplingLaw::update(const CouplingYokeInput& pilot, const Couplin
   if (!link_healthy_) {
     out.priority = priority_;
     setAlert(out, "link recovering: waiting for both yoke states to stay fresh");
+    double t1 = 0.0, t2 = 0.0;
+    fade(t1, t2);  // a release still in progress goes on
+    out.torque_pilot = last_pilot_ = t1;
+    out.torque_copilot = last_copilot_ = t2;
     return out;
   }
 
   const CouplingMode mode = requested_;
-  if (mode != in_force_) engage_count_ = 0;
+  if (mode != in_force_) beginTransition(mode);
   in_force_ = mode;
 
   const double c1 = pilot.torque_measured, c2 = copilot.torque_measured;
@@ -184,7 +280,7 @@ CouplingOutput CouplingLaw::update(const CouplingYokeInput& pilot, const Couplin
   if (mode == CouplingMode::kPriority) updateTakeover(c1, c2);
   else takeover_pilot_ = takeover_copilot_ = 0;
 
-  const CouplingGains& g = config_.gains;
+  const CouplingGains& g = in_force_gains_;
   const double dth = copilot.theta_y - pilot.theta_y, dw = copilot.omega_y - pilot.omega_y;
   double t1 = 0.0, t2 = 0.0;
   switch (mode) {
@@ -206,16 +302,12 @@ CouplingOutput CouplingLaw::update(const CouplingYokeInput& pilot, const Couplin
       break;
     }
   }
-  // Fade in after (re)engaging so a mode switch or link recovery with the yokes apart gives no torque step.
-  if (engage_count_ < engage_needed_) {
-    const double ramp = static_cast<double>(engage_count_) / static_cast<double>(engage_needed_);
-    t1 *= ramp;
-    t2 *= ramp;
-    ++engage_count_;
-  }
+  // Cross-fade after a change of the mode in force, so a mode switch or link recovery with the yokes apart
+  // gives no torque step.
+  fade(t1, t2);
 
-  out.torque_pilot = t1;
-  out.torque_copilot = t2;
+  out.torque_pilot = last_pilot_ = t1;
+  out.torque_copilot = last_copilot_ = t2;
   out.mode = mode;
   out.priority = priority_;
   out.dual_input = dual_input_;

@@ -22,7 +22,10 @@ std::optional<Priority> parsePriority(const std::string& name);
 // Mode from an integer (Coupling.cfg `mode`); std::nullopt outside 0..3.
 std::optional<CouplingMode> couplingModeFromInt(int value);
 
-// Live-tunable gains (cfg/Coupling.cfg). All finite and >= 0, dual_input_threshold > 0.
+// Live-tunable gains (cfg/Coupling.cfg). The gains are impedance acting on a person's hands, so each has an
+// upper bound (couplingGainRange(), checked by checkCouplingGains()), a live change is filtered toward its target
+// (CouplingLawConfig::gain_smoothing_time), and the coupling node checks a request against the stability of the
+// coupled pair (core/robust/coupled_pair_stability.h) before it reaches the law.
 struct CouplingGains {
   // Rigid mode position-sync spring and damper [N.m/rad], [N.m.s/rad]. Kept soft: the spring acts on the
   // two yokes' difference through the admittance and the servo lag, and 50 N.m/rad made that differential mode
@@ -35,8 +38,20 @@ struct CouplingGains {
   double follow_torque_max = 5.0;   // priority mode: bound on the follower's coupling torque [N.m]
   double dual_input_threshold = 2.0;  // both |C_mes| beyond this, opposite signs -> dual input [N.m]
 };
+// The allowed range of each gain (the coupling node's parameter schema) [SI].
+struct CouplingGainRange {
+  const char* name;
+  double min, max;
+  bool min_open;  // true: > min (else >= min)
+  const char* unit;
+};
+// In the order of CouplingGains' fields; the bounds are why in coupling_law.cpp.
+const std::array<CouplingGainRange, 7>& couplingGainRanges();
 // Why `g` is refused, naming the field, the value and the range; std::nullopt when valid.
 std::optional<std::string> checkCouplingGains(const CouplingGains& g);
+// The documented rule between gains and the law's thresholds: the takeover threshold must exceed the follow
+// torque limit, so a pilot resisting the follow spring does not take over by accident. std::nullopt when kept.
+std::optional<std::string> checkCouplingRules(const CouplingGains& g, double takeover_threshold);
 
 struct CouplingLawConfig {
   double sample_time = 0.001;          // update period [s], > 0
@@ -47,13 +62,24 @@ struct CouplingLawConfig {
   double takeover_time = 0.5;          // held this long while the other yoke stays below it [s], >= 0
   double link_recovery_time = 0.2;     // both states fresh this long before the requested mode returns [s], >= 0
   double engage_time = 0.5;            // coupling torque fades in over this after a mode (re)engages [s], >= 0
+  // The torque in force when the mode in force falls to independent (link loss, a tripped, disabled or faulted
+  // partner, a request) is held and faded out over this, never dropped within one cycle [s], in [0, 1].
+  double release_time = 0.1;
+  // Live gain changes: the gains in force move toward the requested ones with alpha = 1 - exp(-T / tau), as
+  // the controller moves Ja/Da/Ka (setGains() never steps a gain) [s], in [0.01, 10].
+  double gain_smoothing_time = 0.2;
 };
+
+// Why a yoke is no coupling partner (the coupling node reads it from the yoke's hw/state).
+enum class PartnerHealth : std::uint8_t { kHealthy = 0, kTripped, kDisabled, kFaulted };
+const char* partnerHealthName(PartnerHealth h);  // "healthy", "tripped", "disabled", "faulted"
 
 struct CouplingYokeInput {
   double theta_y = 0.0;          // [rad]
   double omega_y = 0.0;          // [rad/s]
   double torque_measured = 0.0;  // C_mes [N.m]
   bool fresh = false;            // the state is recent (the caller's staleness test) and finite
+  PartnerHealth health = PartnerHealth::kHealthy;  // a tripped, disabled or faulted yoke is a lost link
 };
 
 struct CouplingOutput {
@@ -81,17 +107,21 @@ class CouplingLaw {
   //            no master -> 0, 0. Takeover (priority mode only): a yoke with |C| > takeover_threshold for
   //            takeover_time while the other stays <= threshold takes priority; it stays until setPriority()
   //            or another takeover.
-  // The coupling torque is scaled by a ramp 0 -> 1 over engage_time whenever a coupled mode comes into force.
-  // Link loss (either input not fresh or non-finite): mode in force independent, zero torques, alert
-  // "link lost: <yoke> state stale"; the requested mode returns after link_recovery_time of both fresh.
+  // Whenever the mode in force changes, the torque cross-fades linearly from the one in force to the new law's,
+  // over engage_time into a coupled mode and over release_time into independent: no step in either direction.
+  // Link loss (either input not fresh, non-finite or not healthy): mode in force independent (the last torque
+  // fades out over release_time), alert "link lost: <yoke> state stale" or "link lost: <yoke> yoke tripped"
+  // (disabled, faulted); the requested mode returns after link_recovery_time of both fresh and healthy.
   CouplingOutput update(const CouplingYokeInput& pilot, const CouplingYokeInput& copilot);
 
   void setMode(CouplingMode mode);
   CouplingMode requestedMode() const { return requested_; }
   CouplingMode modeInForce() const { return in_force_; }
-  // Returns false (and keeps the old gains) when checkCouplingGains() refuses them; `why` gets the reason.
+  // Returns false (and keeps the old gains) when checkCouplingGains() or checkCouplingRules() refuses them; `why`
+  // gets the reason. Accepted gains are a target: the gains in force move toward it (gain_smoothing_time).
   bool setGains(const CouplingGains& gains, std::string* why = nullptr);
-  const CouplingGains& gains() const { return config_.gains; }
+  const CouplingGains& gains() const { return config_.gains; }  // the target
+  const CouplingGains& gainsInForce() const { return in_force_gains_; }
   void setPriority(Priority p);
   Priority priority() const { return priority_; }
   bool dualInput() const { return dual_input_; }
@@ -101,6 +131,9 @@ class CouplingLaw {
  private:
   void updateDualInput(double c1, double c2);
   void updateTakeover(double c1, double c2);
+  void smoothGains();
+  void beginTransition(CouplingMode to);
+  void fade(double& t1, double& t2);
 
   CouplingLawConfig config_;
   // Durations converted to sample counts once (>= 1 where a count must be reached).
@@ -114,7 +147,12 @@ class CouplingLaw {
   std::size_t dual_count_ = 0;      // consecutive samples of the set (or, when set, of the clear) condition
   std::size_t takeover_pilot_ = 0;  // consecutive samples the pilot alone is beyond takeover_threshold
   std::size_t takeover_copilot_ = 0;
-  std::size_t engage_count_ = 0;    // samples since the coupled mode in force engaged
+  std::size_t release_needed_ = 0;
+  std::size_t fade_count_ = 0, fade_needed_ = 0;  // cross-fade progress after a change of the mode in force
+  double from_pilot_ = 0.0, from_copilot_ = 0.0;  // the torques in force when it began [N.m]
+  double last_pilot_ = 0.0, last_copilot_ = 0.0;  // the last torques put out [N.m]
+  CouplingGains in_force_gains_;
+  double gain_alpha_ = 1.0;
 };
 
 }  // namespace active_yoke
