@@ -32,6 +32,7 @@ active_yoke_add_rostest_gtest(command_guard)    # 6. NaN command, unauthorized p
 active_yoke_add_rostest_gtest(fig7_clench)      # 8. PD, Ja = 0.1, clench -> trip
 active_yoke_add_rostest_gtest(safe_impedance)   # 10. unsafe Ja refused with the limit named, safe Ja accepted
 active_yoke_add_rostest_gtest(safety_chain)     # 11. monitor killed + a fake verdict publisher -> zero torque within verdict_timeout
+active_yoke_add_rostest_gtest(coupling_safety)  # 12. live Kc change without a step, unsafe Kc refused with the largest safe, fake coupling torque ignored, tripped copilot in rigid -> fade to independent
 active_yoke_add_rostest_gtest(can_free_step)    # issue 10: free step over CAN = over the sim backend
 active_yoke_add_rostest_gtest(can_faults)       # issue 10: EMCY, heartbeat loss, malformed frames over CAN
 

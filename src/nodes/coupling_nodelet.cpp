@@ -15,6 +15,7 @@
 
 #include <pluginlib/class_list_macros.hpp>
 
+#include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/topic_queues.h"
@@ -55,18 +56,60 @@ CouplingMode readMode(ros::NodeHandle& pnh) {
 }
 
 void gainsToConfig(const CouplingGains& g, CouplingConfig& c) {
+  c.sync_stiffness = g.sync_stiffness;
+  c.sync_damping = g.sync_damping;
   c.Kc = g.Kc;
   c.Dc = g.Dc;
   c.follow_stiffness = g.follow_stiffness;
   c.follow_torque_max = g.follow_torque_max;
   c.dual_input_threshold = g.dual_input_threshold;
 }
+// One yoke's loop as the pair check models it: its yoke config, its controller's position controller and
+// start-up impedance (~Ja/~Da/~Ka of <yoke>/controller, else the yoke config's), all read from the parameter
+// server where yoke.launch put them.
+YokeLoopSpec yokeLoop(ros::NodeHandle& nh, const char* yoke, PilotEnvelope& envelope) {
+  ros::NodeHandle controller_nh(nh, std::string(yoke) + "/controller");
+  const YokeConfig config = params::loadYokeConfigParam(controller_nh);
+  const ControllerConfig controller = params::loadControllerConfigParam(controller_nh);
+  YokeLoopSpec loop = safeImpedanceLoop(config, controller);
+  loop.admittance.Ja = params::getDouble(controller_nh, "Ja", loop.admittance.Ja, 1e-6, 1e3, "kg.m^2");
+  loop.admittance.Da = params::getDouble(controller_nh, "Da", loop.admittance.Da, 0.0, 1e3, "N.m.s/rad");
+  loop.admittance.Ka = params::getDouble(controller_nh, "Ka", loop.admittance.Ka, 0.0, 1e3, "N.m/rad");
+  envelope = config.pilot_envelope;
+  return loop;
+}
 }  // namespace
+
+std::optional<std::string> CouplingNodelet::checkPair(CouplingMode mode, const CouplingGains& g) {
+  if (!pair_) return std::nullopt;
+  const auto& ranges = couplingGainRanges();
+  switch (mode) {
+    case CouplingMode::kIndependent:
+      return std::nullopt;
+    case CouplingMode::kRigid:
+      return checkCoupledPair(*pair_, "rigid", "sync_stiffness", "N.m/rad", g.sync_stiffness, ranges[0].max,
+                              [&](double s) { return rigidLinearCoupling(s, g.sync_damping); });
+    case CouplingMode::kSpring:
+      return checkCoupledPair(*pair_, "spring", "Kc", "N.m/rad", g.Kc, ranges[2].max,
+                              [&](double s) { return springLinearCoupling(s, g.Dc); });
+    case CouplingMode::kPriority:
+      // Either yoke may become the follower (setPriority, takeover): both directions must hold.
+      for (bool copilot_follows : {true, false}) {
+        auto why = checkCoupledPair(*pair_, "priority", "follow_stiffness", "N.m/rad", g.follow_stiffness,
+                                    ranges[4].max,
+                                    [&](double s) { return followerLinearCoupling(copilot_follows, s); });
+        if (why) return why;
+      }
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
 
 CouplingNodelet::~CouplingNodelet() {
   if (loop_spinner_) loop_spinner_->stop();
   watchdog_.stop();
   diagnostics_timer_.stop();
+  event_timer_.stop();
   for (auto& s : state_subs_) s.shutdown();
 }
 
@@ -91,11 +134,33 @@ void CouplingNodelet::onInit() {
     readDouble(pnh, "takeover_time", cfg.takeover_time);
     readDouble(pnh, "link_recovery_time", cfg.link_recovery_time);
     readDouble(pnh, "engage_time", cfg.engage_time);
+    readDouble(pnh, "release_time", cfg.release_time);
+    readDouble(pnh, "gain_smoothing_time", cfg.gain_smoothing_time);
     if (auto why = checkCouplingGains(g)) throw std::runtime_error("coupling gains: " + *why);
-    law_ = std::make_unique<CouplingLaw>(cfg);  // throws naming the bad field
+    law_ = std::make_unique<CouplingLaw>(cfg);  // throws naming the bad field (and the takeover rule)
     requested_.mode = readMode(pnh);
     requested_.gains = g;
     law_->setMode(requested_.mode);
+
+    // The coupled pair's stability (core/robust/coupled_pair_stability.h) for the pilot envelope on both yokes:
+    // an unsafe start-up coupling is fatal, an unsafe live one refused. ~pair_stability_check false switches it
+    // off (the monitors still trip an unstable loop).
+    pair_check_enabled_ = params::getBool(pnh, "pair_stability_check", true);
+    if (pair_check_enabled_) {
+      CoupledPairSpec spec;
+      PilotEnvelope envelope_pilot, envelope_copilot;
+      spec.pilot = yokeLoop(nh, "pilot", envelope_pilot);
+      spec.copilot = yokeLoop(nh, "copilot", envelope_copilot);
+      spec.rate_filter_hz = params::getDouble(pnh, "rate_filter_hz", 100.0, 1e-3, 0.5 * yoke.rate_hz,
+                                              "Hz, the hardware's yoke-rate estimate cutoff");
+      pair_ = std::make_unique<CoupledPairStability>(spec, envelope_pilot);
+      for (CouplingMode m : {requested_.mode}) {
+        if (auto why = checkPair(m, g))
+          throw std::runtime_error("unsafe start-up coupling: " + *why +
+                                   " (choose a safe gain, or set ~pair_stability_check false to run it anyway under "
+                                   "the monitors' protection)");
+      }
+    }
 
     stale_timeout_ = params::getDouble(pnh, "stale_timeout", 0.02, 1e-4, 10.0, "s");
     lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 0.5, 1e-3, 10.0, "s, wall clock");
@@ -138,8 +203,11 @@ void CouplingNodelet::onInit() {
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   updater_->setHardwareID("pilot/copilot coupling");
   updater_->add("coupling", this, &CouplingNodelet::diagnose);
-  diagnostics_timer_ =
-      nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->force_update(); });
+  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    logEvents();
+    updater_->force_update();
+  });
+  event_timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { logEvents(); });
 
   ros::NodeHandle loop_nh(nh);
   loop_nh.setCallbackQueue(&loop_queue_);
@@ -169,13 +237,16 @@ void CouplingNodelet::onState(int yoke, const YokeState::ConstPtr& s) {
   input.omega_y = s->omega_y;
   input.torque_measured = s->torque_measured;
   // A tripped, disabled or faulted yoke is no partner: the healthy one must not be driven by its limp twin.
-  const bool healthy = s->drive_state == YokeState::DRIVE_ENABLED &&
-                       (s->fault_bits & (YokeState::FAULT_SAFETY_TRIP | YokeState::FAULT_VERDICT_STALE |
-                                         YokeState::FAULT_DRIVE)) == 0;
-  if (partner_ok_[yoke] && !healthy)
-    NODELET_WARN("%s: the %s yoke is %s: coupling falls back to independent", getName().c_str(), kYokeNames[yoke],
-                 s->drive_state == YokeState::DRIVE_FAULT ? "faulted" : (s->fault_bits & YokeState::FAULT_SAFETY_TRIP) ? "tripped" : "disabled");
-  partner_ok_[yoke] = healthy;
+  // The law treats it as a lost link (the same fade and alert); diagnostics report it (no logging here).
+  PartnerHealth health = PartnerHealth::kHealthy;
+  if (s->drive_state == YokeState::DRIVE_FAULT || (s->fault_bits & YokeState::FAULT_DRIVE))
+    health = PartnerHealth::kFaulted;
+  else if (s->fault_bits & (YokeState::FAULT_SAFETY_TRIP | YokeState::FAULT_VERDICT_STALE))
+    health = PartnerHealth::kTripped;
+  else if (s->drive_state != YokeState::DRIVE_ENABLED)
+    health = PartnerHealth::kDisabled;
+  partner_health_[yoke] = health;
+  partner_health_seen_[yoke].store(static_cast<std::uint8_t>(health), std::memory_order_relaxed);
   act(pairing_->onState(yoke, s->cycle, s->header.stamp.toSec(), input, ros::Time::now().toSec(), steadySeconds()),
       yoke);
 }
@@ -210,8 +281,10 @@ void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
   }
 
   CouplingYokeInput in[2] = {pairing_->slot(kPilot).input, pairing_->slot(kCopilot).input};
-  in[kPilot].fresh = fresh[kPilot] && partner_ok_[kPilot];
-  in[kCopilot].fresh = fresh[kCopilot] && partner_ok_[kCopilot];
+  in[kPilot].fresh = fresh[kPilot];
+  in[kCopilot].fresh = fresh[kCopilot];
+  in[kPilot].health = partner_health_[kPilot];
+  in[kCopilot].health = partner_health_[kCopilot];
   const CouplingOutput out = law_->update(in[kPilot], in[kCopilot]);
   if (pairing_->lockstep()) lockstep_timeouts_.store(pairing_->lockstepTimeouts(), std::memory_order_relaxed);
 
@@ -239,19 +312,14 @@ void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
   state_msg_.torque_copilot = in[kCopilot].torque_measured;
   state_pub_.publish(state_msg_);
 
-  // Events (not per cycle): link loss once per loss, dual input once per onset.
+  // Events (not per cycle), counted here and logged from the diagnostics thread (no logging in the loop).
   if (was_healthy_ && !out.link_healthy) {
     link_losses_.fetch_add(1, std::memory_order_relaxed);
-    NODELET_WARN("%s: %s -> coupling falls back to independent", getName().c_str(),
-                 out.alert[0] ? out.alert.data() : "link lost");
-  } else if (!was_healthy_ && out.link_healthy && link_losses_.load(std::memory_order_relaxed) > 0) {
-    NODELET_INFO("%s: link restored, requested mode %s returns", getName().c_str(),
-                 couplingModeName(out.requested_mode));
+    alert_box_.write(out.alert);
   }
   if (out.dual_input && !was_dual_) {
     dual_events_.fetch_add(1, std::memory_order_relaxed);
-    NODELET_WARN("%s: DUAL INPUT: pilot %.2f N.m and copilot %.2f N.m push against each other",
-                 getName().c_str(), in[kPilot].torque_measured, in[kCopilot].torque_measured);
+    alert_box_.write(out.alert);
   }
   was_healthy_ = out.link_healthy;
   was_dual_ = out.dual_input;
@@ -279,17 +347,28 @@ void CouplingNodelet::onReconfigure(CouplingConfig& config, uint32_t /*level*/) 
     NODELET_ERROR("%s: %s", getName().c_str(), why_refused.c_str());
   }
   CouplingGains g = requested_.gains;
+  g.sync_stiffness = config.sync_stiffness;
+  g.sync_damping = config.sync_damping;
   g.Kc = config.Kc;
   g.Dc = config.Dc;
   g.follow_stiffness = config.follow_stiffness;
   g.follow_torque_max = config.follow_torque_max;
   g.dual_input_threshold = config.dual_input_threshold;
-  if (auto why = checkCouplingGains(g)) {
+  auto why = checkCouplingGains(g);
+  if (!why) why = checkCouplingRules(g, law_->config().takeover_threshold);
+  if (why) {
     refused = true;
     why_refused += (why_refused.empty() ? "" : "; ") + std::string("coupling gains refused, old values kept: ") + *why;
     NODELET_ERROR_STREAM(getName() << ": coupling gains refused, old values kept: " << *why);
   } else {
     next.gains = g;
+  }
+  // The requested coupling (mode and gains together) against the stability of the pair: refused as a whole.
+  if (auto unsafe = checkPair(next.mode, next.gains)) {
+    refused = true;
+    why_refused += (why_refused.empty() ? "" : "; ") + std::string("coupling refused, old values kept: ") + *unsafe;
+    NODELET_ERROR_STREAM(getName() << ": coupling refused, old values kept: " << *unsafe);
+    next = requested_;
   }
   if (refused) {
     rejected_requests_.fetch_add(1, std::memory_order_relaxed);
@@ -299,6 +378,20 @@ void CouplingNodelet::onReconfigure(CouplingConfig& config, uint32_t /*level*/) 
   config.mode = static_cast<int>(requested_.mode);
   gainsToConfig(requested_.gains, config);  // the server publishes what is really in force
   request_box_.write(requested_);
+}
+
+void CouplingNodelet::logEvents() {
+  // The loop counts link losses and dual-input onsets and hands over the newest alert; they are logged here.
+  const std::uint64_t losses = link_losses_.load(), duals = dual_events_.load();
+  CouplingOutput::Alert alert{};
+  const bool have_alert = alert_box_.read(alert);
+  if (losses != logged_losses_)
+    NODELET_WARN("%s: %s -> coupling falls back to independent (%llu link losses)", getName().c_str(),
+                 have_alert && alert[0] ? alert.data() : "link lost", static_cast<unsigned long long>(losses));
+  else if (duals != logged_duals_)
+    NODELET_WARN("%s: DUAL INPUT: %s", getName().c_str(), have_alert ? alert.data() : "");
+  logged_losses_ = losses;
+  logged_duals_ = duals;
 }
 
 bool CouplingNodelet::onSetPriority(SetPriority::Request& req, SetPriority::Response& res) {
@@ -338,8 +431,12 @@ void CouplingNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   {
     boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
     status.add("requested mode", couplingModeName(requested_.mode));
+    status.add("sync_stiffness requested [N.m/rad]", requested_.gains.sync_stiffness);
+    status.add("sync_damping requested [N.m.s/rad]", requested_.gains.sync_damping);
     status.add("Kc [N.m/rad]", requested_.gains.Kc);
     status.add("Dc [N.m.s/rad]", requested_.gains.Dc);
+    status.add("follow_stiffness requested [N.m/rad]", requested_.gains.follow_stiffness);
+    status.add("follow_torque_max requested [N.m]", requested_.gains.follow_torque_max);
     status.add("last refused request", last_refusal_);
   }
   status.add("mode in force", couplingModeName(mode));
@@ -351,6 +448,11 @@ void CouplingNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("dual-input events", dual_events_.load());
   status.add("lockstep pair timeouts", lockstep_timeouts_.load());
   status.add("refused reconfigure requests", rejected_requests_.load());
+  status.add("pair stability check", pair_check_enabled_);
+  status.add("pilot yoke", partnerHealthName(static_cast<PartnerHealth>(partner_health_seen_[kPilot].load())));
+  status.add("copilot yoke", partnerHealthName(static_cast<PartnerHealth>(partner_health_seen_[kCopilot].load())));
+  status.add("release time [s]", law_->config().release_time);
+  status.add("gain smoothing time [s]", law_->config().gain_smoothing_time);
   status.add("clock", lockstep_ ? "lockstep" : "realtime");
 }
 

@@ -313,12 +313,12 @@ TEST(CouplingLaw, ATrippedDisabledOrFaultedPartnerIsALostLinkWithTheSameFadeAndA
   c.link_recovery_time = 0.02;
   CouplingLaw stale_law(c), tripped_law(c);
   for (CouplingLaw* law : {&stale_law, &tripped_law}) law->setMode(CouplingMode::kRigid);
-  const auto p = yoke(0.0, 0, 3.0), cp = yoke(0.1, 0, 4.0);  // rigid: pilot gets C_c + sync = 4 + 10 * 0.1
+  const auto p = yoke(0.0, 0, 3.0), cp = yoke(0.1, 0, 4.0);  // rigid: pilot gets C_c + sync
   for (int k = 0; k < 30; ++k) {
     stale_law.update(p, cp);
     tripped_law.update(p, cp);
   }
-  ASSERT_NEAR(tripped_law.update(p, cp).torque_pilot, 5.0, 1e-12);
+  ASSERT_NEAR(tripped_law.update(p, cp).torque_pilot, 4.0 + c.gains.sync_stiffness * 0.1, 1e-12);
   stale_law.update(p, cp);
   for (int k = 0; k < 60; ++k) {
     const auto stale = stale_law.update(p, yoke(0.1, 0, 4.0, false));

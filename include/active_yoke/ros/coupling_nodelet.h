@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <boost/thread/recursive_mutex.hpp>
@@ -24,6 +25,7 @@
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/coupling/coupling_law.h"
 #include "active_yoke/core/coupling/state_pairing.h"
+#include "active_yoke/core/robust/coupled_pair_stability.h"
 #include "active_yoke/core/util/triple_buffer.h"
 
 namespace active_yoke {
@@ -58,6 +60,9 @@ class CouplingNodelet : public nodelet::Nodelet {
   void onReconfigure(CouplingConfig& config, uint32_t level);
   bool onSetPriority(SetPriority::Request& req, SetPriority::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void logEvents();
+  // Why a requested coupling is unsafe for the pair (with the largest safe value); std::nullopt when safe or off.
+  std::optional<std::string> checkPair(CouplingMode mode, const CouplingGains& gains);
 
   std::unique_ptr<CouplingLaw> law_;
   bool lockstep_ = false;
@@ -88,7 +93,13 @@ class CouplingNodelet : public nodelet::Nodelet {
   std::atomic<bool> healthy_{false}, dual_{false};
   std::atomic<std::uint64_t> rejected_requests_{0};
   std::string last_refusal_;  // guarded by reconfigure_mutex_
-  std::array<bool, 2> partner_ok_{{false, false}};  // loop thread: the yoke's drive is enabled, not tripped or faulted
+  std::array<PartnerHealth, 2> partner_health_{{PartnerHealth::kHealthy, PartnerHealth::kHealthy}};  // loop thread
+  std::array<std::atomic<std::uint8_t>, 2> partner_health_seen_{};  // for diagnostics
+  TripleBuffer<CouplingOutput::Alert> alert_box_;  // the newest event's alert, loop -> diagnostics thread
+  std::uint64_t logged_losses_ = 0, logged_duals_ = 0;  // nodelet queue (timers) only
+  ros::WallTimer event_timer_;
+  std::unique_ptr<CoupledPairStability> pair_;  // reconfigure side (and start-up) only
+  bool pair_check_enabled_ = true;
   std::atomic<std::uint64_t> updates_{0}, link_losses_{0}, dual_events_{0}, lockstep_timeouts_{0};
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::WallTimer diagnostics_timer_;

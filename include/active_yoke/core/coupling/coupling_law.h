@@ -28,13 +28,16 @@ std::optional<CouplingMode> couplingModeFromInt(int value);
 // coupled pair (core/robust/coupled_pair_stability.h) before it reaches the law.
 struct CouplingGains {
   // Rigid mode position-sync spring and damper [N.m/rad], [N.m.s/rad]. Kept soft: the spring acts on the
-  // two yokes' difference through the admittance and the servo lag, and 50 N.m/rad made that differential mode
-  // unstable at Ja = 0.2 kg.m^2 (coupling rostest); 10 and 0.5 hold the pair together and stay stable there.
-  double sync_stiffness = 10.0;
+  // two yokes' difference through the admittance and the servo lag. 50 N.m/rad made that differential mode
+  // unstable at Ja = 0.2 kg.m^2 (coupling rostest); the coupled-pair check puts the largest safe value at the
+  // shipped impedance (Ja 1, Da 0.44, Ka 1, PD) at 6.9 N.m/rad, so 5 is the default.
+  double sync_stiffness = 5.0;
   double sync_damping = 0.5;
   double Kc = 20.0;                 // spring mode stiffness [N.m/rad]
   double Dc = 1.0;                  // spring mode damping [N.m.s/rad]
-  double follow_stiffness = 20.0;   // priority mode: follower pulled to the master's angle [N.m/rad]
+  // Priority mode: follower pulled to the master's angle [N.m/rad]; the coupled-pair check's largest safe value
+  // at the shipped impedance is 11.3 N.m/rad (the follower's admittance, Ka = 1, is soft against it).
+  double follow_stiffness = 8.0;
   double follow_torque_max = 5.0;   // priority mode: bound on the follower's coupling torque [N.m]
   double dual_input_threshold = 2.0;  // both |C_mes| beyond this, opposite signs -> dual input [N.m]
 };
@@ -91,7 +94,8 @@ struct CouplingOutput {
   Priority priority = Priority::kNone;
   bool dual_input = false;
   bool link_healthy = false;
-  std::array<char, kAlertSize> alert{};  // NUL-terminated, "" when none
+  using Alert = std::array<char, kAlertSize>;
+  Alert alert{};  // NUL-terminated, "" when none
 };
 
 class CouplingLaw {
