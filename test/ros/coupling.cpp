@@ -159,11 +159,17 @@ TEST_F(Coupling, LinkLossFallsBackToIndependentWithAlert) {
   }
   EXPECT_TRUE(lost) << "no link-loss state while the copilot's hw/state was stale (2.600-2.612 s)";
   EXPECT_TRUE(recovered) << "the rigid coupling did not come back after the link recovered";
-  // While lost, the pilot gets no coupling torque (independent).
-  for (const auto& t : rigid_->torque_pilot.snapshot())
-    if (t->cycle >= 2600 && t->cycle < 2612) {
-      EXPECT_EQ(t->torque, 0.0) << "cycle " << t->cycle;
-    }
+  // While lost, the pilot's coupling torque fades out (release_time 0.1 s = 100 cycles), never a step.
+  std::map<std::uint64_t, double> tau;
+  for (const auto& t : rigid_->torque_pilot.snapshot()) tau[t->cycle] = t->torque;
+  ASSERT_TRUE(tau.count(2599));
+  const double before = tau[2599];
+  ASSERT_GT(std::fabs(before), 0.5) << "the rigid link carried too little torque to see the fade";
+  for (std::uint64_t k = 2600; k < 2612; ++k) {
+    ASSERT_TRUE(tau.count(k)) << k;
+    EXPECT_LE(std::fabs(tau[k] - tau[k - 1]), 1.1 * std::fabs(before) / 100.0 + 1e-9) << "a step at cycle " << k;
+    EXPECT_LE(std::fabs(tau[k]), std::fabs(before) + 1e-9) << "cycle " << k;
+  }
   // The outage (12 cycles) is shorter than the monitor's state_timeout (20 cycles): no trip.
   for (const auto& s : rigid_->safety_copilot.snapshot()) EXPECT_FALSE(s->tripped) << s->detail;
 }

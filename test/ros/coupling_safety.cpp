@@ -1,5 +1,6 @@
 // Coupling safety (issue 9) in lockstep, two pairs (coupling_safety.test):
-//  live (spring): a large live Kc change 20 -> 200 N.m/rad with the yokes apart gives no torque step (the per-cycle
+//  live (spring): a large live Kc change 2 -> 30 N.m/rad with the yokes apart (the issue's 20 -> 200 is
+//    refused at Ja 0.2: the largest safe Kc there is about 33) gives no torque step (the per-cycle
 //    change of the coupling torque stays below a bound far under the step the change would be unfiltered); a Kc
 //    the coupled pair is unstable with is refused, the reply keeps the old Kc and the refusal names the largest
 //    safe Kc, which is then accepted; a second publisher of pilot/coupling/torque is ignored by the controller
@@ -27,6 +28,7 @@ using namespace active_yoke::rostest;
 
 namespace {
 constexpr std::uint64_t kEnd = 4000;  // last cycle looked at
+constexpr double kOldKc = 2.0, kNewKc = 30.0, kUnsafeKc = 200.0;  // [N.m/rad]
 constexpr double kFakeTorque = 7.77;  // [N.m] what the second publisher sends: never a real coupling torque here
 constexpr double kStepBound = 0.5;    // [N.m] largest accepted per-cycle change of the coupling torque
 constexpr std::uint64_t kReleaseCycles = 100;  // the coupling node's release_time 0.1 s at 1 kHz
@@ -127,27 +129,28 @@ TEST_F(CouplingSafety, LargeLiveKcChangeGivesNoTorqueStepAndAnUnsafeKcIsRefusedW
   ASSERT_TRUE(ros::service::waitForService("/live/coupling/set_parameters", ros::Duration(kStartTimeout)));
   ASSERT_TRUE(waitCycle(*live_pilot_, 1500, simBudget(1.5)));
 
-  // 20 -> 200 with the yokes apart: accepted.
+  // 2 -> 30 with the yokes apart: accepted.
   CouplingConfig reply;
-  ASSERT_TRUE(client.setConfiguration(request(200.0)));
+  ASSERT_TRUE(client.setConfiguration(request(kNewKc)));
   ASSERT_TRUE(client.getCurrentConfiguration(reply, ros::Duration(5.0)));
-  EXPECT_DOUBLE_EQ(reply.Kc, 200.0) << "Kc = 200 N.m/rad refused; the test expects it safe for Ja 0.2";
+  EXPECT_DOUBLE_EQ(reply.Kc, kNewKc) << "Kc = 30 N.m/rad refused; the test expects it safe for Ja 0.2";
   g_kc_change_cycle = live_pilot_->last()->cycle;
   ASSERT_TRUE(waitCycle(*live_pilot_, g_kc_change_cycle + 600, simBudget(0.6)));
 
-  // Beyond the schema's 500: refused by the bound. An unstable one within it: refused naming the largest safe.
-  ASSERT_TRUE(client.setConfiguration(request(490.0)));
+  // Within the schema's bound but unstable for the pair: refused, naming the largest safe Kc.
+  ASSERT_TRUE(client.setConfiguration(request(kUnsafeKc)));
   ASSERT_TRUE(client.getCurrentConfiguration(reply, ros::Duration(5.0)));
   std::string text;
   double largest = -1.0;
-  if (reply.Kc == 490.0) {
-    ADD_FAILURE() << "Kc = 490 N.m/rad accepted: the test needs a Kc the pair is unstable with";
+  if (reply.Kc == kUnsafeKc) {
+    ADD_FAILURE() << "Kc = 200 N.m/rad accepted: the test needs a Kc the pair is unstable with";
   } else {
-    EXPECT_DOUBLE_EQ(reply.Kc, 200.0) << "the old Kc is not kept";
+    EXPECT_DOUBLE_EQ(reply.Kc, kNewKc) << "the old Kc is not kept";
     ASSERT_TRUE(waitUntil([&] { return (largest = largestNamed(*log_, &text)) >= 0.0; }, 10.0))
         << "no refusal naming the largest safe Kc on /rosout";
-    EXPECT_GT(largest, 200.0) << text;
-    EXPECT_LT(largest, 490.0) << text;
+    std::printf("refusal: %s\n", text.c_str());
+    EXPECT_GT(largest, kNewKc) << text;
+    EXPECT_LT(largest, kUnsafeKc) << text;
     // The value named is accepted.
     ASSERT_TRUE(client.setConfiguration(request(largest)));
     ASSERT_TRUE(client.getCurrentConfiguration(reply, ros::Duration(5.0)));
@@ -175,11 +178,12 @@ TEST_F(CouplingSafety, NoTorqueStepAcrossTheLiveKcChange) {
   }
   ASSERT_TRUE(p.count(g_kc_change_cycle) && c.count(g_kc_change_cycle));
   apart = std::fabs(c.at(g_kc_change_cycle)->theta_y - p.at(g_kc_change_cycle)->theta_y);
+  const double unfiltered = (kNewKc - kOldKc) * apart;
   std::printf("yokes %.3f rad apart at the Kc change (cycle %llu): unfiltered step %.1f N.m; worst per-cycle change "
               "of the coupling torque %.3f N.m at cycle %llu\n",
-              apart, static_cast<unsigned long long>(g_kc_change_cycle), 180.0 * apart, worst,
+              apart, static_cast<unsigned long long>(g_kc_change_cycle), unfiltered, worst,
               static_cast<unsigned long long>(worst_k));
-  EXPECT_GT(180.0 * apart, 10.0 * kStepBound) << "the yokes were not apart: the test could not see a step";
+  EXPECT_GT(unfiltered, 10.0 * kStepBound) << "the yokes were not apart: the test could not see a step";
   EXPECT_LT(worst, kStepBound) << "a coupling torque step at cycle " << worst_k;
 }
 
