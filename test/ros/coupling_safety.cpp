@@ -88,7 +88,7 @@ class CouplingSafety : public ::testing::Test {
       t.cycle = static_cast<std::uint64_t>(k - 1);
       t.torque = kFakeTorque;
       fake_->publish(t);
-    }));
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     gate_ = new LockstepGate(*nh_, [] {
       return live_pilot_->connected() && live_copilot_->connected() && live_torque_->connected() &&
              live_ctl_->connected() && trip_torque_->connected() && trip_state_->connected() &&
