@@ -164,12 +164,14 @@ TEST_F(Coupling, LinkLossFallsBackToIndependentWithAlert) {
   for (const auto& t : rigid_->torque_pilot.snapshot()) tau[t->cycle] = t->torque;
   ASSERT_TRUE(tau.count(2599));
   const double before = tau[2599];
-  ASSERT_GT(std::fabs(before), 0.5) << "the rigid link carried too little torque to see the fade";
+  // A hands-off copilot: the pilot's rigid torque is its sync spring, small but not 0.
+  ASSERT_GT(std::fabs(before), 1e-3) << "the rigid link carried no torque to see the fade";
   for (std::uint64_t k = 2600; k < 2612; ++k) {
     ASSERT_TRUE(tau.count(k)) << k;
     EXPECT_LE(std::fabs(tau[k] - tau[k - 1]), 1.1 * std::fabs(before) / 100.0 + 1e-9) << "a step at cycle " << k;
     EXPECT_LE(std::fabs(tau[k]), std::fabs(before) + 1e-9) << "cycle " << k;
   }
+  EXPECT_GT(std::fabs(tau[2611]), 0.5 * std::fabs(before)) << "dropped at once, not faded (release_time 0.1 s)";
   // The outage (12 cycles) is shorter than the monitor's state_timeout (20 cycles): no trip.
   for (const auto& s : rigid_->safety_copilot.snapshot()) EXPECT_FALSE(s->tripped) << s->detail;
 }
