@@ -79,16 +79,16 @@ class CouplingSafety : public ::testing::Test {
     trip_copilot_ = new Recorder<YokeState>(*nh_, "/trip/copilot/hw/state");
     log_ = new Recorder<rosgraph_msgs::Log>(*nh_, "/rosout");
     diag_ = new Recorder<diagnostic_msgs::DiagnosticArray>(*nh_, "/diagnostics");
-    // The second voice: a torque for every cycle, as fast as the real one.
+    // The second voice: for every torque of the coupling node, a fake one for the same cycle right after it, so
+    // that without the publisher check it would overwrite the real one before the next state uses it.
     fake_ = new ros::Publisher(nh_->advertise<CouplingTorque>("/live/pilot/coupling/torque", 16));
-    clock_ = new ros::Subscriber(nh_->subscribe<rosgraph_msgs::Clock>("/clock", 16, [](const rosgraph_msgs::Clock::ConstPtr& c) {
-      const long long k = std::llround(c->clock.toSec() / 1e-3);
-      if (k < 1) return;
-      CouplingTorque t;
-      t.cycle = static_cast<std::uint64_t>(k - 1);
-      t.torque = kFakeTorque;
-      fake_->publish(t);
-    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+    clock_ = new ros::Subscriber(nh_->subscribe<CouplingTorque>("/live/pilot/coupling/torque", 16,
+        [](const CouplingTorque::ConstPtr& real) {
+          if (real->torque == kFakeTorque) return;  // our own
+          CouplingTorque t = *real;
+          t.torque = kFakeTorque;
+          fake_->publish(t);
+        }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     gate_ = new LockstepGate(*nh_, [] {
       return live_pilot_->connected() && live_copilot_->connected() && live_torque_->connected() &&
              live_ctl_->connected() && trip_torque_->connected() && trip_state_->connected() &&
