@@ -203,10 +203,9 @@ void CouplingNodelet::onInit() {
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   updater_->setHardwareID("pilot/copilot coupling");
   updater_->add("coupling", this, &CouplingNodelet::diagnose);
-  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-    logEvents();
-    updater_->force_update();
-  });
+  diagnostics_timer_ =
+      nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->force_update(); });
+  // The one caller of logEvents() (its counters are not shared with another thread).
   event_timer_ = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) { logEvents(); });
 
   ros::NodeHandle loop_nh(nh);
