@@ -14,33 +14,6 @@
 using namespace active_yoke;
 using namespace active_yoke::rostest;
 
-namespace {
-
-// The PID of a node's process (XML-RPC getPid at the URI the master's lookupNode gives); -1 with `why` if not.
-int nodePid(const std::string& node, std::string& why) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, false)) {
-    why = "lookupNode " + node + " failed";
-    return -1;
-  }
-  const std::string uri = payload;
-  const auto host_begin = uri.find("://") + 3, colon = uri.rfind(':'), slash = uri.find('/', colon);
-  XmlRpc::XmlRpcClient client(uri.substr(host_begin, colon - host_begin).c_str(),
-                              std::stoi(uri.substr(colon + 1, slash - colon - 1)), "/");
-  XmlRpc::XmlRpcValue params, reply;
-  params[0] = ros::this_node::getName();
-  if (!client.execute("getPid", params, reply) || reply.getType() != XmlRpc::XmlRpcValue::TypeArray ||
-      reply.size() < 3) {
-    why = "getPid at " + uri + " failed";
-    return -1;
-  }
-  return static_cast<int>(reply[2]);
-}
-
-}  // namespace
-
 TEST(CanBusOffKill, BusOffWithoutAutomaticReenableThenTheDriveStopsItselfWhenTheHardwareNodeIsKilled) {
   ros::NodeHandle nh;
   Recorder<YokeState> busoff(nh, "/busoff/hw/state");
