@@ -81,7 +81,7 @@ target_include_directories(active_yoke_scenario PRIVATE ${YAML_CPP_INCLUDE_DIR})
 
 ay_core_library(active_yoke_robust
   SOURCES ${AY_CORE_SRC}/robust/admittance_response.cpp ${AY_CORE_SRC}/robust/box_margin.cpp
-          ${AY_CORE_SRC}/robust/controller_model.cpp ${AY_CORE_SRC}/robust/hinf_norm.cpp
+          ${AY_CORE_SRC}/robust/controller_model.cpp ${AY_CORE_SRC}/robust/eigen_balance.cpp ${AY_CORE_SRC}/robust/hinf_norm.cpp
           ${AY_CORE_SRC}/robust/ja_limit.cpp ${AY_CORE_SRC}/robust/margin.cpp ${AY_CORE_SRC}/robust/peak_gain.cpp ${AY_CORE_SRC}/robust/real_mu.cpp
           ${AY_CORE_SRC}/robust/safe_impedance.cpp ${AY_CORE_SRC}/robust/synth_hinfstruct.cpp ${AY_CORE_SRC}/robust/felt_synth.cpp
           ${AY_CORE_SRC}/robust/synth_io.cpp ${AY_CORE_SRC}/robust/synth_plant.cpp ${AY_CORE_SRC}/robust/yoke_loop.cpp

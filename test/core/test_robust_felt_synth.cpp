@@ -64,10 +64,7 @@ TEST(FeltSynth, SampledConstraintsAgreeWithTheFullToolsOnThePd) {
   EXPECT_TRUE(std::isfinite(below.error));
 }
 
-// DISABLED: after the rebase onto the house move this run became very slow (over a minute, seen stuck inside
-// Eigen's EigenSolver) where it took 2 s before; not understood yet (issue 12 report). Run it by hand with
-// --gtest_also_run_disabled_tests.
-TEST(FeltSynth, DISABLED_SameSeedSameControllerAndTheClaimsHoldInBothDomains) {
+TEST(FeltSynth, SameSeedSameControllerAndTheClaimsHoldInBothDomains) {
   const ay::YokeLoopSpec spec = compensatedPdLoop();
   ay::FeltSynthOptions o = smallProblem();
   o.margin_target = 0.5;
@@ -76,6 +73,9 @@ TEST(FeltSynth, DISABLED_SameSeedSameControllerAndTheClaimsHoldInBothDomains) {
   const ay::StateSpace start = ay::pdCanonicalController(ay::PdGains{});
   const ay::FeltSynthResult a = ay::synthesizeFelt(spec, start, o);
   const ay::FeltSynthResult b = ay::synthesizeFelt(spec, start, o);
+  std::printf("[felt synth seed 7] feasible %d verified %d error %.4g start %.4g evals %d witnesses %d violation %.3g Ja_min %.4g margins", a.feasible, a.verified, a.error, a.error_start, a.evaluations, a.witnesses, a.constraint_violation, a.ja_limit);
+  for (double m : a.discrete_margins) std::printf(" %.4g", m);
+  std::printf("\n");
   ASSERT_EQ(a.controller.B.size(), b.controller.B.size());
   EXPECT_EQ(a.controller.A, b.controller.A);
   EXPECT_EQ(a.controller.B, b.controller.B);

@@ -2,15 +2,18 @@
 // Ja limit vs a dense scan, and the admittance responses vs closed-form static gains.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "active_yoke/core/config/config.h"
 #include "active_yoke/core/lti/discretization.h"
 #include "active_yoke/core/robust/admittance_response.h"
 #include "active_yoke/core/robust/controller_model.h"
+#include "active_yoke/core/robust/eigen_balance.h"
 #include "active_yoke/core/robust/ja_limit.h"
 #include "active_yoke/core/robust/margin.h"
 
@@ -344,4 +347,54 @@ TEST(AdmittanceResponse, StaticGainsAndBand) {
     std::printf("[admittance PD %s] |closed/Yref - 1| < 10%% up to %.2f rad/s\n",
                 dom == LoopDomain::kContinuous ? "continuous" : "discrete", r.band_max);
   }
+}
+
+// balanceForEigenvalues(): an exact similarity (powers of 2), and the eigenvalues of a badly scaled matrix with
+// a cluster near z = 1 (the closed yoke loop's situation) come out to 1e-6 against the known spectrum (the
+// pair 2e-5 apart is resolved; the loop's margins to z = 1 are 1e-4 and up). Unbalanced the error here is 1e-2.
+TEST(EigenBalance, ExactSimilarityAndAccurateClusterNearOne) {
+  // M: upper triangular (eigenvalues on its diagonal, known exactly), a near-defective pair 0.9997, 0.99972
+  // coupled strongly, scaled by D = diag(10^k) so that ||A|| ~ 1e8 like a loop with a 1e9-gain controller.
+  const int n = 8;
+  const double lambda[n] = {0.9997, 0.99972, 0.9989, 0.98, 0.95, 0.46, -0.02, 0.3};
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    M(i, i) = lambda[i];
+    for (int j = i + 1; j < n; ++j) M(i, j) = 0.3 * std::cos(1.0 + i + 2.0 * j);
+  }
+  M(0, 1) = 1.0;
+  Eigen::VectorXd d(n);
+  for (int i = 0; i < n; ++i) d(i) = std::pow(10.0, (i * 5) % 9 - 2);
+  // An orthogonal rotation mixes the triangular structure away (eigenvalues unchanged).
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(Eigen::MatrixXd::NullaryExpr(
+                                n, n, [](Eigen::Index i, Eigen::Index j) { return std::sin(3.0 * i + 7.0 * j + 1.0); }))
+                                .householderQ();
+  const Eigen::MatrixXd A = d.asDiagonal() * (Q * M * Q.transpose()) * d.cwiseInverse().asDiagonal();
+  Eigen::MatrixXd B = A;
+  Eigen::VectorXd scale;
+  balanceForEigenvalues(B, &scale);
+  // Exact similarity: B == diag(scale)^-1 A diag(scale) bit for bit (scale entries are powers of 2).
+  for (int i = 0; i < n; ++i) {
+    int e = 0;
+    EXPECT_EQ(std::frexp(scale(i), &e), 0.5) << "scale " << scale(i) << " is not a power of 2";
+    for (int j = 0; j < n; ++j) EXPECT_EQ(B(i, j), A(i, j) / scale(i) * scale(j));
+  }
+  EXPECT_LT(B.norm(), 1e-4 * A.norm());
+  const Eigen::VectorXcd ev = balancedEigenvalues(A);
+  std::vector<double> got, want(lambda, lambda + n);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_LT(std::abs(ev(i).imag()), 1e-6);
+    got.push_back(ev(i).real());
+  }
+  std::sort(got.begin(), got.end());
+  std::sort(want.begin(), want.end());
+  const Eigen::VectorXcd raw = A.eigenvalues();
+  double raw_err = 0.0;
+  for (int i = 0; i < n; ++i) {
+    double best = 1e300;
+    for (int j = 0; j < n; ++j) best = std::min(best, std::abs(raw(j) - want[i]));
+    raw_err = std::max(raw_err, best);
+  }
+  std::printf("[balance] ||A|| %.3g -> %.3g; largest eigenvalue error unbalanced %.3g\n", A.norm(), B.norm(), raw_err);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(got[i], want[i], 1e-6) << i;
 }

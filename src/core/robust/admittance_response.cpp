@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "active_yoke/core/robust/eigen_balance.h"
 #include "active_yoke/core/lti/discretization.h"
 
 namespace active_yoke {
@@ -106,7 +107,7 @@ AdmittanceResponse admittanceResponse(const YokeLoopSpec& spec_in, const std::ve
     r.closed.push_back(at(s_cl, w));
     r.reference.push_back(1.0 / (z_ref + z_hand));
   }
-  const Eigen::VectorXcd ev = s_cl.A.eigenvalues();
+  const Eigen::VectorXcd ev = balancedEigenvalues(s_cl.A);
   r.closed_stable = domain == LoopDomain::kContinuous ? ev.real().maxCoeff() < 0.0 : ev.cwiseAbs().maxCoeff() < 1.0;
   r.bands = fidelityBands(omega, r.closed, r.reference, band_tol, db_tol);
   r.band_max = r.bands.ratio_band;

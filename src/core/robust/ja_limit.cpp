@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "active_yoke/core/robust/eigen_balance.h"
 #include "active_yoke/core/robust/box_margin.h"
 
 namespace active_yoke {
@@ -23,7 +24,7 @@ double continuousGrowth(YokeLoopSpec s, double Ja, double Jp, double Kp, double 
   s.pilot_Kp = Kp;
   s.pilot_Dp = Dp;
   const ContinuousYokeLoop L = buildContinuousLoop(s);
-  return L.A(Jp / s.plant.Jy, 0.0).eigenvalues().real().maxCoeff();
+  return balancedEigenvalues(L.A(Jp / s.plant.Jy, 0.0)).real().maxCoeff();
 }
 
 // Envelope box in normalized coordinates: value = center + half * delta, only for non-degenerate ranges.

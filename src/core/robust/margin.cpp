@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "active_yoke/core/robust/eigen_balance.h"
+
 namespace active_yoke {
 namespace {
 
@@ -148,7 +150,7 @@ MuPeak sweepMu(const std::function<RealMuResult(double)>& mu_at, const MuSweepOp
 MarginResult continuousMargin(const YokeLoopSpec& spec, const MuSweepOptions& o, std::vector<MuPoint>* curve) {
   const ContinuousYokeLoop L = buildContinuousLoop(spec);
   MarginResult res;
-  const Eigen::VectorXcd ev = L.A_nom.eigenvalues();
+  const Eigen::VectorXcd ev = balancedEigenvalues(L.A_nom);
   res.nominal_stable = ev.real().maxCoeff() < 0.0;
   if (!res.nominal_stable) return res;
   auto mu_at = [&](double w) { return realMu2(L.M(std::complex<double>(0.0, w))); };
@@ -164,7 +166,7 @@ MarginResult continuousMargin(const YokeLoopSpec& spec, const MuSweepOptions& o,
   res.worst_dJa = p.d2;
   res.crossing_frequency = p.omega;
   if (std::abs(1.0 + p.d1) > 1e-12 && std::abs(1.0 + p.d2) > 1e-12) {
-    const Eigen::VectorXcd e = L.A(p.d1, p.d2).eigenvalues();
+    const Eigen::VectorXcd e = balancedEigenvalues(L.A(p.d1, p.d2));
     // Compare with +-j omega*: take the eigenvalue closest to j omega* in either half plane.
     double g2 = kInf;
     for (int i = 0; i < e.size(); ++i)

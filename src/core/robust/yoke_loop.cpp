@@ -8,6 +8,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "active_yoke/core/control/position_controller.h"
+#include "active_yoke/core/robust/eigen_balance.h"
 
 namespace active_yoke {
 namespace {
@@ -178,8 +179,12 @@ ContinuousYokeLoop buildContinuousLoop(const YokeLoopSpec& spec) {
   L.c_theta_y = Eigen::RowVectorXd::Zero(n);
   L.c_theta_y(kThetaY) = 1.0;
 
-  Eigen::EigenSolver<Eigen::MatrixXd> es(L.A_nom);
-  const Eigen::MatrixXcd T = es.eigenvectors();
+  // Modal form of the balanced A_nom (eigen_balance.h): A_bal = D^-1 A_nom D, so T = D T_bal.
+  Eigen::MatrixXd A_bal = L.A_nom;
+  Eigen::VectorXd scale;
+  balanceForEigenvalues(A_bal, &scale);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A_bal);
+  const Eigen::MatrixXcd T = scale.cast<std::complex<double>>().asDiagonal() * es.eigenvectors();
   const Eigen::FullPivLU<Eigen::MatrixXcd> lu(T);
   const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(T);
   const Eigen::VectorXd sv = svd.singularValues();
@@ -233,6 +238,7 @@ DiscreteYokeLoop::DiscreteYokeLoop(const YokeLoopSpec& spec) : spec_(spec) {
   ny_ = spec_.use_admittance ? 2 : 0;
   n_ = 4 + nk_ + ny_ + spec_.command_delay;
   Phi_ = Eigen::MatrixXd::Zero(n_, n_);
+  balanced_ = Eigen::MatrixXd::Zero(n_, n_);
   eig_ = Eigen::EigenSolver<Eigen::MatrixXd>(n_);
   Cp_.setZero();
   Cp_(0, 0) = 1.0;
@@ -325,17 +331,25 @@ const Eigen::MatrixXd& DiscreteYokeLoop::transition(double dJp, double dJa) {
   return Phi_;
 }
 
+void DiscreteYokeLoop::eigenvaluesOfPhi() {
+  // Balanced first: the controller's realization makes ||Phi|| ~ 1e8, and unbalanced the eigenvalues near
+  // z = 1 are off by 1e-4 (eigen_balance.h).
+  balanced_ = Phi_;
+  balanceForEigenvalues(balanced_);
+  eig_.compute(balanced_, false);
+}
+
 double DiscreteYokeLoop::spectralRadius(double dJp, double dJa) {
   // Eigen's real Schur iteration need not terminate on non-finite entries: such a loop counts as unstable.
   if (!transition(dJp, dJa).allFinite()) return std::numeric_limits<double>::infinity();
-  eig_.compute(Phi_, false);
+  eigenvaluesOfPhi();
   return eig_.eigenvalues().cwiseAbs().maxCoeff();
 }
 
 std::complex<double> DiscreteYokeLoop::dominantEigenvalue(double dJp, double dJa) {
   if (!transition(dJp, dJa).allFinite())
     return std::complex<double>(std::numeric_limits<double>::infinity(), 0.0);
-  eig_.compute(Phi_, false);
+  eigenvaluesOfPhi();
   int i = 0;
   eig_.eigenvalues().cwiseAbs().maxCoeff(&i);
   return eig_.eigenvalues()(i);

@@ -106,6 +106,7 @@ class DiscreteYokeLoop {
  private:
   void plantZoh(double dJp);
   void yrefTustin(double dJa);
+  void eigenvaluesOfPhi();  // of the balanced Phi_, into eig_
 
   YokeLoopSpec spec_;
   int n_ = 0, nk_ = 0, ny_ = 0;
@@ -119,7 +120,7 @@ class DiscreteYokeLoop {
   Eigen::Vector2d By_;
   Eigen::RowVector2d Cy_;
   double Dy_ = 0.0;
-  Eigen::MatrixXd Phi_;
+  Eigen::MatrixXd Phi_, balanced_;
   Eigen::EigenSolver<Eigen::MatrixXd> eig_;
 };
 
