@@ -76,5 +76,6 @@ void addMargin(CLI::App& app, const char* argv0, int* exit_code);
 void addJaLimit(CLI::App& app, const char* argv0, int* exit_code);
 void addSynth(CLI::App& app, const char* argv0, int* exit_code);
 void addControllerInfo(CLI::App& app, const char* argv0, int* exit_code);
+void addTradeoff(CLI::App& app, const char* argv0, int* exit_code);
 
 }  // namespace yoke_analysis

@@ -4,6 +4,7 @@
 //   ja-limit   smallest apparent inertia stable for every pilot of an envelope
 //   synth      structured H-infinity synthesis of the 2nd-order inner controller, written as controller YAML
 //   controller the inner controller's gains per input and the nominal loop's stability
+//   tradeoff   felt fidelity band against margins and Ja limit for the PD and H-inf families (the front)
 // Exit codes: 0 done, 1 usage or configuration error (the message names the option or key), 2 I/O error.
 #include <iostream>
 #include <stdexcept>
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   yoke_analysis::addJaLimit(app, argv[0], &exit_code);
   yoke_analysis::addSynth(app, argv[0], &exit_code);
   yoke_analysis::addControllerInfo(app, argv[0], &exit_code);
+  yoke_analysis::addTradeoff(app, argv[0], &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
