@@ -349,6 +349,56 @@ TEST_F(YokeAnalysisCli, SynthWritesAControllerTheLoaderReadsWithTheReportedGamma
 
 // ----------------------------------------------------------------------------------------------- errors
 
+// ------------------------------------------------------------------------------------------- tradeoff
+
+// Every PD point of the front is what `margin`, `freqresp` and `ja-limit` answer when run by hand on that
+// PD (a controller file written here), and the paper's PD point is the shipped pd.yaml's.
+TEST_F(YokeAnalysisCli, TradeoffPdPointsAreMarginFreqrespAndJaLimitRunPointByPoint) {
+  const json t = runJson("tradeoff --compensate-yoke on --kp 75 300 --kv 2.4 9.6 --design config/controllers/pd.yaml");
+  ASSERT_TRUE(t.contains("points"));
+  ASSERT_EQ(t["points"].size(), 5u);
+  const json& env = t["envelope"];
+  int checked = 0;
+  for (const json& p : t["points"]) {
+    std::string controller;
+    if (p["family"] == "PD") {
+      const fs::path y = dir_ / ("pd_" + std::to_string(checked) + ".yaml");
+      std::ofstream(y) << "type: pd\nname: sweep\npd:\n  Kp: " << p["Kp"].get<double>()
+                       << "\n  Kv: " << p["Kv"].get<double>() << "\n  tau_v: 0.001\n";
+      controller = y.string();
+    } else {
+      ASSERT_EQ(p["label"], "config/controllers/pd.yaml");
+      controller = "config/controllers/pd.yaml";
+    }
+    const std::string c = "--controller " + controller + " --compensate-yoke on";
+    const json fr = runJson("freqresp " + c + " --Ja 0.1 --Da 0.44 --Ka 1 --w-min 0.1 --w-max 3000 --points 600 "
+                            "--domain discrete");
+    EXPECT_EQ(p["band_ratio_rad_s"].get<double>(), fr["band_ratio_rad_s"].get<double>()) << p["label"];
+    EXPECT_EQ(p["band_db_rad_s"].get<double>(), fr["band_db_rad_s"].get<double>()) << p["label"];
+    ASSERT_EQ(p["margins"].size(), 2u);
+    for (const json& m : p["margins"]) {
+      std::ostringstream args;
+      args << "margin " << c << " --Ja0 " << m["Ja0"].get<double>() << " --domain discrete";
+      const json r = runJson(args.str());
+      EXPECT_EQ(m["nominal_stable"], r["nominal_stable"]) << p["label"];
+      EXPECT_EQ(m["margin"], r["margin"]) << p["label"] << " Ja0 " << m["Ja0"];
+      EXPECT_EQ(m["delta_Jp"], r["delta_Jp"]) << p["label"];
+    }
+    std::ostringstream args;
+    args << "ja-limit " << c << " --Jp-max " << env["Jp_max"].get<double>() << " --Kp-max "
+         << env["Kp_max"].get<double>() << " --Dp-min " << env["Dp_min"].get<double>() << " --Dp-max "
+         << env["Dp_max"].get<double>();
+    const json jl = runJson(args.str());
+    EXPECT_EQ(p["Ja_min"].get<double>(), jl["Ja_min"].get<double>()) << p["label"];
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
+  // Not a constant answer: a stiffer servo (Kp 300 against 75) widens the felt band.
+  const json& soft = t["points"][0];   // Kp 75, Kv 2.4
+  const json& stiff = t["points"][2];  // Kp 300, Kv 2.4
+  EXPECT_GT(stiff["band_ratio_rad_s"].get<double>(), soft["band_ratio_rad_s"].get<double>());
+}
+
 TEST_F(YokeAnalysisCli, BadInputsExitOneAndNameTheOption) {
   ToolRun r = runTool("margin --domain sampled");
   EXPECT_EQ(r.status, 1);
