@@ -221,7 +221,8 @@ def write_felt(w, felt, felt_ctrls, tradeoff):
     w("The torque sensor sits between the motor and the yoke, so C_mes = C_p - Jy theta_y'' - f (omega_y - omega_m):")
     w("with a perfect servo the pilot feels 1/((Ja + Jy) s^2 + Da s + Ka) instead of Yref, the friction torque")
     w("(f/k) dC_mes/dt is not measured, and a real servo lags a moving reference by a = Kv/Kp (PD; in general")
-    w("servoVelocityLag() of the inner law). `admittance.compensate_yoke: true` (config/yoke.yaml, the default now)")
+    w("servoVelocityLag() of the inner law). `admittance.compensate_yoke: true` (config/yoke.yaml; shipped off until")
+    w("the Fig. 7/15 sessions are re-derived for the compensated loop, the analysis here turns it on with --compensate-yoke)")
     w("makes every Ja the **felt** one: the admittance model runs Ja_int = Ja - Jy, and theta_ref = theta + lead")
     w("omega of its state, lead = f/k + a (a velocity feed-forward). We chose to remove Jy inside Yref rather than")
     w("to add an estimated Jy theta_y'' to C_mes: the latter needs the yoke acceleration, a second derivative of")
@@ -248,9 +249,12 @@ def write_felt(w, felt, felt_ctrls, tradeoff):
               f"{margin_cell(r['A'])} | {margin_cell(r['B'])} | {margin_cell(r['C'])} | {f(jm, 3)} | {f(1.2 * jm, 3)} |")
     w("")
     if tradeoff:
-        w("The trade-off front (`scripts/plot_tradeoff.py`, every point one `yoke_analysis` run per number, compensation")
-        w("on): the PD family (Kp, Kv) against the felt-objective H-inf family (`synth --objective felt`, error band")
-        w("upper end swept), the paper's PD circled, the shipped designs starred.")
+        w("The trade-off front (`scripts/plot_tradeoff.py`, one `yoke_analysis tradeoff` run, compensation on; its PD")
+        w("points equal `margin` / `freqresp` / `ja-limit` run on each design, test_yoke_analysis): the PD family (Kp, Kv)")
+        w("against the felt-objective H-inf family (synthesizeFelt() with margin >= 0.53 at Ja0 1 and 0.1 and Ja limit")
+        w("<= 0.0405 required, its error band's upper end swept), the paper's PD circled, the shipped designs starred.")
+        w("A synthesis whose result the full tools do not confirm is drawn as evaluated (its numbers show what it")
+        w("missed); a point without a Ja limit (unstable for some pilot up to Ja = 10) is left off the right panel.")
         w("")
         w("![trade-off](figures/tradeoff.png)")
         w("")
@@ -270,15 +274,64 @@ def write_felt(w, felt, felt_ctrls, tradeoff):
         verdict = "met" if jh <= 0.5 * jp else f"missed: {jh / jp:.2f} x the PD's"
         w(f"- Ja_min over the envelope: {f(jh, 3)} against the PD's {f(jp, 3)} kg.m^2 (target at most half: {verdict}).")
         w("")
-    w("Whether our tools now reproduce the paper's conclusion (\"the structured H-inf controller is the best")
-    w("solution\"): **partly**. Once the pilot's Ja is the felt one, a structured 2nd-order controller designed on")
-    w("the felt admittance itself, on the sampled loop, beats the PD clearly on fidelity and on the Ja limit at")
-    w("equal margin at Ja0 = 1; it does not dominate the PD on every robustness axis (see the list above and the")
-    w("front): the margin at Ja0 = 0.1 is the price of the wider band, as the front shows for both families. The")
-    w("paper's printed eq. (5) is still unstable on the printed plant (section 2), so its own numbers stay")
-    w("unreproducible; and our mixed-sensitivity H-inf (hinf.yaml, the paper's method) does not beat the PD: the")
-    w("objective, not the controller order, is what made the difference.")
+    if pd_on and hf:
+        write_verdict(w, felt)
     w("")
+
+
+def write_verdict(w, felt):
+    """The issue-12 table against the paper and the plain-words verdict, both from this run's numbers."""
+    pd_on, hf, hm = felt[("pd", "on")], felt[("hinf_felt", "on")], felt.get(("hinf", "on"))
+    w("### Against the paper")
+    w("")
+    w("Sampled loop as run, yoke compensation on (every Ja felt), Da = 0.44, Ka = 1. The paper's values are its own")
+    w("(secs. 3.4, 4.1; bands read on its dB plots, Figs. 4 and 12; its Ja objective sec. 4.2).")
+    w("")
+    cols = [("PD (eq. 2)", pd_on), ("H-inf, felt objective (hinf_felt.yaml)", hf)]
+    if hm:
+        cols.append(("H-inf, mixed sensitivity (hinf.yaml)", hm))
+    w("| | " + " | ".join(c for c, _ in cols) + " | paper |")
+    w("|---|" + "---|" * (len(cols) + 1))
+    w("| discrete margin, Ja0 = 1 | " + " | ".join(margin_cell(r["A"]) for _, r in cols) + " | PD 0.89, H-inf 1.47 |")
+    w("| discrete margin, Ja0 = 0.1, Jy shifted 0.0474 | " + " | ".join(margin_cell(r["B"]) for _, r in cols)
+      + " | H-inf 0.70 |")
+    w("| discrete margin, Ja0 = 0.1, Jy 0.03 | " + " | ".join(margin_cell(r["C"]) for _, r in cols) + " | |")
+    w("| 10 % band of felt/Yref at Ja = 0.1 [rad/s] | " + " | ".join(f(r["fr"]["band_ratio_rad_s"], 3) for _, r in cols)
+      + " | PD ~10, H-inf ~35 (dB plots) |")
+    w("| 1 dB band at Ja = 0.1 [rad/s] | " + " | ".join(f(r["fr"]["band_db_rad_s"], 3) for _, r in cols) + " | |")
+    w("| Ja_min over the shipped envelope [kg.m^2] | " + " | ".join(f(r["ja"]["Ja_min"], 3) for _, r in cols)
+      + " | objective Ja = 0.1 |")
+    w("| safe Ja = 1.2 Ja_min [kg.m^2] | " + " | ".join(f(1.2 * r["ja"]["Ja_min"], 3) for _, r in cols) + " | |")
+    w("")
+    b_pd, b_h = pd_on["fr"]["band_ratio_rad_s"], hf["fr"]["band_ratio_rad_s"]
+    band_ok = b_h >= 2.0 * b_pd
+    margins_ok = {c: (hf[c].get("margin") is None and hf[c]["nominal_stable"]) or
+                  (hf[c].get("margin") is not None and pd_on[c].get("margin") is not None and
+                   hf[c]["margin"] >= pd_on[c]["margin"]) for c in ("A", "B", "C")}
+    ja_ok = hf["ja"]["Ja_min"] <= 0.5 * pd_on["ja"]["Ja_min"]
+    better_band = b_h > b_pd
+    w("Whether our tools now reproduce the paper's conclusion (\"the structured H-inf controller is the better")
+    w("solution on the performance/robustness trade-off\"):")
+    w("")
+    if band_ok and all(margins_ok.values()) and ja_ok:
+        w("**Yes.** The felt-objective H-inf meets every target of issue 12 against the PD on the sampled loop.")
+    elif better_band and all(margins_ok.values()) and ja_ok:
+        w(f"**Qualitatively yes, quantitatively not fully.** The felt-objective H-inf dominates the PD: a wider felt")
+        w(f"band ({f(b_h, 3)} against {f(b_pd, 3)} rad/s), at least the PD's margin in all three cases, and less than")
+        w(f"half its Ja limit. What is missed is the size of the fidelity gain: {b_h / b_pd:.2f} x the PD's band")
+        w(f"where the target was 2 x (missed by {100 * (1 - b_h / (2 * b_pd)):.0f} % of the target band,")
+        w(f"{f(2 * b_pd - b_h, 3)} rad/s). The front shows where it goes: the wider-band designs of the family give up")
+        w("margin or the Ja limit, so our synthesis did not reach the fidelity target jointly with the robustness")
+        w("targets (a wider search might; none of the designs drawn does).")
+    else:
+        missed = [k for k, v in (("band 2 x", band_ok), ("Ja limit half", ja_ok)) if not v]
+        missed += [f"margin case {c}" for c, ok in margins_ok.items() if not ok]
+        w(f"**Partly.** Targets missed: {', '.join(missed)} (numbers in the table above).")
+    w("")
+    w("Our numbers are not the paper's digits: the printed eq. (5) is unstable on the printed plant (section 2), so")
+    w("its margins cannot be reproduced, and the paper's bands are read on magnitude plots where ours are on the")
+    w("complex ratio. Our mixed-sensitivity H-inf (hinf.yaml, the paper's method with our weights) does not beat")
+    w("the PD; the felt objective (the trade-off itself, on the sampled loop) is what made the difference.")
 
 
 def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls, tmp, felt=None,

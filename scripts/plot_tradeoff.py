@@ -11,7 +11,9 @@ Every point comes from one `yoke_analysis tradeoff --json` run (the numbers are 
   Ja limit  Ja_min over the pilot envelope of config/yoke.yaml
 The PD family sweeps (Kp, Kv) of eq. (2); the H-inf family is the felt-objective synthesis with its error band's
 upper end swept (the knob that trades fidelity for robustness). The paper's PD is circled, the shipped designs
-starred. Run with the system python (/usr/bin/python3 has matplotlib).
+starred; a synthesis whose claims the full tools do not confirm is hollow. A band of 0 (the felt response
+misses Yref by 10 % already at 0.1 rad/s) has no place on the log axis and is listed in --json only.
+Run with the system python (/usr/bin/python3 has matplotlib).
 """
 import argparse
 import json
@@ -72,7 +74,12 @@ def main():
     for ax, (key, title, logy) in zip(axes, panels):
         for fam, st in style.items():
             sel = [q for q in pts if q["family"] == fam and (not logy or q["ja_found"])]
-            ax.scatter([q["band_ratio_rad_s"] for q in sel], [q[key] for q in sel], label=fam, zorder=3, **st)
+            ok = [q for q in sel if q.get("synth_verified", True)]
+            bad = [q for q in sel if not q.get("synth_verified", True)]
+            ax.scatter([q["band_ratio_rad_s"] for q in ok], [q[key] for q in ok], label=fam, zorder=3, **st)
+            if bad:  # a synthesis the full tools did not confirm: hollow
+                ax.scatter([q["band_ratio_rad_s"] for q in bad], [q[key] for q in bad], marker=st["marker"],
+                           facecolors="none", edgecolors=st["color"], zorder=3, label=fam + ", claims not met")
         for q in pts:
             if logy and not q["ja_found"]:
                 continue

@@ -414,6 +414,12 @@ TEST_F(YokeAnalysisCli, BadInputsExitOneAndNameTheOption) {
   EXPECT_NE(r.err.find("/nonexistent/k.yaml"), std::string::npos) << r.err;
   r = runTool("margin --domain discrete --csv x.csv");
   EXPECT_EQ(r.status, 1);
+  r = runTool("tradeoff --kp 150 -5");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--kp = -5: must be a finite number > 0 [N.m/rad]"), std::string::npos) << r.err;
+  r = runTool("tradeoff --controller config/controllers/hinf.yaml");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("tradeoff needs a PD controller file"), std::string::npos) << r.err;
   r = runTool("frobnicate");
   EXPECT_NE(r.status, 0);
 }
