@@ -205,17 +205,22 @@ def main():
                 r[case] = tool.json("margin", *c, "--Ja0", Ja0, "--Jy", Jy, "--domain", "discrete")
             felt[(stem, comp)] = r
     tradeoff = os.path.exists(os.path.join(FIG, "tradeoff.png"))
+    front = None
     if args.tradeoff:
-        run([sys.executable, os.path.join(ROOT, "scripts", "plot_tradeoff.py"), "--tool", tool_path])
+        front_json = os.path.join(tmp, "tradeoff.json")
+        run([sys.executable, os.path.join(ROOT, "scripts", "plot_tradeoff.py"), "--tool", tool_path, "--json",
+             front_json])
         tool.calls.append("scripts/plot_tradeoff.py --tool <yoke_analysis>  (docs/figures/tradeoff.png)")
         tradeoff = True
+        with open(front_json) as fh:
+            front = json.load(fh)["points"]
 
     write_doc(margins, figs, fr, ja, ja_c, ja_full, JP_MAX, info, step, synth_check, tool.calls, tmp,
-              felt=felt, felt_ctrls=felt_ctrls, tradeoff=tradeoff)
+              felt=felt, felt_ctrls=felt_ctrls, tradeoff=tradeoff, front=front)
     print(f"wrote {DOC} and {len(figs) + len(CONTROLLERS)} figures in {FIG}")
 
 
-def write_felt(w, felt, felt_ctrls, tradeoff):
+def write_felt(w, felt, felt_ctrls, tradeoff, front=None):
     w("## 6. What the pilot feels: yoke compensation and the trade-off (issue 12)")
     w("")
     w("The torque sensor sits between the motor and the yoke, so C_mes = C_p - Jy theta_y'' - f (omega_y - omega_m):")
@@ -275,11 +280,11 @@ def write_felt(w, felt, felt_ctrls, tradeoff):
         w(f"- Ja_min over the envelope: {f(jh, 3)} against the PD's {f(jp, 3)} kg.m^2 (target at most half: {verdict}).")
         w("")
     if pd_on and hf:
-        write_verdict(w, felt)
+        write_verdict(w, felt, front)
     w("")
 
 
-def write_verdict(w, felt):
+def write_verdict(w, felt, front):
     """The issue-12 table against the paper and the plain-words verdict, both from this run's numbers."""
     pd_on, hf, hm = felt[("pd", "on")], felt[("hinf_felt", "on")], felt.get(("hinf", "on"))
     w("### Against the paper")
@@ -320,9 +325,23 @@ def write_verdict(w, felt):
         w(f"band ({f(b_h, 3)} against {f(b_pd, 3)} rad/s), at least the PD's margin in all three cases, and less than")
         w(f"half its Ja limit. What is missed is the size of the fidelity gain: {b_h / b_pd:.2f} x the PD's band")
         w(f"where the target was 2 x (missed by {100 * (1 - b_h / (2 * b_pd)):.0f} % of the target band,")
-        w(f"{f(2 * b_pd - b_h, 3)} rad/s). The front shows where it goes: the wider-band designs of the family give up")
-        w("margin or the Ja limit, so our synthesis did not reach the fidelity target jointly with the robustness")
-        w("targets (a wider search might; none of the designs drawn does).")
+        w(f"{f(2 * b_pd - b_h, 3)} rad/s).")
+        if front:
+            wide = [q for q in front if q["band_ratio_rad_s"] >= 2.0 * b_pd]
+            if not wide:
+                best = max(front, key=lambda q: q["band_ratio_rad_s"])
+                pd_m = {m["Ja0"]: m["margin"] for q in front if q.get("paper") for m in q["margins"]}
+                gives = [f"margin at Ja0 = {m['Ja0']:g} ({f(m['margin'], 3)} against the PD's {f(pd_m.get(m['Ja0']), 3)})"
+                         for m in best["margins"] if m["margin"] is not None and pd_m.get(m["Ja0"]) is not None
+                         and m["margin"] < pd_m[m["Ja0"]]]
+                if best["Ja_min"] > 0.5 * pd_on["ja"]["Ja_min"]:
+                    gives.append(f"the Ja limit ({f(best['Ja_min'], 3)} kg.m^2)")
+                w(f"No design of the front reaches twice the PD's band (the widest, {best['family']} {best['label']}, has "
+                  f"{f(best['band_ratio_rad_s'], 3)} rad/s" + (f" and gives up {', '.join(gives)}" if gives else "")
+                  + "): the target is reached neither by our synthesis nor by any PD gain drawn.")
+            else:
+                w(f"{len(wide)} design(s) of the front reach twice the PD's band, none with all the robustness targets")
+                w("met (the panels show which they give up).")
     else:
         missed = [k for k, v in (("band 2 x", band_ok), ("Ja limit half", ja_ok)) if not v]
         missed += [f"margin case {c}" for c, ok in margins_ok.items() if not ok]
@@ -330,12 +349,21 @@ def write_verdict(w, felt):
     w("")
     w("Our numbers are not the paper's digits: the printed eq. (5) is unstable on the printed plant (section 2), so")
     w("its margins cannot be reproduced, and the paper's bands are read on magnitude plots where ours are on the")
-    w("complex ratio. Our mixed-sensitivity H-inf (hinf.yaml, the paper's method with our weights) does not beat")
-    w("the PD; the felt objective (the trade-off itself, on the sampled loop) is what made the difference.")
+    w("complex ratio.")
+    if hm:
+        hm_dom = (hm["fr"]["band_ratio_rad_s"] >= b_pd and hm["ja"]["Ja_min"] <= pd_on["ja"]["Ja_min"] and all(
+            hm[c].get("margin") is not None and pd_on[c].get("margin") is not None and
+            hm[c]["margin"] >= pd_on[c]["margin"] for c in ("A", "B", "C")))
+        if not hm_dom:
+            w("Our mixed-sensitivity H-inf (hinf.yaml, the paper's method with our weights) does not dominate the PD")
+            w(f"(band {f(hm['fr']['band_ratio_rad_s'], 3)} rad/s, margins {margin_cell(hm['A'])} / {margin_cell(hm['B'])}"
+              f" / {margin_cell(hm['C'])}, Ja_min {f(hm['ja']['Ja_min'], 3)}): the felt objective (the trade-off")
+            w("itself, on the sampled loop) is what made the difference, not the controller's order.")
+    w("")
 
 
 def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls, tmp, felt=None,
-              felt_ctrls=(), tradeoff=False):
+              felt_ctrls=(), tradeoff=False, front=None):
     L = []
     w = L.append
     w("# Robustness analysis: the paper's comparison, reproduced")
@@ -538,11 +566,17 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     w("is a large-Ja instability, which the Ja_min search (it assumes stability improves with Ja) cannot bracket;")
     w("check such envelopes with `yoke_analysis margin` at the Ja of interest instead.")
     w("")
-    w("Where the continuous (Pade) and discrete rows differ, the first-order Pade models of hold and delay are")
+    differ = [lab for stem, lab in CONTROLLERS if ja[stem]["found"] and ja_c[stem]["found"] and
+              abs(ja_c[stem]["Ja_min"] / ja[stem]["Ja_min"] - 1.0) > 0.05]
     hp = ", ".join(f"{p[0]:.4g}{p[1]:+.4g}j" for p in info["hinf"]["poles"])
-    w(f"not accurate for that controller: the synthesized H-inf has its controller poles at {hp} 1/s, not far")
-    w("below the Nyquist frequency pi/T = 3142 rad/s, where e^{-sT} and its Pade approximation part. The discrete")
-    w("rows are the loop the nodes actually run.")
+    if differ:
+        w(f"The continuous (Pade) and discrete rows differ by more than 5 % for {', '.join(differ)}: the first-order")
+        w("Pade models of hold and delay are not accurate enough there (the synthesized H-inf has its controller")
+        w(f"poles at {hp} 1/s; pi/T = 3142 rad/s). The discrete rows are the loop the nodes actually run.")
+    else:
+        w("Where both exist, the continuous (Pade) and discrete rows agree within 5 %: the first-order Pade models of")
+        w(f"hold and delay are accurate enough for these Ja limits (the synthesized H-inf's controller poles are at {hp}")
+        w("1/s, well below pi/T = 3142 rad/s). The discrete rows are the loop the nodes actually run.")
     w("")
     w("The paper's performance objective is Ja = 0.1 kg.m^2 with pilots up to about 0.06 kg.m^2 (sec. 4.2).")
     w("config/yoke.yaml's admittance_limits.Ja_min is what operators may request live; compare it with this table.")
@@ -561,7 +595,7 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     w("")
 
     if felt:
-        write_felt(w, felt, felt_ctrls, tradeoff)
+        write_felt(w, felt, felt_ctrls, tradeoff, front)
     w("## Commands of this run")
     w("")
     w("```")

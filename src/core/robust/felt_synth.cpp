@@ -1,4 +1,4 @@
-// Felt-admittance synthesis (felt_synth.h): COBYLA on the scaled canonical parameters, every evaluation on the
+// Felt-admittance synthesis (felt_synth.h): Subplex on the scaled canonical parameters, every evaluation on the
 // exact sampled loop (DiscreteYokeLoop), so the design model is the loop as run up to Nyquist.
 #include "active_yoke/core/robust/felt_synth.h"
 
@@ -289,7 +289,7 @@ FeltSynthResult synthesizeFelt(const YokeLoopSpec& spec, const StateSpace& start
     starts.push_back(x);
   }
   // Bounds: controller poles below the limit and D within the roll-off bounds are also constraints; the box
-  // keeps COBYLA's simplex in a sane region.
+  // keeps Subplex's simplices in a sane region.
   const double pole_limit = o.pole_fraction * M_PI / spec.sample_time;
   std::vector<double> lb(kParams, -50.0), ub(kParams, 50.0);
   lb[0] = std::log(1e-8);
