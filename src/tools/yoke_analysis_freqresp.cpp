@@ -93,6 +93,8 @@ int run(const FreqrespOptions& o, const char* argv0) {
     j["loop_stable"] = r.closed_stable;
     j["pilot"] = {{"Jp", o.pilot.Jp}, {"Dp", o.pilot.Dp}, {"Kp", o.pilot.Kp}};
     j["band_covers_grid"] = whole_grid;
+    j["dominant_growth_1_s"] = r.dominant_growth;  // least damped closed-loop mode: > 0 unstable [1/s]
+    j["dominant_mode_hz"] = r.dominant_mode_hz;    // its frequency [Hz]
     j["w_min"] = o.w_min;
     j["w_max"] = o.w_max;
     j["points"] = o.points;
@@ -114,6 +116,8 @@ int run(const FreqrespOptions& o, const char* argv0) {
     std::printf("pilot on the yoke: Jp = %g kg.m^2, Dp = %g N.m.s/rad, Kp = %g N.m/rad (reference 1/(1/Yref + Zp))\n",
                 o.pilot.Jp, o.pilot.Dp, o.pilot.Kp);
   if (!r.closed_stable) std::printf("closed loop UNSTABLE: the felt curve below is no admittance anyone feels\n");
+  std::printf("least damped mode: growth %.4g 1/s (%s) at %.4g Hz\n", r.dominant_growth,
+              r.dominant_growth > 0 ? "unstable" : "decaying", r.dominant_mode_hz);
   std::printf("felt fidelity band (|felt/ref - 1| < %g): %g .. %g rad/s%s\n", o.band_tol, o.w_min, r.band_max,
               whole_grid ? " (the whole grid)" : "");
   std::printf("felt magnitude band (|felt/ref| within %g dB): %g .. %g rad/s\n", o.db_tol, o.w_min, r.bands.db_band);

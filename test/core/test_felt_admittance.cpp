@@ -183,3 +183,50 @@ TEST(FeltAdmittance, CompensatedLoopFeelsJaAtLowFrequency) {
     }
   }
 }
+
+// The least damped mode admittanceResponse() reports (what the instability detector must cover) is the one a
+// brute-force run of the sampled loop shows: the PD at Ja = 0.1 without compensation, the Fig. 7 clench on the
+// yoke (Jp 0.05, Dp 5.5, Kp 100: unstable), iterated x[k+1] = Phi x[k] from a generic state; the growth rate from
+// the norm's slope and the frequency from the zero crossings of theta_y over the last 4 s of 40 s (long enough
+// for the dominant mode to swamp the others).
+TEST(FeltAdmittance, DominantModeIsTheOscillationOfTheIteratedSampledLoop) {
+  const ay::YokeConfig yoke = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  const ay::ControllerConfig pd = ay::loadControllerConfig(kRoot + "/config/controllers/pd.yaml");
+  ay::YokeLoopSpec spec = ay::withYokeCompensation(ay::safeImpedanceLoop(yoke, pd), false);
+  spec.admittance = {0.1, 0.44, 1.0};
+  const ay::PilotImpedance clench{0.05, 5.5, 100.0};
+  const std::vector<double> omega{0.1, 1.0, 10.0};
+  const ay::AdmittanceResponse r =
+      ay::admittanceResponse(spec, omega, ay::LoopDomain::kDiscrete, 0.1, 0.1, clench);
+  ASSERT_FALSE(r.closed_stable);
+  ASSERT_GT(r.dominant_growth, 0.0);
+  ay::YokeLoopSpec s = spec;
+  s.plant.Jy += clench.Jp;
+  s.pilot_Kp = clench.Kp;
+  s.pilot_Dp = clench.Dp;
+  ay::DiscreteYokeLoop loop(s);
+  const Eigen::MatrixXd Phi = loop.transition(0.0, 0.0);
+  Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(Phi.rows(), 1.0, 2.0);
+  const double T = s.sample_time;
+  const int n = 40000, tail = 4000;
+  int crossings = 0;
+  double prev = 0.0, log_norm_start = 0.0;
+  for (int k = 0; k < n; ++k) {
+    x = Phi * x;
+    const double nx = x.norm();
+    x /= nx;  // keep it finite; the growth is accumulated in the log
+    if (k == n - tail) log_norm_start = 0.0;
+    if (k >= n - tail) {
+      log_norm_start += std::log(nx);
+      if (k > n - tail && (x(0) > 0) != (prev > 0)) ++crossings;
+    }
+    prev = x(0);
+  }
+  const double growth = log_norm_start / (tail * T);
+  const double hz = crossings / (2.0 * tail * T);
+  std::printf("[dominant mode] reported %.4g 1/s at %.4g Hz; iterated loop %.4g 1/s at %.4g Hz\n", r.dominant_growth,
+              r.dominant_mode_hz, growth, hz);
+  EXPECT_NEAR(growth, r.dominant_growth, 0.02 * std::abs(r.dominant_growth));
+  EXPECT_NEAR(hz, r.dominant_mode_hz, 1.0 / (tail * T));  // one zero crossing of resolution
+  EXPECT_LT(r.dominant_mode_hz, 5.0);  // below 5 Hz: a 5-40 Hz detector band misses this mode (issue 12)
+}

@@ -1,6 +1,7 @@
 #include "active_yoke/core/robust/admittance_response.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -109,6 +110,15 @@ AdmittanceResponse admittanceResponse(const YokeLoopSpec& spec_in, const std::ve
   }
   const Eigen::VectorXcd ev = balancedEigenvalues(s_cl.A);
   r.closed_stable = domain == LoopDomain::kContinuous ? ev.real().maxCoeff() < 0.0 : ev.cwiseAbs().maxCoeff() < 1.0;
+  r.dominant_growth = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    const bool c = domain == LoopDomain::kContinuous;
+    const double growth = c ? ev(i).real() : std::log(std::abs(ev(i))) / spec.sample_time;
+    if (growth > r.dominant_growth) {
+      r.dominant_growth = growth;
+      r.dominant_mode_hz = (c ? std::abs(ev(i).imag()) : std::abs(std::arg(ev(i))) / spec.sample_time) / (2.0 * M_PI);
+    }
+  }
   r.bands = fidelityBands(omega, r.closed, r.reference, band_tol, db_tol);
   r.band_max = r.bands.ratio_band;
   return r;

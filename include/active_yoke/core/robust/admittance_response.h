@@ -32,6 +32,11 @@ struct AdmittanceResponse {
   double band_max = 0.0;  // = bands.ratio_band (kept for existing callers) [rad/s]
   FidelityBands bands;
   bool closed_stable = false;  // the loop of `closed` is stable (else its curve is no admittance anyone feels)
+  // The closed loop's least damped mode (the one that goes unstable first, or is unstable): its growth rate
+  // (continuous: Re s; discrete: ln|z| / T; > 0 unstable) [1/s] and frequency (|Im s| / 2 pi; |arg z| / (2 pi T)) [Hz].
+  // What an instability detector must cover (the Fig. 7 clench mode).
+  double dominant_growth = 0.0;
+  double dominant_mode_hz = 0.0;
 };
 
 // Evaluates on `omega`, in continuous (with the loop's Pade models) or discrete (z = e^{j omega T}) form.
