@@ -205,23 +205,29 @@ def main():
                 r[case] = tool.json("margin", *c, "--Ja0", Ja0, "--Jy", Jy, "--domain", "discrete")
             felt[(stem, comp)] = r
     tradeoff = os.path.exists(os.path.join(FIG, "tradeoff.png"))
+    front = None
     if args.tradeoff:
-        run([sys.executable, os.path.join(ROOT, "scripts", "plot_tradeoff.py"), "--tool", tool_path])
+        front_json = os.path.join(tmp, "tradeoff.json")
+        run([sys.executable, os.path.join(ROOT, "scripts", "plot_tradeoff.py"), "--tool", tool_path, "--json",
+             front_json])
         tool.calls.append("scripts/plot_tradeoff.py --tool <yoke_analysis>  (docs/figures/tradeoff.png)")
         tradeoff = True
+        with open(front_json) as fh:
+            front = json.load(fh)["points"]
 
     write_doc(margins, figs, fr, ja, ja_c, ja_full, JP_MAX, info, step, synth_check, tool.calls, tmp,
-              felt=felt, felt_ctrls=felt_ctrls, tradeoff=tradeoff)
+              felt=felt, felt_ctrls=felt_ctrls, tradeoff=tradeoff, front=front)
     print(f"wrote {DOC} and {len(figs) + len(CONTROLLERS)} figures in {FIG}")
 
 
-def write_felt(w, felt, felt_ctrls, tradeoff):
+def write_felt(w, felt, felt_ctrls, tradeoff, front=None):
     w("## 6. What the pilot feels: yoke compensation and the trade-off (issue 12)")
     w("")
     w("The torque sensor sits between the motor and the yoke, so C_mes = C_p - Jy theta_y'' - f (omega_y - omega_m):")
     w("with a perfect servo the pilot feels 1/((Ja + Jy) s^2 + Da s + Ka) instead of Yref, the friction torque")
     w("(f/k) dC_mes/dt is not measured, and a real servo lags a moving reference by a = Kv/Kp (PD; in general")
-    w("servoVelocityLag() of the inner law). `admittance.compensate_yoke: true` (config/yoke.yaml, the default now)")
+    w("servoVelocityLag() of the inner law). `admittance.compensate_yoke: true` (config/yoke.yaml; shipped off until")
+    w("the Fig. 7/15 sessions are re-derived for the compensated loop, the analysis here turns it on with --compensate-yoke)")
     w("makes every Ja the **felt** one: the admittance model runs Ja_int = Ja - Jy, and theta_ref = theta + lead")
     w("omega of its state, lead = f/k + a (a velocity feed-forward). We chose to remove Jy inside Yref rather than")
     w("to add an estimated Jy theta_y'' to C_mes: the latter needs the yoke acceleration, a second derivative of")
@@ -248,9 +254,12 @@ def write_felt(w, felt, felt_ctrls, tradeoff):
               f"{margin_cell(r['A'])} | {margin_cell(r['B'])} | {margin_cell(r['C'])} | {f(jm, 3)} | {f(1.2 * jm, 3)} |")
     w("")
     if tradeoff:
-        w("The trade-off front (`scripts/plot_tradeoff.py`, every point one `yoke_analysis` run per number, compensation")
-        w("on): the PD family (Kp, Kv) against the felt-objective H-inf family (`synth --objective felt`, error band")
-        w("upper end swept), the paper's PD circled, the shipped designs starred.")
+        w("The trade-off front (`scripts/plot_tradeoff.py`, one `yoke_analysis tradeoff` run, compensation on; its PD")
+        w("points equal `margin` / `freqresp` / `ja-limit` run on each design, test_yoke_analysis): the PD family (Kp, Kv)")
+        w("against the felt-objective H-inf family (synthesizeFelt() with margin >= 0.53 at Ja0 1 and 0.1 and Ja limit")
+        w("<= 0.0405 required, its error band's upper end swept), the paper's PD circled, the shipped designs starred.")
+        w("A synthesis whose result the full tools do not confirm is drawn as evaluated (its numbers show what it")
+        w("missed); a point without a Ja limit (unstable for some pilot up to Ja = 10) is left off the right panel.")
         w("")
         w("![trade-off](figures/tradeoff.png)")
         w("")
@@ -270,19 +279,91 @@ def write_felt(w, felt, felt_ctrls, tradeoff):
         verdict = "met" if jh <= 0.5 * jp else f"missed: {jh / jp:.2f} x the PD's"
         w(f"- Ja_min over the envelope: {f(jh, 3)} against the PD's {f(jp, 3)} kg.m^2 (target at most half: {verdict}).")
         w("")
-    w("Whether our tools now reproduce the paper's conclusion (\"the structured H-inf controller is the best")
-    w("solution\"): **partly**. Once the pilot's Ja is the felt one, a structured 2nd-order controller designed on")
-    w("the felt admittance itself, on the sampled loop, beats the PD clearly on fidelity and on the Ja limit at")
-    w("equal margin at Ja0 = 1; it does not dominate the PD on every robustness axis (see the list above and the")
-    w("front): the margin at Ja0 = 0.1 is the price of the wider band, as the front shows for both families. The")
-    w("paper's printed eq. (5) is still unstable on the printed plant (section 2), so its own numbers stay")
-    w("unreproducible; and our mixed-sensitivity H-inf (hinf.yaml, the paper's method) does not beat the PD: the")
-    w("objective, not the controller order, is what made the difference.")
+    if pd_on and hf:
+        write_verdict(w, felt, front)
+    w("")
+
+
+def write_verdict(w, felt, front):
+    """The issue-12 table against the paper and the plain-words verdict, both from this run's numbers."""
+    pd_on, hf, hm = felt[("pd", "on")], felt[("hinf_felt", "on")], felt.get(("hinf", "on"))
+    w("### Against the paper")
+    w("")
+    w("Sampled loop as run, yoke compensation on (every Ja felt), Da = 0.44, Ka = 1. The paper's values are its own")
+    w("(secs. 3.4, 4.1; bands read on its dB plots, Figs. 4 and 12; its Ja objective sec. 4.2).")
+    w("")
+    cols = [("PD (eq. 2)", pd_on), ("H-inf, felt objective (hinf_felt.yaml)", hf)]
+    if hm:
+        cols.append(("H-inf, mixed sensitivity (hinf.yaml)", hm))
+    w("| | " + " | ".join(c for c, _ in cols) + " | paper |")
+    w("|---|" + "---|" * (len(cols) + 1))
+    w("| discrete margin, Ja0 = 1 | " + " | ".join(margin_cell(r["A"]) for _, r in cols) + " | PD 0.89, H-inf 1.47 |")
+    w("| discrete margin, Ja0 = 0.1, Jy shifted 0.0474 | " + " | ".join(margin_cell(r["B"]) for _, r in cols)
+      + " | H-inf 0.70 |")
+    w("| discrete margin, Ja0 = 0.1, Jy 0.03 | " + " | ".join(margin_cell(r["C"]) for _, r in cols) + " | |")
+    w("| 10 % band of felt/Yref at Ja = 0.1 [rad/s] | " + " | ".join(f(r["fr"]["band_ratio_rad_s"], 3) for _, r in cols)
+      + " | PD ~10, H-inf ~35 (dB plots) |")
+    w("| 1 dB band at Ja = 0.1 [rad/s] | " + " | ".join(f(r["fr"]["band_db_rad_s"], 3) for _, r in cols) + " | |")
+    w("| Ja_min over the shipped envelope [kg.m^2] | " + " | ".join(f(r["ja"]["Ja_min"], 3) for _, r in cols)
+      + " | objective Ja = 0.1 |")
+    w("| safe Ja = 1.2 Ja_min [kg.m^2] | " + " | ".join(f(1.2 * r["ja"]["Ja_min"], 3) for _, r in cols) + " | |")
+    w("")
+    b_pd, b_h = pd_on["fr"]["band_ratio_rad_s"], hf["fr"]["band_ratio_rad_s"]
+    band_ok = b_h >= 2.0 * b_pd
+    margins_ok = {c: (hf[c].get("margin") is None and hf[c]["nominal_stable"]) or
+                  (hf[c].get("margin") is not None and pd_on[c].get("margin") is not None and
+                   hf[c]["margin"] >= pd_on[c]["margin"]) for c in ("A", "B", "C")}
+    ja_ok = hf["ja"]["Ja_min"] <= 0.5 * pd_on["ja"]["Ja_min"]
+    better_band = b_h > b_pd
+    w("Whether our tools now reproduce the paper's conclusion (\"the structured H-inf controller is the better")
+    w("solution on the performance/robustness trade-off\"):")
+    w("")
+    if band_ok and all(margins_ok.values()) and ja_ok:
+        w("**Yes.** The felt-objective H-inf meets every target of issue 12 against the PD on the sampled loop.")
+    elif better_band and all(margins_ok.values()) and ja_ok:
+        w(f"**Qualitatively yes, quantitatively not fully.** The felt-objective H-inf dominates the PD: a wider felt")
+        w(f"band ({f(b_h, 3)} against {f(b_pd, 3)} rad/s), at least the PD's margin in all three cases, and less than")
+        w(f"half its Ja limit. What is missed is the size of the fidelity gain: {b_h / b_pd:.2f} x the PD's band")
+        w(f"where the target was 2 x (missed by {100 * (1 - b_h / (2 * b_pd)):.0f} % of the target band,")
+        w(f"{f(2 * b_pd - b_h, 3)} rad/s).")
+        if front:
+            wide = [q for q in front if q["band_ratio_rad_s"] >= 2.0 * b_pd]
+            if not wide:
+                best = max(front, key=lambda q: q["band_ratio_rad_s"])
+                pd_m = {m["Ja0"]: m["margin"] for q in front if q.get("paper") for m in q["margins"]}
+                gives = [f"margin at Ja0 = {m['Ja0']:g} ({f(m['margin'], 3)} against the PD's {f(pd_m.get(m['Ja0']), 3)})"
+                         for m in best["margins"] if m["margin"] is not None and pd_m.get(m["Ja0"]) is not None
+                         and m["margin"] < pd_m[m["Ja0"]]]
+                if best["Ja_min"] > 0.5 * pd_on["ja"]["Ja_min"]:
+                    gives.append(f"the Ja limit ({f(best['Ja_min'], 3)} kg.m^2)")
+                w(f"No design of the front reaches twice the PD's band (the widest, {best['family']} {best['label']}, has "
+                  f"{f(best['band_ratio_rad_s'], 3)} rad/s" + (f" and gives up {', '.join(gives)}" if gives else "")
+                  + "): the target is reached neither by our synthesis nor by any PD gain drawn.")
+            else:
+                w(f"{len(wide)} design(s) of the front reach twice the PD's band, none with all the robustness targets")
+                w("met (the panels show which they give up).")
+    else:
+        missed = [k for k, v in (("band 2 x", band_ok), ("Ja limit half", ja_ok)) if not v]
+        missed += [f"margin case {c}" for c, ok in margins_ok.items() if not ok]
+        w(f"**Partly.** Targets missed: {', '.join(missed)} (numbers in the table above).")
+    w("")
+    w("Our numbers are not the paper's digits: the printed eq. (5) is unstable on the printed plant (section 2), so")
+    w("its margins cannot be reproduced, and the paper's bands are read on magnitude plots where ours are on the")
+    w("complex ratio.")
+    if hm:
+        hm_dom = (hm["fr"]["band_ratio_rad_s"] >= b_pd and hm["ja"]["Ja_min"] <= pd_on["ja"]["Ja_min"] and all(
+            hm[c].get("margin") is not None and pd_on[c].get("margin") is not None and
+            hm[c]["margin"] >= pd_on[c]["margin"] for c in ("A", "B", "C")))
+        if not hm_dom:
+            w("Our mixed-sensitivity H-inf (hinf.yaml, the paper's method with our weights) does not dominate the PD")
+            w(f"(band {f(hm['fr']['band_ratio_rad_s'], 3)} rad/s, margins {margin_cell(hm['A'])} / {margin_cell(hm['B'])}"
+              f" / {margin_cell(hm['C'])}, Ja_min {f(hm['ja']['Ja_min'], 3)}): the felt objective (the trade-off")
+            w("itself, on the sampled loop) is what made the difference, not the controller's order.")
     w("")
 
 
 def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls, tmp, felt=None,
-              felt_ctrls=(), tradeoff=False):
+              felt_ctrls=(), tradeoff=False, front=None):
     L = []
     w = L.append
     w("# Robustness analysis: the paper's comparison, reproduced")
@@ -485,11 +566,17 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     w("is a large-Ja instability, which the Ja_min search (it assumes stability improves with Ja) cannot bracket;")
     w("check such envelopes with `yoke_analysis margin` at the Ja of interest instead.")
     w("")
-    w("Where the continuous (Pade) and discrete rows differ, the first-order Pade models of hold and delay are")
+    differ = [lab for stem, lab in CONTROLLERS if ja[stem]["found"] and ja_c[stem]["found"] and
+              abs(ja_c[stem]["Ja_min"] / ja[stem]["Ja_min"] - 1.0) > 0.05]
     hp = ", ".join(f"{p[0]:.4g}{p[1]:+.4g}j" for p in info["hinf"]["poles"])
-    w(f"not accurate for that controller: the synthesized H-inf has its controller poles at {hp} 1/s, not far")
-    w("below the Nyquist frequency pi/T = 3142 rad/s, where e^{-sT} and its Pade approximation part. The discrete")
-    w("rows are the loop the nodes actually run.")
+    if differ:
+        w(f"The continuous (Pade) and discrete rows differ by more than 5 % for {', '.join(differ)}: the first-order")
+        w("Pade models of hold and delay are not accurate enough there (the synthesized H-inf has its controller")
+        w(f"poles at {hp} 1/s; pi/T = 3142 rad/s). The discrete rows are the loop the nodes actually run.")
+    else:
+        w("Where both exist, the continuous (Pade) and discrete rows agree within 5 %: the first-order Pade models of")
+        w(f"hold and delay are accurate enough for these Ja limits (the synthesized H-inf's controller poles are at {hp}")
+        w("1/s, well below pi/T = 3142 rad/s). The discrete rows are the loop the nodes actually run.")
     w("")
     w("The paper's performance objective is Ja = 0.1 kg.m^2 with pilots up to about 0.06 kg.m^2 (sec. 4.2).")
     w("config/yoke.yaml's admittance_limits.Ja_min is what operators may request live; compare it with this table.")
@@ -508,7 +595,7 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     w("")
 
     if felt:
-        write_felt(w, felt, felt_ctrls, tradeoff)
+        write_felt(w, felt, felt_ctrls, tradeoff, front)
     w("## Commands of this run")
     w("")
     w("```")

@@ -1,9 +1,11 @@
 #include "active_yoke/core/robust/admittance_response.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "active_yoke/core/robust/eigen_balance.h"
 #include "active_yoke/core/lti/discretization.h"
 
 namespace active_yoke {
@@ -106,8 +108,17 @@ AdmittanceResponse admittanceResponse(const YokeLoopSpec& spec_in, const std::ve
     r.closed.push_back(at(s_cl, w));
     r.reference.push_back(1.0 / (z_ref + z_hand));
   }
-  const Eigen::VectorXcd ev = s_cl.A.eigenvalues();
+  const Eigen::VectorXcd ev = balancedEigenvalues(s_cl.A);
   r.closed_stable = domain == LoopDomain::kContinuous ? ev.real().maxCoeff() < 0.0 : ev.cwiseAbs().maxCoeff() < 1.0;
+  r.dominant_growth = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < ev.size(); ++i) {
+    const bool c = domain == LoopDomain::kContinuous;
+    const double growth = c ? ev(i).real() : std::log(std::abs(ev(i))) / spec.sample_time;
+    if (growth > r.dominant_growth) {
+      r.dominant_growth = growth;
+      r.dominant_mode_hz = (c ? std::abs(ev(i).imag()) : std::abs(std::arg(ev(i))) / spec.sample_time) / (2.0 * M_PI);
+    }
+  }
   r.bands = fidelityBands(omega, r.closed, r.reference, band_tol, db_tol);
   r.band_max = r.bands.ratio_band;
   return r;
