@@ -109,7 +109,11 @@ int run(const TradeoffOptions& o, const char* argv0) {
       c.pd.Kp = kp;
       c.pd.Kv = kv;
       c.name = "pd_" + formatNumber(kp) + "_" + formatNumber(kv);
-      Point p{"PD", "Kp " + formatNumber(kp) + ", Kv " + formatNumber(kv), kp, kv};
+      Point p;
+      p.family = "PD";
+      p.label = "Kp " + formatNumber(kp) + ", Kv " + formatNumber(kv);
+      p.Kp = kp;
+      p.Kv = kv;
       p.controller = innerModel(c);
       points.push_back(p);
     }
@@ -128,7 +132,9 @@ int run(const TradeoffOptions& o, const char* argv0) {
       throw ay::ConfigError(e.what());
     }
     const ay::FeltSynthResult r = ay::synthesizeFelt(s.spec, ay::pdCanonicalController(s.controller.pd), fo);
-    Point p{"H-inf (felt synth)", "band-max " + formatNumber(bm)};
+    Point p;
+    p.family = "H-inf (felt synth)";
+    p.label = "band-max " + formatNumber(bm);
     p.band_max = bm;
     p.extra = {{"synth_verified", r.verified}, {"synth_error", r.error}, {"synth_error_start", r.error_start}};
     p.controller.type = ay::InnerControllerModel::Type::kStateSpace;
@@ -138,7 +144,9 @@ int run(const TradeoffOptions& o, const char* argv0) {
   }
   for (const std::string& path : o.designs) {
     const ay::ControllerConfig c = ay::loadControllerConfig(path);
-    Point p{"shipped", path};
+    Point p;
+    p.family = "shipped";
+    p.label = path;
     if (c.type == ay::ControllerConfig::Type::kPd) {
       p.Kp = c.pd.Kp;
       p.Kv = c.pd.Kv;

@@ -81,7 +81,9 @@ Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const 
     ay::CouplingYokeInput in[2];
     for (int i = 0; i < 2; ++i) {
       m[i] = sims[i].measure();
-      if (k == 0) EXPECT_EQ(laws[i].start(m[i].theta_y, m[i].theta_m, m[i].torque_measured), ay::StartResult::kStarted);
+      if (k == 0) {
+        EXPECT_EQ(laws[i].start(m[i].theta_y, m[i].theta_m, m[i].torque_measured), ay::StartResult::kStarted);
+      }
       ay::ControlLawInput li;
       li.theta_y = m[i].theta_y;
       li.theta_m = m[i].theta_m;
