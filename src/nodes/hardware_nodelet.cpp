@@ -256,8 +256,16 @@ void HardwareNodelet::setup() {
 
 DriveDecision HardwareNodelet::decideDrive() {
   DriveCycleInput in;
-  in.tripped = tripped_.load(std::memory_order_acquire) | trip_seen_.exchange(false, std::memory_order_acq_rel);
+  const bool tripped_now = tripped_.load(std::memory_order_acquire);
+  const bool trip_latched = trip_seen_.exchange(false, std::memory_order_acq_rel);
+  in.tripped = tripped_now || trip_latched;
   in.request = static_cast<EnableRequest>(enable_request_.exchange(-1, std::memory_order_acq_rel));
+  // An enable asked after the reset, in a cycle that still reads a trip latched just before it: the trip acts in
+  // this cycle, the request is kept for the next one (unless a newer request came), instead of being lost.
+  if (in.request == EnableRequest::kEnable && trip_latched && !tripped_now) {
+    int none = -1;
+    enable_request_.compare_exchange_strong(none, static_cast<int>(EnableRequest::kEnable), std::memory_order_acq_rel);
+  }
   in.drive_fault = drive_fault_shared_.load(std::memory_order_relaxed);
   const std::int64_t judged = verdict_cycle_.load(std::memory_order_acquire);
   in.verdict_fresh = judged >= 0 && cycle_ <= static_cast<std::uint64_t>(judged) + verdict_max_age_;

@@ -102,7 +102,9 @@ TEST_F(Monitor, CurrentSpikeTripsWithinToleranceAndZeroesTorque) {
   const std::uint64_t k0 = y("spike").hw.last()->cycle;
   ASSERT_TRUE(waitCycle(y("spike").hw, k0 + 300, simBudget(0.3)));
   const auto after = y("spike").hw.last();
-  EXPECT_EQ(after->drive_state, YokeState::DRIVE_ENABLED);
+  EXPECT_EQ(after->drive_state, YokeState::DRIVE_ENABLED)
+      << "fault_bits " << after->fault_bits << ", C_mes " << after->torque_measured << ", theta_y " << after->theta_y
+      << " at cycle " << after->cycle << ", enabled at " << k0;
   EXPECT_FALSE(after->fault_bits & YokeState::FAULT_SAFETY_TRIP);
   EXPECT_TRUE(y("spike").ctl.last()->enabled);
   EXPECT_FALSE(y("spike").safety.last()->tripped);
@@ -254,7 +256,14 @@ TEST_F(Monitor, TripLatencyInCyclesForEachLimit) {
   const auto stale_bound = static_cast<std::int64_t>(
       std::llround(configValue("stale", "safety/state_timeout") * rate * 1.25)) + 2;
   const std::map<std::string, std::int64_t> bound{
-      {"spike", 2}, {"spike_hold", 2}, {"i2t", 2}, {"theta_m", 2}, {"stale", stale_bound}};
+      {"spike", 2}, {"spike_hold", 2}, {"i2t", 2}, {"theta_m", 2}, {"stale", stale_bound}, {"held", 2}};
+  // The held yoke, never enabled, runs away under the push from 1.65 s and trips its position limit near 2.1 s.
+  ASSERT_TRUE(waitUntil([&] {
+    for (const auto& s : y("held").safety.snapshot())
+      if (s->tripped && s->latency_cycles >= 0) return true;
+    return false;
+  }, simBudget(1.0))) << "the held yoke never reached its position limit (or no latency came)";
+  EXPECT_EQ(y("held").firstTrip()->reason, SafetyState::REASON_POSITION_LIMIT) << y("held").firstTrip()->detail;
   for (const auto& [ns, max_cycles] : bound) {
     SafetyState::ConstPtr reported;
     for (const auto& s : y(ns).safety.snapshot())
