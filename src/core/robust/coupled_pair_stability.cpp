@@ -134,7 +134,8 @@ void CoupledPairModel::fillYoke(int yoke, const YokeLoopSpec& s, const PairPilot
   theta_m(o + 1) = 1.0;
   u = cmes;
   u(oz) += 1.0;
-  err.segment(oy, 2) = Cy;
+  err(oy) = Cy(0);  // element-wise: a 2-vector into a dynamic segment trips GCC 12's -Wstringop-overread
+  err(oy + 1) = Cy(1);
   err += Dy * u - theta_y;
   // Controller: input (err, theta_m, C_mes); output c = Ck xk + Dk in.
   Eigen::RowVectorXd c = ctrl.D(0, 0) * err + ctrl.D(0, 1) * theta_m + ctrl.D(0, 2) * cmes;
