@@ -33,6 +33,7 @@ ay_node(monitor)
 ay_node(coupling)
 ay_node(lockstep_clock)
 ay_node(lockstep_recorder)
+ay_node(yoke_manager)  # the nodelet manager of a yoke (SCHED_FIFO with ~realtime_priority)
 ay_node(baseline_ping)  # scripts/loop_benchmark's naive two-process baseline
 ay_node(baseline_echo)
 

@@ -51,6 +51,7 @@
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="screen">
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
     <param name="mode" value="$(arg coupling)"/>
   </node>
 

@@ -91,6 +91,7 @@
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">
     <param name="mode" value="$(arg coupling)"/>
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
   </node>
 
   <param name="robot_description" textfile="$(find active_yoke)/urdf/yokes.urdf"/>

@@ -118,6 +118,7 @@
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
     <param name="mode" value="$(arg coupling)"/>
   </node>
 

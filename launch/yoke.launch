@@ -40,7 +40,7 @@
        doc="node name (e.g. /record) that must subscribe hw/state before the real-time mock takes sample 0, so a recording holds the whole session; empty = start at once"/>
   <arg name="manager_threads" default="4" doc="worker threads of the nodelet manager"/>
   <arg name="realtime_priority" default="0"
-       doc="SCHED_FIFO priority of the hardware loop and controller threads (1-99; 0 = normal scheduling; refused without the right: warning, normal priority)"/>
+       doc="SCHED_FIFO priority of the hardware loop, its command thread and the controller thread, with locked memory; the monitor runs one below (1-99; 0 = normal scheduling; refused without the right: warning, normal priority)"/>
   <arg name="output" default="screen" doc="roslaunch output of the nodes: screen | log"/>
   <arg name="latency_report" default=""
        doc="real time: the hardware writes its loop figures (command latency percentiles, late commands, wake-up lateness) as JSON to this file at shutdown (scripts/loop_benchmark); empty = none"/>
@@ -50,9 +50,11 @@
   <group ns="$(arg yoke)">
     <!-- What is in force, where `rosparam get` shows it; every node of this yoke validates it at start-up. -->
     <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
-    <node if="$(arg use_nodelets)" pkg="nodelet" type="nodelet" name="manager" args="manager"
+    <!-- The nodelet package's manager, with ~realtime_priority for its own threads (nodelet_as_node.h) -->
+    <node if="$(arg use_nodelets)" pkg="active_yoke" type="yoke_manager" name="manager"
           required="true" output="$(arg output)">
       <param name="num_worker_threads" value="$(arg manager_threads)"/>
+      <param name="realtime_priority" value="$(arg realtime_priority)"/>
     </node>
 
     <!-- hardware: one node over a backend (sim: the simulated plant; can: the CAN drive) -->
@@ -97,6 +99,7 @@
           type="$(eval 'nodelet' if use_nodelets else 'monitor')"
           args="$(eval 'load active_yoke/Monitor manager' if use_nodelets else '')">
       <param name="controller_publisher" value="$(arg authorized_publisher)"/>
+      <param name="realtime_priority" value="$(arg realtime_priority)"/>
       <!-- while the hardware waits for the recorder, a never-seen hardware is not yet stale -->
       <param if="$(eval wait_for_subscriber != '')" name="startup_grace" value="60.0"/>
     </node>

@@ -3,9 +3,9 @@
 // Threads: hw/state, coupling/torque and safety/state are served by one dedicated thread on control_queue_,
 // so all loop state is single-threaded. Reconfigure, diagnostics and timers other than the deferral one run
 // on the nodelet's own queue; they talk to the loop only through target_box_ (to it) and atomics (from it).
-// Messages: hw/command is a fresh boost::shared_ptr per cycle (zero copy into a mock/real hardware nodelet in
-// the same manager); controller/state is a pre-built member published by const reference, which roscpp only
-// serializes when someone subscribes.
+// Messages: hw/command comes from a pool of preallocated messages (zero copy into the hardware nodelet in the
+// same manager, no allocation per cycle); controller/state is handed to a telemetry thread (real time), so its
+// serialization and socket writes for a recorder are not on the control thread.
 #include "active_yoke/ros/controller_nodelet.h"
 
 #include <algorithm>
@@ -21,7 +21,6 @@
 #include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
-#include "active_yoke/ros/realtime_priority.h"
 #include "active_yoke/ros/topic_queues.h"
 #include "active_yoke/ros/sender_param.h"
 
@@ -47,8 +46,8 @@ void writeSettings(const ImpedanceSettings& s, ControllerReconfigureConfig& c) {
 
 ControllerNodelet::~ControllerNodelet() {
   // The control thread must be gone before the members it uses.
-  control_running_.store(false);
-  if (control_thread_.joinable()) control_thread_.join();
+  control_thread_.stop();
+  state_telemetry_.stop();
   deferral_timer_.stop();
   diagnostics_timer_.stop();
   state_sub_.shutdown();
@@ -150,6 +149,8 @@ void ControllerNodelet::onInit() {
     configuration_pub_.publish(text);
   }
   state_pub_ = nh.advertise<ControllerState>("controller/state", kCycleTopicQueue);
+  // Lockstep: published from the control thread, so a deterministic run records the same order every time.
+  state_telemetry_.start(state_pub_, params::lockstepMode(nh), 1024, state_msg_);
 
   // Reconfigure server in the private namespace (/<yoke>/controller), seeded with the values in force so rqt
   // shows the truth; the first callback (from setCallback) then just re-confirms them.
@@ -183,13 +184,9 @@ void ControllerNodelet::onInit() {
     deferral_timer_ = control_nh.createWallTimer(ros::WallDuration(kDeferralCheckPeriod),
                                                  &ControllerNodelet::onDeferralTimer, this);
   }
-  control_running_.store(true);
-  control_thread_ = std::thread([this] {
-    const std::string refused = setRealtimePriority(realtime_priority_);
-    if (!refused.empty())
-      NODELET_WARN("%s: cannot set SCHED_FIFO priority %d: %s (running at normal priority)", getName().c_str(),
-                   realtime_priority_, refused.c_str());
-    while (control_running_.load() && ros::ok()) control_queue_.callAvailable(ros::WallDuration(0.01));
+  control_thread_.start(&control_queue_, realtime_priority_, [this](const std::string& why) {
+    NODELET_WARN("%s: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal priority)",
+                 getName().c_str(), realtime_priority_, why.c_str());
   });
 
   NODELET_INFO_STREAM(getName() << ": controller '" << controller_name_ << "' at " << yoke_.rate_hz
@@ -298,7 +295,7 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   in.external_torque = coupling_torque;
   const ControlLawOutput out = law_->step(in);
 
-  MotorCommand::Ptr cmd = boost::make_shared<MotorCommand>();
+  const MotorCommand::Ptr cmd = command_pool_.acquire();
   cmd->header.stamp = s.header.stamp;
   cmd->cycle = s.cycle;
   cmd->torque = out.active ? out.torque_command : 0.0;
@@ -321,7 +318,7 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   state_msg_.Ja = p.Ja;
   state_msg_.Da = p.Da;
   state_msg_.Ka = p.Ka;
-  state_pub_.publish(state_msg_);
+  state_telemetry_.publish(state_msg_);
 
   cycles_.fetch_add(1, std::memory_order_relaxed);
   late_couplings_.store(coupling_input_->lateAnswers(), std::memory_order_relaxed);

@@ -106,7 +106,8 @@ std::optional<std::string> CouplingNodelet::checkPair(CouplingMode mode, const C
 }
 
 CouplingNodelet::~CouplingNodelet() {
-  if (loop_spinner_) loop_spinner_->stop();
+  loop_thread_.stop();
+  state_telemetry_.stop();
   watchdog_.stop();
   diagnostics_timer_.stop();
   event_timer_.stop();
@@ -163,6 +164,7 @@ void CouplingNodelet::onInit() {
     }
 
     stale_timeout_ = params::getDouble(pnh, "stale_timeout", 0.02, 1e-4, 10.0, "s");
+    realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
     lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 0.5, 1e-3, 10.0, "s, wall clock");
     lockstep_ = params::getBool(nh, "/active_yoke/lockstep", false);
     pairing_ = std::make_unique<StatePairing>(lockstep_, stale_timeout_, lockstep_timeout_);
@@ -184,6 +186,7 @@ void CouplingNodelet::onInit() {
     torque_pubs_[i] = nh.advertise<CouplingTorque>(std::string(kYokeNames[i]) + "/coupling/torque", kCycleTopicQueue);
   }
   state_pub_ = nh.advertise<CouplingState>("coupling/state", kCycleTopicQueue);
+  state_telemetry_.start(state_pub_, lockstep_, 1024, state_msg_);
 
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<CouplingConfig>>(reconfigure_mutex_, pnh);
   {
@@ -219,8 +222,13 @@ void CouplingNodelet::onInit() {
                                                   ros::VoidConstPtr(), hints);
   }
   watchdog_ = loop_nh.createWallTimer(ros::WallDuration(kWatchdogPeriod), &CouplingNodelet::onWatchdog, this);
-  loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
-  loop_spinner_->start();
+  // A late coupling torque is held and faded by the controllers: the coupling loop runs above the machine's
+  // normal load but below the yokes' own loops.
+  const int priority = lockstep_ ? 0 : std::max(0, realtime_priority_ - 1);
+  loop_thread_.start(&loop_queue_, priority, [this, priority](const std::string& why) {
+    NODELET_WARN("%s: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal priority)",
+                 getName().c_str(), priority, why.c_str());
+  });
 
   NODELET_INFO_STREAM(getName() << ": mode " << couplingModeName(requested_.mode) << ", "
                                 << (lockstep_ ? "lockstep (pairs states by cycle)" : "realtime (latest states)")
@@ -309,7 +317,7 @@ void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
   state_msg_.alert = out.alert.data();
   state_msg_.torque_pilot = in[kPilot].torque_measured;
   state_msg_.torque_copilot = in[kCopilot].torque_measured;
-  state_pub_.publish(state_msg_);
+  state_telemetry_.publish(state_msg_);
 
   // Events (not per cycle), counted here and logged from the diagnostics thread (no logging in the loop).
   if (was_healthy_ && !out.link_healthy) {

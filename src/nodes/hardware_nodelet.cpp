@@ -66,7 +66,9 @@ std::int64_t nanosecondsBetween(const timespec& from, const timespec& to) {
 HardwareNodelet::~HardwareNodelet() {
   running_ = false;
   if (loop_thread_.joinable()) loop_thread_.join();
-  if (control_spinner_) control_spinner_->stop();
+  control_thread_.stop();
+  joint_telemetry_.stop();
+  wrench_telemetry_.stop();
   if (!latency_report_.empty()) writeLatencyReport();
 }
 
@@ -209,6 +211,13 @@ void HardwareNodelet::setup() {
   if (publish_joint_states) {
     joint_pub_ = nh.advertise<sensor_msgs::JointState>("/joint_states", kCycleTopicQueue);
     wrench_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("hw/wrench", kCycleTopicQueue);
+    joint_msg_.name.assign(1, yoke_ + "_yoke_joint");
+    joint_msg_.position.assign(1, 0.0);
+    joint_msg_.velocity.assign(1, 0.0);
+    joint_msg_.effort.assign(1, 0.0);
+    wrench_msg_.header.frame_id = yoke_ + "_handle";
+    joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_);
+    wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_);
   }
   // What ran, for a recording: the yoke configuration in force (latched, once).
   configuration_pub_ = nh.advertise<std_msgs::String>("hw/configuration", 1, /*latch=*/true);
@@ -239,14 +248,20 @@ void HardwareNodelet::setup() {
                lockstep_ ? "lockstep" : "realtime", 1.0 / period_, rate_filter_hz, source.where.c_str(),
                authorized.allowed().c_str());
 
-  control_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &control_queue_);
+  // The commands' thread runs at the loop's priority: a command that waits for a normal-priority thread is a
+  // command applied a cycle late.
+  const int control_priority = lockstep_ ? 0 : realtime_priority_;
+  const auto warn = [this, control_priority](const std::string& why) {
+    NODELET_WARN("%s: command thread: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal "
+                 "priority)", getName().c_str(), control_priority, why.c_str());
+  };
   if (lockstep_) {
     clock_sub_ = control_nh.subscribe("/clock", 4, &HardwareNodelet::onClock, this, hints);
     lockstep_timer_ = control_nh.createWallTimer(ros::WallDuration(std::min(0.01, lockstep_timeout_ / 4.0)),
                                                  &HardwareNodelet::onLockstepTimer, this);
-    control_spinner_->start();
+    control_thread_.start(&control_queue_, 0, warn);
   } else {
-    control_spinner_->start();
+    control_thread_.start(&control_queue_, control_priority, warn);
     running_ = true;
     loop_thread_ = std::thread(&HardwareNodelet::realtimeLoop, this);
   }
@@ -309,8 +324,8 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   drive_.fault_bits = 0;
   const double omega_y = rate_->update(s.theta_y);
 
-  // Nodelet subscribers get the message by pointer (zero copy), so it must not be reused after publishing.
-  auto msg = boost::make_shared<YokeState>();
+  // Nodelet subscribers get the message by pointer (zero copy): the pool reuses only what nobody holds.
+  const YokeState::Ptr msg = state_pool_.acquire();
   msg->header.stamp = stamp;
   msg->cycle = s.cycle;
   msg->theta_y = s.theta_y;
@@ -338,27 +353,28 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   state_pub_.publish(msg);
   published_.fetch_add(1, std::memory_order_relaxed);
   if (joint_pub_ && s.cycle % static_cast<std::uint64_t>(joint_state_divider_) == 0) {
-    auto js = boost::make_shared<sensor_msgs::JointState>();
-    js->header.stamp = stamp;
-    js->name.assign(1, yoke_ + "_yoke_joint");
-    js->position.assign(1, s.theta_y);
-    js->velocity.assign(1, omega_y);
-    js->effort.assign(1, s.torque_measured);
-    joint_pub_.publish(js);
+    joint_msg_.header.stamp = stamp;
+    joint_msg_.position[0] = s.theta_y;
+    joint_msg_.velocity[0] = omega_y;
+    joint_msg_.effort[0] = s.torque_measured;
+    joint_telemetry_.publish(joint_msg_);
     // The measured torque about the joint axis (+y of the handle frame), for RViz.
-    auto w = boost::make_shared<geometry_msgs::WrenchStamped>();
-    w->header.stamp = stamp;
-    w->header.frame_id = yoke_ + "_handle";
-    w->wrench.torque.y = s.torque_measured;
-    wrench_pub_.publish(w);
+    wrench_msg_.header.stamp = stamp;
+    wrench_msg_.wrench.torque.y = s.torque_measured;
+    wrench_telemetry_.publish(wrench_msg_);
   }
 }
 
 void HardwareNodelet::realtimeLoop() {
-  const std::string refused = setRealtimePriority(realtime_priority_);
+  std::string refused = setRealtimePriority(realtime_priority_);
+  if (realtime_priority_ > 0) {
+    const std::string memory = lockProcessMemory();
+    if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;
+    prefaultStack();
+  }
   if (!refused.empty())
-    NODELET_WARN("cannot set SCHED_FIFO priority %d: %s (running at normal priority)", realtime_priority_,
-                 refused.c_str());
+    NODELET_WARN("cannot set SCHED_FIFO priority %d / lock memory: %s (running at normal priority, pageable)",
+                 realtime_priority_, refused.c_str());
   const std::int64_t period_ns = std::llround(period_ * 1e9);
   if (!wait_for_subscriber_.empty()) {
     // Recorded session: sample 0 only once the recorder listens, so the bag holds the whole scenario.

@@ -23,9 +23,22 @@ namespace {
 constexpr double kHeartbeatPeriod = 0.1;  // [s], ~10 Hz
 }
 
+MonitorNodelet::~MonitorNodelet() {
+  thread_.stop();  // before the subscriptions and timers whose callbacks it runs
+  state_sub_.shutdown();
+  command_sub_.shutdown();
+  reset_srv_.shutdown();
+  stale_timer_.stop();
+  heartbeat_timer_.stop();
+  stale_steady_timer_.stop();
+  diagnostics_timer_.stop();
+}
+
 void MonitorNodelet::onInit() {
-  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle nh(getNodeHandle());
+  nh.setCallbackQueue(&queue_);
   ros::NodeHandle& pnh = getPrivateNodeHandle();
+  int realtime_priority = 0;
   try {
     yoke_ = params::loadYokeConfigParam(pnh);
     monitor_ = std::make_unique<SafetyMonitor>(makeSafetyMonitorConfig(yoke_.safety, yoke_.samplePeriod()));
@@ -40,6 +53,7 @@ void MonitorNodelet::onInit() {
     controller_ = std::make_unique<SenderIdentity>(
         params::senderIdentityParam(pnh, nh.getNamespace(), "controller_publisher"));
     verdict_msg_.sender = senderId(getName());
+    realtime_priority = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   } catch (const std::exception& e) {
     params::reportFatal(getName(), e);
     throw;
@@ -80,6 +94,13 @@ void MonitorNodelet::onInit() {
   updater_->add("safety monitor", this, &MonitorNodelet::diagnose);
   diagnostics_timer_ =
       nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->force_update(); });
+
+  // One below the loop and the controller: the monitor must keep up, but never delay a command.
+  const int priority = lockstep_ ? 0 : std::max(0, realtime_priority - 1);
+  thread_.start(&queue_, priority, [this, priority](const std::string& why) {
+    NODELET_WARN("%s: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal priority)",
+                 getName().c_str(), priority, why.c_str());
+  });
 
   const SafetyLimits& s = yoke_.safety;
   NODELET_INFO_STREAM(getName() << ": peak " << s.peak_current << " A for " << s.peak_tolerance_time

@@ -30,6 +30,9 @@
 #include "active_yoke/core/control/coupling_torque_input.h"
 #include "active_yoke/core/control/impedance_request.h"
 #include "active_yoke/core/util/triple_buffer.h"
+#include "active_yoke/ros/message_pool.h"
+#include "active_yoke/ros/realtime_queue_thread.h"
+#include "active_yoke/ros/telemetry_publisher.h"
 
 namespace active_yoke {
 
@@ -68,8 +71,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // Control-thread state (only ever touched from the control queue's single thread).
   ros::CallbackQueue control_queue_;
-  std::thread control_thread_;  // serves control_queue_ (SCHED_FIFO with ~realtime_priority)
-  std::atomic<bool> control_running_{false};
+  RealtimeQueueThread control_thread_;  // serves control_queue_ (SCHED_FIFO with ~realtime_priority)
   int realtime_priority_ = 0;
   ros::Subscriber state_sub_, coupling_sub_, safety_sub_;
   ros::Publisher command_pub_, state_pub_, configuration_pub_;
@@ -86,7 +88,9 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::uint64_t last_state_cycle_ = 0;
   StartResult last_start_ = StartResult::kStarted;
   std::atomic<std::uint64_t> state_gaps_{0}, stale_verdict_cycles_{0}, refused_verdicts_{0};
-  ControllerState state_msg_;  // pre-built; published by const reference (serialized only if subscribed)
+  ControllerState state_msg_;  // pre-built, handed to state_telemetry_
+  TelemetryPublisher<ControllerState> state_telemetry_;  // controller/state off the control thread (real time)
+  MessagePool<MotorCommand> command_pool_{1100};  // hw/command without an allocation per cycle
 
   // Reconfigure -> loop hand-off (non-blocking for the loop).
   TripleBuffer<ImpedanceSettings> target_box_;

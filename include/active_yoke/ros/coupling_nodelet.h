@@ -27,6 +27,8 @@
 #include "active_yoke/core/coupling/state_pairing.h"
 #include "active_yoke/core/robust/coupled_pair_stability.h"
 #include "active_yoke/core/util/triple_buffer.h"
+#include "active_yoke/ros/realtime_queue_thread.h"
+#include "active_yoke/ros/telemetry_publisher.h"
 
 namespace active_yoke {
 
@@ -70,7 +72,8 @@ class CouplingNodelet : public nodelet::Nodelet {
   double lockstep_timeout_ = 0.5;    // lockstep: wall time to wait for the other yoke's state of a cycle [s]
 
   ros::CallbackQueue loop_queue_;
-  std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
+  RealtimeQueueThread loop_thread_;  // serves loop_queue_ (SCHED_FIFO ~realtime_priority in real time)
+  int realtime_priority_ = 0;
   std::array<ros::Subscriber, 2> state_subs_;
   std::array<ros::Publisher, 2> torque_pubs_;
   ros::Publisher state_pub_;
@@ -80,6 +83,7 @@ class CouplingNodelet : public nodelet::Nodelet {
   bool was_healthy_ = false, was_dual_ = false;
   std::uint64_t applied_priority_sequence_ = 0;
   CouplingState state_msg_;
+  TelemetryPublisher<CouplingState> state_telemetry_;  // /coupling/state off the loop thread (real time)
   std::array<CouplingTorque, 2> answered_{};  // last torque computed per yoke, re-sent for a repeated cycle
 
   TripleBuffer<Request> request_box_;

@@ -7,7 +7,7 @@
 //
 // Where the tick comes from: the node's own absolute-deadline loop (real time; clock_nanosleep on CLOCK_MONOTONIC),
 // or /clock (lockstep). Threads: control subscriptions (hw/command, safety/state, /clock) and the lockstep timeout
-// timer run on a dedicated callback queue served by one thread. The backend and the cycle belong to exactly one
+// timer run on a dedicated callback queue served by one thread (SCHED_FIFO like the loop in real time). The backend and the cycle belong to exactly one
 // thread: the deadline loop in real time, that control thread in lockstep. hw/enable and diagnostics run on the
 // nodelet's normal queue and talk to the cycle through atomics only.
 #pragma once
@@ -37,7 +37,13 @@
 #include "active_yoke/core/hardware/latency_histogram.h"
 #include "active_yoke/core/hardware/rate_estimator.h"
 #include "active_yoke/core/safety/sender_identity.h"
+#include <geometry_msgs/WrenchStamped.h>
+#include <sensor_msgs/JointState.h>
+
 #include "active_yoke/ros/hardware_guard.h"
+#include "active_yoke/ros/message_pool.h"
+#include "active_yoke/ros/telemetry_publisher.h"
+#include "active_yoke/ros/realtime_queue_thread.h"
 
 namespace active_yoke {
 
@@ -131,8 +137,15 @@ class HardwareNodelet : public nodelet::Nodelet {
 
   // ROS.
   ros::CallbackQueue control_queue_;
-  std::unique_ptr<ros::AsyncSpinner> control_spinner_;
+  RealtimeQueueThread control_thread_;  // serves control_queue_, at the loop's SCHED_FIFO priority
   ros::Publisher state_pub_, joint_pub_, wrench_pub_, configuration_pub_;
+  // hw/state from a pool (no allocation per cycle; the monitor's queue may hold a second of states);
+  // /joint_states and hw/wrench (for robot_state_publisher and RViz) from a normal-priority thread.
+  MessagePool<YokeState> state_pool_{1100};
+  TelemetryPublisher<sensor_msgs::JointState> joint_telemetry_;
+  TelemetryPublisher<geometry_msgs::WrenchStamped> wrench_telemetry_;
+  sensor_msgs::JointState joint_msg_;
+  geometry_msgs::WrenchStamped wrench_msg_;
   ros::Subscriber command_sub_, verdict_sub_, clock_sub_;
   ros::ServiceServer enable_srv_;
   ros::WallTimer lockstep_timer_, diagnostics_timer_;

@@ -9,6 +9,7 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
@@ -20,14 +21,18 @@
 #include "active_yoke/core/safety/deadline_judge.h"
 #include "active_yoke/core/safety/safety_monitor.h"
 #include "active_yoke/core/safety/sender_identity.h"
+#include "active_yoke/ros/realtime_queue_thread.h"
 
 namespace active_yoke {
 
-// Every callback (subscriptions, timers, service, diagnostics) runs on the nodelet's single-threaded queue,
-// so the SafetyMonitor is only ever touched by one thread at a time and needs no locking.
+// Every callback (subscriptions, timers, service, diagnostics) runs on the monitor's own queue served by one
+// thread (SCHED_FIFO one below ~realtime_priority in real time: a monitor delayed by the machine's load is a
+// stale verdict, which disables the drive), so the SafetyMonitor is only ever touched by one thread at a time
+// and needs no locking.
 class MonitorNodelet : public nodelet::Nodelet {
  public:
   MonitorNodelet() = default;
+  ~MonitorNodelet() override;
 
  private:
   void onInit() override;
@@ -67,6 +72,9 @@ class MonitorNodelet : public nodelet::Nodelet {
   std::int64_t latency_cycles_ = -1;  // the current trip's latency reported by the hardware (-1 unknown)
   SafetyState state_msg_;
 
+  // Declared before what posts to it, so it outlives them.
+  ros::CallbackQueue queue_;
+  RealtimeQueueThread thread_;
   ros::Subscriber state_sub_, command_sub_;
   ros::Publisher safety_pub_, verdict_pub_;
   ros::ServiceServer reset_srv_;

@@ -1,24 +1,52 @@
-// SCHED_FIFO for the calling thread: the 1 kHz threads (mock hardware loop, controller) use it so that the rest
-// of a busy machine (recorder, coupling node, robot_state_publisher) cannot delay them by tens of milliseconds,
-// which the monitor rightly counts as deadline misses or a stale hardware.
+// SCHED_FIFO and locked memory for the 1 kHz threads (hardware loop, the hardware's command thread, controller,
+// monitor), so that the rest of a busy machine (recorder, coupling node, robot_state_publisher, a build) cannot
+// delay them by tens of milliseconds, which the monitor rightly counts as deadline misses or a stale hardware.
+// Without the right to them (no CAP_SYS_NICE / rtprio or memlock limit) the caller warns and runs normally.
 #pragma once
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
 
+#include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <string>
 
 namespace active_yoke {
 
-// priority 0 = leave the thread as it is. Returns "" on success, else why it was refused (no CAP_SYS_NICE or
-// rtprio limit): the caller warns and runs at normal priority.
+// priority 0 = leave the thread as it is. Returns "" on success, else why it was refused.
 inline std::string setRealtimePriority(int priority) {
   if (priority <= 0) return "";
   sched_param sp{};
   sp.sched_priority = priority;
   const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
   return err ? std::string(std::strerror(err)) : std::string();
+}
+
+// Locks the process's pages in RAM (once per process: nodelets share their manager's), so a page fault on the
+// control path never waits for the disk. MCL_ONFAULT locks pages as they are touched instead of every thread's
+// whole 8 MiB stack at once. Returns "" on success or when already locked, else why it was refused.
+inline std::string lockProcessMemory() {
+  static std::atomic<int> result{-1};  // -1 not tried, else errno (0 = locked)
+  int expected = -1;
+  if (result.load() < 0) {
+    int flags = MCL_CURRENT | MCL_FUTURE;
+#ifdef MCL_ONFAULT
+    flags |= MCL_ONFAULT;
+#endif
+    const int err = mlockall(flags) == 0 ? 0 : errno;
+    result.compare_exchange_strong(expected, err);
+  }
+  const int err = result.load();
+  return err == 0 ? std::string() : std::string(std::strerror(err));
+}
+
+// Touches `bytes` of the calling thread's stack so its first deep call in the loop does not page-fault.
+inline void prefaultStack(std::size_t bytes = 64 * 1024) {
+  volatile unsigned char buffer[64 * 1024];
+  const std::size_t n = bytes < sizeof(buffer) ? bytes : sizeof(buffer);
+  for (std::size_t i = 0; i < n; i += 4096) buffer[i] = 0;
 }
 
 }  // namespace active_yoke

@@ -1,0 +1,116 @@
+// Telemetry off the control path, in the manner of realtime_tools' RealtimePublisher but without its lock: the
+// 1 kHz thread copies a message into a single-producer/single-consumer ring (wait-free, no allocation once the
+// slots hold strings and arrays of the message's size) and a normal-priority thread publishes it. roscpp's
+// publish takes locks shared with its normal-priority threads and, for every TCP subscriber (a recorder, rostopic),
+// serializes and writes to a socket: none of that belongs in the cycle.
+//
+// Every message is published, in order, unless the ring is full (the publishing thread descheduled for a whole
+// ring): then the newest is dropped and counted. `direct` (lockstep) publishes from the caller's thread, so the
+// recorded order of a deterministic run does not depend on a second thread.
+#pragma once
+
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+#include <ros/ros.h>
+
+namespace active_yoke {
+
+template <class Msg>
+class TelemetryPublisher {
+ public:
+  TelemetryPublisher() = default;
+  TelemetryPublisher(const TelemetryPublisher&) = delete;
+  TelemetryPublisher& operator=(const TelemetryPublisher&) = delete;
+  ~TelemetryPublisher() { stop(); }
+
+  // `prototype` sizes the slots (its strings and arrays as long as the messages will be). `capacity` messages
+  // are held while the publishing thread is behind.
+  void start(const ros::Publisher& pub, bool direct, std::size_t capacity = 1024, const Msg& prototype = Msg()) {
+    stop();
+    pub_ = pub;
+    direct_ = direct;
+    slots_.assign(capacity + 1, prototype);
+    head_.store(0);
+    tail_.store(0);
+    if (direct_) return;
+    running_.store(true);
+    thread_ = std::thread([this] { run(); });
+  }
+
+  void stop() {
+    running_.store(false);
+    if (thread_.joinable()) thread_.join();
+  }
+
+  // Loop thread. False: the ring was full, `m` was dropped.
+  bool publish(const Msg& m) {
+    if (direct_) {
+      pub_.publish(m);
+      return true;
+    }
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    const std::size_t next = head + 1 == slots_.size() ? 0 : head + 1;
+    if (next == tail_.load(std::memory_order_acquire)) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    slots_[head] = m;
+    head_.store(next, std::memory_order_release);
+    return true;
+  }
+
+  std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+  std::uint64_t published() const { return published_.load(std::memory_order_relaxed); }
+
+ private:
+  void run() {
+    // Normal priority even when created by a SCHED_FIFO thread (a process run at ~realtime_priority).
+    sched_param normal{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    timespec next{};
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    while (running_.load(std::memory_order_relaxed)) {
+      drain();
+      // Wakes at 500 Hz: cheaper than a wake-up per message, and a recorder does not need them sooner.
+      next.tv_nsec += kPollNs;
+      if (next.tv_nsec >= 1000000000L) {
+        next.tv_nsec -= 1000000000L;
+        ++next.tv_sec;
+      }
+      timespec now{};
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      if (now.tv_sec > next.tv_sec || (now.tv_sec == next.tv_sec && now.tv_nsec > next.tv_nsec)) next = now;
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    }
+    drain();
+  }
+
+  void drain() {
+    std::size_t tail = tail_.load(std::memory_order_relaxed);
+    while (tail != head_.load(std::memory_order_acquire)) {
+      pub_.publish(slots_[tail]);  // by const reference: serialized before publish returns, so the slot is free
+      published_.fetch_add(1, std::memory_order_relaxed);
+      tail = tail + 1 == slots_.size() ? 0 : tail + 1;
+      tail_.store(tail, std::memory_order_release);
+    }
+  }
+
+  static constexpr long kPollNs = 2000000;
+  ros::Publisher pub_;
+  bool direct_ = true;
+  std::vector<Msg> slots_;
+  std::atomic<std::size_t> head_{0}, tail_{0};
+  std::atomic<std::uint64_t> dropped_{0}, published_{0};
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+}  // namespace active_yoke
