@@ -54,6 +54,12 @@ void MonitorNodelet::onInit() {
         params::senderIdentityParam(pnh, nh.getNamespace(), "controller_publisher"));
     verdict_msg_.sender = senderId(getName());
     realtime_priority = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
+    // Real time: a verdict that did not change is a heartbeat, and the hardware only needs one within
+    // safety.verdict_timeout; a change (trip, reset) is published at once. Lockstep: every state is answered
+    // (the hardware waits for it before the next cycle).
+    const int max_every = std::max(1, static_cast<int>(std::llround(yoke_.safety.verdict_timeout * yoke_.rate_hz)) / 4);
+    verdict_every_ = static_cast<std::uint64_t>(
+        lockstep ? 1 : params::getInt(pnh, "verdict_every", std::min(5, max_every), 1, max_every, "cycles"));
   } catch (const std::exception& e) {
     params::reportFatal(getName(), e);
     throw;
@@ -154,8 +160,8 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
     latency_cycles_ = state->trip_latency_cycles;
     publishState();
   }
-  publishIfChanged();
-  publishVerdict();
+  publishIfChanged();  // a change is published at once
+  if (state->cycle % verdict_every_ == 0) publishVerdict();
 }
 
 void MonitorNodelet::onStaleTimer(double due) {

@@ -30,7 +30,7 @@
 #include "active_yoke/core/control/coupling_torque_input.h"
 #include "active_yoke/core/control/impedance_request.h"
 #include "active_yoke/core/util/triple_buffer.h"
-#include "active_yoke/ros/message_pool.h"
+#include "active_yoke/core/util/message_pool.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
 #include "active_yoke/ros/telemetry_publisher.h"
 

@@ -41,7 +41,7 @@
 #include <sensor_msgs/JointState.h>
 
 #include "active_yoke/ros/hardware_guard.h"
-#include "active_yoke/ros/message_pool.h"
+#include "active_yoke/core/util/message_pool.h"
 #include "active_yoke/ros/telemetry_publisher.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
 

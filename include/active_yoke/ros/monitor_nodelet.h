@@ -68,6 +68,7 @@ class MonitorNodelet : public nodelet::Nodelet {
   std::unique_ptr<SenderIdentity> controller_;  // the only controller whose hw/command counts (open = any)
   std::uint64_t refused_commands_ = 0;
 
+  std::uint64_t verdict_every_ = 1;  // [cycles] an unchanged verdict is published for every this many states
   bool published_tripped_ = false;
   std::int64_t latency_cycles_ = -1;  // the current trip's latency reported by the hardware (-1 unknown)
   SafetyState state_msg_;

@@ -3,10 +3,10 @@
 // name, so ~params and the private namespace are the same in both forms.
 //
 // Both this and the yoke's nodelet manager (yoke_manager) read ~realtime_priority before roscpp starts its
-// threads and, when it is > 0, put the process at SCHED_FIFO one below it with its memory locked: every thread
-// roscpp then creates inherits it, among them the poll thread that reads the TCP links. A control-path message
-// (a state, a command, a verdict) waits for that thread; at normal priority a busy machine delays it by
-// milliseconds. The node's own 1 kHz threads then raise themselves to ~realtime_priority.
+// threads and, when it is > 0, lock the process's memory and start roscpp's threads at SCHED_FIFO one below it,
+// among them the poll thread that reads the TCP links: a control-path message (a state, a command, a verdict)
+// that comes over TCP waits for that thread, which a busy machine delays by milliseconds at normal priority.
+// The nodelet's own 1 kHz threads raise themselves to ~realtime_priority; its other threads stay normal.
 #pragma once
 
 namespace active_yoke {

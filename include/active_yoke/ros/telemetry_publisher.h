@@ -17,9 +17,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <thread>
-#include <vector>
 
 #include <ros/ros.h>
+
+#include "active_yoke/core/util/spsc_ring.h"
 
 namespace active_yoke {
 
@@ -37,9 +38,7 @@ class TelemetryPublisher {
     stop();
     pub_ = pub;
     direct_ = direct;
-    slots_.assign(capacity + 1, prototype);
-    head_.store(0);
-    tail_.store(0);
+    ring_.reset(capacity, prototype);
     if (direct_) return;
     running_.store(true);
     thread_ = std::thread([this] { run(); });
@@ -56,15 +55,9 @@ class TelemetryPublisher {
       pub_.publish(m);
       return true;
     }
-    const std::size_t head = head_.load(std::memory_order_relaxed);
-    const std::size_t next = head + 1 == slots_.size() ? 0 : head + 1;
-    if (next == tail_.load(std::memory_order_acquire)) {
-      dropped_.fetch_add(1, std::memory_order_relaxed);
-      return false;
-    }
-    slots_[head] = m;
-    head_.store(next, std::memory_order_release);
-    return true;
+    if (ring_.push(m)) return true;
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
   }
 
   std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
@@ -94,20 +87,15 @@ class TelemetryPublisher {
   }
 
   void drain() {
-    std::size_t tail = tail_.load(std::memory_order_relaxed);
-    while (tail != head_.load(std::memory_order_acquire)) {
-      pub_.publish(slots_[tail]);  // by const reference: serialized before publish returns, so the slot is free
+    // By const reference: serialized before publish returns, so the slot is free after it.
+    while (ring_.pop([this](const Msg& m) { pub_.publish(m); }))
       published_.fetch_add(1, std::memory_order_relaxed);
-      tail = tail + 1 == slots_.size() ? 0 : tail + 1;
-      tail_.store(tail, std::memory_order_release);
-    }
   }
 
   static constexpr long kPollNs = 2000000;
   ros::Publisher pub_;
   bool direct_ = true;
-  std::vector<Msg> slots_;
-  std::atomic<std::size_t> head_{0}, tail_{0};
+  SpscRing<Msg> ring_;
   std::atomic<std::uint64_t> dropped_{0}, published_{0};
   std::atomic<bool> running_{false};
   std::thread thread_;

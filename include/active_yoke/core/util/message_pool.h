@@ -1,4 +1,4 @@
-// Preallocated messages for a 1 kHz publisher: roscpp hands a published boost::shared_ptr to every subscriber in
+// Preallocated messages for a 1 kHz publisher (ROS-free: any type held by boost::shared_ptr): roscpp hands a published boost::shared_ptr to every subscriber in
 // the same process (zero copy), so a message must not be rewritten while a subscriber holds it. The pool hands
 // out the next message that nobody but the pool holds (use_count 1) and allocates only when every one is still
 // held (a subscriber that lags by the whole pool), which it counts.
@@ -28,7 +28,11 @@ class MessagePool {
     for (std::size_t probe = 0; probe < pool_.size(); ++probe) {
       const std::size_t i = next_;
       next_ = next_ + 1 == pool_.size() ? 0 : next_ + 1;
-      if (pool_[i].use_count() == 1) return pool_[i];
+      if (pool_[i].use_count() == 1) {
+        // The last holder's release happened before (its count decrement); its reads of the message too.
+        std::atomic_thread_fence(std::memory_order_acquire);
+        return pool_[i];
+      }
     }
     allocations_.fetch_add(1, std::memory_order_relaxed);
     return boost::make_shared<Msg>(prototype_);
