@@ -150,7 +150,7 @@ void ControllerNodelet::onInit() {
   }
   state_pub_ = nh.advertise<ControllerState>("controller/state", kCycleTopicQueue);
   // Lockstep: published from the control thread, so a deterministic run records the same order every time.
-  state_telemetry_.start(state_pub_, params::lockstepMode(nh), 1024, state_msg_);
+  state_telemetry_.start(state_pub_, params::lockstepMode(nh), 1024, state_msg_, telemetryPriority(realtime_priority_));
 
   // Reconfigure server in the private namespace (/<yoke>/controller), seeded with the values in force so rqt
   // shows the truth; the first callback (from setCallback) then just re-confirms them.

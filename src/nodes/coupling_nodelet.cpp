@@ -186,7 +186,7 @@ void CouplingNodelet::onInit() {
     torque_pubs_[i] = nh.advertise<CouplingTorque>(std::string(kYokeNames[i]) + "/coupling/torque", kCycleTopicQueue);
   }
   state_pub_ = nh.advertise<CouplingState>("coupling/state", kCycleTopicQueue);
-  state_telemetry_.start(state_pub_, lockstep_, 1024, state_msg_);
+  state_telemetry_.start(state_pub_, lockstep_, 1024, state_msg_, telemetryPriority(realtime_priority_));
 
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<CouplingConfig>>(reconfigure_mutex_, pnh);
   {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include <boost/make_shared.hpp>
 #include <pluginlib/class_list_macros.hpp>
@@ -84,13 +85,16 @@ void HardwareNodelet::writeLatencyReport() const {
                "{\"yoke\": \"%s\", \"cycles\": %llu, \"commands_timed\": %llu, \"p50_us\": %.1f, \"p90_us\": %.1f, "
                "\"p99_us\": %.1f, \"p999_us\": %.1f, \"max_us\": %.1f, \"misses_per_1e5\": %.2f, "
                "\"late_applied_per_1e5\": %.2f, \"wake_p99_us\": %.1f, \"wake_p999_us\": %.1f, "
-               "\"wake_max_us\": %.1f, \"overruns\": %llu, \"realtime_priority\": %d}\n",
+               "\"wake_max_us\": %.1f, \"overruns\": %llu, \"realtime_priority\": %d, \"max_cycle\": %llu, "
+               "\"wake_max_cycle\": %llu}\n",
                yoke_.c_str(), static_cast<unsigned long long>(cycles_.load()),
                static_cast<unsigned long long>(h.count()), h.percentileUs(0.5), h.percentileUs(0.9),
                h.percentileUs(0.99), h.percentileUs(0.999), h.maxUs(),
                1e5 * static_cast<double>(late_commands_.load()) / n, 1e5 * static_cast<double>(late_applied_.load()) / n,
                wake_lateness_.percentileUs(0.99), wake_lateness_.percentileUs(0.999), wake_lateness_.maxUs(),
-               static_cast<unsigned long long>(overruns_.load()), realtime_priority_);
+               static_cast<unsigned long long>(overruns_.load()), realtime_priority_,
+               static_cast<unsigned long long>(latency_max_cycle_.load()),
+               static_cast<unsigned long long>(wake_max_cycle_.load()));
   std::fclose(f);
 }
 
@@ -174,6 +178,12 @@ void HardwareNodelet::setup() {
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   // Real time: the loop's latency figures as JSON at shutdown (scripts/loop_benchmark reads them).
   latency_report_ = params::getString(pnh, "latency_report", "");
+  if (!latency_report_.empty()) {
+    std::error_code ec;  // the directory of the report is made now: at shutdown it would be too late to say why
+    std::filesystem::create_directories(std::filesystem::path(latency_report_).parent_path(), ec);
+    if (ec) throw params::ParamError(pnh.resolveName("latency_report") + " = '" + latency_report_ +
+                                     "': cannot create its directory: " + ec.message());
+  }
   // Real time: node (e.g. /record) that must subscribe hw/state before sample 0 ("" = start at once).
   wait_for_subscriber_ = params::getString(pnh, "wait_for_subscriber", "");
   // Who may speak (core/safety/sender_identity.h): the controller's and the monitor's own names, not their
@@ -216,8 +226,8 @@ void HardwareNodelet::setup() {
     joint_msg_.velocity.assign(1, 0.0);
     joint_msg_.effort.assign(1, 0.0);
     wrench_msg_.header.frame_id = yoke_ + "_handle";
-    joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_);
-    wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_);
+    joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_, telemetryPriority(realtime_priority_));
+    wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_, telemetryPriority(realtime_priority_));
   }
   // What ran, for a recording: the yoke configuration in force (latched, once).
   configuration_pub_ = nh.advertise<std_msgs::String>("hw/configuration", 1, /*latch=*/true);
@@ -409,6 +419,10 @@ void HardwareNodelet::realtimeLoop() {
       overruns_.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
       addNanoseconds(next, missed * period_ns);
     }
+    if (late_ns > wake_max_ns_.load(std::memory_order_relaxed)) {
+      wake_max_ns_.store(late_ns, std::memory_order_relaxed);
+      wake_max_cycle_.store(cycle_, std::memory_order_relaxed);
+    }
     wake_lateness_.record(late_ns);
     const double late_s = static_cast<double>(late_ns) * 1e-9;
     if (late_s > max_lateness_.load(std::memory_order_relaxed)) max_lateness_.store(late_s, std::memory_order_relaxed);
@@ -485,6 +499,10 @@ void HardwareNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& eve
     const std::uint64_t newest = sampled_cycle_.load(std::memory_order_acquire);
     if (k <= newest && newest - k < kSampleRing - 1) {
       const std::int64_t ns = monotonicNs() - sample_ns_[k % kSampleRing].load(std::memory_order_relaxed);
+      if (ns > latency_max_ns_.load(std::memory_order_relaxed)) {
+        latency_max_ns_.store(ns, std::memory_order_relaxed);
+        latency_max_cycle_.store(k, std::memory_order_relaxed);
+      }
       command_latency_.record(ns);
       if (ns > std::llround(period_ * 1e9)) late_commands_.fetch_add(1, std::memory_order_relaxed);
     }

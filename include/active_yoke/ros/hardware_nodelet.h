@@ -130,6 +130,9 @@ class HardwareNodelet : public nodelet::Nodelet {
   std::array<std::atomic<std::int64_t>, kSampleRing> sample_ns_{};  // CLOCK_MONOTONIC of state k's publication
   LatencyHistogram command_latency_, wake_lateness_;
   std::atomic<std::uint64_t> late_commands_{0}, late_applied_{0}, sampled_cycle_{0};
+  // When the worst latency and wake-up happened (start-up, shutdown or mid-run tell different stories).
+  std::atomic<std::int64_t> latency_max_ns_{0}, wake_max_ns_{0};
+  std::atomic<std::uint64_t> latency_max_cycle_{0}, wake_max_cycle_{0};
   std::string latency_report_;  // ~latency_report: JSON written here at shutdown ("" = none)
   std::atomic<bool> running_{false};
   std::string wait_for_subscriber_;

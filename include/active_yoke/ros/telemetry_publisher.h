@@ -1,8 +1,7 @@
 // Telemetry off the control path, in the manner of realtime_tools' RealtimePublisher but without its lock: the
 // 1 kHz thread copies a message into a single-producer/single-consumer ring (wait-free, no allocation once the
-// slots hold strings and arrays of the message's size) and a normal-priority thread publishes it. roscpp's
-// publish takes locks shared with its normal-priority threads and, for every TCP subscriber (a recorder, rostopic),
-// serializes and writes to a socket: none of that belongs in the cycle.
+// slots hold strings and arrays of the message's size) and a lower-priority thread publishes it. roscpp's publish
+// serializes and writes to a socket for every TCP subscriber (a recorder, rostopic): not in the cycle.
 //
 // Every message is published, in order, unless the ring is full (the publishing thread descheduled for a whole
 // ring): then the newest is dropped and counted. `direct` (lockstep) publishes from the caller's thread, so the
@@ -24,6 +23,12 @@
 
 namespace active_yoke {
 
+// The telemetry threads' priority for a node at ~realtime_priority P: P - 2 (below the loops, the monitor and the
+// coupling loop), 0 (normal) when P is 0.
+inline int telemetryPriority(int realtime_priority) {
+  return realtime_priority > 0 ? (realtime_priority > 3 ? realtime_priority - 2 : 1) : 0;
+}
+
 template <class Msg>
 class TelemetryPublisher {
  public:
@@ -34,8 +39,13 @@ class TelemetryPublisher {
 
   // `prototype` sizes the slots (its strings and arrays as long as the messages will be). `capacity` messages
   // are held while the publishing thread is behind.
-  void start(const ros::Publisher& pub, bool direct, std::size_t capacity = 1024, const Msg& prototype = Msg()) {
+  // `priority` > 0: the publishing thread runs at SCHED_FIFO `priority` (below the loops): roscpp's publish holds
+  // a process-wide lock that the 1 kHz threads take too, so a publisher preempted by the machine's normal load
+  // would hold them up (priority inversion); 0 = normal scheduling.
+  void start(const ros::Publisher& pub, bool direct, std::size_t capacity = 1024, const Msg& prototype = Msg(),
+             int priority = 0) {
     stop();
+    priority_ = priority;
     pub_ = pub;
     direct_ = direct;
     ring_.reset(capacity, prototype);
@@ -65,9 +75,12 @@ class TelemetryPublisher {
 
  private:
   void run() {
-    // Normal priority even when created by a SCHED_FIFO thread (a process run at ~realtime_priority).
-    sched_param normal{};
-    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    sched_param sp{};
+    sp.sched_priority = priority_;
+    if (priority_ <= 0 || pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
+      sp.sched_priority = 0;
+      pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+    }
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
     while (running_.load(std::memory_order_relaxed)) {
@@ -95,6 +108,7 @@ class TelemetryPublisher {
   static constexpr long kPollNs = 2000000;
   ros::Publisher pub_;
   bool direct_ = true;
+  int priority_ = 0;
   SpscRing<Msg> ring_;
   std::atomic<std::uint64_t> dropped_{0}, published_{0};
   std::atomic<bool> running_{false};

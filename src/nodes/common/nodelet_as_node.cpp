@@ -15,34 +15,48 @@
 namespace active_yoke {
 namespace {
 
-// Starts roscpp's own threads (the poll thread that reads every TCP link, the XML-RPC and rosout threads) at
-// SCHED_FIFO ~realtime_priority - 1, which they inherit from the calling thread, then returns the calling thread
-// to normal scheduling: the nodelet's and the manager's other threads are created from it later and must not
-// run above the machine's normal load (a busy normal-priority thread at SCHED_FIFO starves a core).
+// Real time (~realtime_priority P > 0): locks the process's memory and starts roscpp's own threads (the poll
+// thread that reads every TCP link, the XML-RPC and rosout threads) at SCHED_FIFO P - 1, which they inherit from
+// the calling thread. Every thread of the process that may publish must stay above the machine's normal load:
+// roscpp's publish holds one process-wide lock (TopicManager's advertised_topics_mutex_) while it serializes and
+// writes to the sockets, so a normal-priority publisher preempted by a build holds a 1 kHz thread up for
+// milliseconds (priority inversion). Hence `ProcessThreads`: the nodelet workers (diagnostics, reconfigure,
+// timers) are created at P - 2; the main thread then returns to normal scheduling (it only serves services).
 // Before any NodeHandle (roscpp starts its threads with the first one): ros::param talks to the master directly.
-void startRosThreadsAtPriority() {
-  int priority = 0;
-  if (!ros::param::get("~realtime_priority", priority) || priority <= 0) {
+class ProcessThreads {
+ public:
+  ProcessThreads() {
+    if (!ros::param::get("~realtime_priority", priority_) || priority_ <= 0) {
+      priority_ = 0;
+      ros::start();
+      return;
+    }
+    priority_ = std::min(99, priority_);
+    std::string refused = setRealtimePriority(std::max(1, priority_ - 1));
+    const std::string memory = lockProcessMemory();
+    if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;
     ros::start();
-    return;
+    if (refused.empty()) refused = setRealtimePriority(std::max(1, priority_ - 2));
+    if (!refused.empty())
+      ROS_WARN("%s: cannot run roscpp's threads at SCHED_FIFO %d with locked memory: %s (normal priority)",
+               ros::this_node::getName().c_str(), priority_ - 1, refused.c_str());
   }
-  const int inherited = std::max(1, std::min(99, priority) - 1);
-  std::string refused = setRealtimePriority(inherited);
-  const std::string memory = lockProcessMemory();
-  if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;
-  ros::start();
-  sched_param normal{};
-  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
-  if (!refused.empty())
-    ROS_WARN("%s: cannot run roscpp's threads at SCHED_FIFO %d with locked memory: %s (normal priority)",
-             ros::this_node::getName().c_str(), inherited, refused.c_str());
-}
+  // Once the nodelet loader (and its worker threads) exist.
+  void mainThreadToNormal() const {
+    if (priority_ <= 0) return;
+    sched_param normal{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+  }
+
+ private:
+  int priority_ = 0;
+};
 
 }  // namespace
 
 int runNodeletAsNode(int argc, char** argv, const char* default_name, const char* nodelet_type) {
   ros::init(argc, argv, default_name);
-  startRosThreadsAtPriority();
+  const ProcessThreads threads;
   nodelet::Loader loader(false);  // no load/unload services: this process hosts exactly one nodelet
   const nodelet::M_string remappings(ros::names::getRemappings());
   const nodelet::V_string my_argv(argv + 1, argv + argc);
@@ -57,14 +71,16 @@ int runNodeletAsNode(int argc, char** argv, const char* default_name, const char
     ros::shutdown();
     return 1;
   }
+  threads.mainThreadToNormal();  // after onInit, which ran here and started the nodelet's own threads
   ros::spin();  // the nodelet's own queues are served by the loader's threads; this serves the global queue
   return 0;
 }
 
 int runNodeletManager(int argc, char** argv, const char* default_name) {
   ros::init(argc, argv, default_name);
-  startRosThreadsAtPriority();
+  const ProcessThreads threads;
   nodelet::Loader manager(true);  // load/unload services, ~num_worker_threads: the nodelet package's manager
+  threads.mainThreadToNormal();
   ros::spin();
   return 0;
 }
