@@ -226,8 +226,8 @@ void HardwareNodelet::setup() {
     joint_msg_.velocity.assign(1, 0.0);
     joint_msg_.effort.assign(1, 0.0);
     wrench_msg_.header.frame_id = yoke_ + "_handle";
-    joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_, telemetryPriority(realtime_priority_));
-    wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_, telemetryPriority(realtime_priority_));
+    joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_, telemetryPriority(realtime_priority_), 0.02);
+    wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_, telemetryPriority(realtime_priority_), 0.02);
   }
   // What ran, for a recording: the yoke configuration in force (latched, once).
   configuration_pub_ = nh.advertise<std_msgs::String>("hw/configuration", 1, /*latch=*/true);

@@ -42,10 +42,14 @@ class TelemetryPublisher {
   // `priority` > 0: the publishing thread runs at SCHED_FIFO `priority` (below the loops): roscpp's publish holds
   // a process-wide lock that the 1 kHz threads take too, so a publisher preempted by the machine's normal load
   // would hold them up (priority inversion); 0 = normal scheduling.
+  // `poll_period`: how often the publishing thread wakes to publish what came (a wake-up costs more than a
+  // message: a recorder does not need them sooner); `capacity` must hold what comes in that time, with margin.
   void start(const ros::Publisher& pub, bool direct, std::size_t capacity = 1024, const Msg& prototype = Msg(),
-             int priority = 0) {
+             int priority = 0, double poll_period = 0.005) {
     stop();
     priority_ = priority;
+    poll_ns_ = static_cast<long>(poll_period * 1e9);
+    if (poll_ns_ < 100000 || poll_ns_ >= 1000000000L) poll_ns_ = 5000000;
     pub_ = pub;
     direct_ = direct;
     ring_.reset(capacity, prototype);
@@ -85,8 +89,7 @@ class TelemetryPublisher {
     clock_gettime(CLOCK_MONOTONIC, &next);
     while (running_.load(std::memory_order_relaxed)) {
       drain();
-      // Wakes at 500 Hz: cheaper than a wake-up per message, and a recorder does not need them sooner.
-      next.tv_nsec += kPollNs;
+      next.tv_nsec += poll_ns_;
       if (next.tv_nsec >= 1000000000L) {
         next.tv_nsec -= 1000000000L;
         ++next.tv_sec;
@@ -105,7 +108,7 @@ class TelemetryPublisher {
       published_.fetch_add(1, std::memory_order_relaxed);
   }
 
-  static constexpr long kPollNs = 2000000;
+  long poll_ns_ = 5000000;
   ros::Publisher pub_;
   bool direct_ = true;
   int priority_ = 0;
