@@ -22,17 +22,9 @@
 #include <std_msgs/Header.h>
 
 #include "active_yoke/core/hardware/latency_histogram.h"
+#include "active_yoke/core/util/monotonic_time.h"
 
 namespace active_yoke {
-namespace {
-
-std::int64_t monotonicNs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000LL + t.tv_nsec;
-}
-
-}  // namespace
 
 class BaselineEcho : public nodelet::Nodelet {
  private:
@@ -83,11 +75,7 @@ class BaselinePing : public nodelet::Nodelet {
     clock_gettime(CLOCK_MONOTONIC, &next);
     std::uint64_t k = 0;
     while (running_ && ros::ok()) {
-      next.tv_nsec += kPeriodNs;
-      if (next.tv_nsec >= 1000000000L) {
-        next.tv_nsec -= 1000000000L;
-        ++next.tv_sec;
-      }
+      addNanoseconds(next, kPeriodNs);
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
       }
       auto m = boost::make_shared<std_msgs::Header>();

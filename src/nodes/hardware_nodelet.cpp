@@ -18,6 +18,7 @@
 #include <std_msgs/String.h>
 
 #include "active_yoke/core/sim/simulated_drive.h"
+#include "active_yoke/core/util/monotonic_time.h"
 #include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/fault_injection_params.h"
 #include "active_yoke/ros/param_helpers.h"
@@ -29,12 +30,6 @@
 
 namespace active_yoke {
 namespace {
-
-std::int64_t monotonicNs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000LL + t.tv_nsec;
-}
 
 // Sample instant of cycle k in lockstep: k T exactly, in integer nanoseconds (the lockstep clock uses the
 // same formula, so k = round(t / T) is exact).
@@ -48,18 +43,6 @@ ros::Time stampForCycle(std::uint64_t k, double period) {
 std::string lastNameComponent(const std::string& ns) {
   const auto slash = ns.find_last_of('/');
   return slash == std::string::npos ? ns : ns.substr(slash + 1);
-}
-
-void addNanoseconds(timespec& t, std::int64_t ns) {
-  t.tv_nsec += ns;
-  while (t.tv_nsec >= 1000000000L) {
-    t.tv_nsec -= 1000000000L;
-    ++t.tv_sec;
-  }
-}
-
-std::int64_t nanosecondsBetween(const timespec& from, const timespec& to) {
-  return (static_cast<std::int64_t>(to.tv_sec) - from.tv_sec) * 1000000000LL + (to.tv_nsec - from.tv_nsec);
 }
 
 }  // namespace
