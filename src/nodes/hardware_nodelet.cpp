@@ -241,20 +241,15 @@ void HardwareNodelet::setup() {
                lockstep_ ? "lockstep" : "realtime", 1.0 / period_, rate_filter_hz, source.where.c_str(),
                authorized.allowed().c_str());
 
-  // The commands' thread runs at the loop's priority: a command that waits for a normal-priority thread is a
-  // command applied a cycle late.
-  const int control_priority = lockstep_ ? 0 : realtime_priority_;
-  const auto warn = [this, control_priority](const std::string& why) {
-    NODELET_WARN("%s: command thread: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal "
-                 "priority)", getName().c_str(), control_priority, why.c_str());
-  };
   if (lockstep_) {
     clock_sub_ = control_nh.subscribe("/clock", 4, &HardwareNodelet::onClock, this, hints);
     lockstep_timer_ = control_nh.createWallTimer(ros::WallDuration(std::min(0.01, lockstep_timeout_ / 4.0)),
                                                  &HardwareNodelet::onLockstepTimer, this);
-    control_thread_.start(&control_queue_, 0, warn);
+    control_thread_.start(&control_queue_, 0, [](const std::string&) {});
   } else {
-    control_thread_.start(&control_queue_, control_priority, warn);
+    // Real time: the loop thread itself takes the commands and verdicts that came, at each deadline, before it
+    // applies one: a thread woken per command would cost a context switch per cycle (more than the cycle's own
+    // work on a virtual machine) and could not make a command count sooner than the deadline anyway.
     running_ = true;
     loop_thread_ = std::thread(&HardwareNodelet::realtimeLoop, this);
   }
@@ -340,7 +335,10 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   last_cycle_shared_.store(s.cycle, std::memory_order_relaxed);
   if (!published_current_) return;
   if (!lockstep_) {
-    sample_ns_[s.cycle % kSampleRing].store(monotonicNs(), std::memory_order_relaxed);
+    // The command's arrival is its receipt time (roscpp stamps it when it reaches this node's queue), on the
+    // same clock as this.
+    sample_ns_[s.cycle % kSampleRing].store(static_cast<std::int64_t>(ros::WallTime::now().toNSec()),
+                                            std::memory_order_relaxed);
     sampled_cycle_.store(s.cycle, std::memory_order_release);  // before publishing: a command can come at once
   }
   state_pub_.publish(msg);
@@ -387,6 +385,7 @@ void HardwareNodelet::realtimeLoop() {
   // Absolute deadlines on the monotonic clock: a late wake-up does not shift the following ones.
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
+  control_queue_.callAvailable();
   drive_ = decideDrive();
   publishCurrent(ros::Time::now());
   while (running_.load(std::memory_order_relaxed) && ros::ok()) {
@@ -409,6 +408,7 @@ void HardwareNodelet::realtimeLoop() {
     wake_lateness_.record(late_ns);
     const double late_s = static_cast<double>(late_ns) * 1e-9;
     if (late_s > max_lateness_.load(std::memory_order_relaxed)) max_lateness_.store(late_s, std::memory_order_relaxed);
+    control_queue_.callAvailable();  // hw/command and safety/verdict received since the last deadline
     stepAndPublish(ros::Time::now());
   }
 }
@@ -481,7 +481,8 @@ void HardwareNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& eve
     const std::uint64_t k = event.getConstMessage()->cycle;
     const std::uint64_t newest = sampled_cycle_.load(std::memory_order_acquire);
     if (k <= newest && newest - k < kSampleRing - 1) {
-      const std::int64_t ns = monotonicNs() - sample_ns_[k % kSampleRing].load(std::memory_order_relaxed);
+      const std::int64_t ns = static_cast<std::int64_t>(event.getReceiptTime().toNSec()) -
+                              sample_ns_[k % kSampleRing].load(std::memory_order_relaxed);
       if (ns > latency_max_ns_.load(std::memory_order_relaxed)) {
         latency_max_ns_.store(ns, std::memory_order_relaxed);
         latency_max_cycle_.store(k, std::memory_order_relaxed);

@@ -76,7 +76,9 @@ void MonitorNodelet::onInit() {
   // Every state counts (I2t integrates them, the peak tolerance counts them): a monitor that falls behind
   // catches up rather than drops.
   state_sub_ = nh.subscribe("hw/state", kCycleTopicQueue, &MonitorNodelet::onState, this, hints);
-  command_sub_ = nh.subscribe("hw/command", kCycleTopicQueue, &MonitorNodelet::onCommand, this, hints);
+  ros::NodeHandle command_nh(nh);
+  command_nh.setCallbackQueue(lockstep_ ? &queue_ : &command_queue_);
+  command_sub_ = command_nh.subscribe("hw/command", kCycleTopicQueue, &MonitorNodelet::onCommand, this, hints);
   reset_srv_ = nh.advertiseService("safety/reset", &MonitorNodelet::onReset, this);
 
   start_time_ = now();
@@ -132,6 +134,7 @@ void MonitorNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& even
 }
 
 void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
+  if (!lockstep_) command_queue_.callAvailable();  // the commands that came since the last state
   const double t = lockstep_ ? state->header.stamp.toSec() : now();
   const DeadlineJudge::Verdict verdict = deadline_->onState(state->cycle, t);
   if (verdict == DeadlineJudge::Verdict::kRepeated) {  // a re-sent state (lockstep t_0): answered, not re-judged

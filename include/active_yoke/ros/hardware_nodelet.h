@@ -6,8 +6,9 @@
 // assembly, /joint_states decimation, the recorder gate and diagnostics. A backend only measures and actuates.
 //
 // Where the tick comes from: the node's own absolute-deadline loop (real time; clock_nanosleep on CLOCK_MONOTONIC),
-// or /clock (lockstep). Threads: control subscriptions (hw/command, safety/state, /clock) and the lockstep timeout
-// timer run on a dedicated callback queue served by one thread (SCHED_FIFO like the loop in real time). The backend and the cycle belong to exactly one
+// or /clock (lockstep). Threads: control subscriptions (hw/command, safety/verdict, /clock) and the lockstep timeout
+// timer run on a dedicated callback queue, served in real time by the loop thread at each deadline, in lockstep
+// by one thread of its own. The backend and the cycle belong to exactly one
 // thread: the deadline loop in real time, that control thread in lockstep. hw/enable and diagnostics run on the
 // nodelet's normal queue and talk to the cycle through atomics only.
 #pragma once
@@ -127,7 +128,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   // the next cycle had started, and cycles that had to apply an older command (later than command_delay).
   void writeLatencyReport() const;
   static constexpr std::size_t kSampleRing = 1024;
-  std::array<std::atomic<std::int64_t>, kSampleRing> sample_ns_{};  // CLOCK_MONOTONIC of state k's publication
+  std::array<std::atomic<std::int64_t>, kSampleRing> sample_ns_{};  // wall clock [ns] of state k's publication
   LatencyHistogram command_latency_, wake_lateness_;
   std::atomic<std::uint64_t> late_commands_{0}, late_applied_{0}, sampled_cycle_{0};
   // When the worst latency and wake-up happened (start-up, shutdown or mid-run tell different stories).
@@ -140,7 +141,7 @@ class HardwareNodelet : public nodelet::Nodelet {
 
   // ROS.
   ros::CallbackQueue control_queue_;
-  RealtimeQueueThread control_thread_;  // serves control_queue_, at the loop's SCHED_FIFO priority
+  RealtimeQueueThread control_thread_;  // lockstep: serves control_queue_ (real time: the loop thread does)
   ros::Publisher state_pub_, joint_pub_, wrench_pub_, configuration_pub_;
   // hw/state from a pool (no allocation per cycle; the monitor's queue may hold a second of states);
   // /joint_states and hw/wrench (for robot_state_publisher and RViz) from a normal-priority thread.

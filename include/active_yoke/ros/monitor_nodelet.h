@@ -75,6 +75,9 @@ class MonitorNodelet : public nodelet::Nodelet {
 
   // Declared before what posts to it, so it outlives them.
   ros::CallbackQueue queue_;
+  // Real time: hw/command waits here and is taken before each state is judged (a command is only judged missing
+  // several states later), so a command does not wake the monitor's thread a second time per cycle.
+  ros::CallbackQueue command_queue_;
   RealtimeQueueThread thread_;
   ros::Subscriber state_sub_, command_sub_;
   ros::Publisher safety_pub_, verdict_pub_;
