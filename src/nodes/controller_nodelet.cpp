@@ -177,11 +177,13 @@ void ControllerNodelet::onInit() {
   ros::NodeHandle control_nh(nh);
   control_nh.setCallbackQueue(&control_queue_);
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  safety_sub_ = control_nh.subscribe("safety/verdict", kCycleTopicQueue, &ControllerNodelet::onVerdict, this, hints);
-  // Lockstep (wait_for_coupling): a coupling torque may be what releases a deferred state, so it wakes the thread.
-  ros::NodeHandle coupling_nh(nh);
-  coupling_nh.setCallbackQueue(wait_for_coupling_ ? &control_queue_ : &coupling_queue_);
-  coupling_sub_ = coupling_nh.subscribe("coupling/torque", 4, &ControllerNodelet::onCoupling, this, hints);
+  // Lockstep: every message on the control queue, in arrival order (deterministic); a coupling torque may be what
+  // releases a deferred state.
+  use_side_queue_ = !params::lockstepMode(nh) && !wait_for_coupling_;
+  ros::NodeHandle side_nh(nh);
+  side_nh.setCallbackQueue(use_side_queue_ ? &side_queue_ : &control_queue_);
+  safety_sub_ = side_nh.subscribe("safety/verdict", kCycleTopicQueue, &ControllerNodelet::onVerdict, this, hints);
+  coupling_sub_ = side_nh.subscribe("coupling/torque", 4, &ControllerNodelet::onCoupling, this, hints);
   state_sub_ = control_nh.subscribe("hw/state", 4, &ControllerNodelet::onState, this, hints);
   if (wait_for_coupling_) {
     deferral_timer_ = control_nh.createWallTimer(ros::WallDuration(kDeferralCheckPeriod),
@@ -237,7 +239,7 @@ void ControllerNodelet::onCoupling(const ros::MessageEvent<const CouplingTorque>
 
 void ControllerNodelet::onState(const YokeState::ConstPtr& state) {
   using Action = CouplingTorqueInput::StateDecision::Action;
-  if (!wait_for_coupling_) coupling_queue_.callAvailable();  // the torques that came since the last state
+  if (use_side_queue_) side_queue_.callAvailable();  // the verdicts and coupling torques since the last state
   const CouplingTorqueInput::StateDecision d = coupling_input_->onState(state->cycle, steadySeconds());
   if (d.answer_pending_uncoupled) {
     YokeState::ConstPtr old;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <pluginlib/class_list_macros.hpp>
+#include <std_srvs/SetBool.h>
 #include <rosgraph_msgs/Clock.h>
 #include <std_msgs/UInt64.h>
 
@@ -133,7 +134,17 @@ void LockstepClockNodelet::startWallDuration() {
   end_timer_ = getNodeHandle().createWallTimer(
       ros::WallDuration(duration_),
       [this](const ros::WallTimerEvent&) {
-        NODELET_INFO("lockstep_clock: duration %.3f s (wall) reached: shutting down", duration_);
+        // An orderly end: the drives go to zero torque first, so the nodes' shutdown in any order is not a
+        // controller that stopped answering an enabled drive (which the monitor would rightly trip on).
+        for (const auto& y : yokes_) {
+          std_srvs::SetBool disable;
+          disable.request.data = false;
+          const std::string service = ros::names::append("/" + y, "hw/enable");
+          if (!ros::service::exists(service, false) || !ros::service::call(service, disable))
+            NODELET_WARN("lockstep_clock: could not disable %s before shutting down", service.c_str());
+        }
+        ros::WallDuration(0.05).sleep();  // a few cycles with the drives disabled
+        NODELET_INFO("lockstep_clock: duration %.3f s (wall) reached: drives disabled, shutting down", duration_);
         ros::requestShutdown();
       },
       true);

@@ -55,11 +55,12 @@ void MonitorNodelet::onInit() {
     verdict_msg_.sender = senderId(getName());
     realtime_priority = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
     // Real time: a verdict that did not change is a heartbeat, and the hardware only needs one within
-    // safety.verdict_timeout; a change (trip, reset) is published at once. Lockstep: every state is answered
-    // (the hardware waits for it before the next cycle).
+    // safety.verdict_timeout; a change (trip, reset) is published at once. Every state by default: each skipped
+    // verdict takes a cycle off how long a delayed monitor is tolerated, and the receivers take verdicts without
+    // a wake-up of their own. Lockstep: every state is answered (the hardware waits for it).
     const int max_every = std::max(1, static_cast<int>(std::llround(yoke_.safety.verdict_timeout * yoke_.rate_hz)) / 4);
     verdict_every_ = static_cast<std::uint64_t>(
-        lockstep ? 1 : params::getInt(pnh, "verdict_every", std::min(5, max_every), 1, max_every, "cycles"));
+        lockstep ? 1 : params::getInt(pnh, "verdict_every", 1, 1, max_every, "cycles"));
   } catch (const std::exception& e) {
     params::reportFatal(getName(), e);
     throw;
@@ -151,8 +152,11 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   s.theta_m = state->theta_m;
   s.drive_fault = state->drive_state == YokeState::DRIVE_FAULT;
   s.sensor_fault = (state->fault_bits & YokeState::FAULT_SENSOR) != 0;
-  s.command_received = verdict == DeadlineJudge::Verdict::kOnTime;
+  // A missing command of a disabled drive is no hazard (no torque): only an enabled drive's controller must keep
+  // its deadline. So a suite shut down in order (drives disabled first, then the nodes) does not trip.
+  s.command_received = verdict == DeadlineJudge::Verdict::kOnTime || state->drive_state != YokeState::DRIVE_ENABLED;
   last_state_wall_ = std::chrono::steady_clock::now();
+  last_state_enabled_ = state->drive_state == YokeState::DRIVE_ENABLED;
   ++states_;
 
   monitor_->update(s);
@@ -181,6 +185,10 @@ void MonitorNodelet::onStaleTimer(double due) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - last_state_wall_).count() <
           lockstep_stale_wall_)
     return;
+  // The same rule as for commands: a hardware whose last state showed its drive disabled holds no torque, and
+  // it cannot be enabled again without states this monitor judges (the verdict's freshness); in real time its
+  // silence is a node shut down in order, not a hazard.
+  if (!lockstep_ && monitor_->hasSample() && !last_state_enabled_) return;
   monitor_->checkStale(due);
   publishIfChanged();
 }

@@ -71,9 +71,10 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // Control-thread state (only ever touched from the control queue's single thread).
   ros::CallbackQueue control_queue_;
-  // Real time: coupling/torque waits here and is taken at each state, so a torque does not wake the control
-  // thread a second time per cycle (a context switch costs more than the whole law on a virtual machine).
-  ros::CallbackQueue coupling_queue_;
+  // Real time: coupling/torque and safety/verdict wait here and are taken at each state, so they do not wake the
+  // control thread again each cycle (a context switch costs more than the whole law on a virtual machine).
+  ros::CallbackQueue side_queue_;
+  bool use_side_queue_ = false;
   RealtimeQueueThread control_thread_;  // serves control_queue_ (SCHED_FIFO with ~realtime_priority)
   int realtime_priority_ = 0;
   ros::Subscriber state_sub_, coupling_sub_, safety_sub_;

@@ -65,6 +65,7 @@ class MonitorNodelet : public nodelet::Nodelet {
   double lockstep_stale_wall_ = 0.5;  // [s] wall: lockstep staleness also needs this long without a state
   std::chrono::steady_clock::time_point last_state_wall_;
   std::uint64_t states_ = 0;
+  bool last_state_enabled_ = false;  // the newest state showed the drive enabled
   std::unique_ptr<SenderIdentity> controller_;  // the only controller whose hw/command counts (open = any)
   std::uint64_t refused_commands_ = 0;
 
