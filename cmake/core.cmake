@@ -87,7 +87,7 @@ ay_core_library(active_yoke_robust
           ${AY_CORE_SRC}/robust/ja_limit.cpp ${AY_CORE_SRC}/robust/margin.cpp ${AY_CORE_SRC}/robust/peak_gain.cpp ${AY_CORE_SRC}/robust/real_mu.cpp
           ${AY_CORE_SRC}/robust/safe_impedance.cpp ${AY_CORE_SRC}/robust/synth_hinfstruct.cpp ${AY_CORE_SRC}/robust/felt_synth.cpp
           ${AY_CORE_SRC}/robust/synth_io.cpp ${AY_CORE_SRC}/robust/synth_plant.cpp ${AY_CORE_SRC}/robust/yoke_loop.cpp
-          ${AY_CORE_SRC}/robust/coupled_pair_stability.cpp
+          ${AY_CORE_SRC}/robust/coupled_pair_stability.cpp ${AY_CORE_SRC}/robust/instability_modes.cpp
   LINK active_yoke_config active_yoke_model active_yoke_control ${NLOPT_LIBRARIES} ${YAML_CPP_LIBRARIES})
 target_include_directories(active_yoke_robust PUBLIC ${NLOPT_INCLUDE_DIRS} PRIVATE ${YAML_CPP_INCLUDE_DIR})
 

@@ -55,6 +55,7 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_safe_impedance active_yoke_robust)
   ay_core_gtest(test_coupled_pair_stability active_yoke_robust active_yoke_scenario active_yoke_coupling active_yoke_hardware)
   ay_core_gtest(test_yoke_analysis active_yoke_robust active_yoke_scenario)
+  ay_core_gtest(test_detector_band active_yoke_robust active_yoke_scenario)
   ay_core_gtest(test_triple_buffer active_yoke_util)
 
   include(${PROJECT_SOURCE_DIR}/cmake/rostests.cmake)

@@ -6,6 +6,7 @@ install(TARGETS yoke_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(yoke_analysis
   src/tools/yoke_analysis_main.cpp src/tools/yoke_analysis_setup.cpp src/tools/yoke_analysis_freqresp.cpp
   src/tools/yoke_analysis_margin.cpp src/tools/yoke_analysis_ja_limit.cpp src/tools/yoke_analysis_synth.cpp
-  src/tools/yoke_analysis_controller.cpp src/tools/yoke_analysis_tradeoff.cpp)
+  src/tools/yoke_analysis_controller.cpp src/tools/yoke_analysis_tradeoff.cpp
+  src/tools/yoke_analysis_modes.cpp)
 target_link_libraries(yoke_analysis active_yoke_robust active_yoke_scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS yoke_analysis RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -66,6 +66,18 @@ safety:
   sensor_fault_time: 0.01    # a sensor fault flagged by the hardware (FAULT_SENSOR) lasting longer trips [s]
   verdict_timeout: 0.02      # hardware and controller: a monitor verdict older than this disables the drive [s]
   hard_torque_clamp: 25.0    # hardware-side clamp on any command, above torque_limit [N.m]
+  # The instability detector (docs/safety.md sec. 2): band energy of omega_y. Its band must cover the modes that
+  # go unstable, as `yoke_analysis modes` computes them: the clench mode of a stiff pilot (Kp 100-400 N.m/rad,
+  # the pilot_envelope's Jp and Dp) at Ja 0.05-0.2 kg.m^2 lies at 2.6-6.6 Hz (Fig. 7's: 4.6 Hz), the mu peak
+  # near 15.5 Hz; test_detector_band checks it. The low corner stays above normal flying (pushes up to 1.5-2 Hz).
+  oscillation:
+    band_low_hz: 2.5         # 4th-order Butterworth high-pass corner [Hz]
+    band_high_hz: 40.0       # 2nd-order Butterworth low-pass corner, < 0.45 rate_hz [Hz]
+    window: 0.25             # mean-square window and growth block: about one period of the lowest mode [s]
+    rms_threshold: 1.0       # band-passed omega_y RMS at the trip level [rad/s]
+    growth_ratio: 1.5        # block energy / previous block counted as growth [-]; 0 = off, else > 1
+    growth_min_level: 0.05   # growth counts for blocks at or above this fraction of the trip energy [-]
+    growth_blocks: 3         # consecutive growing blocks to trip [-]
 
 # Pilot envelope of the safe-impedance check (include/active_yoke/core/robust/safe_impedance.h): a live or
 # start-up (Ja, Da, Ka) is accepted only if Ja >= margin_factor * Ja_min(Da, Ka), Ja_min being the smallest Ja

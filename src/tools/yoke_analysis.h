@@ -77,5 +77,6 @@ void addJaLimit(CLI::App& app, const char* argv0, int* exit_code);
 void addSynth(CLI::App& app, const char* argv0, int* exit_code);
 void addControllerInfo(CLI::App& app, const char* argv0, int* exit_code);
 void addTradeoff(CLI::App& app, const char* argv0, int* exit_code);
+void addModes(CLI::App& app, const char* argv0, int* exit_code);
 
 }  // namespace yoke_analysis

@@ -5,6 +5,7 @@
 //   synth      structured H-infinity synthesis of the 2nd-order inner controller, written as controller YAML
 //   controller the inner controller's gains per input and the nominal loop's stability
 //   tradeoff   felt fidelity band against margins and Ja limit for the PD and H-inf families (the front)
+//   modes      frequencies of the modes that go unstable (clench, mu peak) against the detector band
 // Exit codes: 0 done, 1 usage or configuration error (the message names the option or key), 2 I/O error.
 #include <iostream>
 #include <stdexcept>
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   yoke_analysis::addSynth(app, argv[0], &exit_code);
   yoke_analysis::addControllerInfo(app, argv[0], &exit_code);
   yoke_analysis::addTradeoff(app, argv[0], &exit_code);
+  yoke_analysis::addModes(app, argv[0], &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,6 +10,30 @@ namespace active_yoke {
 
 using namespace config_detail;  // the checked readers of config_reader.h
 
+namespace {
+
+// safety.oscillation: the detector's settings, each checked here against the loop rate so that a bad band is
+// a configuration error naming the key, not an exception of the monitor at start-up.
+void readOscillationDetector(const Section& o, double rate_hz, OscillationDetectorConfig& d) {
+  d.sample_time = 1.0 / rate_hz;
+  // The low-pass corner must stay clear of Nyquist for its Tustin pre-warp (0.45 of the rate).
+  d.band_high_hz = o.number("band_high_hz", Bound{0.0, 0.45 * rate_hz, true, true}, "Hz", d.band_high_hz);
+  d.band_low_hz = o.number("band_low_hz", Bound{0.0, d.band_high_hz, true, true}, "Hz", d.band_low_hz);
+  if (!(d.band_low_hz < d.band_high_hz))
+    o.fail(o.keyPath("band_low_hz") + " = " + formatNumber(d.band_low_hz) + " (default): must be < " +
+           o.keyPath("band_high_hz") + " = " + formatNumber(d.band_high_hz) + " [Hz]");
+  d.window = o.number("window", closed(2.0 / rate_hz, static_cast<double>(OscillationDetector::kMaxWindowSamples) / rate_hz),
+                      "s", d.window);
+  d.rms_threshold = o.number("rms_threshold", positive(), "rad/s", d.rms_threshold);
+  d.growth_ratio = o.number("growth_ratio", nonNegative(), "-", d.growth_ratio);
+  if (d.growth_ratio != 0.0 && !(d.growth_ratio > 1.0))
+    o.failValue("growth_ratio", "0 (growth criterion off) or a finite number > 1 [-]");
+  d.growth_min_level = o.number("growth_min_level", Bound{0.0, 1.0, true, true}, "-", d.growth_min_level);
+  d.growth_blocks = static_cast<int>(o.integer("growth_blocks", 1, 1000, "-", d.growth_blocks));
+}
+
+}  // namespace
+
 YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   const Section top(node, source, "",
                     {"plant", "rate_hz", "command_delay", "motor_kt", "torque_limit", "smoothing_time",
@@ -62,7 +86,7 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   const Section s = top.child("safety", {"peak_current", "peak_tolerance_time", "continuous_current",
                                          "i2t_time_constant", "torque_sensor_max", "theta_max", "omega_max",
                                          "state_timeout", "deadline_miss_cycles", "watchdog_cycles",
-                                         "hard_torque_clamp", "sensor_fault_time", "verdict_timeout"});
+                                         "hard_torque_clamp", "sensor_fault_time", "verdict_timeout", "oscillation"});
   SafetyLimits& S = c.safety;
   S.peak_current = s.number("peak_current", positive(), "A", S.peak_current);
   S.peak_tolerance_time = s.number("peak_tolerance_time", nonNegative(), "s", S.peak_tolerance_time);
@@ -83,6 +107,9 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   S.verdict_timeout = s.number("verdict_timeout", closed(2.0 / c.rate_hz, 0.1), "s", S.verdict_timeout);
   S.hard_torque_clamp = s.number("hard_torque_clamp", positive(), "N.m", S.hard_torque_clamp);
   requireAtMost(s, "continuous_current", S.continuous_current, s.keyPath("peak_current"), S.peak_current, "A");
+  readOscillationDetector(s.child("oscillation", {"band_low_hz", "band_high_hz", "window", "rms_threshold",
+                                                  "growth_ratio", "growth_min_level", "growth_blocks"}),
+                          c.rate_hz, S.oscillation);
   // The controller's own clamp must act before the hardware's last-resort one.
   requireAtMost(top, "torque_limit", c.torque_limit, s.keyPath("hard_torque_clamp"), S.hard_torque_clamp, "N.m");
 

@@ -21,6 +21,7 @@ SafetyMonitorConfig makeSafetyMonitorConfig(const SafetyLimits& limits, double s
   c.current.peak_tolerance_time = limits.peak_tolerance_time;
   c.current.continuous_current = limits.continuous_current;
   c.current.i2t_time_constant = limits.i2t_time_constant;
+  c.oscillation = limits.oscillation;
   c.oscillation.sample_time = sample_time;
   c.torque_sensor_max = limits.torque_sensor_max;
   c.theta_max = limits.theta_max;

@@ -1,6 +1,8 @@
 // The limits of config/yoke.yaml `safety`, as the monitor and the hardware side enforce them.
 #pragma once
 
+#include "active_yoke/core/safety/oscillation_detector.h"
+
 namespace active_yoke {
 
 struct SafetyMonitorConfig;
@@ -20,6 +22,10 @@ struct SafetyLimits {
   double hard_torque_clamp = 25.0;     // hardware-side clamp on any command [N.m]
   double sensor_fault_time = 0.01;     // a flagged sensor fault (FAULT_SENSOR) lasting longer trips [s]
   double verdict_timeout = 0.02;       // hardware/controller: a monitor verdict older than this disables the drive [s]
+  // The instability detector (safety.oscillation): band, window, threshold and growth criterion; its
+  // sample_time is the loop period (set by makeSafetyMonitorConfig). The band must cover the modes the
+  // analysis finds unstable (yoke_analysis modes, test_detector_band).
+  OscillationDetectorConfig oscillation;
 };
 
 // SafetyLimits -> the monitor's config at `sample_time` [s] (throws std::invalid_argument on a bad period).
