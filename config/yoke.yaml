@@ -68,10 +68,11 @@ safety:
   hard_torque_clamp: 25.0    # hardware-side clamp on any command, above torque_limit [N.m]
   # The instability detector (docs/safety.md sec. 2): band energy of omega_y. Its band must cover the modes that
   # go unstable, as `yoke_analysis modes` computes them: the clench mode of a stiff pilot (Kp 100-400 N.m/rad,
-  # the pilot_envelope's Jp and Dp) at Ja 0.05-0.2 kg.m^2 lies at 2.6-6.6 Hz (Fig. 7's: 4.6 Hz), the mu peak
-  # near 15.5 Hz; test_detector_band checks it. The low corner stays above normal flying (pushes up to 1.5-2 Hz).
+  # the pilot_envelope's Jp and Dp) at Ja 0.05-0.2 kg.m^2 lies at 2.3-6.7 Hz uncompensated (Fig. 7's: 4.6 Hz),
+  # 3.7-27 Hz compensated, for pd and hinf; the mu peak at 15-25 Hz. test_detector_band checks it. The low corner
+  # sits just below the lowest of them, above normal flying (pilot motion up to about 1.5 Hz, docs/safety.md).
   oscillation:
-    band_low_hz: 2.5         # 4th-order Butterworth high-pass corner [Hz]
+    band_low_hz: 2.2         # 4th-order Butterworth high-pass corner [Hz]
     band_high_hz: 40.0       # 2nd-order Butterworth low-pass corner, < 0.45 rate_hz [Hz]
     window: 0.25             # mean-square window and growth block: about one period of the lowest mode [s]
     rms_threshold: 1.0       # band-passed omega_y RMS at the trip level [rad/s]
