@@ -215,8 +215,11 @@ def main():
         with open(front_json) as fh:
             front = json.load(fh)["points"]
 
+    # The modes that go unstable, against the instability detector's band (safety.oscillation).
+    modes = [(c, comp, tool.json("modes", "--controller", ctl(c), "--compensate-yoke", comp, "--Ja0", 0.1))
+             for c in ("pd", "hinf") for comp in ("off", "on")]
     write_doc(margins, figs, fr, ja, ja_c, ja_full, JP_MAX, info, step, synth_check, tool.calls, tmp,
-              felt=felt, felt_ctrls=felt_ctrls, tradeoff=tradeoff, front=front)
+              felt=felt, felt_ctrls=felt_ctrls, tradeoff=tradeoff, front=front, modes=modes)
     print(f"wrote {DOC} and {len(figs) + len(CONTROLLERS)} figures in {FIG}")
 
 
@@ -362,8 +365,38 @@ def write_verdict(w, felt, front):
     w("")
 
 
+def write_modes(w, modes):
+    band = modes[0][2]["detector_band_hz"]
+    env = modes[0][2]["envelope"]
+    w("## 7. The modes that go unstable, and the instability detector's band (issue 12)")
+    w("")
+    w(f"`yoke_analysis modes`: the exact sampled loop's unstable eigenvalues for a clenched pilot (Kp "
+      f"{env['Kp'][0]:g}-{env['Kp'][1]:g} N.m/rad, Jp {env['Jp'][0]:g}-{env['Jp'][1]:g} kg.m^2, Dp "
+      f"{env['Dp'][0]:g}-{env['Dp'][1]:g} N.m.s/rad) at Ja {env['Ja'][0]:g}-{env['Ja'][1]:g} kg.m^2, and the mu "
+      f"peak of the (dJp, dJa) margin at Ja0 = 0.1, against the monitor's detector band "
+      f"({band[0]:g}-{band[1]:g} Hz, safety.oscillation of config/yoke.yaml; docs/safety.md sec. 2):")
+    w("")
+    w("| controller | compensation | unstable clench modes | fastest growth | mu peak (sampled) | inside the band |")
+    w("|---|---|---|---|---|---|")
+    for c, comp, j in modes:
+        lo, hi, fast = j.get("clench_lowest"), j.get("clench_highest"), j.get("clench_fastest")
+        clench = f"{lo['hz']:.2f}-{hi['hz']:.2f} Hz" if lo else "none"
+        growth = f"{fast['growth_1_s']:.1f} 1/s at {fast['hz']:.2f} Hz" if fast else "-"
+        mu = f"{j['mu_peak_hz_discrete']:.1f} Hz" if j.get("mu_peak_hz_discrete") is not None else "-"
+        inside = "yes" if j["clench_modes_inside_band"] and j["mu_peak_inside_band"] else "NO"
+        w(f"| {c} | {comp} | {clench} | {growth} | {mu} | {inside} |")
+    w("")
+    w("The uncompensated Fig. 7 mode (PD, Ja = 0.1, the pilot clenched to Kp 100, Jp 0.05, Dp 5.5) is at 4.6 Hz:")
+    w("the pilot-spring mode, not the paper's ~19 Hz mu peak, and below the detector's former 5-40 Hz band. The")
+    w("band's low corner is set just below the lowest unstable clench mode of this set and above normal pilot")
+    w("motion (about 1.5 Hz); test_detector_band recomputes the table and fails when a mode leaves the band.")
+    w("Above Ja = 0.2 a clench still destabilizes the loop, slower and lower (about 1.7 Hz at Ja = 1, Kp 400),")
+    w("inside the band of pilot motion: there the current and rate limits remain the backstop.")
+    w("")
+
+
 def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_check, calls, tmp, felt=None,
-              felt_ctrls=(), tradeoff=False, front=None):
+              felt_ctrls=(), tradeoff=False, front=None, modes=None):
     L = []
     w = L.append
     w("# Robustness analysis: the paper's comparison, reproduced")
@@ -596,6 +629,8 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
 
     if felt:
         write_felt(w, felt, felt_ctrls, tradeoff, front)
+    if modes:
+        write_modes(w, modes)
     w("## Commands of this run")
     w("")
     w("```")

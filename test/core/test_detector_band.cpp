@@ -8,11 +8,13 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "active_yoke/core/config/config.h"
 #include "active_yoke/core/robust/instability_modes.h"
 #include "active_yoke/core/robust/margin.h"
 #include "active_yoke/core/robust/safe_impedance.h"
+#include "active_yoke/core/safety/safety_monitor.h"
 #include "active_yoke/core/sim/simulator.h"
 
 namespace ay = active_yoke;
@@ -153,4 +155,42 @@ TEST(DetectorBand, ClenchEnvelopeRefusesABadRange) {
   } catch (const std::invalid_argument& err) {
     EXPECT_NE(std::string(err.what()).find("ClenchEnvelope.Kp = [500, 400]"), std::string::npos) << err.what();
   }
+}
+
+namespace {
+// The shipped config with one key of safety.oscillation replaced; the loader's message, "" if accepted.
+std::string loadWithOscillation(const std::string& key, const std::string& value) {
+  YAML::Node n = YAML::LoadFile(kRoot + "/config/yoke.yaml");
+  n["safety"]["oscillation"][key] = YAML::Load(value);
+  try {
+    ay::parseYokeConfig(n, "yoke.yaml");
+  } catch (const ay::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(DetectorBand, ConfigRefusesABadBandNamingKeyValueAndRange) {
+  const ay::YokeConfig y = shippedYoke();
+  const ay::SafetyMonitorConfig mc = ay::makeSafetyMonitorConfig(y.safety, y.samplePeriod());
+  EXPECT_EQ(mc.oscillation.band_low_hz, y.safety.oscillation.band_low_hz);  // the monitor runs the config's band
+  EXPECT_EQ(mc.oscillation.window, y.safety.oscillation.window);
+  EXPECT_EQ(mc.oscillation.sample_time, y.samplePeriod());
+
+  std::string m = loadWithOscillation("band_low_hz", "50.0");
+  EXPECT_NE(m.find("safety.oscillation.band_low_hz = 50"), std::string::npos) << m;
+  EXPECT_NE(m.find("40"), std::string::npos) << "names the range up to band_high_hz: " << m;
+  m = loadWithOscillation("band_high_hz", "600");
+  EXPECT_NE(m.find("safety.oscillation.band_high_hz = 600"), std::string::npos) << m;
+  EXPECT_NE(m.find("450"), std::string::npos) << "names 0.45 rate_hz: " << m;
+  m = loadWithOscillation("band_high_hz", "2.0");  // below the shipped band_low_hz
+  EXPECT_NE(m.find("safety.oscillation.band_low_hz"), std::string::npos) << m;
+  m = loadWithOscillation("window", "10");
+  EXPECT_NE(m.find("safety.oscillation.window = 10"), std::string::npos) << m;
+  m = loadWithOscillation("growth_ratio", "0.9");
+  EXPECT_NE(m.find("safety.oscillation.growth_ratio = 0.9"), std::string::npos) << m;
+  m = loadWithOscillation("band_with_typo_hz", "3");
+  EXPECT_NE(m.find("band_with_typo_hz"), std::string::npos) << m;
+  EXPECT_EQ(loadWithOscillation("band_low_hz", "3.0"), "");
 }
