@@ -105,8 +105,8 @@ TEST(Fig7, DetectorTripsBeforeTheCurrentLimit) {
   EXPECT_LT(trip->cycle, witness_trip->cycle) << "the current limit tripped first (" << witness_trip->detail
                                               << ") - the detector (" << band_lo << "-" << band_hi << " Hz) was late";
   EXPECT_EQ(overLimitCycle(s, peak, tolerance, trip->cycle), 0u) << "the current exceeded its peak limit too long first";
-  std::printf("[fig7] clench at %.3f s; detector (band %g-%g Hz) trips at %.3f s (%s); the current limit at %.3f s "
-              "(%s, oracle %.3f s): the detector leads by %.3f s\n",
+  std::printf("[fig7] clench at %.3f s; pilot (detector band %g-%g Hz) first trips at %.3f s (%s); the witness's "
+              "current limit at %.3f s (%s, oracle %.3f s): lead %.3f s\n",
               k_clench / rate, band_lo, band_hi, trip->cycle / rate, trip->detail.c_str(), witness_trip->cycle / rate,
               witness_trip->detail.c_str(), k_over / rate, (double(witness_trip->cycle) - double(trip->cycle)) / rate);
 
