@@ -126,11 +126,17 @@ TEST(MonitoredFig7, TheClenchTripsTheMonitorAndTheCutIsExact) {
   vc.detector = ay::makeSafetyMonitorConfig(s.yoke.safety, T).oscillation;
   const ay::OscillationVerdict before_cut = ay::judgeOscillation(r.samples, r.trip.index + 1, vc);
   EXPECT_EQ(before_cut.samples_judged, r.trip.index + 1);
-  // The 3 Hz mode lies below the detector's 5 Hz band and the cut comes before a long saturation; the
-  // growing C_m swings are what shows the loop was oscillating before the cut.
+  // The 4.6 Hz clench mode lies inside the shipped detector band (test_detector_band): the verdict's own
+  // detector, fed the same samples, fires at the trip sample; with a band that missed it, the growing C_m
+  // swings would be what shows the loop was oscillating before the cut.
   EXPECT_TRUE(before_cut.oscillating);
-  EXPECT_TRUE(before_cut.growing_swings);
-  EXPECT_GE(before_cut.swings_time, clench_t);
+  if (r.trip.reason == ay::TripReason::kInstability) {
+    EXPECT_TRUE(before_cut.detector_tripped);
+    EXPECT_DOUBLE_EQ(before_cut.detector_time, r.trip.time);
+  } else {
+    EXPECT_TRUE(before_cut.growing_swings);
+    EXPECT_GE(before_cut.swings_time, clench_t);
+  }
 }
 
 TEST(MonitoredFig7, WithoutTheMonitorTheLoopSitsAtTheClampAndIsJudgedOscillating) {
