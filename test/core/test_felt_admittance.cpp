@@ -228,5 +228,5 @@ TEST(FeltAdmittance, DominantModeIsTheOscillationOfTheIteratedSampledLoop) {
               r.dominant_mode_hz, growth, hz);
   EXPECT_NEAR(growth, r.dominant_growth, 0.02 * std::abs(r.dominant_growth));
   EXPECT_NEAR(hz, r.dominant_mode_hz, 1.0 / (tail * T));  // one zero crossing of resolution
-  EXPECT_LT(r.dominant_mode_hz, 5.0);  // below 5 Hz: a 5-40 Hz detector band misses this mode (issue 12)
+  EXPECT_LT(r.dominant_mode_hz, 5.0);  // below 5 Hz: the former 5-40 Hz detector band missed it (test_detector_band)
 }
