@@ -37,6 +37,19 @@ int run(const ModesOptions& o, const char* argv0) {
   e.Jp_hi = o.Jp_max ? requireNonNegative("--Jp-max", *o.Jp_max, "kg.m^2") : s.yoke.pilot_envelope.Jp_max;
   e.Dp_lo = o.Dp_min ? requireNonNegative("--Dp-min", *o.Dp_min, "N.m.s/rad") : s.yoke.pilot_envelope.Dp_min;
   e.Dp_hi = o.Dp_max ? requireNonNegative("--Dp-max", *o.Dp_max, "N.m.s/rad") : s.yoke.pilot_envelope.Dp_max;
+  const auto range = [](const char* lo_opt, double lo, const char* hi_opt, double hi, const char* unit) {
+    requirePositive(lo_opt, lo, unit);
+    if (!(std::isfinite(hi) && hi >= lo))
+      throw ay::ConfigError(std::string(hi_opt) + " = " + formatNumber(hi) + ": must be a finite number >= " + lo_opt +
+                            " = " + formatNumber(lo) + " [" + unit + "]");
+  };
+  range("--Ja-lo", e.Ja_lo, "--Ja-hi", e.Ja_hi, "kg.m^2");
+  range("--Kp-lo", e.Kp_lo, "--Kp-hi", e.Kp_hi, "N.m/rad");
+  if (!(e.Dp_hi >= e.Dp_lo))
+    throw ay::ConfigError("--Dp-max = " + formatNumber(e.Dp_hi) + ": must be >= --Dp-min = " + formatNumber(e.Dp_lo) +
+                          " [N.m.s/rad]");
+  if (e.points < 2 || e.points > 100)
+    throw ay::ConfigError("--points = " + std::to_string(e.points) + ": must be an integer in [2, 100]");
   const ay::ClenchModes c = ay::clenchModes(s.spec, e);
 
   // The mu peak at Ja0 (default: the clench range's upper end, where the margin is the paper's question).

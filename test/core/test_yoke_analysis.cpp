@@ -19,8 +19,10 @@
 
 #include "active_yoke/core/config/config.h"
 #include "active_yoke/core/robust/admittance_response.h"
+#include "active_yoke/core/robust/instability_modes.h"
 #include "active_yoke/core/robust/ja_limit.h"
 #include "active_yoke/core/robust/margin.h"
+#include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/core/robust/synth.h"
 #include "active_yoke/core/robust/yoke_loop.h"
 
@@ -447,6 +449,38 @@ TEST_F(YokeAnalysisCli, BadInputsExitOneAndNameTheOption) {
   EXPECT_NE(r.err.find("tradeoff needs a PD controller file"), std::string::npos) << r.err;
   r = runTool("frobnicate");
   EXPECT_NE(r.status, 0);
+}
+
+// ------------------------------------------------------------------------------------------- modes
+
+TEST_F(YokeAnalysisCli, ModesAreTheLibrarysClenchModesAndMuPeakAgainstTheConfiguredBand) {
+  const json j = runJson("modes --compensate-yoke off --Ja0 0.1");
+  ay::YokeConfig y = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  y.compensate_yoke = false;
+  const ay::ControllerConfig pd = ay::loadControllerConfig(kRoot + "/config/controllers/pd.yaml");
+  const ay::YokeLoopSpec spec = ay::safeImpedanceLoop(y, pd);
+  ay::ClenchEnvelope e;  // the CLI's defaults, Jp and Dp from the pilot envelope
+  e.Jp_hi = y.pilot_envelope.Jp_max;
+  e.Dp_lo = y.pilot_envelope.Dp_min;
+  e.Dp_hi = y.pilot_envelope.Dp_max;
+  const ay::ClenchModes c = ay::clenchModes(spec, e);
+  ASSERT_TRUE(c.any_oscillatory);
+  EXPECT_EQ(j["pilots"].get<int>(), c.pilots);
+  EXPECT_EQ(j["unstable_pilots"].get<int>(), c.unstable_pilots);
+  EXPECT_DOUBLE_EQ(j["clench_lowest"]["hz"].get<double>(), c.lowest.hz);
+  EXPECT_DOUBLE_EQ(j["clench_highest"]["hz"].get<double>(), c.highest.hz);
+  EXPECT_DOUBLE_EQ(j["clench_fastest"]["growth_1_s"].get<double>(), c.fastest.growth);
+  ay::YokeLoopSpec mu = spec;
+  mu.admittance.Ja = 0.1;
+  EXPECT_NEAR(j["mu_peak_hz_discrete"].get<double>(), ay::discreteMargin(mu).crossing_frequency / (2.0 * M_PI), 1e-9);
+  EXPECT_EQ(j["detector_band_hz"][0].get<double>(), y.safety.oscillation.band_low_hz);
+  EXPECT_EQ(j["detector_band_hz"][1].get<double>(), y.safety.oscillation.band_high_hz);
+  EXPECT_EQ(j["clench_modes_inside_band"].get<bool>(),
+            c.lowest.hz >= y.safety.oscillation.band_low_hz && c.highest.hz <= y.safety.oscillation.band_high_hz);
+
+  const ToolRun bad = runTool("modes --Kp-lo 500");  // above --Kp-hi 400
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("--Kp-hi = 400: must be a finite number >= --Kp-lo = 500"), std::string::npos) << bad.err;
 }
 
 }  // namespace
