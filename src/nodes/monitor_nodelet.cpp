@@ -85,6 +85,9 @@ void MonitorNodelet::onInit() {
   NODELET_INFO_STREAM(getName() << ": peak " << s.peak_current << " A for " << s.peak_tolerance_time
                                 << " s, continuous " << s.continuous_current << " A, state_timeout "
                                 << s.state_timeout << " s, deadline_miss_cycles " << s.deadline_miss_cycles
+                                << ", instability detector " << s.oscillation.band_low_hz << "-"
+                                << s.oscillation.band_high_hz << " Hz (window " << s.oscillation.window << " s, "
+                                << s.oscillation.rms_threshold << " rad/s RMS)"
                                 << ", startup_grace " << startup_grace_ << " s, command_slack "
                                 << deadline_->commandSlack() << " cycles");
 }
