@@ -35,9 +35,9 @@ admittance:            # start-up reference admittance Yref = 1 / (Ja s^2 + Da s
   # 30 % more inertia than asked for), the sensor misses the friction torque, and the servo lags the reference.
   # With it the admittance model runs Ja - plant.Jy and feeds forward its rate (lead f/k + the servo's velocity
   # lag), so every Ja here, in admittance_limits and in live requests is the felt one (docs/robustness.md).
-  # Off as shipped until the rest of the suite is re-validated with it (the Fig. 7/15 sessions, the analysis CLI
-  # tests and the reconfigure rostest assume the paper's setting; with it on, Fig. 7 no longer destabilizes).
-  compensate_yoke: false  # [-]; true: every Ja is the felt one; false: Ja is the admittance model's, the paper's setting
+  # The Fig. 7 scenario turns it off (yoke_overrides.compensate_yoke: false, launch arg compensate_yoke:=false):
+  # the paper's Ja is the admittance model's.
+  compensate_yoke: true   # [-]; true: every Ja is the felt one; false: Ja is the admittance model's, the paper's setting
 
 admittance_limits:     # what an operator may request live; the paper's objective is Ja = 0.1 kg.m^2
   Ja_min: 0.05         # half the paper's performance objective: below it the pilot coupling is unsafe [kg.m^2]

@@ -10,6 +10,7 @@
   <arg name="Ja" default="" doc="start-up apparent inertia of both yokes [kg.m^2]; empty = config_file value"/>
   <arg name="Da" default="" doc="start-up apparent damping of both yokes [N.m.s/rad]; empty = config_file value"/>
   <arg name="Ka" default="" doc="start-up apparent stiffness of both yokes [N.m/rad]; empty = config_file value"/>
+  <arg name="compensate_yoke" default="" doc="overrides admittance.compensate_yoke of config_file for both yokes: true = every Ja is the felt inertia, false = the admittance model's (the paper's setting, e.g. Fig. 7); empty = config_file value"/>
   <arg name="safe_impedance" default="true" doc="check start-up and live (Ja, Da, Ka) against the pilot envelope (unsafe start-up fatal); false: only the monitor guards, e.g. a scenario beyond the safe limit on purpose"/>
   <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
   <arg name="scenario" default="" doc="pilot scenario for the pilot yoke: file name under config/scenarios (e.g. fig7_clench_pd.yaml), empty = free yoke"/>
@@ -37,6 +38,8 @@
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
   <!-- For the nodes of both yokes (clock, coupling); each yoke also has its own /YOKE/yoke_config (yoke.launch). -->
   <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
+  <param if="$(eval compensate_yoke != '')" name="yoke_config/admittance/compensate_yoke" type="bool"
+         value="$(arg compensate_yoke)"/>
 
   <node if="$(arg lockstep)" pkg="active_yoke" type="lockstep_clock" name="lockstep_clock" required="true" output="$(arg output)">
     <rosparam param="yokes">[pilot, copilot]</rosparam>
@@ -65,6 +68,7 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
     <arg name="safe_impedance" value="$(arg safe_impedance)"/>
+    <arg name="compensate_yoke" value="$(arg compensate_yoke)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
@@ -82,6 +86,7 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
     <arg name="safe_impedance" value="$(arg safe_impedance)"/>
+    <arg name="compensate_yoke" value="$(arg compensate_yoke)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>

@@ -13,6 +13,8 @@
   <arg name="Ja" default="" doc="start-up apparent inertia [kg.m^2]; empty = admittance.Ja of config_file"/>
   <arg name="Da" default="" doc="start-up apparent damping [N.m.s/rad]; empty = admittance.Da of config_file"/>
   <arg name="Ka" default="" doc="start-up apparent stiffness [N.m/rad]; empty = admittance.Ka of config_file"/>
+  <arg name="compensate_yoke" default=""
+       doc="overrides admittance.compensate_yoke of config_file: true = every Ja is the felt inertia (yoke inertia and friction compensated), false = Ja is the admittance model's (the paper's setting, e.g. Fig. 7); empty = config_file value"/>
   <arg name="scenario_file" default=""
        doc="scenario YAML whose pilot model (and sensor noise) drives the mock yoke; empty = free yoke, no pilot"/>
   <arg name="lockstep" default="false"
@@ -50,6 +52,8 @@
   <group ns="$(arg yoke)">
     <!-- What is in force, where `rosparam get` shows it; every node of this yoke validates it at start-up. -->
     <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
+    <param if="$(eval compensate_yoke != '')" name="yoke_config/admittance/compensate_yoke" type="bool"
+           value="$(arg compensate_yoke)"/>
     <node if="$(arg use_nodelets)" pkg="nodelet" type="nodelet" name="manager" args="manager"
           required="true" output="$(arg output)">
       <param name="num_worker_threads" value="$(arg manager_threads)"/>

@@ -7,8 +7,8 @@ the only typed numbers are the paper's own (PAPER below, with the section they c
 
 --build-dir   build directory holding devel/lib/active_yoke/yoke_analysis (default: build)
 --tool        the yoke_analysis executable (yoke_sim is looked up next to it)
---check-synth also rerun `yoke_analysis synth --seed 1 --starts 8` and say whether it reproduces
-              config/controllers/hinf.yaml byte for byte (takes a few minutes)
+--check-synth also rerun `yoke_analysis synth --objective mixed-sensitivity --seed 1 --starts 8` and say
+              whether it reproduces config/controllers/hinf_mixsens.yaml byte for byte (takes a few minutes)
 
 Run with the system python (/usr/bin/python3, which has matplotlib) from anywhere; paths are relative to the
 repository root.
@@ -29,7 +29,7 @@ FIG = os.path.join(ROOT, "docs", "figures")
 
 CONTROLLERS = [  # file stem, label
     ("pd", "PD (eq. 2, Kp 150, Kv 4.8)"),
-    ("hinf", "H-inf, synthesized (config/controllers/hinf.yaml)"),
+    ("hinf_mixsens", "H-inf, mixed sensitivity (config/controllers/hinf_mixsens.yaml)"),
     ("hinf_paper", "H-inf, eq. (5) as printed (config/controllers/hinf_paper.yaml)"),
 ]
 JY = 0.03                 # nominal yoke inertia of the paper [kg.m^2] (sec. 3.4)
@@ -50,8 +50,8 @@ CASES = {  # name: (Ja0 [kg.m^2], Jy [kg.m^2], description)
 
 FELT_CONTROLLERS = [
     ("pd", "PD (eq. 2, Kp 150, Kv 4.8)"),
-    ("hinf", "H-inf, mixed sensitivity (config/controllers/hinf.yaml)"),
-    ("hinf_felt", "H-inf, felt objective (config/controllers/hinf_felt.yaml)"),
+    ("hinf_mixsens", "H-inf, mixed sensitivity (config/controllers/hinf_mixsens.yaml)"),
+    ("hinf", "H-inf, felt objective, shipped (config/controllers/hinf.yaml)"),
 ]
 
 
@@ -188,8 +188,9 @@ def main():
     synth_check = None
     if args.check_synth:
         out = os.path.join(tmp, "hinf_regen.yaml")
-        s = tool.json("synth", "--objective", "mixed-sensitivity", "--seed", 1, "--starts", 8, "--out", out)
-        synth_check = dict(same=filecmp.cmp(out, os.path.join(ROOT, "config/controllers/hinf.yaml"), shallow=False),
+        s = tool.json("synth", "--objective", "mixed-sensitivity", "--seed", 1, "--starts", 8, "--name", "hinf_mixsens",
+                      "--out", out)
+        synth_check = dict(same=filecmp.cmp(out, os.path.join(ROOT, "config/controllers/hinf_mixsens.yaml"), shallow=False),
                            gamma=s["gamma"], seconds=s["seconds"])
 
     # ---- what the pilot feels: yoke compensation off / on, sampled loop
@@ -226,8 +227,9 @@ def write_felt(w, felt, felt_ctrls, tradeoff, front=None):
     w("The torque sensor sits between the motor and the yoke, so C_mes = C_p - Jy theta_y'' - f (omega_y - omega_m):")
     w("with a perfect servo the pilot feels 1/((Ja + Jy) s^2 + Da s + Ka) instead of Yref, the friction torque")
     w("(f/k) dC_mes/dt is not measured, and a real servo lags a moving reference by a = Kv/Kp (PD; in general")
-    w("servoVelocityLag() of the inner law). `admittance.compensate_yoke: true` (config/yoke.yaml; shipped off until")
-    w("the Fig. 7/15 sessions are re-derived for the compensated loop, the analysis here turns it on with --compensate-yoke)")
+    w("servoVelocityLag() of the inner law). `admittance.compensate_yoke: true` (config/yoke.yaml, on as shipped;")
+    w("the Fig. 7 scenario turns it off, as in the paper, and sections 1-5 above analyse the paper's setting with")
+    w("--compensate-yoke off)")
     w("makes every Ja the **felt** one: the admittance model runs Ja_int = Ja - Jy, and theta_ref = theta + lead")
     w("omega of its state, lead = f/k + a (a velocity feed-forward). We chose to remove Jy inside Yref rather than")
     w("to add an estimated Jy theta_y'' to C_mes: the latter needs the yoke acceleration, a second derivative of")
@@ -264,10 +266,10 @@ def write_felt(w, felt, felt_ctrls, tradeoff, front=None):
         w("![trade-off](figures/tradeoff.png)")
         w("")
     pd_on = felt.get(("pd", "on"))
-    hf = felt.get(("hinf_felt", "on"))
+    hf = felt.get(("hinf", "on"))
     if pd_on and hf:
         b_pd, b_h = pd_on["fr"]["band_ratio_rad_s"], hf["fr"]["band_ratio_rad_s"]
-        w("Against the issue's targets (both compensated, hinf_felt = `config/controllers/hinf_felt.yaml`):")
+        w("Against the issue's targets (both compensated, the shipped H-inf = `config/controllers/hinf.yaml`, felt objective):")
         w("")
         w(f"- felt 10 % band at Ja = 0.1: {f(b_h, 3)} rad/s against the PD's {f(b_pd, 3)} ({b_h / b_pd:.2f} x; target 2 x).")
         for case in ("A", "B", "C"):
@@ -286,15 +288,15 @@ def write_felt(w, felt, felt_ctrls, tradeoff, front=None):
 
 def write_verdict(w, felt, front):
     """The issue-12 table against the paper and the plain-words verdict, both from this run's numbers."""
-    pd_on, hf, hm = felt[("pd", "on")], felt[("hinf_felt", "on")], felt.get(("hinf", "on"))
+    pd_on, hf, hm = felt[("pd", "on")], felt[("hinf", "on")], felt.get(("hinf_mixsens", "on"))
     w("### Against the paper")
     w("")
     w("Sampled loop as run, yoke compensation on (every Ja felt), Da = 0.44, Ka = 1. The paper's values are its own")
     w("(secs. 3.4, 4.1; bands read on its dB plots, Figs. 4 and 12; its Ja objective sec. 4.2).")
     w("")
-    cols = [("PD (eq. 2)", pd_on), ("H-inf, felt objective (hinf_felt.yaml)", hf)]
+    cols = [("PD (eq. 2)", pd_on), ("H-inf, felt objective (hinf.yaml, shipped)", hf)]
     if hm:
-        cols.append(("H-inf, mixed sensitivity (hinf.yaml)", hm))
+        cols.append(("H-inf, mixed sensitivity (hinf_mixsens.yaml)", hm))
     w("| | " + " | ".join(c for c, _ in cols) + " | paper |")
     w("|---|" + "---|" * (len(cols) + 1))
     w("| discrete margin, Ja0 = 1 | " + " | ".join(margin_cell(r["A"]) for _, r in cols) + " | PD 0.89, H-inf 1.47 |")
@@ -355,7 +357,7 @@ def write_verdict(w, felt, front):
             hm[c].get("margin") is not None and pd_on[c].get("margin") is not None and
             hm[c]["margin"] >= pd_on[c]["margin"] for c in ("A", "B", "C")))
         if not hm_dom:
-            w("Our mixed-sensitivity H-inf (hinf.yaml, the paper's method with our weights) does not dominate the PD")
+            w("Our mixed-sensitivity H-inf (hinf_mixsens.yaml, the paper's method with our weights) does not dominate the PD")
             w(f"(band {f(hm['fr']['band_ratio_rad_s'], 3)} rad/s, margins {margin_cell(hm['A'])} / {margin_cell(hm['B'])}"
               f" / {margin_cell(hm['C'])}, Ja_min {f(hm['ja']['Ja_min'], 3)}): the felt objective (the trade-off")
             w("itself, on the sampled loop) is what made the difference, not the controller's order.")
@@ -409,7 +411,7 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     for stem, label in CONTROLLERS:
         for case in ("A", "B", "C"):
             p = PAPER.get((stem, case))
-            if stem == "hinf" and case in ("A", "B"):
+            if stem == "hinf_mixsens" and case in ("A", "B"):
                 p = None
             if p:
                 w(f"| {label} | {case} | paper ({p['where']}) | {p['margin']:.2f} | {p['mu']:g} | {p['dJp']:g} | "
@@ -506,8 +508,8 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
           f"{'diverges' if step['hinf_paper']['diverged'] else 'settles'} in simulation.")
     w("- For anyone reusing eq. (5): the 4-significant-digit matrices, the input ordering and scaling (error or")
     w("  theta_y, units of C_mes), or the plant parameters the paper designed against are not what is printed, or")
-    w("  not all of it. Do not deploy it on a bench; use config/controllers/hinf.yaml (synthesized here against the")
-    w("  same weights structure, checked in both domains) or re-synthesize with `yoke_analysis synth`.")
+    w("  not all of it. Do not deploy it on a bench; use config/controllers/hinf.yaml (the shipped felt-objective")
+    w("  synthesis, section 6) or hinf_mixsens.yaml (the same weights structure as the paper, checked in both domains) or re-synthesize with `yoke_analysis synth`.")
     w("")
 
     # ------------------------------------------------------------------ fidelity
@@ -568,7 +570,7 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     w("")
     differ = [lab for stem, lab in CONTROLLERS if ja[stem]["found"] and ja_c[stem]["found"] and
               abs(ja_c[stem]["Ja_min"] / ja[stem]["Ja_min"] - 1.0) > 0.05]
-    hp = ", ".join(f"{p[0]:.4g}{p[1]:+.4g}j" for p in info["hinf"]["poles"])
+    hp = ", ".join(f"{p[0]:.4g}{p[1]:+.4g}j" for p in info["hinf_mixsens"]["poles"])
     if differ:
         w(f"The continuous (Pade) and discrete rows differ by more than 5 % for {', '.join(differ)}: the first-order")
         w("Pade models of hold and delay are not accurate enough there (the synthesized H-inf has its controller")
@@ -586,11 +588,13 @@ def write_doc(margins, figs, fr, ja, ja_c, ja_full, jp_max, info, step, synth_ch
     w("## 5. The synthesized controller")
     w("")
     if synth_check:
-        w(f"`yoke_analysis synth --seed 1 --starts 8 --out FILE` reproduces config/controllers/hinf.yaml byte for "
+        w(f"`yoke_analysis synth --objective mixed-sensitivity --seed 1 --starts 8 --name hinf_mixsens --out FILE` "
+          f"reproduces config/controllers/hinf_mixsens.yaml byte for "
           f"byte: {'yes' if synth_check['same'] else 'NO'} (gamma {synth_check['gamma']:.6g}, "
           f"{synth_check['seconds']:.0f} s on this machine).")
     else:
-        w("`yoke_analysis synth --seed 1 --starts 8 --out config/controllers/hinf.yaml` regenerates the shipped")
+        w("`yoke_analysis synth --objective mixed-sensitivity --seed 1 --starts 8 --name hinf_mixsens --out")
+        w("config/controllers/hinf_mixsens.yaml` regenerates the mixed-sensitivity")
         w("controller (this run did not re-check it; pass --check-synth to make_robustness_doc.py).")
     w("")
 

@@ -33,7 +33,7 @@ HINF_BANDS = [5, 10, 20, 30, 40]
 # The felt synthesis's constraints: at least the paper PD's margin at Ja0 = 0.1 (0.524 compensated) and half its
 # Ja limit (0.0836 / 2), the targets.
 FELT_SYNTH = ["--margin-target", "0.53", "--ja-limit-target", "0.0405", "--starts", "4", "--seed", "1"]
-SHIPPED = ["pd", "hinf", "hinf_felt"]
+SHIPPED = ["pd", "hinf", "hinf_mixsens"]
 
 
 def main():

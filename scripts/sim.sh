@@ -26,20 +26,25 @@ ay_log "wrote $out/$scenario.csv, $out/$scenario.png, $out/$scenario.summary.txt
 
 if [ "${AY_SKIP_ROS:-0}" = "1" ]; then exit 0; fi
 # The bench runs the scenario's own controller and impedance, so both halves of the job show the same session.
-read -r duration controller Ja Da Ka < <(python3 - "$scenario_file" <<'PY'
+# A scenario's yoke_overrides.compensate_yoke (Fig. 7: false, the paper's setting) goes to the bench too.
+read -r duration controller Ja Da Ka compensate < <(python3 - "$scenario_file" <<'PY'
 import os, sys, yaml
 s = yaml.safe_load(open(sys.argv[1]))
 a = s.get("admittance", {}) or {}
 ctrl = os.path.splitext(os.path.basename(s.get("controller", "pd.yaml")))[0]
-print(s.get("duration", 15), ctrl, a.get("Ja", ""), a.get("Da", ""), a.get("Ka", ""))
+c = (s.get("yoke_overrides", {}) or {}).get("compensate_yoke")
+print(s.get("duration", 15), ctrl, a.get("Ja", ""), a.get("Da", ""), a.get("Ka", ""),
+      "default" if c is None else str(bool(c)).lower())
 PY
 )
+compensate_arg=()
+[ "$compensate" = "default" ] || compensate_arg=(compensate_yoke:="$compensate")
 bag="$out/${scenario}_session.bag"
 ay_log "2/2 simulated two-yoke bench: roslaunch active_yoke sim.launch scenario:=$scenario ($duration s, recording $bag)"
 rm -f "$bag" "$bag.active"
 # roslaunch starts its own master when none runs; the launch ends by itself after `duration` (a required node).
 if ! roslaunch active_yoke sim.launch scenario:="$scenario.yaml" controller:="$controller" \
-    Ja:="$Ja" Da:="$Da" Ka:="$Ka" record:=true bag:="$bag" duration:="$duration" "$@" \
+    Ja:="$Ja" Da:="$Da" Ka:="$Ka" "${compensate_arg[@]}" record:=true bag:="$bag" duration:="$duration" "$@" \
     >"$out/${scenario}_roslaunch.log" 2>&1; then
   tail -30 "$out/${scenario}_roslaunch.log" >&2
   ay_die "sim.launch failed (log: $out/${scenario}_roslaunch.log)"

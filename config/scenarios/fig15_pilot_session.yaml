@@ -1,13 +1,14 @@
 # Fig. 15 of the paper: a structured H-infinity controller with Yref = 1/(0.1 s^2 + 0.44 s + 1) under a pilot
 # solicitation: a push (ramp and hold, then release), a clench at 5 s and a periodic excitation between 8 and
 # 12 s. The paper reports the loop stays stable throughout.
-# The controller is OUR synthesized one (config/controllers/hinf.yaml): the paper's eq. (5) as printed is
+# The controller is OUR synthesized one (config/controllers/hinf.yaml, the felt-objective design, run with the
+# shipped yoke compensation: Ja = 0.1 is the felt inertia); the paper's eq. (5) as printed is
 # nominally unstable on the eq. (1) plant (docs/robustness.md) and the safe-impedance check refuses it at every
 # Ja. To compare, run `yoke_sim ... --controller config/controllers/hinf_paper.yaml` (it stays bounded here only
 # thanks to the pilot's damping).
 # Keys and units: see include/active_yoke/core/config.h (ScenarioConfig).
 name: fig15_pilot_session
-description: "Fig. 15: H-infinity (synthesized, hinf.yaml), Ja = 0.1, pilot push, clench at 5 s, 1.5 Hz excitation 8-12 s"
+description: "Fig. 15: H-infinity (synthesized, hinf.yaml), Ja = 0.1 felt, pilot push, clench at 5 s, 1.5 Hz excitation 8-12 s"
 controller: ../controllers/hinf.yaml
 admittance:
   Ja: 0.1       # the paper's performance objective [kg.m^2]

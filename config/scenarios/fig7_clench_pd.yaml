@@ -1,15 +1,20 @@
 # Fig. 7 of the paper: the PD inner loop with Yref = 1/(0.1 s^2 + 0.44 s + 1) under the same pilot session
 # as fig15_pilot_session.yaml, but with the clench at 7.5 s. The paper reports the loop goes unstable when the
 # pilot clenches (the motor current then trips the safety switch).
+# Yoke compensation is OFF here, as in the paper: its Ja = 0.1 is the admittance model's, so the pilot feels
+# about Ja + Jy = 0.13 kg.m^2 (with compensation on, the shipped default, the PD loop at a felt Ja = 0.1 behaves
+# differently; docs/robustness.md). scripts/sim.sh passes the override to sim.launch as compensate_yoke:=false.
 # Keys and units: see include/active_yoke/core/config.h (ScenarioConfig).
 name: fig7_clench_pd
-description: "Fig. 7: PD inner loop, Ja = 0.1, pilot push, clench at 7.5 s, 1.5 Hz excitation 8-12 s"
+description: "Fig. 7: PD inner loop, Ja = 0.1 (admittance model's, no yoke compensation), pilot push, clench at 7.5 s, 1.5 Hz excitation 8-12 s"
 controller: ../controllers/pd.yaml
 admittance:
   Ja: 0.1       # the paper's performance objective [kg.m^2]
   Da: 0.44      # [N.m.s/rad]
   Ka: 1.0       # [N.m/rad]
 duration: 15.0  # [s]
+yoke_overrides:
+  compensate_yoke: false  # the paper's setting: Ja is the admittance model's, not the felt inertia [-]
 pilot:
   impedance:    # relaxed grip (sec. 3.3: Dp about 5.5 N.m.s/rad, Kp from 2 to 400 N.m/rad)
     Jp: 0.01    # [kg.m^2]

@@ -113,7 +113,11 @@ void ControllerNodelet::loadConfiguration() {
   }
   requested_ = ImpedanceSettings{start, smoothing};
   std::ostringstream doc;
-  doc << "# start-up impedance (after the launch overrides): Ja = " << start.Ja << " kg.m^2, Da = " << start.Da
+  compensated_ = law_config.compensate_yoke;
+  doc << "# start-up impedance (after the launch overrides): Ja = " << start.Ja << " kg.m^2 "
+      << (compensated_ ? "(felt: yoke compensation on, the admittance model runs Ja - plant.Jy)"
+                       : "(the admittance model's: yoke compensation off, the pilot feels about Ja + plant.Jy)")
+      << ", Da = " << start.Da
       << " N.m.s/rad, Ka = " << start.Ka << " N.m/rad, smoothing_time = " << smoothing << " s\n"
       << "# position controller: " << controller_source.where << "\n"
       << controller_source.yaml_text << "\n";
@@ -141,6 +145,9 @@ void ControllerNodelet::onInit() {
   state_msg_.Ja = start.Ja;
   state_msg_.Da = start.Da;
   state_msg_.Ka = start.Ka;
+  state_msg_.yoke_compensated = law_->config().compensate_yoke;
+  state_msg_.Ja_internal = law_->internalInForce().Ja;
+  state_msg_.compensation_lead = law_->compensationLead();
 
   command_pub_ = nh.advertise<MotorCommand>("hw/command", kCycleTopicQueue);
   configuration_pub_ = nh.advertise<std_msgs::String>("controller/configuration", 1, /*latch=*/true);
@@ -321,6 +328,7 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   state_msg_.Ja = p.Ja;
   state_msg_.Da = p.Da;
   state_msg_.Ka = p.Ka;
+  state_msg_.Ja_internal = law_->internalInForce().Ja;
   state_pub_.publish(state_msg_);
 
   cycles_.fetch_add(1, std::memory_order_relaxed);
@@ -359,7 +367,8 @@ void ControllerNodelet::onReconfigure(ControllerReconfigureConfig& config, uint3
   if (changed) {
     target_box_.write(requested_);
     NODELET_INFO_STREAM(getName() << ": impedance target Ja = " << requested_.impedance.Ja
-                                  << " kg.m^2, Da = " << requested_.impedance.Da << " N.m.s/rad, Ka = "
+                                  << (compensated_ ? " kg.m^2 (felt), Da = " : " kg.m^2 (admittance model's), Da = ")
+                                  << requested_.impedance.Da << " N.m.s/rad, Ka = "
                                   << requested_.impedance.Ka << " N.m/rad, smoothing_time = "
                                   << requested_.smoothing_time << " s");
   }
@@ -386,12 +395,15 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   diag_last_refused_couplings_ = refused_couplings;
   status.add("controller", controller_name_);
   status.add("active", active);
-  status.add("Ja in force [kg.m^2]", in_force_Ja_.load());
+  status.add(compensated_ ? "Ja in force, felt (yoke compensated) [kg.m^2]"
+                         : "Ja in force, admittance model's (no yoke compensation) [kg.m^2]",
+             in_force_Ja_.load());
   status.add("Da in force [N.m.s/rad]", in_force_Da_.load());
   status.add("Ka in force [N.m/rad]", in_force_Ka_.load());
   {
     boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
-    status.add("Ja requested [kg.m^2]", requested_.impedance.Ja);
+    status.add(compensated_ ? "Ja requested, felt [kg.m^2]" : "Ja requested, admittance model's [kg.m^2]",
+               requested_.impedance.Ja);
     status.add("Da requested [N.m.s/rad]", requested_.impedance.Da);
     status.add("Ka requested [N.m/rad]", requested_.impedance.Ka);
     status.add("smoothing_time [s]", requested_.smoothing_time);

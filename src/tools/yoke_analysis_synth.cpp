@@ -1,7 +1,8 @@
 // yoke_analysis synth: structured H-infinity synthesis of the 2nd-order inner controller (synthesize(), paper
 // sec. 4), written as a controller YAML the controller node and yoke_sim load (writeControllerYaml()), then
 // re-loaded through the runtime loader and analysed: robust margins in both domains at Ja0 = 1 and 0.1 kg.m^2.
-// `synth --seed 1 --starts 8 --out config/controllers/hinf.yaml` regenerates the shipped file.
+// `synth --objective mixed-sensitivity --seed 1 --starts 8 --name hinf_mixsens --out config/controllers/hinf_mixsens.yaml`
+// regenerates the mixed-sensitivity design; the README gives the felt-objective command of the shipped hinf.yaml.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

@@ -32,6 +32,7 @@ struct Options {
   std::string config;
   std::string csv;
   std::string controller;
+  std::string compensate;  // "on" / "off" / "" (= the scenario's yoke_overrides, else the yoke config's)
   std::optional<double> duration, Ja, Da, Ka;
   std::optional<long long> seed;
   double divergence_bound = ay::SimulatorConfig{}.divergence_bound_rad;
@@ -81,7 +82,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration, "override the scenario duration [s]");
   app.add_option("--seed", o.seed, "override the sensor-noise seed [-]");
   app.add_option("--controller", o.controller, "controller YAML replacing the scenario's");
-  app.add_option("--Ja", o.Ja, "override the apparent inertia [kg.m^2]");
+  app.add_option("--compensate-yoke", o.compensate,
+                 "on: every Ja is the felt inertia (yoke compensation); off: Ja is the admittance model's (the "
+                 "paper's setting); default: the scenario's yoke_overrides, else admittance.compensate_yoke")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--Ja", o.Ja, "override the apparent inertia [kg.m^2] (felt with yoke compensation)");
   app.add_option("--Da", o.Da, "override the apparent damping [N.m.s/rad]");
   app.add_option("--Ka", o.Ka, "override the apparent stiffness [N.m/rad]");
   app.add_option("--divergence-bound", o.divergence_bound, "|theta_y| counted as diverged, stops the run [rad]");
@@ -101,6 +106,7 @@ int main(int argc, char** argv) {
     scenario = ay::loadScenarioConfig(o.scenario);
     controller = o.controller.empty() ? scenario.controller : ay::loadControllerConfig(o.controller);
     const std::string config_path = o.config.empty() ? defaultYokeConfig(o.scenario, argv[0]) : o.config;
+    if (!o.compensate.empty()) scenario.yoke_overrides.compensate_yoke = o.compensate == "on";
     yoke = ay::applyOverrides(ay::loadYokeConfig(config_path), scenario.yoke_overrides, o.scenario);
     if (o.Ja) scenario.admittance.Ja = *o.Ja;
     if (o.Da) scenario.admittance.Da = *o.Da;
@@ -160,9 +166,11 @@ int main(int argc, char** argv) {
   const ay::SimSummary s =
       ay::summarize(samples, scenario.expected_final_theta_y, sim_config.divergence_bound_rad);
   const double t_end = samples.empty() ? 0.0 : samples.back().t;
-  std::printf("scenario            : %s (controller %s; Ja %g kg.m^2, Da %g N.m.s/rad, Ka %g N.m/rad)\n",
-              scenario.name.c_str(), controller.name.c_str(), scenario.admittance.Ja, scenario.admittance.Da,
-              scenario.admittance.Ka);
+  std::printf("scenario            : %s (controller %s; Ja %g kg.m^2 %s, Da %g N.m.s/rad, Ka %g N.m/rad)\n",
+              scenario.name.c_str(), controller.name.c_str(), scenario.admittance.Ja,
+              yoke.compensate_yoke ? "felt (yoke compensation on)"
+                                   : "of the admittance model (yoke compensation off: the pilot feels Ja + Jy)",
+              scenario.admittance.Da, scenario.admittance.Ka);
   std::printf("simulated           : %.3f s of %.3f s at %g Hz\n", t_end, scenario.duration, yoke.rate_hz);
   std::printf("peak |theta_y|      : %.6g rad\n", s.peak_abs_theta_y);
   if (s.rise_time >= 0.0) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <limits>
 #include <string>
@@ -38,8 +39,12 @@ ay::ControllerConfig shippedController(const std::string& name) {
 // ---------------------------------------------------------------- brute-force oracle (PD only)
 // x = (plant 4, PD rate filter 1, Yref 2, delayed command 1). Sample k: C_mes[k] -> theta_ref[k] (Yref with
 // direct feedthrough), C_m[k] = PD(theta_ref[k] - theta_y[k], theta_m[k]), applied during [k + 1, k + 2).
+// With yoke compensation (Jc > 0) the admittance model runs Ja - Jc and theta_ref = theta + lead omega of its
+// state: Tustin of (1 + lead s) / ((Ja - Jc) s^2 + Da s + Ka) (the trapezoid in physical coordinates has that
+// transfer function).
 double oracleSpectralRadius(const ay::YokePlantParams& plant, const ay::PdGains& pd, double T, double Ja, double Da,
-                            double Ka, double Jp, double Kp, double Dp) {
+                            double Ka, double Jp, double Kp, double Dp, double Jc = 0.0, double lead = 0.0) {
+  Ja -= Jc;
   ay::PilotImpedance pilot;
   pilot.Jp = Jp;
   pilot.Kp = Kp;
@@ -56,7 +61,7 @@ double oracleSpectralRadius(const ay::YokePlantParams& plant, const ay::PdGains&
   Eigen::MatrixXd ya(2, 2), yb(2, 1), yc(1, 2), yd(1, 1);
   ya << 0.0, 1.0, -Ka / Ja, -Da / Ja;
   yb << 0.0, 1.0 / Ja;
-  yc << 1.0, 0.0;
+  yc << 1.0, lead;
   yd << 0.0;
   const ay::StateSpace Y = ay::discretizeTustin(ay::StateSpace(ya, yb, yc, yd), T);
 
@@ -118,6 +123,44 @@ TEST(SafeImpedanceOracle, MatchesThePilotGrowthOfTheAnalysisLoop) {
         const double theirs = 1.0 + ay::pilotGrowth(spec, ay::LoopDomain::kDiscrete, Ja, Jp, 0.0, Dp);
         EXPECT_NEAR(mine, theirs, 1e-9) << "Ja " << Ja << " Jp " << Jp << " Dp " << Dp;
       }
+}
+
+// The shipped config compensates the yoke (every Ja felt): the check runs the compensated loop, which the
+// oracle builds from the closed forms (Ja - Jy, lead = f/k + Kv/Kp for the PD), and its message says "felt".
+TEST(SafeImpedance, ShippedCompensatedCheckIsTheCompensatedLoopAndSaysFelt) {
+  const ay::YokeConfig y = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  ASSERT_TRUE(y.compensate_yoke) << "config/yoke.yaml ships admittance.compensate_yoke: true";
+  const ay::ControllerConfig pd = shippedController("pd");
+  const double Jc = y.plant.Jy, lead = y.plant.f / y.plant.k + pd.pd.Kv / pd.pd.Kp;
+  const ay::YokeLoopSpec spec = ay::safeImpedanceLoop(y, pd);
+  for (double Ja : {0.05, 0.2, 1.0})
+    for (double Jp : {0.0, 0.06})
+      for (double Dp : {0.0, 10.0}) {
+        const double mine = oracleSpectralRadius(y.plant, pd.pd, y.samplePeriod(), Ja, 0.44, 1.0, Jp, 0.0, Dp, Jc, lead);
+        const double theirs = 1.0 + ay::pilotGrowth(spec, ay::LoopDomain::kDiscrete, Ja, Jp, 0.0, Dp);
+        EXPECT_NEAR(mine, theirs, 1e-9) << "Ja " << Ja << " Jp " << Jp << " Dp " << Dp;
+      }
+  const ay::SafeImpedanceCheck check(y, pd);
+  const ay::JaLimitResult r = check.limit(0.44, 1.0);
+  ASSERT_TRUE(r.found);
+  const double tol = check.searchOptions().rel_tol;
+  auto worst = [&](double Ja) {
+    double w = 0.0;
+    for (int i = 0; i <= 12; ++i)
+      for (int j = 0; j <= 10; ++j)
+        w = std::max(w, oracleSpectralRadius(y.plant, pd.pd, y.samplePeriod(), Ja, 0.44, 1.0, 0.06 * i / 12,
+                                             0.0, 10.0 * j / 10, Jc, lead));
+    return w;
+  };
+  EXPECT_LT(worst(r.Ja_min), 1.0);
+  EXPECT_GT(std::max(worst(r.Ja_min / (1 + 2 * tol)),
+                     oracleSpectralRadius(y.plant, pd.pd, y.samplePeriod(), r.Ja_min / (1 + 2 * tol), 0.44, 1.0,
+                                          r.worst_Jp, r.worst_Kp, r.worst_Dp, Jc, lead)), 1.0);
+  const auto why = check.check({0.5 * check.smallestSafeJa(0.44, 1.0), 0.44, 1.0});
+  ASSERT_TRUE(why);
+  EXPECT_TRUE(contains(*why, "kg.m^2 (felt) is below the smallest safe Ja")) << *why;
+  std::printf("[safe impedance, PD, compensated] Ja_min %.4g kg.m^2 felt, safe Ja %.4g kg.m^2 felt\n", r.Ja_min,
+              check.smallestSafeJa(0.44, 1.0));
 }
 
 TEST(SafeImpedance, LimitIsTheFactorTimesJaLimitAndTheOracleConfirmsIt) {

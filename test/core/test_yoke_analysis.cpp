@@ -112,7 +112,9 @@ ay::YokeLoopSpec shippedSpec(const std::string& controller, double Ja0) {
   s.controller.state_space = c.state_space;
   s.sample_time = y.samplePeriod();
   s.command_delay = 1;
-  return s;
+  // The shipped config compensates the yoke (every Ja felt); a test that shifts plant.Jy does it after this,
+  // as the tool does.
+  return ay::withYokeCompensation(s, y.compensate_yoke);
 }
 
 class YokeAnalysisCli : public ::testing::Test {
@@ -349,27 +351,27 @@ TEST_F(YokeAnalysisCli, SynthWritesAControllerTheLoaderReadsWithTheReportedGamma
 
 // ----------------------------------------------------------------------------------------------- errors
 
-// The shipped felt-objective H-inf is what the README's command writes (byte for byte), and the claims it was
+// The shipped H-inf (config/controllers/hinf.yaml, felt objective) is what the README's command writes (byte for byte), and the claims it was
 // synthesized for hold when the full tools check the file: margins >= 0.53 at Ja0 1 and 0.1 in both domains,
 // Ja_min <= 0.0405 over the shipped envelope; and it beats the PD's felt band (compensated) at Ja = 0.1.
 TEST_F(YokeAnalysisCli, ShippedFeltHinfIsRegeneratedByItsCommandAndMeetsItsClaims) {
-  const fs::path out = dir_ / "hinf_felt.yaml";
+  const fs::path out = dir_ / "hinf.yaml";
   const json j = runJson("synth --compensate-yoke on --band-max 20 --margin-target 0.53 --ja-limit-target 0.0405 "
-                         "--starts 4 --seed 1 --name hinf_felt --out " + out.string());
+                         "--starts 4 --seed 1 --name hinf --out " + out.string());
   auto slurp = [](const fs::path& p) {
     std::ifstream f(p);
     std::stringstream ss;
     ss << f.rdbuf();
     return ss.str();
   };
-  EXPECT_EQ(slurp(out), slurp(kRoot + "/config/controllers/hinf_felt.yaml"));
+  EXPECT_EQ(slurp(out), slurp(kRoot + "/config/controllers/hinf.yaml"));
   ASSERT_TRUE(j.contains("claims"));
   EXPECT_TRUE(j["claims"]["all_met"].get<bool>()) << j["claims"].dump(1);
   for (const json& m : j["claims"]["margins"]) EXPECT_GE(m["margin"].get<double>(), 0.53) << m.dump();
   EXPECT_LE(j["claims"]["ja_limit"]["Ja_min"].get<double>(), 0.0405);
   const std::string fr = " --Ja 0.1 --Da 0.44 --Ka 1 --w-min 0.1 --w-max 3000 --points 600 --domain discrete"
                          " --compensate-yoke on";
-  const json h = runJson("freqresp --controller config/controllers/hinf_felt.yaml" + fr);
+  const json h = runJson("freqresp --controller config/controllers/hinf.yaml" + fr);
   const json pd = runJson("freqresp --controller config/controllers/pd.yaml" + fr);
   EXPECT_GT(h["band_ratio_rad_s"].get<double>(), pd["band_ratio_rad_s"].get<double>());
 }

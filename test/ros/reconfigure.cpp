@@ -1,8 +1,9 @@
 // Test 2: live reconfigure of the impedance through a real dynamic_reconfigure::Client.
-//  - Ja 1.0 -> 0.2 mid-run: theta_ref (controller/state) has no jump (each step stays within what its rate
-//    allows), Ja in force moves to 0.2 (first-order smoothing, smoothing_time 0.2 s), and the admittance
-//    dynamics identified from controller/state (least squares of Ja in Ja domega/dt = C - Da omega - Ka theta on
-//    the Tustin midpoints) give ~1.0 before and ~0.2 after.
+//  - Ja 1.0 -> 0.2 (felt, the shipped config compensates the yoke) mid-run: the admittance model's state
+//    (theta = theta_ref - lead omega_ref, omega_ref) and theta_ref have no jump (each step stays within what the
+//    rates allow), Ja in force moves to 0.2 (first-order smoothing, smoothing_time 0.2 s), the model runs
+//    Ja_internal = Ja - plant.Jy, and the admittance dynamics identified from controller/state (least squares of
+//    J in J domega/dt = C - Da omega - Ka theta on the Tustin midpoints) give Ja_internal before and after.
 //  - Ja = 0, Ja = NaN and Da = -1 are refused: the reply holds the old values and so does the controller.
 #include "suite_fixture.h"
 
@@ -20,18 +21,25 @@ using namespace active_yoke::rostest;
 
 namespace {
 constexpr double kT = 1e-3;  // [s], rate_hz 1000 of config/yoke.yaml
+constexpr double kJy = 0.03;  // [kg.m^2], plant.Jy of config/yoke.yaml: what compensation removes from every Ja
 
 using Ctl = ControllerState::ConstPtr;
 
-// Least-squares Ja over cycles [k0, k1] (needs every cycle).
+// The admittance model's own position: theta_ref carries the compensation's velocity feed-forward.
+double modelTheta(const Ctl& s) { return s->theta_ref - s->compensation_lead * s->omega_ref; }
+
+// What drives the model's acceleration: J domega/dt = this [N.m].
+double modelResidual(const Ctl& s, double Da, double Ka) {
+  return s->torque_input + s->external_torque - Da * s->omega_ref - Ka * modelTheta(s);
+}
+
+// Least-squares inertia of the admittance model over cycles [k0, k1] (needs every cycle).
 double identifyJa(const std::map<std::uint64_t, Ctl>& c, std::uint64_t k0, std::uint64_t k1, double Da, double Ka) {
   double num = 0.0, den = 0.0;
   for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
     const auto& a = c.at(k - 1);
     const auto& b = c.at(k);
-    auto residual = [&](const Ctl& s) {
-      return s->torque_input + s->external_torque - Da * s->omega_ref - Ka * s->theta_ref;
-    };
+    auto residual = [&](const Ctl& s) { return modelResidual(s, Da, Ka); };
     const double wdot = (b->omega_ref - a->omega_ref) / kT;
     const double r = 0.5 * (residual(a) + residual(b));
     num += wdot * r;
@@ -85,12 +93,30 @@ TEST(Reconfigure, LiveJaChangeAndRefusals) {
   const auto c = byCycle(ctl.snapshot());
   for (std::uint64_t k = 1000; k <= k_refused + 500; ++k) ASSERT_TRUE(c.count(k)) << "controller/state " << k;
 
-  // No jump in theta_ref: each step is what the reference rate allows (Tustin: T (w_k + w_k-1) / 2).
+  // The shipped config compensates the yoke: Ja is the felt inertia, the model runs Ja - plant.Jy, and
+  // theta_ref leads the model's position by lead * omega_ref (a constant of the inner law, so a Ja change
+  // leaves it alone).
+  const double lead = c.at(1000)->compensation_lead;
+  ASSERT_TRUE(c.at(1000)->yoke_compensated) << "config/yoke.yaml ships admittance.compensate_yoke: true";
+  EXPECT_GT(lead, 0.0);
+  for (std::uint64_t k = 1000; k <= k_end; ++k) {
+    ASSERT_DOUBLE_EQ(c.at(k)->compensation_lead, lead) << k;
+    ASSERT_NEAR(c.at(k)->Ja_internal, c.at(k)->Ja - kJy, 1e-12) << k;
+  }
+  // No jump: the model's position steps by what its rate allows (Tustin: T (w_k + w_k-1) / 2), its rate by
+  // what its acceleration allows (T (a_k + a_k-1) / 2, a = residual / Ja_internal), and theta_ref by the sum.
   for (std::uint64_t k = 1001; k <= k_end; ++k) {
     const auto& a = c.at(k - 1);
     const auto& b = c.at(k);
-    const double allowed = 1.5 * kT * std::max(std::fabs(a->omega_ref), std::fabs(b->omega_ref)) + 1e-7;
-    ASSERT_LE(std::fabs(b->theta_ref - a->theta_ref), allowed) << "theta_ref jump at cycle " << k
+    const double d_theta = 1.5 * kT * std::max(std::fabs(a->omega_ref), std::fabs(b->omega_ref)) + 1e-7;
+    const double d_omega = 1.5 * kT *
+        std::max(std::fabs(modelResidual(a, a->Da, a->Ka)) / a->Ja_internal,
+                 std::fabs(modelResidual(b, b->Da, b->Ka)) / b->Ja_internal) + 1e-7;
+    ASSERT_LE(std::fabs(modelTheta(b) - modelTheta(a)), d_theta) << "model position jump at cycle " << k
+        << " (change took effect at " << k_change << ")";
+    ASSERT_LE(std::fabs(b->omega_ref - a->omega_ref), d_omega) << "omega_ref jump at cycle " << k
+        << " (change took effect at " << k_change << ")";
+    ASSERT_LE(std::fabs(b->theta_ref - a->theta_ref), d_theta + lead * d_omega) << "theta_ref jump at cycle " << k
         << " (change took effect at " << k_change << ")";
   }
   // Ja in force: 1.0 before, smoothly (monotonically) down to 0.2; Da, Ka untouched.
@@ -105,8 +131,8 @@ TEST(Reconfigure, LiveJaChangeAndRefusals) {
   // The new dynamics act: the inertia identified from the admittance's own trajectory.
   const double Ja_before = identifyJa(c, 1200, k_change - 1, 0.44, 1.0);
   const double Ja_after = identifyJa(c, k_settled, k_end, 0.44, 1.0);
-  EXPECT_NEAR(Ja_before, 1.0, 0.05) << "identified before the change";
-  EXPECT_NEAR(Ja_after, 0.2, 0.01) << "identified after the change";
+  EXPECT_NEAR(Ja_before, 1.0 - kJy, 0.05) << "identified before the change (the model's: felt 1.0 - plant.Jy)";
+  EXPECT_NEAR(Ja_after, 0.2 - kJy, 0.01) << "identified after the change (the model's: felt 0.2 - plant.Jy)";
 
   // After the refused requests the impedance in force is still the accepted one.
   for (std::uint64_t k = k_refused; k <= k_refused + 500; ++k) {

@@ -98,6 +98,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // Loop -> diagnostics (relaxed atomics: each value is coherent on its own, which is all diagnostics need).
   std::atomic<double> in_force_Ja_{0.0}, in_force_Da_{0.0}, in_force_Ka_{0.0};
+  bool compensated_ = false;  // admittance.compensate_yoke in force: every Ja is the felt inertia (set at load)
   std::atomic<std::uint64_t> cycles_{0}, saturations_{0}, rejected_inputs_{0}, coupling_timeouts_{0};
   std::atomic<std::uint64_t> late_couplings_{0}, refused_couplings_{0};
   std::atomic<double> coupling_weight_{1.0};

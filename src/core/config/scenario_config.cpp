@@ -158,13 +158,15 @@ ScenarioConfig parseScenarioConfig(const YAML::Node& node, const std::string& so
   c.expected_final_theta_y = top.number("expected_final_theta_y", anyNumber(), "rad", c.expected_final_theta_y);
 
   const Section ov = top.child("yoke_overrides",
-                               {"rate_hz", "command_delay", "torque_limit", "smoothing_time", "fade_in_time"});
+                               {"rate_hz", "command_delay", "torque_limit", "smoothing_time", "fade_in_time",
+                                "compensate_yoke"});
   YokeOverrides& o = c.yoke_overrides;
   if (ov.has("rate_hz")) o.rate_hz = ov.number("rate_hz", positive(), "Hz", 0.0);
   if (ov.has("command_delay")) o.command_delay = static_cast<int>(ov.integer("command_delay", 0, 1000, "samples", 0));
   if (ov.has("torque_limit")) o.torque_limit = ov.number("torque_limit", positive(), "N.m", 0.0);
   if (ov.has("smoothing_time")) o.smoothing_time = ov.number("smoothing_time", nonNegative(), "s", 0.0);
   if (ov.has("fade_in_time")) o.fade_in_time = ov.number("fade_in_time", nonNegative(), "s", 0.0);
+  if (ov.has("compensate_yoke")) o.compensate_yoke = ov.boolean("compensate_yoke", false);
   return c;
 }
 
@@ -177,6 +179,12 @@ YokeConfig applyOverrides(const YokeConfig& yoke, const YokeOverrides& o, const 
   if (o.torque_limit) c.torque_limit = *o.torque_limit;
   if (o.smoothing_time) c.smoothing_time = *o.smoothing_time;
   if (o.fade_in_time) c.fade_in_time = *o.fade_in_time;
+  if (o.compensate_yoke) c.compensate_yoke = *o.compensate_yoke;
+  if (c.compensate_yoke && !(c.admittance_limits.Ja_min > c.plant.Jy)) {
+    throw ConfigError(source + ": yoke_overrides.compensate_yoke = true: admittance_limits.Ja_min = " +
+                      formatNumber(c.admittance_limits.Ja_min) + " kg.m^2 of the yoke config must be > plant.Jy = " +
+                      formatNumber(c.plant.Jy) + " kg.m^2 (with compensation every Ja is the felt inertia)");
+  }
   if (!(c.torque_limit <= c.safety.hard_torque_clamp)) {
     throw ConfigError(source + ": yoke_overrides.torque_limit = " + formatNumber(c.torque_limit) +
                       ": must be a finite number <= safety.hard_torque_clamp = " +

@@ -21,6 +21,8 @@ struct YokeOverrides {
   std::optional<double> torque_limit;    // [N.m]
   std::optional<double> smoothing_time;  // [s]
   std::optional<double> fade_in_time;    // [s]
+  // admittance.compensate_yoke: the Fig. 7 scenario runs without (the paper's Ja is the admittance model's).
+  std::optional<bool> compensate_yoke;   // [-]
 };
 
 // config/scenarios/*.yaml. Required keys: name, controller, duration; everything else is optional.

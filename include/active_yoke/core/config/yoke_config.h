@@ -34,7 +34,7 @@ struct YokeConfig {
   // admittance.compensate_yoke: every Ja (start-up, limits, requests) is the FELT inertia and the loop removes the
   // yoke's own (ControlLawConfig::compensate_yoke); then admittance.Ja and admittance_limits.Ja_min must exceed
   // plant.Jy.
-  bool compensate_yoke = false;  // the shipped config/yoke.yaml turns it on
+  bool compensate_yoke = false;  // off when the key is absent; the shipped config/yoke.yaml turns it on
   AdmittanceLimits admittance_limits;
   SafetyLimits safety;
   PilotEnvelope pilot_envelope;
