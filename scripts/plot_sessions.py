@@ -84,7 +84,7 @@ def main():
                     a.grid(alpha=0.3)
                 if i == 0 and j == 0:
                     ax.legend(fontsize=8, loc="upper left")
-    fig.suptitle("Same pilot, same clench (Jp 0.01 -> 0.05 kg.m^2, Kp 5 -> 100 N.m/rad): PD against the shipped "
+    fig.suptitle("Same pilot, same clench (Jp 0.01 -> 0.05 kg.m^2, Kp 5 -> 100 N.m/rad): PD against our H-inf designs "
                  f"H-inf at Ja = {JA:g} kg.m^2 (yoke_sim, monitor in the loop; dotted: peak-current limit)",
                  fontsize=10)
     fig.tight_layout()
