@@ -201,7 +201,10 @@ def main():
             c = ("--controller", ctl(stem), "--compensate-yoke", comp)
             r = dict(fr=tool.json("freqresp", *c, "--Ja", 0.1, "--Da", 0.44, "--Ka", 1, "--w-min", 0.1, "--w-max", 3000,
                                   "--points", 600, "--domain", "discrete"),
-                     ja=tool.json("ja-limit", *c, "--Jp-max", JP_MAX, "--Dp-min", 0, "--Dp-max", 10))
+                     ja=tool.json("ja-limit", *c, "--Jp-max", JP_MAX, "--Dp-min", 0, "--Dp-max", 10),
+                     # the Fig. 7/15 relaxed hand, inside the envelope: is Ja = 0.1 really stable with it?
+                     hand=tool.json("freqresp", *c, "--Ja", 0.1, "--Da", 0.44, "--Ka", 1, "--pilot-Jp", 0.01,
+                                    "--pilot-Dp", 5.5, "--domain", "discrete", "--points", 50))
             for case, (Ja0, Jy, _) in CASES.items():
                 r[case] = tool.json("margin", *c, "--Ja0", Ja0, "--Jy", Jy, "--domain", "discrete")
             felt[(stem, comp)] = r
@@ -255,6 +258,20 @@ def write_felt(w, felt, felt_ctrls, tradeoff, front=None):
             w(f"| {label} | {comp} | {fr_['Ja_kind']} | {f(fr_['band_ratio_rad_s'], 3)} | {f(fr_['band_db_rad_s'], 3)} | "
               f"{margin_cell(r['A'])} | {margin_cell(r['B'])} | {margin_cell(r['C'])} | {f(jm, 3)} | {f(1.2 * jm, 3)} |")
     w("")
+    for stem, label in felt_ctrls:
+        for comp in ("off", "on"):
+            r = felt[(stem, comp)]
+            h = r["hand"]
+            if not r["ja"]["found"] and h["dominant_growth_1_s"] > 0:
+                w(f"Caution, {label} with compensation {comp}: the Ja_min search found the loop stable down to the "
+                  f"bottom of its range ({f(r['ja']['Ja_min'], 3)} kg.m^2) and so reports it as the limit, but the "
+                  f"search assumes stability improves with Ja: at Ja = 0.1 with the relaxed hand of Figs. 7/15 "
+                  f"(Jp 0.01 kg.m^2, Dp 5.5 N.m.s/rad, inside the envelope) the loop is unstable (growth "
+                  f"{h['dominant_growth_1_s']:.3g} 1/s at {h['dominant_mode_hz']:.3g} Hz), and yoke_sim trips on it "
+                  f"in both sessions (docs/figures/sessions_pd_vs_hinf.png). The stability region in Ja is not "
+                  f"an interval here; the controller's safe-impedance check searches only from "
+                  f"admittance_limits.Ja_min / 1.2 up and does refuse Ja = 0.1 for this case (test_safe_impedance).")
+                w("")
     if tradeoff:
         w("The trade-off front (`scripts/plot_tradeoff.py`, one `yoke_analysis tradeoff` run, compensation on; its PD")
         w("points equal `margin` / `freqresp` / `ja-limit` run on each design, test_yoke_analysis): the PD family (Kp, Kv)")

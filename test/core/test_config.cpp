@@ -381,6 +381,28 @@ TEST(ConfigScenario, OverridesCheckedAndApplied) {
             "s.yaml: yoke_overrides.torque_limit = 100: must be a finite number <= safety.hard_torque_clamp = 25 [N.m]");
 }
 
+// The Fig. 7 scenario runs without yoke compensation (the paper's Ja), whatever the yoke config says; turning it
+// on over limits that allow a Ja at or below plant.Jy is refused with both named.
+TEST(ConfigScenario, CompensationOverride) {
+  const ay::YokeConfig shipped = ay::loadYokeConfig(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/config/yoke.yaml");
+  ASSERT_TRUE(shipped.compensate_yoke);
+  const ay::ScenarioConfig fig7 =
+      ay::loadScenarioConfig(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/config/scenarios/fig7_clench_pd.yaml");
+  ASSERT_TRUE(fig7.yoke_overrides.compensate_yoke.has_value());
+  EXPECT_FALSE(ay::applyOverrides(shipped, fig7.yoke_overrides, "fig7").compensate_yoke);
+  const ay::ScenarioConfig fig15 =
+      ay::loadScenarioConfig(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/config/scenarios/fig15_pilot_session.yaml");
+  EXPECT_TRUE(ay::applyOverrides(shipped, fig15.yoke_overrides, "fig15").compensate_yoke);
+  ay::YokeConfig loose = shipped;
+  loose.compensate_yoke = false;
+  loose.admittance_limits.Ja_min = 0.02;
+  ay::YokeOverrides on;
+  on.compensate_yoke = true;
+  EXPECT_EQ(errorOf([&] { ay::applyOverrides(loose, on, "s.yaml"); }),
+            "s.yaml: yoke_overrides.compensate_yoke = true: admittance_limits.Ja_min = 0.02 kg.m^2 of the yoke config "
+            "must be > plant.Jy = 0.03 kg.m^2 (with compensation every Ja is the felt inertia)");
+}
+
 // ---------------------------------------------------------------- checkAdmittance with limits
 
 TEST(ConfigAdmittanceLimits, PhysicalThenRangeChecks) {

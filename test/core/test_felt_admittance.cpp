@@ -184,6 +184,37 @@ TEST(FeltAdmittance, CompensatedLoopFeelsJaAtLowFrequency) {
   }
 }
 
+// The same claim without the analysis: the felt inertia of the time simulation (the control law the nodes run,
+// the plant integrated exactly), from sines of pilot torque at two low frequencies through the shipped config.
+TEST(FeltAdmittance, SimulatedCompensatedYokeFeelsJaAtLowFrequency) {
+  const ay::YokeConfig shipped = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  ASSERT_TRUE(shipped.compensate_yoke) << "config/yoke.yaml ships admittance.compensate_yoke: true";
+  const double w1 = 0.5, w2 = 1.0;
+  for (const char* name : {"pd", "hinf"}) {
+    const ay::ControllerConfig ctrl = ay::loadControllerConfig(kRoot + "/config/controllers/" + name + ".yaml");
+    for (bool on : {true, false}) {
+      ay::YokeConfig yoke = shipped;
+      yoke.compensate_yoke = on;
+      for (double Ja : {0.3, 0.1}) {
+        const ay::AdmittanceParams adm{Ja, 0.44, 1.0};
+        if (!on && std::string(name) == "hinf" && Ja < 0.2) continue;  // designed compensated: unstable without
+        const double settle = 10.0 / (0.44 / (2.0 * (Ja + 0.03))) + 1.0;
+        const cd z1 = 1.0 / simulatedFelt(yoke, ctrl, adm, {}, w1, settle);
+        const cd z2 = 1.0 / simulatedFelt(yoke, ctrl, adm, {}, w2, settle);
+        // Z = Ka + j w Da' - Ja' w^2 + O(w^3): Ja' from the real parts.
+        const double felt_Ja = (z1.real() - z2.real()) / (w2 * w2 - w1 * w1);
+        std::printf("[simulated felt inertia %s compensation %s] Ja %.2g: felt %.5g (%+.2f %%)\n", name,
+                    on ? "on " : "off", Ja, felt_Ja, 100.0 * (felt_Ja / Ja - 1.0));
+        if (on) {
+          EXPECT_NEAR(felt_Ja / Ja, 1.0, 0.05) << name << " Ja " << Ja;
+        } else {
+          EXPECT_GT(felt_Ja / Ja, 1.0 + 0.8 * 0.03 / Ja) << name << " Ja " << Ja;  // at least most of Jy on top
+        }
+      }
+    }
+  }
+}
+
 // The least damped mode admittanceResponse() reports (what the instability detector must cover) is the one a
 // brute-force run of the sampled loop shows: the PD at Ja = 0.1 without compensation, the Fig. 7 clench on the
 // yoke (Jp 0.05, Dp 5.5, Kp 100: unstable), iterated x[k+1] = Phi x[k] from a generic state; the growth rate from

@@ -4,6 +4,8 @@
 // counts and synthetic signals.
 #include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,13 +28,16 @@ struct LoadedRun {
   ay::SimulatorConfig sim;
 };
 
-LoadedRun load(const std::string& scenario_file, const std::string& controller_file = "") {
+// compensate: yoke compensation forced on/off (as yoke_sim --compensate-yoke); unset = the scenario's setting.
+LoadedRun load(const std::string& scenario_file, const std::string& controller_file = "",
+               std::optional<bool> compensate = std::nullopt) {
   LoadedRun s;
   const std::string path = kRoot + "/config/scenarios/" + scenario_file;
   s.scenario = ay::loadScenarioConfig(path);
   if (!controller_file.empty()) {
     s.scenario.controller = ay::loadControllerConfig(kRoot + "/config/controllers/" + controller_file);
   }
+  if (compensate) s.scenario.yoke_overrides.compensate_yoke = *compensate;
   s.yoke = ay::applyOverrides(ay::loadYokeConfig(kRoot + "/config/yoke.yaml"), s.scenario.yoke_overrides, path);
   s.sim.plant = ay::makePlantSimConfig(s.yoke, s.scenario.sensors);
   s.sim.control = ay::makeControlLawConfig(s.yoke);
@@ -171,8 +176,8 @@ TEST(MonitoredScenarios, FreeStepDoesNotTripAndIsBitIdenticalToTheBareSimulator)
   expectSameSamples(r.samples, bare->run(s.scenario.duration));
 }
 
-void expectFig15DoesNotTrip(const std::string& controller_file) {
-  const LoadedRun s = load("fig15_pilot_session.yaml", controller_file);
+void expectFig15DoesNotTrip(const std::string& controller_file, std::optional<bool> compensate = std::nullopt) {
+  const LoadedRun s = load("fig15_pilot_session.yaml", controller_file, compensate);
   const ay::MonitoredRun r = runMonitored(s, true);
   EXPECT_FALSE(r.trip.tripped) << controller_file << ": t = " << r.trip.time << " s, "
                                << ay::tripReasonName(r.trip.reason) << ": " << r.trip.detail;
@@ -181,16 +186,41 @@ void expectFig15DoesNotTrip(const std::string& controller_file) {
   EXPECT_FALSE(ay::judgeOscillation(r.samples, r.samples.size(), vc).oscillating) << controller_file;
 }
 
-TEST(MonitoredScenarios, Fig15WithThePrintedHinfControllerDoesNotTrip) { expectFig15DoesNotTrip("hinf_paper.yaml"); }
+// Eq. (5) as printed is the paper's controller: run in the paper's setting (no yoke compensation). With the
+// compensation it peaks at the current limit near the end of the session (14.1 s), one more reason not to use it.
+TEST(MonitoredScenarios, Fig15WithThePrintedHinfControllerDoesNotTripUncompensated) {
+  expectFig15DoesNotTrip("hinf_paper.yaml", false);
+}
 
+// The shipped H-inf (felt objective) with the shipped compensation, as the scenario runs it; and the
+// mixed-sensitivity design both ways.
 TEST(MonitoredScenarios, Fig15WithTheSynthesizedHinfControllerDoesNotTrip) { expectFig15DoesNotTrip("hinf.yaml"); }
+TEST(MonitoredScenarios, Fig15WithTheMixedSensitivityHinfDoesNotTripEitherWay) {
+  expectFig15DoesNotTrip("hinf_mixsens.yaml", true);
+  expectFig15DoesNotTrip("hinf_mixsens.yaml", false);
+}
 
-// The same session with the PD inner loop is the Fig. 7 story again (clench at 5 s instead of 7.5 s).
-TEST(MonitoredScenarios, Fig15SessionWithThePdLoopTripsAfterTheClench) {
-  const LoadedRun s = load("fig15_pilot_session.yaml", "pd.yaml");
+// The same session with the PD inner loop, uncompensated (the paper's setting), is the Fig. 7 story again
+// (clench at 5 s instead of 7.5 s); with the yoke compensated (the scenario's shipped setting) the PD rides through.
+TEST(MonitoredScenarios, Fig15SessionWithThePdLoopTripsAfterTheClenchOnlyUncompensated) {
+  const LoadedRun s = load("fig15_pilot_session.yaml", "pd.yaml", false);
   const ay::MonitoredRun r = runMonitored(s, true);
   ASSERT_TRUE(r.trip.tripped);
   EXPECT_GE(r.trip.time, s.scenario.pilot.impedance.events().at(0).t_start) << r.trip.detail;
+  const LoadedRun c = load("fig15_pilot_session.yaml", "pd.yaml");
+  ASSERT_TRUE(c.yoke.compensate_yoke);
+  const ay::MonitoredRun rc = runMonitored(c, true);
+  EXPECT_FALSE(rc.trip.tripped) << "t = " << rc.trip.time << " s: " << rc.trip.detail;
+}
+
+// The shipped H-inf was designed for the compensated loop: in the Fig. 7 scenario (uncompensated) it oscillates
+// with the relaxed hand before the clench (the analysis: growth 1.46 1/s at 4.1 Hz) and the monitor cuts it.
+TEST(MonitoredScenarios, Fig7ScenarioWithTheShippedHinfTripsBeforeTheClench) {
+  const LoadedRun s = load("fig7_clench_pd.yaml", "hinf.yaml");
+  ASSERT_FALSE(s.yoke.compensate_yoke);
+  const ay::MonitoredRun r = runMonitored(s, true);
+  ASSERT_TRUE(r.trip.tripped);
+  EXPECT_LT(r.trip.time, s.scenario.pilot.impedance.events().at(0).t_start) << r.trip.detail;
 }
 
 TEST(MonitoredScenarios, NoMonitorIsBitIdenticalToTheBareSimulatorEvenWhereTheMonitorWouldTrip) {

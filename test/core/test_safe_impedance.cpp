@@ -282,12 +282,22 @@ TEST(SafeImpedance, ShippedDefaultsStartAndThePaperVerdictsHold) {
   // Fig. 7: the PD at the performance objective Ja = 0.1 is refused, and some envelope pilot does destabilize it.
   EXPECT_TRUE(pd.check({0.1, 0.44, 1.0}));
   EXPECT_GT(oracleWorst(y, shippedController("pd").pd, 0.1, 0.44, 1.0, pd.envelope()), 1.0);
-  // Fig. 15: the synthesized H-infinity controller reaches Ja = 0.1 safely.
-  const ay::SafeImpedanceCheck hinf(y, shippedController("hinf"));
+  // Fig. 15 (the shipped config: compensation on, Ja felt): the shipped H-infinity controller reaches Ja = 0.1
+  // safely; the PD, compensated, is refused there (by a hair: its safe felt Ja is about 0.1005).
+  const ay::YokeConfig compensated = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  ASSERT_TRUE(compensated.compensate_yoke);
+  const ay::SafeImpedanceCheck hinf(compensated, shippedController("hinf"));
   const auto hinf_01 = hinf.check({0.1, 0.44, 1.0});
   EXPECT_FALSE(hinf_01) << *hinf_01;
-  const auto hinf_start = hinf.check(y.admittance);
+  const auto hinf_start = hinf.check(compensated.admittance);
   EXPECT_FALSE(hinf_start) << *hinf_start;
+  const auto pd_01 = ay::SafeImpedanceCheck(compensated, shippedController("pd")).check({0.1, 0.44, 1.0});
+  ASSERT_TRUE(pd_01);
+  EXPECT_TRUE(contains(*pd_01, "(felt)")) << *pd_01;
+  // The shipped H-inf was designed for the compensated loop: without compensation Ja = 0.1 is refused for it.
+  const auto hinf_off = ay::SafeImpedanceCheck(y, shippedController("hinf")).check({0.1, 0.44, 1.0});
+  ASSERT_TRUE(hinf_off);
+  EXPECT_TRUE(contains(*hinf_off, "(of the admittance model")) << *hinf_off;
 }
 
 TEST(SafeImpedance, RejectsBadInputAndBadConfiguration) {
