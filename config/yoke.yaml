@@ -75,8 +75,10 @@ safety:
 # would refuse everything, the default start-up included. The clench is the monitor's job (docs/safety.md); the
 # paper too restricts its robustness analysis to the pilot inertia (sec. 3.3). Why damping from 0: the yoke is
 # released (Jp = Kp = Dp = 0) as often as it is held, and the arm's damping (nominal 5.5 N.m.s/rad) is what
-# limits Ja for the PD loop: with Dp up to 10 the PD needs Ja >= 0.19 kg.m^2 (Ja = 0.1 refused: the paper's
-# Fig. 7 instability), hinf Ja >= 0.081 kg.m^2 (Ja = 0.1 accepted: Fig. 15).
+# limits Ja for the PD loop. Safe Ja (1.2 Ja_min) at Da 0.44, Ka 1 (docs/robustness.md section 6): with yoke
+# compensation (felt Ja, as shipped) PD 0.1005 kg.m^2 (Ja = 0.1 refused by a hair), hinf 0.047 (Ja = 0.1
+# accepted: Fig. 15); without it (the paper's Ja, Fig. 7) PD 0.189 (Ja = 0.1 refused: the paper's Fig. 7
+# instability), hinf refused at 0.1 too (it was designed for the compensated loop).
 pilot_envelope:
   Jp_max: 0.06         # worst-case arm inertia found by the paper's mu analysis (sec. 4.3) [kg.m^2]
   Kp_max: 0.0          # stiffness not in the envelope (see above): a clench is caught by the monitor [N.m/rad]

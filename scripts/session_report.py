@@ -192,7 +192,10 @@ def main():
         if ctrl:
             last = ctrl[-1]
             sat = sum(1 for m in ctrl if m.saturated)
-            lines.append(f"  controller {last.controller}: Ja={last.Ja:g} kg.m^2, Da={last.Da:g} N.m.s/rad, "
+            # Bags recorded before controller/state carried yoke_compensated read as uncompensated.
+            kind = ("felt; the admittance model runs %g" % last.Ja_internal
+                    if getattr(last, "yoke_compensated", False) else "the admittance model's, no yoke compensation")
+            lines.append(f"  controller {last.controller}: Ja={last.Ja:g} kg.m^2 ({kind}), Da={last.Da:g} N.m.s/rad, "
                          f"Ka={last.Ka:g} N.m/rad; saturated in {sat} cycles")
         trips = [m for m in saf if m.tripped]
         if trips:
