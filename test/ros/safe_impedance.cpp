@@ -1,5 +1,6 @@
 // Safe live impedance through a real dynamic_reconfigure::Client:
-//  - Ja = 0.1 with the PD (the paper's Fig. 7 setting) is below the smallest safe Ja of the pilot envelope: the
+//  - Ja = 0.1 (felt: the shipped config compensates the yoke) with the PD is below the smallest safe felt Ja of
+//    the pilot envelope (about 0.1005), and the refusal says "(felt)": the
 //    reply holds the old Ja = 1.0, the controller keeps it, and the refusal in the controller's log (/rosout)
 //    names "the smallest safe Ja = L kg.m^2" with 0.1 < L < 1.0 (1.0 is the accepted default start-up);
 //  - Ja = L, the named limit, is accepted and reaches the loop; a Ja just below it (0.97 L) is refused again.
@@ -64,6 +65,8 @@ TEST(SafeImpedance, UnsafeJaRefusedWithTheLimitNamedSafeJaAccepted) {
   EXPECT_NE(text.find("Ja = 0.1 kg.m^2"), std::string::npos) << text;
   EXPECT_NE(text.find("Da = 0.44 N.m.s/rad, Ka = 1 N.m/rad"), std::string::npos) << text;
   EXPECT_NE(text.find("safety factor"), std::string::npos) << text;
+  // The shipped config compensates the yoke: the refusal says the Ja it speaks of is the felt one.
+  EXPECT_NE(text.find("Ja = 0.1 kg.m^2 (felt)"), std::string::npos) << text;
 
   const std::uint64_t k_refused = ctl.last()->cycle;
   ASSERT_TRUE(waitCycle(ctl, k_refused + 500, simBudget(0.5)));
