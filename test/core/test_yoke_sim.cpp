@@ -3,7 +3,9 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "active_yoke/core/config/config.h"
@@ -135,6 +138,73 @@ TEST_F(YokeSimCli, FreeStepWritesTheCsvContractAndSettlesAtOneOverKa) {
   EXPECT_EQ(rows, 30000u);  // 30 s at 1 kHz
   const double theta_y = std::stod(last.substr(last.find(',') + 1));
   EXPECT_NEAR(theta_y, 0.5, 0.02 * 0.5);  // 1 N.m / (Ka = 2 N.m/rad)
+}
+
+// The felt admittance of the analysis against a brute-force time run of the tools themselves: a sine of pilot
+// torque through `yoke_sim` (shipped config: compensation on, Ja felt 0.1), theta_y and the pilot torque of its CSV
+// fitted on (sin, cos, 1) over whole periods, against `yoke_analysis freqresp` (sampled loop) at the same omegas:
+// gain and phase within 2 %.
+TEST_F(YokeSimCli, SineSweepThroughYokeSimIsTheFeltAdmittanceOfYokeAnalysis) {
+  const fs::path analysis = yokeSimExecutable().parent_path() / "yoke_analysis";
+  if (!fs::exists(analysis)) GTEST_SKIP() << "yoke_analysis not built next to this test";
+  const fs::path fr = dir_ / "fr.csv";
+  for (const char* controller : {"pd", "hinf"}) {
+    SCOPED_TRACE(controller);
+    const std::string ctrl = kRoot + "/config/controllers/" + controller + ".yaml";
+    const std::string cmd = analysis.string() + " freqresp --controller " + ctrl + " --Ja 0.1 --Da 0.44 --Ka 1 " +
+                            "--w-min 2 --w-max 20 --points 3 --domain discrete --csv " + fr.string() + " > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::ifstream f(fr);
+    std::string line;
+    std::getline(f, line);  // omega_rad_s, ..., closed_mag (8th), closed_phase_deg (9th)
+    while (std::getline(f, line)) {
+      std::vector<double> v;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+      const double w = v.at(0), mag = v.at(7), phase = v.at(8) * M_PI / 180.0;
+      const double period = 2.0 * M_PI / w, settle = 8.0;
+      const int periods = static_cast<int>(std::ceil(2.0 / period));
+      const fs::path scen = dir_ / "sine.yaml", csv = dir_ / "sine.csv";
+      std::ostringstream y;
+      y.precision(17);
+      y << "name: sine\ncontroller: " << ctrl << "\nadmittance: {Ja: 0.1, Da: 0.44, Ka: 1.0}\nduration: "
+        << settle + periods * period << "\npilot:\n  torque:\n    - {shape: sine, t_start: 0.0, duration: 1000.0, "
+        << "amplitude: 0.5, frequency_hz: " << w / (2.0 * M_PI) << "}\n";
+      writeFile(scen, y.str());
+      const ToolRun r = runTool(scen.string() + " --csv " + csv.string());
+      ASSERT_EQ(r.status, 0) << r.output;
+      ASSERT_NE(r.output.find("monitor trip        : none"), std::string::npos) << r.output;
+      std::ifstream c(csv);
+      std::getline(c, line);
+      std::vector<std::array<double, 3>> rows;
+      std::vector<double> theta, torque;
+      const double t0 = settle + periods * period - periods * period;
+      while (std::getline(c, line)) {
+        std::vector<double> x;
+        std::stringstream ls(line);
+        for (std::string cell; std::getline(ls, cell, ',');) x.push_back(std::stod(cell));
+        if (x[0] < t0) continue;
+        rows.push_back({std::sin(w * x[0]), std::cos(w * x[0]), 1.0});
+        theta.push_back(x[1]);   // theta_y
+        torque.push_back(x[7]);  // pilot_torque
+      }
+      Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), 3);
+      Eigen::VectorXd th(X.rows()), tq(X.rows());
+      for (Eigen::Index i = 0; i < X.rows(); ++i) {
+        X.row(i) << rows[i][0], rows[i][1], rows[i][2];
+        th(i) = theta[i];
+        tq(i) = torque[i];
+      }
+      const auto qr = X.colPivHouseholderQr();
+      const Eigen::Vector3d a = qr.solve(th), b = qr.solve(tq);
+      const std::complex<double> sim = std::complex<double>(a(0), a(1)) / std::complex<double>(b(0), b(1));
+      const double phase_err = std::abs(std::arg(sim / std::polar(1.0, phase)));
+      std::printf("[yoke_sim sine %s w %.3g rad/s] |G| %.5g vs freqresp %.5g, phase %.2f vs %.2f deg\n", controller, w,
+                  std::abs(sim), mag, std::arg(sim) * 180 / M_PI, phase * 180 / M_PI);
+      EXPECT_NEAR(std::abs(sim) / mag, 1.0, 0.02) << "w " << w;
+      EXPECT_LT(phase_err, std::max(0.02 * std::abs(phase), 0.2 * M_PI / 180)) << "w " << w;
+    }
+  }
 }
 
 TEST_F(YokeSimCli, ConfigErrorExitsWithOneAndPrintsTheLoaderMessage) {
