@@ -30,8 +30,9 @@ const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
 ay::YokeConfig yokeConfig() { return ay::loadYokeConfig(kRoot + "/config/yoke.yaml"); }
 ay::ControllerConfig pd() { return ay::loadControllerConfig(kRoot + "/config/controllers/pd.yaml"); }
 
-ay::CoupledPairSpec pairSpec(const ay::AdmittanceParams& a) {
-  ay::YokeLoopSpec loop = ay::safeImpedanceLoop(yokeConfig(), pd());
+// compensate: yoke compensation of both loops (the shipped config turns it on: every Ja felt).
+ay::CoupledPairSpec pairSpec(const ay::AdmittanceParams& a, bool compensate = yokeConfig().compensate_yoke) {
+  ay::YokeLoopSpec loop = ay::withYokeCompensation(ay::safeImpedanceLoop(yokeConfig(), pd()), compensate);
   loop.admittance = a;
   ay::CoupledPairSpec s;
   s.pilot = s.copilot = loop;
@@ -185,6 +186,10 @@ namespace {
 ay::CoupledPairStability shippedCheck(const ay::AdmittanceParams& a) {
   return ay::CoupledPairStability(pairSpec(a), yokeConfig().pilot_envelope);
 }
+// The same without yoke compensation (the paper's Ja, the admittance model's): where the coupling gains were chosen.
+ay::CoupledPairStability uncompensatedCheck(const ay::AdmittanceParams& a) {
+  return ay::CoupledPairStability(pairSpec(a, false), yokeConfig().pilot_envelope);
+}
 }  // namespace
 
 TEST(CoupledPairStability, AnUnsafeKcIsRefusedNamingTheLargestSafeValueWhichIsSafeAndTheEdge) {
@@ -211,12 +216,20 @@ TEST(CoupledPairStability, TheSyncStiffnessTheCodeCalledUnstableIsRefused) {
   // "50 N.m/rad made that differential mode unstable at Ja = 0.2 kg.m^2" (coupling_law.h): the model agrees, and
   // at Ja = 0.2 rigid coupling is unsafe for the envelope whatever the sync spring (each admittance sees both
   // pilots: the common mode feels half the Ja, the Fig. 7 regime).
-  ay::CoupledPairStability check = shippedCheck({0.2, 2.0, 10.0});
+  // Without yoke compensation (where that was seen).
+  ay::CoupledPairStability check = uncompensatedCheck({0.2, 2.0, 10.0});
   EXPECT_FALSE(check.stable(ay::rigidLinearCoupling(50.0, 0.5)));
   const auto why = ay::checkCoupledPair(check, "rigid", "sync_stiffness", "N.m/rad", 50.0, 40.0,
                                         [](double k) { return ay::rigidLinearCoupling(k, 0.5); });
   ASSERT_TRUE(why.has_value());
   EXPECT_NE(why->find("no sync_stiffness is safe"), std::string::npos) << *why;
+  // With it (shipped, Ja = 0.2 felt) the pair takes a sync spring, but 50 N.m/rad is still refused.
+  ay::CoupledPairStability felt = shippedCheck({0.2, 2.0, 10.0});
+  EXPECT_FALSE(felt.stable(ay::rigidLinearCoupling(50.0, 0.5)));
+  const auto why_felt = ay::checkCoupledPair(felt, "rigid", "sync_stiffness", "N.m/rad", 50.0, 40.0,
+                                             [](double k) { return ay::rigidLinearCoupling(k, 0.5); });
+  ASSERT_TRUE(why_felt.has_value());
+  EXPECT_NE(why_felt->find("the largest safe sync_stiffness is"), std::string::npos) << *why_felt;
   // A heavier feel (Ja 2) takes a sync spring, and refuses 50 too.
   ay::CoupledPairStability heavy = shippedCheck({2.0, 4.0, 10.0});
   EXPECT_TRUE(heavy.safe(ay::rigidLinearCoupling(10.0, 0.5)));
@@ -231,9 +244,13 @@ TEST(CoupledPairStability, TheShippedDefaultGainsAreSafeAtTheShippedImpedance) {
   EXPECT_TRUE(check.safe(ay::springLinearCoupling(g.Kc, g.Dc)));
   EXPECT_TRUE(check.safe(ay::followerLinearCoupling(true, g.follow_stiffness)));
   EXPECT_TRUE(check.safe(ay::followerLinearCoupling(false, g.follow_stiffness)));
-  // The former defaults 10 (sync) and 20 (follow) are not.
-  EXPECT_FALSE(check.safe(ay::rigidLinearCoupling(10.0, g.sync_damping)));
-  EXPECT_FALSE(check.safe(ay::followerLinearCoupling(true, 20.0)));
+  // Without yoke compensation, where the gains were chosen, the shipped gains are safe and the former defaults 10
+  // (sync) and 20 (follow) are not (compensated, both are safe: the compensated pair is the more stable one).
+  ay::CoupledPairStability paper = uncompensatedCheck(yoke.admittance);
+  EXPECT_TRUE(paper.safe(ay::rigidLinearCoupling(g.sync_stiffness, g.sync_damping)));
+  EXPECT_TRUE(paper.safe(ay::followerLinearCoupling(true, g.follow_stiffness)));
+  EXPECT_FALSE(paper.safe(ay::rigidLinearCoupling(10.0, g.sync_damping)));
+  EXPECT_FALSE(paper.safe(ay::followerLinearCoupling(true, 20.0)));
 }
 
 TEST(CoupledPairStability, RefusesABadEnvelopeOrOptionNamingIt) {
