@@ -35,9 +35,9 @@ admittance:            # start-up reference admittance Yref = 1 / (Ja s^2 + Da s
   # 30 % more inertia than asked for), the sensor misses the friction torque, and the servo lags the reference.
   # With it the admittance model runs Ja - plant.Jy and feeds forward its rate (lead f/k + the servo's velocity
   # lag), so every Ja here, in admittance_limits and in live requests is the felt one (docs/robustness.md).
-  # Off as shipped until the rest of the suite is re-validated with it (the Fig. 7/15 sessions, the analysis CLI
-  # tests and the reconfigure rostest assume the paper's setting; with it on, Fig. 7 no longer destabilizes).
-  compensate_yoke: false  # [-]; true: every Ja is the felt one; false: Ja is the admittance model's, the paper's setting
+  # The Fig. 7 scenario turns it off (yoke_overrides.compensate_yoke: false, launch arg compensate_yoke:=false):
+  # the paper's Ja is the admittance model's.
+  compensate_yoke: true   # [-]; true: every Ja is the felt one; false: Ja is the admittance model's, the paper's setting
 
 admittance_limits:     # what an operator may request live; the paper's objective is Ja = 0.1 kg.m^2
   Ja_min: 0.05         # half the paper's performance objective: below it the pilot coupling is unsafe [kg.m^2]
@@ -88,8 +88,10 @@ safety:
 # would refuse everything, the default start-up included. The clench is the monitor's job (docs/safety.md); the
 # paper too restricts its robustness analysis to the pilot inertia (sec. 3.3). Why damping from 0: the yoke is
 # released (Jp = Kp = Dp = 0) as often as it is held, and the arm's damping (nominal 5.5 N.m.s/rad) is what
-# limits Ja for the PD loop: with Dp up to 10 the PD needs Ja >= 0.19 kg.m^2 (Ja = 0.1 refused: the paper's
-# Fig. 7 instability), hinf Ja >= 0.081 kg.m^2 (Ja = 0.1 accepted: Fig. 15).
+# limits Ja for the PD loop. Safe Ja (1.2 Ja_min) at Da 0.44, Ka 1 (docs/robustness.md section 6): with yoke
+# compensation (felt Ja, as shipped) PD 0.1005 kg.m^2 (Ja = 0.1 refused by a hair), hinf 0.047 (Ja = 0.1
+# accepted: Fig. 15); without it (the paper's Ja, Fig. 7) PD 0.189 (Ja = 0.1 refused: the paper's Fig. 7
+# instability), hinf refused at 0.1 too (it was designed for the compensated loop).
 pilot_envelope:
   Jp_max: 0.06         # worst-case arm inertia found by the paper's mu analysis (sec. 4.3) [kg.m^2]
   Kp_max: 0.0          # stiffness not in the envelope (see above): a clench is caught by the monitor [N.m/rad]
