@@ -14,6 +14,9 @@
   <class name="active_yoke/LockstepClock" type="active_yoke::LockstepClockNodelet" base_class_type="nodelet::Nodelet">
     <description>The single /clock publisher of the lockstep simulation: ticks cycle k + 1 once every yoke answered cycle k (or after ~timeout), at most ~recorder_window cycles ahead of the recorder.</description>
   </class>
+  <class name="active_yoke/Recorder" type="active_yoke::RecorderNodelet" base_class_type="nodelet::Nodelet">
+    <description>Real-time bag recorder inside the yokes' manager (no TCP link per recorded topic): include/active_yoke/ros/recorder_nodelet.h</description>
+  </class>
   <class name="active_yoke/LockstepRecorder" type="active_yoke::LockstepRecorderNodelet" base_class_type="nodelet::Nodelet">
     <description>Bag recorder taking part in the lockstep: unbounded queues, ~ack the last cycle it holds completely.</description>
   </class>

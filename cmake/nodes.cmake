@@ -4,6 +4,7 @@
 add_library(active_yoke_nodelets
   src/nodes/hardware_nodelet.cpp src/nodes/controller_nodelet.cpp src/nodes/monitor_nodelet.cpp
   src/nodes/coupling_nodelet.cpp src/nodes/lockstep_clock_nodelet.cpp src/nodes/lockstep_recorder_nodelet.cpp
+  src/nodes/recorder_nodelet.cpp
   src/nodes/common/hardware_guard.cpp src/nodes/common/nodelet_as_node.cpp
   src/nodes/common/config_params.cpp
   src/benchmark/loop_baseline_nodelets.cpp)

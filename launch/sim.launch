@@ -21,7 +21,9 @@
   <arg name="duration" default="0" doc="run time [s] (sim seconds in lockstep, wall seconds in real time); 0 = until interrupted"/>
   <arg name="record" default="false" doc="record every suite topic to a bag (record.launch; in lockstep a recorder the clock waits for, so no cycle is lost)"/>
   <arg name="bag" default="/tmp/active_yoke_sim.bag" doc="bag file path for record:=true"/>
-  <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
+  <arg name="use_nodelets" default="true" doc="true: nodelets (see shared_manager); false: plain nodes, each its own process"/>
+  <arg name="shared_manager" default="true"
+       doc="with use_nodelets: true = one nodelet manager /yokes_manager hosts both yokes' stacks, the coupling nodelet and, in real time, the recorder (no TCP on the 1 kHz path: the fastest layout, docs/performance.md); false = a manager per yoke, the coupling node and rosbag record each a process of its own (one yoke's crash leaves the other's loop running)"/>
   <arg name="output" default="screen" doc="roslaunch output of the suite nodes: screen | log"/>
   <arg name="latency_report_dir" default=""
        doc="real time: each yoke's hardware writes its loop figures to DIR/pilot.json and DIR/copilot.json at shutdown (scripts/loop_benchmark); empty = none"/>
@@ -33,6 +35,8 @@
   <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else find('active_yoke') + '/config/scenarios/' + scenario)"/>
   <arg name="_copilot_scenario_file" value="$(eval '' if copilot_scenario == '' else find('active_yoke') + '/config/scenarios/' + copilot_scenario)"/>
   <arg name="_wait_for_coupling" value="$(eval lockstep and coupling != 'independent')"/>
+  <arg name="_shared" value="$(eval use_nodelets and shared_manager)"/>
+  <arg name="_manager" value="$(eval '/yokes_manager' if _shared else '')"/>
 
   <param name="/use_sim_time" value="$(arg lockstep)"/>
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
@@ -57,6 +61,13 @@
     <param name="duration" value="$(arg duration)"/>
   </node>
 
+  <!-- The one-process layout: both yokes, the coupling nodelet and the real-time recorder in one manager. -->
+  <node if="$(arg _shared)" pkg="active_yoke" type="yoke_manager" name="yokes_manager" required="true"
+        output="$(arg output)">
+    <param name="num_worker_threads" value="6"/>
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
+  </node>
+
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="pilot"/>
     <arg name="config_file" value="$(arg config_file)"/>
@@ -70,6 +81,7 @@
     <arg name="safe_impedance" value="$(arg safe_impedance)"/>
     <arg name="compensate_yoke" value="$(arg compensate_yoke)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="manager" value="$(arg _manager)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
@@ -88,13 +100,16 @@
     <arg name="safe_impedance" value="$(arg safe_impedance)"/>
     <arg name="compensate_yoke" value="$(arg compensate_yoke)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="manager" value="$(arg _manager)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
     <arg name="latency_report" value="$(eval '' if latency_report_dir == '' else latency_report_dir + '/copilot.json')"/>
   </include>
 
-  <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">
+  <node name="coupling" required="true" output="$(arg output)"
+        pkg="$(eval 'nodelet' if _shared else 'active_yoke')" type="$(eval 'nodelet' if _shared else 'coupling')"
+        args="$(eval 'load active_yoke/Coupling ' + _manager if _shared else '')">
     <param name="mode" value="$(arg coupling)"/>
     <param name="realtime_priority" value="$(arg realtime_priority)"/>
   </node>
@@ -109,5 +124,7 @@
   <include if="$(arg record)" file="$(find active_yoke)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="manager" value="$(arg _manager)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
 </launch>

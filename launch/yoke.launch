@@ -24,6 +24,9 @@
   <arg name="safe_impedance" default="true"
        doc="check every start-up and live (Ja, Da, Ka) against the pilot envelope of config_file (an unsafe start-up is fatal); false: unchecked, only the monitor guards (e.g. Fig. 7 on purpose)"/>
   <arg name="use_nodelets" default="true" doc="true: nodelets in manager `manager`; false: plain nodes"/>
+  <arg name="manager" default=""
+       doc="use_nodelets: an existing nodelet manager to load this yoke's nodelets into (e.g. /yokes_manager, which sim.launch starts for both yokes and the coupling nodelet); empty = this yoke's own manager `manager`"/>
+  <arg name="_manager" value="$(eval manager if manager != '' else 'manager')"/>
   <arg name="hardware" default="mock" doc="backend of the hardware node: mock (= sim, the simulated yoke) | can (the CiA 402 drive and CiA 401 sensor module on CAN, docs/can.md)"/>
   <arg name="bench_config_file" default="$(find active_yoke)/config/bench.yaml"
        doc="hardware:=can: the CAN side (bus, node IDs, PDO mapping, start-up SDO writes), loaded as hardware/bench_config"/>
@@ -55,7 +58,7 @@
     <param if="$(eval compensate_yoke != '')" name="yoke_config/admittance/compensate_yoke" type="bool"
            value="$(arg compensate_yoke)"/>
     <!-- The nodelet package's manager, with ~realtime_priority for its own threads (nodelet_as_node.h) -->
-    <node if="$(arg use_nodelets)" pkg="active_yoke" type="yoke_manager" name="manager"
+    <node if="$(eval use_nodelets and manager == '')" pkg="active_yoke" type="yoke_manager" name="manager"
           required="true" output="$(arg output)">
       <param name="num_worker_threads" value="$(arg manager_threads)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
@@ -65,7 +68,7 @@
     <node name="hardware" required="true" output="$(arg output)"
           pkg="$(eval 'nodelet' if use_nodelets else 'active_yoke')"
           type="$(eval 'nodelet' if use_nodelets else 'hardware')"
-          args="$(eval 'load active_yoke/Hardware manager' if use_nodelets else '')">
+          args="$(eval 'load active_yoke/Hardware ' + _manager if use_nodelets else '')">
       <param name="backend" value="$(eval {'mock': 'sim'}.get(hardware, hardware))"/>
       <param name="scenario_file" value="$(arg scenario_file)"/>
       <param name="authorized_publisher" value="$(arg authorized_publisher)"/>
@@ -85,7 +88,7 @@
     <node name="controller" required="true" output="$(arg output)"
           pkg="$(eval 'nodelet' if use_nodelets else 'active_yoke')"
           type="$(eval 'nodelet' if use_nodelets else 'controller')"
-          args="$(eval 'load active_yoke/Controller manager' if use_nodelets else '')">
+          args="$(eval 'load active_yoke/Controller ' + _manager if use_nodelets else '')">
       <rosparam command="load" file="$(arg controller_file)" ns="position_controller"/>
       <param if="$(eval Ja != '')" name="Ja" value="$(arg Ja)"/>
       <param if="$(eval Da != '')" name="Da" value="$(arg Da)"/>
@@ -101,7 +104,7 @@
     <node name="monitor" required="true" output="$(arg output)"
           pkg="$(eval 'nodelet' if use_nodelets else 'active_yoke')"
           type="$(eval 'nodelet' if use_nodelets else 'monitor')"
-          args="$(eval 'load active_yoke/Monitor manager' if use_nodelets else '')">
+          args="$(eval 'load active_yoke/Monitor ' + _manager if use_nodelets else '')">
       <param name="controller_publisher" value="$(arg authorized_publisher)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
       <!-- while the hardware waits for the recorder, a never-seen hardware is not yet stale -->

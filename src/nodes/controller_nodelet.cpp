@@ -88,6 +88,8 @@ void ControllerNodelet::loadConfiguration() {
   if (!coupling_publisher_.empty() && coupling_publisher_.front() != '/')
     coupling_publisher_ =
         ros::names::append(ros::names::parentNamespace(getNodeHandle().getNamespace()), coupling_publisher_);
+  // By publisher and sender hash (core/safety/sender_identity.h): the coupling nodelet may share this manager.
+  coupling_ = std::make_unique<SenderIdentity>(coupling_publisher_, ros::this_node::getName());
 
   // Safe live impedance (robust/safe_impedance.h): the start-up values are checked like every later request, and
   // an unsafe start-up is fatal. ~safe_impedance_check false switches the check off (e.g. to reproduce Fig. 7
@@ -157,6 +159,7 @@ void ControllerNodelet::onInit() {
   }
   state_pub_ = nh.advertise<ControllerState>("controller/state", kCycleTopicQueue);
   // Lockstep: published from the control thread, so a deterministic run records the same order every time.
+  state_telemetry_.setThreadName(threadName(getName(), "t_state"));
   state_telemetry_.start(state_pub_, params::lockstepMode(nh), 1024, state_msg_, telemetryPriority(realtime_priority_));
 
   // Reconfigure server in the private namespace (/<yoke>/controller), seeded with the values in force so rqt
@@ -199,7 +202,7 @@ void ControllerNodelet::onInit() {
   control_thread_.start(&control_queue_, realtime_priority_, [this](const std::string& why) {
     NODELET_WARN("%s: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal priority)",
                  getName().c_str(), realtime_priority_, why.c_str());
-  });
+  }, threadName(getName(), "ctrl"));
 
   NODELET_INFO_STREAM(getName() << ": controller '" << controller_name_ << "' at " << yoke_.rate_hz
                                 << " Hz, start-up Ja = " << start.Ja << " kg.m^2, Da = " << start.Da
@@ -227,7 +230,7 @@ void ControllerNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& 
 }
 
 void ControllerNodelet::onCoupling(const ros::MessageEvent<const CouplingTorque>& event) {
-  if (!coupling_publisher_.empty() && event.getPublisherName() != coupling_publisher_) {
+  if (!coupling_->accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
     refused_couplings_.fetch_add(1, std::memory_order_relaxed);
     return;
   }

@@ -16,6 +16,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "active_yoke/core/robust/safe_impedance.h"
+#include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/topic_queues.h"
@@ -184,8 +185,10 @@ void CouplingNodelet::onInit() {
 
   for (int i : {kPilot, kCopilot}) {
     torque_pubs_[i] = nh.advertise<CouplingTorque>(std::string(kYokeNames[i]) + "/coupling/torque", kCycleTopicQueue);
+    answered_[i].sender = senderId(getName());  // the controller's check when both share a manager
   }
   state_pub_ = nh.advertise<CouplingState>("coupling/state", kCycleTopicQueue);
+  state_telemetry_.setThreadName("coupling/t");
   state_telemetry_.start(state_pub_, lockstep_, 1024, state_msg_, telemetryPriority(realtime_priority_));
 
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<CouplingConfig>>(reconfigure_mutex_, pnh);
@@ -228,7 +231,7 @@ void CouplingNodelet::onInit() {
   loop_thread_.start(&loop_queue_, priority, [this, priority](const std::string& why) {
     NODELET_WARN("%s: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal priority)",
                  getName().c_str(), priority, why.c_str());
-  });
+  }, std::string("coupling"));
 
   NODELET_INFO_STREAM(getName() << ": mode " << couplingModeName(requested_.mode) << ", "
                                 << (lockstep_ ? "lockstep (pairs states by cycle)" : "realtime (latest states)")

@@ -209,6 +209,8 @@ void HardwareNodelet::setup() {
     joint_msg_.velocity.assign(1, 0.0);
     joint_msg_.effort.assign(1, 0.0);
     wrench_msg_.header.frame_id = yoke_ + "_handle";
+    joint_telemetry_.setThreadName(threadName(getName(), "t_joint"));
+    wrench_telemetry_.setThreadName(threadName(getName(), "t_wrnch"));
     joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_, telemetryPriority(realtime_priority_), 0.02);
     wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_, telemetryPriority(realtime_priority_), 0.02);
   }
@@ -234,7 +236,10 @@ void HardwareNodelet::setup() {
   if (can_backend_) updater_->add("can", this, &HardwareNodelet::diagnoseCan);
   diag_last_time_ = std::chrono::steady_clock::now();
   diagnostics_timer_ =
-      nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) { updater_->update(); });
+      nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) {
+        updater_->update();
+        warnRefusedInputs();
+      });
 
   NODELET_INFO("%s: hardware for '%s' on backend '%s', %s mode, %.1f Hz, rate filter %.1f Hz, configuration %s, "
                "authorized publisher '%s'", getName().c_str(), yoke_.c_str(), backend_->name(),
@@ -245,7 +250,7 @@ void HardwareNodelet::setup() {
     clock_sub_ = control_nh.subscribe("/clock", 4, &HardwareNodelet::onClock, this, hints);
     lockstep_timer_ = control_nh.createWallTimer(ros::WallDuration(std::min(0.01, lockstep_timeout_ / 4.0)),
                                                  &HardwareNodelet::onLockstepTimer, this);
-    control_thread_.start(&control_queue_, 0, [](const std::string&) {});
+    control_thread_.start(&control_queue_, 0, [](const std::string&) {}, threadName(getName(), "hw_cmd"));
   } else {
     // Real time: the loop thread itself takes the commands and verdicts that came, at each deadline, before it
     // applies one: a thread woken per command would cost a context switch per cycle (more than the cycle's own
@@ -357,6 +362,7 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
 }
 
 void HardwareNodelet::realtimeLoop() {
+  nameThisThread(threadName(getName(), "hw"));
   std::string refused = setRealtimePriority(realtime_priority_);
   if (realtime_priority_ > 0) {
     const std::string memory = lockProcessMemory();
@@ -469,13 +475,30 @@ void HardwareNodelet::onLockstepTimer(const ros::WallTimerEvent&) {
 
 // ---- callbacks ---------------------------------------------------------------------------------------
 
+void HardwareNodelet::warnRefusedInputs() {
+  const std::uint64_t unauthorized = guard_->unauthorizedCount(), nonfinite = guard_->nonfiniteCount(),
+                      verdicts = refused_verdicts_.load(std::memory_order_relaxed);
+  if (unauthorized > warned_unauthorized_)
+    NODELET_WARN("ignored %llu hw/command(s) not from the authorized controller '%s' (%llu so far; `rostopic info "
+                 "hw/command` lists who publishes)", static_cast<unsigned long long>(unauthorized - warned_unauthorized_),
+                 guard_->authorizedPublisher().c_str(), static_cast<unsigned long long>(unauthorized));
+  if (nonfinite > warned_nonfinite_)
+    NODELET_WARN("rejected %llu non-finite hw/command torque(s): zero torque applied instead (%llu so far)",
+                 static_cast<unsigned long long>(nonfinite - warned_nonfinite_),
+                 static_cast<unsigned long long>(nonfinite));
+  if (verdicts > warned_verdicts_)
+    NODELET_WARN("ignored %llu safety/verdict(s) not from the monitor '%s' (%llu so far)",
+                 static_cast<unsigned long long>(verdicts - warned_verdicts_), monitor_->allowed().c_str(),
+                 static_cast<unsigned long long>(verdicts));
+  warned_unauthorized_ = unauthorized;
+  warned_nonfinite_ = nonfinite;
+  warned_verdicts_ = verdicts;
+}
+
 void HardwareNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& event) {
-  if (!guard_->onCommand(event)) {
-    NODELET_WARN_THROTTLE(1.0, "ignored hw/command from '%s' (authorized: '%s'); %llu so far",
-                          event.getPublisherName().c_str(), guard_->authorizedPublisher().c_str(),
-                          static_cast<unsigned long long>(guard_->unauthorizedCount()));
-    return;
-  }
+  // Refused and non-finite commands are counted here and warned about from the diagnostics timer
+  // (warnRefusedInputs): in real time this runs on the 1 kHz loop thread, where nothing may log.
+  if (!guard_->onCommand(event)) return;
   if (!lockstep_) {
     // Latency of this command: from the publication of the state it answers (within the ring) to now.
     const std::uint64_t k = event.getConstMessage()->cycle;
@@ -491,19 +514,12 @@ void HardwareNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& eve
       if (ns > std::llround(period_ * 1e9)) late_commands_.fetch_add(1, std::memory_order_relaxed);
     }
   }
-  if (!std::isfinite(event.getConstMessage()->torque))
-    NODELET_WARN_THROTTLE(1.0, "rejected a non-finite hw/command torque (cycle %llu): zero torque",
-                          static_cast<unsigned long long>(event.getConstMessage()->cycle));
   if (lockstep_ && have_pending_) tryProcessPending(false);
 }
 
 void HardwareNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& event) {
   if (!monitor_->accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
-    const std::uint64_t n = refused_verdicts_.fetch_add(1, std::memory_order_relaxed) + 1;
-    NODELET_WARN_THROTTLE(1.0, "ignored safety/verdict from '%s' (sender 0x%08X; only '%s' may speak for the "
-                          "monitor); %llu so far", event.getPublisherName().c_str(),
-                          event.getConstMessage()->sender, monitor_->allowed().c_str(),
-                          static_cast<unsigned long long>(n));
+    refused_verdicts_.fetch_add(1, std::memory_order_relaxed);  // warned by warnRefusedInputs
     return;
   }
   const SafetyVerdict& v = *event.getConstMessage();

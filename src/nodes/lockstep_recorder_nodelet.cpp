@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <memory>
-#include <sstream>
 
 #include <pluginlib/class_list_macros.hpp>
 #include <std_msgs/UInt64.h>
@@ -13,21 +12,6 @@
 #include "active_yoke/ros/param_helpers.h"
 
 namespace active_yoke {
-
-namespace {
-std::vector<std::string> stringList(ros::NodeHandle& pnh, const std::string& name, std::vector<std::string> fallback) {
-  std::vector<std::string> list;
-  if (pnh.getParam(name, list)) return list;
-  std::string text;
-  if (pnh.getParam(name, text)) {
-    std::istringstream words(text);
-    for (std::string w; words >> w;) list.push_back(w);
-    return list;
-  }
-  if (pnh.hasParam(name)) throw params::ParamError(pnh.resolveName(name) + ": must be a list of strings");
-  return fallback;
-}
-}  // namespace
 
 LockstepRecorderNodelet::~LockstepRecorderNodelet() {
   for (auto& s : subs_) s.shutdown();  // no callback may write once the bag is closing
@@ -43,8 +27,8 @@ void LockstepRecorderNodelet::onInit() {
   try {
     path = params::getString(pnh, "bag", "");
     if (path.empty()) throw params::ParamError(pnh.resolveName("bag") + ": required (the output bag file path)");
-    const std::vector<std::string> yokes = stringList(pnh, "yokes", {"pilot", "copilot"});
-    topics = stringList(pnh, "topics", {});
+    const std::vector<std::string> yokes = params::getStringList(pnh, "yokes", {"pilot", "copilot"});
+    topics = params::getStringList(pnh, "topics", {});
     if (yokes.empty()) throw params::ParamError(pnh.resolveName("yokes") + ": must not be empty");
     bag_.open(path, rosbag::bagmode::Write);
     open_ = true;

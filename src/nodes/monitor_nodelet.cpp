@@ -109,7 +109,7 @@ void MonitorNodelet::onInit() {
   thread_.start(&queue_, priority, [this, priority](const std::string& why) {
     NODELET_WARN("%s: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal priority)",
                  getName().c_str(), priority, why.c_str());
-  });
+  }, threadName(getName(), "monitor"));
 
   const SafetyLimits& s = yoke_.safety;
   NODELET_INFO_STREAM(getName() << ": peak " << s.peak_current << " A for " << s.peak_tolerance_time

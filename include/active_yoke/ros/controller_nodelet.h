@@ -112,6 +112,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::atomic<double> coupling_weight_{1.0};
   std::uint64_t diag_last_late_ = 0, diag_last_refused_couplings_ = 0;  // diagnostics thread
   std::string coupling_publisher_;  // the only node whose coupling/torque is taken ("" = any)
+  std::unique_ptr<SenderIdentity> coupling_;  // coupling_publisher_ as a rule: publisher and sender hash
   std::atomic<std::uint64_t> rejected_requests_{0};
   std::atomic<bool> active_{false};
   std::uint64_t diag_last_rejected_ = 0, diag_last_timeouts_ = 0;  // diagnostics thread only

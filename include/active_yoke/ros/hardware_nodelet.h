@@ -68,6 +68,8 @@ class HardwareNodelet : public nodelet::Nodelet {
   void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
   void tryProcessPending(bool timed_out);
   void onLockstepTimer(const ros::WallTimerEvent&);
+  // Diagnostics timer: warns about refused or non-finite commands and refused verdicts counted since the last call.
+  void warnRefusedInputs();
 
   // Control queue.
   void onCommand(const ros::MessageEvent<const MotorCommand>& event);
@@ -153,6 +155,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   ros::Subscriber command_sub_, verdict_sub_, clock_sub_;
   ros::ServiceServer enable_srv_;
   ros::WallTimer lockstep_timer_, diagnostics_timer_;
+  std::uint64_t warned_unauthorized_ = 0, warned_nonfinite_ = 0, warned_verdicts_ = 0;  // diagnostics timer only
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   std::uint64_t diag_last_cycles_ = 0;
   std::chrono::steady_clock::time_point diag_last_time_;

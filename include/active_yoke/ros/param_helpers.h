@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <ros/ros.h>
 
@@ -87,6 +88,21 @@ inline int getInt(const ros::NodeHandle& nh, const std::string& name, int fallba
 // The suite's one clock-mode switch, /active_yoke/lockstep (sim.launch and the tests set it): true = every node
 // follows /clock from lockstep_clock; false = real time.
 inline bool lockstepMode(const ros::NodeHandle& nh) { return getBool(nh, "/active_yoke/lockstep", false); }
+
+// A list of strings given as a YAML list or as one space-separated string (what a launch-file arg can carry).
+inline std::vector<std::string> getStringList(const ros::NodeHandle& nh, const std::string& name,
+                                              std::vector<std::string> fallback) {
+  std::vector<std::string> list;
+  if (nh.getParam(name, list)) return list;
+  std::string text;
+  if (nh.getParam(name, text)) {
+    std::istringstream words(text);
+    for (std::string w; words >> w;) list.push_back(w);
+    return list;
+  }
+  if (nh.hasParam(name)) throw ParamError(nh.resolveName(name) + ": must be a list of strings");
+  return fallback;
+}
 
 // Logs a start-up failure the same way in every node.
 inline void reportFatal(const std::string& who, const std::exception& e) {

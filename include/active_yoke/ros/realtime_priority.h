@@ -16,6 +16,20 @@
 namespace active_yoke {
 
 // priority 0 = leave the thread as it is. Returns "" on success, else why it was refused.
+// Names the calling thread for `top -H`, perf and scripts/loop_benchmark's per-thread CPU (which reads
+// "<yoke>/..." as that yoke's stack); Linux keeps 15 characters.
+inline void nameThisThread(const std::string& name) { pthread_setname_np(pthread_self(), name.substr(0, 15).c_str()); }
+
+// "<yoke>/<role>" for the nodelet `node_name` (e.g. "/pilot/controller", "ctrl" -> "pilot/ctrl"); a nodelet at
+// the root (the coupling node) gives `role` alone.
+inline std::string threadName(const std::string& node_name, const std::string& role) {
+  const std::size_t last = node_name.rfind('/');
+  if (last == std::string::npos || last == 0) return role;
+  const std::size_t before = node_name.rfind('/', last - 1);
+  const std::size_t from = before == std::string::npos ? 0 : before + 1;
+  return node_name.substr(from, last - from) + "/" + role;
+}
+
 inline std::string setRealtimePriority(int priority) {
   if (priority <= 0) return "";
   sched_param sp{};

@@ -25,9 +25,12 @@ class RealtimeQueueThread {
 
   // Starts serving `queue`. `on_refused(why)` is called from the new thread when the priority (or the memory
   // lock) was refused, so the node can warn once; priority 0 = normal scheduling, nothing locked.
-  void start(ros::CallbackQueue* queue, int priority, std::function<void(const std::string&)> on_refused) {
+  // `name`: the thread's name (nameThisThread).
+  void start(ros::CallbackQueue* queue, int priority, std::function<void(const std::string&)> on_refused,
+             const std::string& name) {
     running_.store(true);
-    thread_ = std::thread([this, queue, priority, on_refused] {
+    thread_ = std::thread([this, queue, priority, on_refused, name] {
+      nameThisThread(name);
       std::string refused = setRealtimePriority(priority);
       if (priority > 0) {
         const std::string memory = lockProcessMemory();

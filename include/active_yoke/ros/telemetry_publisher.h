@@ -3,6 +3,7 @@
 // slots hold strings and arrays of the message's size) and a lower-priority thread publishes it. roscpp's publish
 // serializes and writes to a socket for every TCP subscriber (a recorder, rostopic): not in the cycle.
 //
+// The publishing thread publishes each as a message of its own pool (zero copy to a subscriber in the same process).
 // Every message is published, in order, unless the ring is full (the publishing thread descheduled for a whole
 // ring): then the newest is dropped and counted. `direct` (lockstep) publishes from the caller's thread, so the
 // recorded order of a deterministic run does not depend on a second thread.
@@ -15,11 +16,15 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <thread>
 
 #include <ros/ros.h>
 
+#include "active_yoke/core/util/message_pool.h"
 #include "active_yoke/core/util/spsc_ring.h"
+#include "active_yoke/ros/realtime_priority.h"
 
 namespace active_yoke {
 
@@ -54,9 +59,13 @@ class TelemetryPublisher {
     direct_ = direct;
     ring_.reset(capacity, prototype);
     if (direct_) return;
+    pool_ = std::make_unique<MessagePool<Msg>>(256, prototype);
     running_.store(true);
     thread_ = std::thread([this] { run(); });
   }
+
+  // The publishing thread's name (nameThisThread); before start().
+  void setThreadName(const std::string& name) { name_ = name; }
 
   void stop() {
     running_.store(false);
@@ -79,6 +88,7 @@ class TelemetryPublisher {
 
  private:
   void run() {
+    if (!name_.empty()) nameThisThread(name_);
     sched_param sp{};
     sp.sched_priority = priority_;
     if (priority_ <= 0 || pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
@@ -103,16 +113,24 @@ class TelemetryPublisher {
   }
 
   void drain() {
-    // By const reference: serialized before publish returns, so the slot is free after it.
-    while (ring_.pop([this](const Msg& m) { pub_.publish(m); }))
+    // Published as a pooled message, not by reference: roscpp then hands it to a subscriber in the same process
+    // (the in-process recorder) as it is, where a publish by reference would serialize it for that subscriber,
+    // inside roscpp's process-wide publish lock that the 1 kHz threads take too.
+    while (ring_.pop([this](const Msg& m) {
+      const boost::shared_ptr<Msg> out = pool_->acquire();
+      *out = m;
+      pub_.publish(out);
+    }))
       published_.fetch_add(1, std::memory_order_relaxed);
   }
 
   long poll_ns_ = 5000000;
+  std::string name_;
   ros::Publisher pub_;
   bool direct_ = true;
   int priority_ = 0;
   SpscRing<Msg> ring_;
+  std::unique_ptr<MessagePool<Msg>> pool_;  // the publishing thread's only
   std::atomic<std::uint64_t> dropped_{0}, published_{0};
   std::atomic<bool> running_{false};
   std::thread thread_;

@@ -8,11 +8,17 @@
 
 #include <ros/master.h>
 #include <ros/names.h>
+#include <ros/param.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
 namespace active_yoke {
 
+// A recorder loaded into the yokes' own manager (RecorderNodelet, node /record) says it with its parameter
+// ~recording instead: the master lists the manager as the subscriber, as it does for the controller. roslaunch
+// clears the node's private parameters (clear_params) so a stale value of an earlier run does not count.
 inline bool nodeSubscribesAll(const std::string& node, const std::vector<std::string>& topics) {
+  bool recording = false;
+  if (ros::param::get(ros::names::resolve(node) + "/recording", recording)) return recording;
   XmlRpc::XmlRpcValue args, result, payload;
   args[0] = ros::this_node::getName();
   if (!ros::master::execute("getSystemState", args, result, payload, false)) return false;
