@@ -17,6 +17,9 @@
   <arg name="bench_config_file" default="$(find active_yoke)/config/bench.yaml" doc="the CAN side of the bench"/>
   <arg name="realtime_priority" default="50"
        doc="SCHED_FIFO priority of each yoke's hardware loop and controller thread (0 = normal scheduling; without the right to it: a warning and normal priority)"/>
+  <arg name="pilot_cpu" default="0"
+       doc="with realtime_priority &gt; 0: the CPU the pilot's real-time threads (hardware loop, controller, monitor, their telemetry) are pinned to, so the controller runs on the loop's CPU as soon as it sleeps (docs/performance.md); -1 = any CPU; a CPU the machine lacks: a warning, not pinned"/>
+  <arg name="copilot_cpu" default="1" doc="the same for the copilot's threads"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
   <param name="/use_sim_time" value="false"/>
@@ -35,6 +38,7 @@
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="cpu" value="$(arg pilot_cpu)"/>
   </include>
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="copilot"/>
@@ -48,6 +52,7 @@
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="cpu" value="$(arg copilot_cpu)"/>
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="screen">

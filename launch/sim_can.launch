@@ -34,6 +34,9 @@
   <arg name="rviz" default="false" doc="true: start RViz with config/yokes.rviz (both yokes, their frames, the measured torques)"/>
   <arg name="realtime_priority" default="$(eval 0 if lockstep else 50)"
        doc="SCHED_FIFO priority of each yoke's hardware loop and controller thread in real time (0 = normal scheduling; without the right to it: a warning and normal priority). On a busy 2-core machine normal scheduling delays them by tens of ms, which the monitor trips on"/>
+  <arg name="pilot_cpu" default="0"
+       doc="with realtime_priority &gt; 0: the CPU the pilot's real-time threads (hardware loop, controller, monitor, their telemetry) are pinned to, so the controller runs on the loop's CPU as soon as it sleeps (docs/performance.md); -1 = any CPU; a CPU the machine lacks: a warning, not pinned"/>
+  <arg name="copilot_cpu" default="1" doc="the same for the copilot's threads"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
   <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else find('active_yoke') + '/config/scenarios/' + scenario)"/>
@@ -94,6 +97,7 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="cpu" value="$(arg pilot_cpu)"/>
   </include>
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="copilot"/>
@@ -115,6 +119,7 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="cpu" value="$(arg copilot_cpu)"/>
   </include>
 
   <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">

@@ -46,6 +46,8 @@
   <arg name="manager_threads" default="4" doc="worker threads of the nodelet manager"/>
   <arg name="realtime_priority" default="0"
        doc="SCHED_FIFO priority of the hardware loop, its command thread and the controller thread, with locked memory; the monitor runs one below (1-99; 0 = normal scheduling; refused without the right: warning, normal priority)"/>
+  <arg name="cpu" default="-1"
+       doc="with realtime_priority &gt; 0: the CPU this yoke's real-time threads (hardware loop, controller, monitor, their telemetry) are pinned to; -1 = any"/>
   <arg name="output" default="screen" doc="roslaunch output of the nodes: screen | log"/>
   <arg name="latency_report" default=""
        doc="real time: the hardware writes its loop figures (command latency percentiles, late commands, wake-up lateness) as JSON to this file at shutdown (scripts/loop_benchmark); empty = none"/>
@@ -77,6 +79,7 @@
       <param name="yoke" value="$(arg yoke)"/>
       <param name="wait_for_subscriber" value="$(arg wait_for_subscriber)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
+      <param name="cpu" value="$(arg cpu)"/>
       <param name="latency_report" value="$(arg latency_report)"/>
       <rosparam if="$(eval faults_file != '')" command="load" file="$(arg faults_file)" ns="faults"/>
       <rosparam if="$(eval hardware == 'can')" command="load" file="$(arg bench_config_file)" ns="bench_config"/>
@@ -98,6 +101,7 @@
       <param name="coupling_publisher" value="$(arg coupling_publisher)"/>
       <param name="safe_impedance_check" value="$(arg safe_impedance)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
+      <param name="cpu" value="$(arg cpu)"/>
     </node>
 
     <!-- monitor -->
@@ -107,6 +111,7 @@
           args="$(eval 'load active_yoke/Monitor ' + _manager if use_nodelets else '')">
       <param name="controller_publisher" value="$(arg authorized_publisher)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
+      <param name="cpu" value="$(arg cpu)"/>
       <!-- while the hardware waits for the recorder, a never-seen hardware is not yet stale -->
       <param if="$(eval wait_for_subscriber != '')" name="startup_grace" value="60.0"/>
     </node>

@@ -77,6 +77,7 @@ void ControllerNodelet::loadConfiguration() {
       params::senderIdentityParam(pnh, getNodeHandle().getNamespace(), "monitor_publisher"));
   sender_id_ = senderId(getName());
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
+  cpu_ = params::realtimeCpu(pnh, realtime_priority_, params::lockstepMode(getNodeHandle()));
   const double coupling_timeout = params::getDouble(pnh, "coupling_timeout", 1.0, 1e-3, 10.0, "s, wall clock");
   // A late coupling torque is held and faded over this time, never dropped at once (coupling_torque_input.h).
   const double coupling_fade_time = params::getDouble(pnh, "coupling_fade_time", 0.1, 0.01, 1.0, "s");
@@ -160,6 +161,7 @@ void ControllerNodelet::onInit() {
   state_pub_ = nh.advertise<ControllerState>("controller/state", kCycleTopicQueue);
   // Lockstep: published from the control thread, so a deterministic run records the same order every time.
   state_telemetry_.setThreadName(threadName(getName(), "t_state"));
+  state_telemetry_.setCpu(cpu_);
   state_telemetry_.start(state_pub_, params::lockstepMode(nh), 1024, state_msg_, telemetryPriority(realtime_priority_));
 
   // Reconfigure server in the private namespace (/<yoke>/controller), seeded with the values in force so rqt
@@ -200,9 +202,9 @@ void ControllerNodelet::onInit() {
                                                  &ControllerNodelet::onDeferralTimer, this);
   }
   control_thread_.start(&control_queue_, realtime_priority_, [this](const std::string& why) {
-    NODELET_WARN("%s: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal priority)",
+    NODELET_WARN("%s: real-time setup (SCHED_FIFO %d, locked memory, ~cpu) partly refused: %s",
                  getName().c_str(), realtime_priority_, why.c_str());
-  }, threadName(getName(), "ctrl"));
+  }, threadName(getName(), "ctrl"), cpu_);
 
   NODELET_INFO_STREAM(getName() << ": controller '" << controller_name_ << "' at " << yoke_.rate_hz
                                 << " Hz, start-up Ja = " << start.Ja << " kg.m^2, Da = " << start.Da

@@ -270,7 +270,10 @@ void CouplingNodelet::act(const StatePairing::Decision& d, int yoke) {
     case StatePairing::Decision::Action::kNone:
       return;
     case StatePairing::Decision::Action::kResend:
-      torque_pubs_[yoke].publish(answered_[yoke]);
+      if (sent_[yoke])
+        torque_pubs_[yoke].publish(sent_[yoke]);
+      else
+        torque_pubs_[yoke].publish(answered_[yoke]);
       return;
     case StatePairing::Decision::Action::kCompute:
       compute(d.fresh);
@@ -308,7 +311,10 @@ void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
     msg.cycle = answers[i].cycle;
     msg.torque = torques[i];
     msg.mode = static_cast<std::uint8_t>(out.mode);
-    if (answers[i].publish) torque_pubs_[i].publish(msg);
+    const CouplingTorque::Ptr pooled = torque_pools_[i].acquire();
+    *pooled = msg;
+    sent_[i] = pooled;
+    if (answers[i].publish) torque_pubs_[i].publish(pooled);
   }
 
   state_msg_.header.stamp = stamp > 0.0 ? ros::Time(stamp) : ros::Time::now();

@@ -159,6 +159,7 @@ void HardwareNodelet::setup() {
   // /joint_states feeds robot_state_publisher and RViz, for which 100 Hz is plenty; hw/state has every cycle.
   joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 10, 1, 1000, "cycles");
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
+  cpu_ = params::realtimeCpu(pnh, realtime_priority_, lockstep_);
   // Real time: the loop's latency figures as JSON at shutdown (scripts/loop_benchmark reads them).
   latency_report_ = params::getString(pnh, "latency_report", "");
   if (!latency_report_.empty()) {
@@ -211,6 +212,8 @@ void HardwareNodelet::setup() {
     wrench_msg_.header.frame_id = yoke_ + "_handle";
     joint_telemetry_.setThreadName(threadName(getName(), "t_joint"));
     wrench_telemetry_.setThreadName(threadName(getName(), "t_wrnch"));
+    joint_telemetry_.setCpu(cpu_);
+    wrench_telemetry_.setCpu(cpu_);
     joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_, telemetryPriority(realtime_priority_), 0.02);
     wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_, telemetryPriority(realtime_priority_), 0.02);
   }
@@ -364,6 +367,8 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
 void HardwareNodelet::realtimeLoop() {
   nameThisThread(threadName(getName(), "hw"));
   std::string refused = setRealtimePriority(realtime_priority_);
+  const std::string pinned = pinThisThread(cpu_);
+  if (!pinned.empty()) NODELET_WARN("~cpu = %d: %s (the loop runs on any CPU)", cpu_, pinned.c_str());
   if (realtime_priority_ > 0) {
     const std::string memory = lockProcessMemory();
     if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;

@@ -39,6 +39,7 @@ void MonitorNodelet::onInit() {
   nh.setCallbackQueue(&queue_);
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   int realtime_priority = 0;
+  int cpu = -1;
   try {
     yoke_ = params::loadYokeConfigParam(pnh);
     monitor_ = std::make_unique<SafetyMonitor>(makeSafetyMonitorConfig(yoke_.safety, yoke_.samplePeriod()));
@@ -54,6 +55,7 @@ void MonitorNodelet::onInit() {
         params::senderIdentityParam(pnh, nh.getNamespace(), "controller_publisher"));
     verdict_msg_.sender = senderId(getName());
     realtime_priority = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
+    cpu = params::realtimeCpu(pnh, realtime_priority, lockstep);
     // Real time: a verdict that did not change is a heartbeat, and the hardware only needs one within
     // safety.verdict_timeout; a change (trip, reset) is published at once. Every state by default: each skipped
     // verdict takes a cycle off how long a delayed monitor is tolerated, and the receivers take verdicts without
@@ -107,9 +109,9 @@ void MonitorNodelet::onInit() {
   // One below the loop and the controller: the monitor must keep up, but never delay a command.
   const int priority = lockstep_ ? 0 : std::max(0, realtime_priority - 1);
   thread_.start(&queue_, priority, [this, priority](const std::string& why) {
-    NODELET_WARN("%s: cannot get SCHED_FIFO priority %d / locked memory: %s (running at normal priority)",
+    NODELET_WARN("%s: real-time setup (SCHED_FIFO %d, locked memory, ~cpu) partly refused: %s",
                  getName().c_str(), priority, why.c_str());
-  }, threadName(getName(), "monitor"));
+  }, threadName(getName(), "monitor"), cpu);
 
   const SafetyLimits& s = yoke_.safety;
   NODELET_INFO_STREAM(getName() << ": peak " << s.peak_current << " A for " << s.peak_tolerance_time
@@ -205,7 +207,9 @@ void MonitorNodelet::publishVerdict() {
   verdict_msg_.tripped = monitor_->tripped();
   verdict_msg_.reason = static_cast<std::uint8_t>(monitor_->reason());
   verdict_msg_.trip_cycle = monitor_->tripped() ? monitor_->tripCycle() : 0;
-  verdict_pub_.publish(verdict_msg_);
+  const SafetyVerdict::Ptr out = verdict_pool_.acquire();
+  *out = verdict_msg_;
+  verdict_pub_.publish(out);
 }
 
 void MonitorNodelet::publishIfChanged() {

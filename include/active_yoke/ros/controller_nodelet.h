@@ -77,6 +77,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   bool use_side_queue_ = false;
   RealtimeQueueThread control_thread_;  // serves control_queue_ (SCHED_FIFO with ~realtime_priority)
   int realtime_priority_ = 0;
+  int cpu_ = -1;  // ~cpu in real time with SCHED_FIFO, else -1 (params::realtimeCpu)
   ros::Subscriber state_sub_, coupling_sub_, safety_sub_;
   ros::Publisher command_pub_, state_pub_, configuration_pub_;
   ros::WallTimer deferral_timer_;

@@ -26,6 +26,7 @@
 #include "active_yoke/core/coupling/coupling_law.h"
 #include "active_yoke/core/coupling/state_pairing.h"
 #include "active_yoke/core/robust/coupled_pair_stability.h"
+#include "active_yoke/core/util/message_pool.h"
 #include "active_yoke/core/util/triple_buffer.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
 #include "active_yoke/ros/telemetry_publisher.h"
@@ -84,7 +85,12 @@ class CouplingNodelet : public nodelet::Nodelet {
   std::uint64_t applied_priority_sequence_ = 0;
   CouplingState state_msg_;
   TelemetryPublisher<CouplingState> state_telemetry_;  // /coupling/state off the loop thread (real time)
-  std::array<CouplingTorque, 2> answered_{};  // last torque computed per yoke, re-sent for a repeated cycle
+  std::array<CouplingTorque, 2> answered_{};  // last torque computed per yoke (filled here, published as a copy)
+  // Published as pooled messages, never by reference (roscpp would serialize each one for the controllers in the
+  // same process and wake its poll thread through a pipe); the last one is re-sent for a repeated cycle.
+  std::array<MessagePool<CouplingTorque>, 2> torque_pools_{MessagePool<CouplingTorque>(2100),
+                                                           MessagePool<CouplingTorque>(2100)};
+  std::array<CouplingTorque::ConstPtr, 2> sent_{};
 
   TripleBuffer<Request> request_box_;
   TripleBuffer<PriorityRequest> priority_box_;

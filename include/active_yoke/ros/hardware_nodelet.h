@@ -88,6 +88,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   double period_ = 1e-3;           // [s]
   int joint_state_divider_ = 10;
   int realtime_priority_ = 0;
+  int cpu_ = -1;  // ~cpu in real time with SCHED_FIFO, else -1 (params::realtimeCpu)
 
   // Cycle state (cycle owner only).
   std::unique_ptr<HardwareBackend> backend_;

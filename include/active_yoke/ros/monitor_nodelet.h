@@ -21,6 +21,7 @@
 #include "active_yoke/core/safety/deadline_judge.h"
 #include "active_yoke/core/safety/safety_monitor.h"
 #include "active_yoke/core/safety/sender_identity.h"
+#include "active_yoke/core/util/message_pool.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
 
 namespace active_yoke {
@@ -54,7 +55,11 @@ class MonitorNodelet : public nodelet::Nodelet {
 
   YokeConfig yoke_;
   std::unique_ptr<SafetyMonitor> monitor_;
-  SafetyVerdict verdict_msg_;
+  SafetyVerdict verdict_msg_;  // filled here, published as a copy from verdict_pool_
+  // Published as pooled messages, never by reference: roscpp serializes a message published by reference even for
+  // subscribers in the same process, and wakes its poll thread through a pipe for each (docs/performance.md).
+  // Room for what the hardware, controller and recorder queues may hold.
+  MessagePool<SafetyVerdict> verdict_pool_{2100};
   std::uint64_t samples_judged_ = 0;
   double startup_grace_ = 2.0;  // [s] before a never-seen hardware counts as stale
   double start_time_ = 0.0;  // [s] now() at start-up

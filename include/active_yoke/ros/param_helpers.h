@@ -89,6 +89,14 @@ inline int getInt(const ros::NodeHandle& nh, const std::string& name, int fallba
 // follows /clock from lockstep_clock; false = real time.
 inline bool lockstepMode(const ros::NodeHandle& nh) { return getBool(nh, "/active_yoke/lockstep", false); }
 
+// ~cpu: the CPU a yoke's real-time threads (hardware loop, controller, monitor, their telemetry) are pinned to,
+// -1 = any. Only in real time with SCHED_FIFO (`realtime_priority` > 0): at normal scheduling a pinned thread
+// could not escape a busy CPU, and lockstep needs no deadline. Returns the CPU to pin to, or -1.
+inline int realtimeCpu(const ros::NodeHandle& pnh, int realtime_priority, bool lockstep) {
+  const int cpu = getInt(pnh, "cpu", -1, -1, 1023, "CPU index for the yoke's real-time threads, -1 = any");
+  return realtime_priority > 0 && !lockstep ? cpu : -1;
+}
+
 // A list of strings given as a YAML list or as one space-separated string (what a launch-file arg can carry).
 inline std::vector<std::string> getStringList(const ros::NodeHandle& nh, const std::string& name,
                                               std::vector<std::string> fallback) {

@@ -38,6 +38,24 @@ inline std::string setRealtimePriority(int priority) {
   return err ? std::string(std::strerror(err)) : std::string();
 }
 
+// Pins the calling thread to CPU `cpu` (-1 = leave it free). A yoke's 1 kHz threads on one CPU hand each other
+// the cycle on that CPU: the controller runs as soon as the hardware loop sleeps, with no wake-up of another,
+// idle CPU in between (on a virtual machine an idle vCPU halts, and waking it costs 0.1-2 ms: the deadline misses
+// of docs/performance.md). Returns "" on success, else why it was refused (the thread stays free).
+inline std::string pinThisThread(int cpu) {
+  if (cpu < 0) return "";
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (cpu >= CPU_SETSIZE || sched_getaffinity(0, sizeof(allowed), &allowed) != 0 || !CPU_ISSET(cpu, &allowed))
+    return "CPU " + std::to_string(cpu) + " is not one this process may run on (" +
+           std::to_string(CPU_COUNT(&allowed)) + " allowed)";
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  const int err = pthread_setaffinity_np(pthread_self(), sizeof(one), &one);
+  return err ? "CPU " + std::to_string(cpu) + ": " + std::strerror(err) : std::string();
+}
+
 // Locks the process's pages in RAM (once per process: nodelets share their manager's), so a page fault on the
 // control path never waits for the disk. MCL_ONFAULT locks pages as they are touched instead of every thread's
 // whole 8 MiB stack at once. Returns "" on success or when already locked, else why it was refused.

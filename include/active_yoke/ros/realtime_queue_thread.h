@@ -25,13 +25,16 @@ class RealtimeQueueThread {
 
   // Starts serving `queue`. `on_refused(why)` is called from the new thread when the priority (or the memory
   // lock) was refused, so the node can warn once; priority 0 = normal scheduling, nothing locked.
-  // `name`: the thread's name (nameThisThread).
+  // `name`: the thread's name (nameThisThread); `cpu` >= 0: pinned there (pinThisThread), when refused said as
+  // the priority is.
   void start(ros::CallbackQueue* queue, int priority, std::function<void(const std::string&)> on_refused,
-             const std::string& name) {
+             const std::string& name, int cpu = -1) {
     running_.store(true);
-    thread_ = std::thread([this, queue, priority, on_refused, name] {
+    thread_ = std::thread([this, queue, priority, on_refused, name, cpu] {
       nameThisThread(name);
       std::string refused = setRealtimePriority(priority);
+      const std::string pinned = pinThisThread(cpu);
+      if (!pinned.empty()) refused += (refused.empty() ? "" : "; ") + std::string("not pinned: ") + pinned;
       if (priority > 0) {
         const std::string memory = lockProcessMemory();
         if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;

@@ -66,6 +66,8 @@ class TelemetryPublisher {
 
   // The publishing thread's name (nameThisThread); before start().
   void setThreadName(const std::string& name) { name_ = name; }
+  // The CPU the publishing thread is pinned to (pinThisThread; -1 = free, a refusal leaves it free); before start().
+  void setCpu(int cpu) { cpu_ = cpu; }
 
   void stop() {
     running_.store(false);
@@ -89,6 +91,7 @@ class TelemetryPublisher {
  private:
   void run() {
     if (!name_.empty()) nameThisThread(name_);
+    pinThisThread(cpu_);
     sched_param sp{};
     sp.sched_priority = priority_;
     if (priority_ <= 0 || pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
@@ -126,6 +129,7 @@ class TelemetryPublisher {
 
   long poll_ns_ = 5000000;
   std::string name_;
+  int cpu_ = -1;
   ros::Publisher pub_;
   bool direct_ = true;
   int priority_ = 0;
