@@ -12,7 +12,9 @@
   <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
   <arg name="record" default="false" doc="record every suite topic with rosbag (record.launch)"/>
   <arg name="bag" default="/tmp/active_yoke_bench.bag" doc="bag file path for record:=true"/>
-  <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
+  <arg name="use_nodelets" default="true" doc="true: nodelets (see shared_manager); false: plain nodes, each its own process"/>
+  <arg name="shared_manager" default="true"
+       doc="with use_nodelets: true = one nodelet manager /yokes_manager hosts both yokes' stacks, the coupling nodelet and, in real time, the recorder (no TCP on the 1 kHz path: the fastest layout, docs/performance.md; a crash stops both yokes, whose drives then quick-stop on the lost master heartbeat); false = a manager per yoke, the coupling node and rosbag record each a process of its own"/>
   <arg name="auto_enable" default="false" doc="the drives start enabled; on the real bench enable explicitly with hw/enable"/>
   <arg name="bench_config_file" default="$(find active_yoke)/config/bench.yaml" doc="the CAN side of the bench"/>
   <arg name="realtime_priority" default="50"
@@ -22,9 +24,18 @@
   <arg name="copilot_cpu" default="1" doc="the same for the copilot's threads"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
+  <arg name="_shared" value="$(eval use_nodelets and shared_manager)"/>
+  <arg name="_manager" value="$(eval '/yokes_manager' if _shared else '')"/>
   <param name="/use_sim_time" value="false"/>
   <param name="/active_yoke/lockstep" value="false"/>
   <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
+
+  <!-- The one-process layout: both yokes, the coupling nodelet and the real-time recorder in one manager. -->
+  <node if="$(arg _shared)" pkg="active_yoke" type="yoke_manager" name="yokes_manager" required="true"
+        output="screen">
+    <param name="num_worker_threads" value="6"/>
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
+  </node>
 
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="pilot"/>
@@ -36,6 +47,7 @@
     <arg name="Da" value="$(arg Da)"/>
     <arg name="Ka" value="$(arg Ka)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="manager" value="$(arg _manager)"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
     <arg name="cpu" value="$(arg pilot_cpu)"/>
@@ -50,12 +62,15 @@
     <arg name="Da" value="$(arg Da)"/>
     <arg name="Ka" value="$(arg Ka)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="manager" value="$(arg _manager)"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
     <arg name="cpu" value="$(arg copilot_cpu)"/>
   </include>
 
-  <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="screen">
+  <node name="coupling" required="true" output="screen"
+        pkg="$(eval 'nodelet' if _shared else 'active_yoke')" type="$(eval 'nodelet' if _shared else 'coupling')"
+        args="$(eval 'load active_yoke/Coupling ' + _manager if _shared else '')">
     <param name="realtime_priority" value="$(arg realtime_priority)"/>
     <param name="mode" value="$(arg coupling)"/>
   </node>
@@ -67,5 +82,7 @@
 
   <include if="$(arg record)" file="$(find active_yoke)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>
+    <arg name="manager" value="$(arg _manager)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
 </launch>

@@ -29,7 +29,9 @@
   <arg name="copilot_bench_args" default="" doc="extra virtual_can_bench options for the copilot yoke"/>
   <arg name="auto_enable" default="true" doc="the drives start enabled (the virtual bench; on the real bench: false)"/>
   <arg name="bag" default="/tmp/active_yoke_sim_can.bag" doc="bag file path for record:=true"/>
-  <arg name="use_nodelets" default="true" doc="true: one nodelet manager per yoke; false: plain nodes"/>
+  <arg name="use_nodelets" default="true" doc="true: nodelets (see shared_manager); false: plain nodes, each its own process"/>
+  <arg name="shared_manager" default="true"
+       doc="with use_nodelets: true = one nodelet manager /yokes_manager hosts both yokes' stacks, the coupling nodelet and, in real time, the recorder (no TCP on the 1 kHz path: the fastest layout, docs/performance.md; a crash stops both yokes, whose drives then quick-stop on the lost master heartbeat); false = a manager per yoke, the coupling node and rosbag record each a process of its own"/>
   <arg name="output" default="screen" doc="roslaunch output of the suite nodes: screen | log"/>
   <arg name="rviz" default="false" doc="true: start RViz with config/yokes.rviz (both yokes, their frames, the measured torques)"/>
   <arg name="realtime_priority" default="$(eval 0 if lockstep else 50)"
@@ -39,6 +41,8 @@
   <arg name="copilot_cpu" default="1" doc="the same for the copilot's threads"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
+  <arg name="_shared" value="$(eval use_nodelets and shared_manager)"/>
+  <arg name="_manager" value="$(eval '/yokes_manager' if _shared else '')"/>
   <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else find('active_yoke') + '/config/scenarios/' + scenario)"/>
   <arg name="_copilot_scenario_file" value="$(eval '' if copilot_scenario == '' else find('active_yoke') + '/config/scenarios/' + copilot_scenario)"/>
   <arg name="_pilot_bench_scenario" value="$(eval '' if scenario == '' else '--scenario ' + _pilot_scenario_file)"/>
@@ -77,6 +81,13 @@
   <node pkg="active_yoke" type="virtual_can_bench" name="virtual_can_bench_copilot" required="true" output="$(arg output)"
         args="unix:/tmp/active_yoke_copilot.can --realtime-priority $(arg realtime_priority) --yoke copilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _copilot_bench_scenario) $(arg copilot_bench_args)"/>
 
+  <!-- The one-process layout: both yokes, the coupling nodelet and the real-time recorder in one manager. -->
+  <node if="$(arg _shared)" pkg="active_yoke" type="yoke_manager" name="yokes_manager" required="true"
+        output="$(arg output)">
+    <param name="num_worker_threads" value="6"/>
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
+  </node>
+
   <include file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="pilot"/>
     <arg name="hardware" value="can"/>
@@ -94,6 +105,7 @@
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
     <arg name="safe_impedance" value="$(arg safe_impedance)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="manager" value="$(arg _manager)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
@@ -116,13 +128,16 @@
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
     <arg name="safe_impedance" value="$(arg safe_impedance)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="manager" value="$(arg _manager)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
     <arg name="cpu" value="$(arg copilot_cpu)"/>
   </include>
 
-  <node pkg="active_yoke" type="coupling" name="coupling" required="true" output="$(arg output)">
+  <node name="coupling" required="true" output="$(arg output)"
+        pkg="$(eval 'nodelet' if _shared else 'active_yoke')" type="$(eval 'nodelet' if _shared else 'coupling')"
+        args="$(eval 'load active_yoke/Coupling ' + _manager if _shared else '')">
     <param name="realtime_priority" value="$(arg realtime_priority)"/>
     <param name="mode" value="$(arg coupling)"/>
   </node>
@@ -136,6 +151,8 @@
 
   <include if="$(arg record)" file="$(find active_yoke)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>
+    <arg name="manager" value="$(arg _manager)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
   </include>
 </launch>

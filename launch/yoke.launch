@@ -64,6 +64,7 @@
           required="true" output="$(arg output)">
       <param name="num_worker_threads" value="$(arg manager_threads)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
+      <param name="cpu" value="$(arg cpu)"/>
     </node>
 
     <!-- hardware: one node over a backend (sim: the simulated plant; can: the CAN drive) -->

@@ -160,6 +160,9 @@ void HardwareNodelet::setup() {
   joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 10, 1, 1000, "cycles");
   realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
   cpu_ = params::realtimeCpu(pnh, realtime_priority_, lockstep_);
+  cpu_dma_latency_ = params::getInt(pnh, "cpu_dma_latency", 0, -1, 100000,
+                                    "us: the deepest CPU idle exit latency allowed while the real-time loop runs "
+                                    "(/dev/cpu_dma_latency), -1 = the system's setting");
   // Real time: the loop's latency figures as JSON at shutdown (scripts/loop_benchmark reads them).
   latency_report_ = params::getString(pnh, "latency_report", "");
   if (!latency_report_.empty()) {
@@ -369,6 +372,12 @@ void HardwareNodelet::realtimeLoop() {
   std::string refused = setRealtimePriority(realtime_priority_);
   const std::string pinned = pinThisThread(cpu_);
   if (!pinned.empty()) NODELET_WARN("~cpu = %d: %s (the loop runs on any CPU)", cpu_, pinned.c_str());
+  if (realtime_priority_ > 0 && cpu_dma_latency_ >= 0) {
+    const std::string qos = cpu_latency_.request(cpu_dma_latency_);
+    if (!qos.empty())
+      NODELET_WARN("~cpu_dma_latency = %d us not requested: %s (the CPUs may sleep deeper)", cpu_dma_latency_,
+                   qos.c_str());
+  }
   if (realtime_priority_ > 0) {
     const std::string memory = lockProcessMemory();
     if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;

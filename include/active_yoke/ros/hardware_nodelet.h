@@ -43,8 +43,9 @@
 
 #include "active_yoke/ros/hardware_guard.h"
 #include "active_yoke/core/util/message_pool.h"
-#include "active_yoke/ros/telemetry_publisher.h"
+#include "active_yoke/ros/realtime_priority.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
+#include "active_yoke/ros/telemetry_publisher.h"
 
 namespace active_yoke {
 
@@ -89,6 +90,8 @@ class HardwareNodelet : public nodelet::Nodelet {
   int joint_state_divider_ = 10;
   int realtime_priority_ = 0;
   int cpu_ = -1;  // ~cpu in real time with SCHED_FIFO, else -1 (params::realtimeCpu)
+  int cpu_dma_latency_ = 0;  // ~cpu_dma_latency [us], -1 = the system's setting
+  CpuLatencyRequest cpu_latency_;  // held while the real-time loop runs
 
   // Cycle state (cycle owner only).
   std::unique_ptr<HardwareBackend> backend_;

@@ -9,7 +9,11 @@
 #include <sys/mman.h>
 
 #include <atomic>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -55,6 +59,41 @@ inline std::string pinThisThread(int cpu) {
   const int err = pthread_setaffinity_np(pthread_self(), sizeof(one), &one);
   return err ? "CPU " + std::to_string(cpu) + ": " + std::strerror(err) : std::string();
 }
+
+// A PM QoS request on /dev/cpu_dma_latency, held while the object lives: the kernel keeps every CPU out of idle
+// states whose exit latency exceeds `microseconds` (0: none deeper than polling or C1), as cyclictest does, so the
+// loop's timer and the controller's wake-up do not wait for a CPU to leave a deep sleep. The kernel takes the
+// smallest of all open requests and drops this one when the file is closed (also when the process dies).
+// Needs write access to the device (root); without a cpuidle driver (some virtual machines) it changes nothing.
+class CpuLatencyRequest {
+ public:
+  CpuLatencyRequest() = default;
+  CpuLatencyRequest(const CpuLatencyRequest&) = delete;
+  CpuLatencyRequest& operator=(const CpuLatencyRequest&) = delete;
+  ~CpuLatencyRequest() { release(); }
+
+  // Returns "" when the request is in force, else why not.
+  std::string request(int microseconds) {
+    release();
+    fd_ = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+    if (fd_ < 0) return std::string("/dev/cpu_dma_latency: ") + std::strerror(errno);
+    const std::int32_t value = microseconds;
+    if (::write(fd_, &value, sizeof(value)) != static_cast<ssize_t>(sizeof(value))) {
+      const std::string why = std::string("/dev/cpu_dma_latency: ") + std::strerror(errno);
+      release();
+      return why;
+    }
+    return "";
+  }
+
+  void release() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_ = -1;
+};
 
 // Locks the process's pages in RAM (once per process: nodelets share their manager's), so a page fault on the
 // control path never waits for the disk. MCL_ONFAULT locks pages as they are touched instead of every thread's

@@ -33,6 +33,22 @@ class ProcessThreads {
     }
     priority_ = std::min(99, priority_);
     std::string refused = setRealtimePriority(std::max(1, priority_ - 1));
+    // ~cpu (a yoke's process: its plain nodes or its own manager): roscpp's threads on the yoke's CPU too, so a
+    // message that comes over TCP is read and handed to the loop on that CPU, with no other CPU to wake.
+    bool lockstep = false;
+    ros::param::get("/active_yoke/lockstep", lockstep);
+    if (!lockstep && ros::param::get("~cpu", cpu_) && cpu_ >= 0) {
+      CPU_ZERO(&all_);
+      sched_getaffinity(0, sizeof(all_), &all_);
+      const std::string pinned = pinThisThread(cpu_);
+      if (!pinned.empty()) {
+        ROS_WARN("%s: ~cpu = %d: %s (roscpp's threads run on any CPU)", ros::this_node::getName().c_str(), cpu_,
+                 pinned.c_str());
+        cpu_ = -1;
+      }
+    } else {
+      cpu_ = -1;
+    }
     const std::string memory = lockProcessMemory();
     if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;
     ros::start();
@@ -46,10 +62,13 @@ class ProcessThreads {
     if (priority_ <= 0) return;
     sched_param normal{};
     pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    if (cpu_ >= 0) pthread_setaffinity_np(pthread_self(), sizeof(all_), &all_);
   }
 
  private:
   int priority_ = 0;
+  int cpu_ = -1;
+  cpu_set_t all_{};  // the process's CPUs before pinning, given back to the main thread
 };
 
 }  // namespace
