@@ -369,23 +369,16 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
 
 void HardwareNodelet::realtimeLoop() {
   nameThisThread(threadName(getName(), "hw"));
-  std::string refused = setRealtimePriority(realtime_priority_);
-  const std::string pinned = pinThisThread(cpu_);
-  if (!pinned.empty()) NODELET_WARN("~cpu = %d: %s (the loop runs on any CPU)", cpu_, pinned.c_str());
+  const std::string refused = enterRealtime(realtime_priority_, cpu_);
+  if (!refused.empty())
+    NODELET_WARN("real-time setup (SCHED_FIFO %d, locked memory, ~cpu %d) partly refused: %s", realtime_priority_,
+                 cpu_, refused.c_str());
   if (realtime_priority_ > 0 && cpu_dma_latency_ >= 0) {
     const std::string qos = cpu_latency_.request(cpu_dma_latency_);
     if (!qos.empty())
       NODELET_WARN("~cpu_dma_latency = %d us not requested: %s (the CPUs may sleep deeper)", cpu_dma_latency_,
                    qos.c_str());
   }
-  if (realtime_priority_ > 0) {
-    const std::string memory = lockProcessMemory();
-    if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;
-    prefaultStack();
-  }
-  if (!refused.empty())
-    NODELET_WARN("cannot set SCHED_FIFO priority %d / lock memory: %s (running at normal priority, pageable)",
-                 realtime_priority_, refused.c_str());
   const std::int64_t period_ns = std::llround(period_ * 1e9);
   if (!wait_for_subscriber_.empty()) {
     // Recorded session: sample 0 only once the recorder listens, so the bag holds the whole scenario.

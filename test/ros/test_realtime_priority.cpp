@@ -68,6 +68,22 @@ TEST(PinThisThread, ACpuTheProcessLacksIsRefusedNamedAndLeavesTheThreadFree) {
   t.join();
 }
 
+TEST(EnterRealtime, NamesWhatWasRefusedAndDoesTheRest) {
+  const long online = sysconf(_SC_NPROCESSORS_CONF);
+  const int missing = static_cast<int>(online) + 3;
+  std::thread t([missing] {
+    EXPECT_EQ(enterRealtime(0, -1), "");  // nothing asked, nothing refused
+    const std::string why = enterRealtime(0, missing);
+    EXPECT_EQ(why.rfind("not pinned: CPU " + std::to_string(missing), 0), 0u) << why;
+    const int cpu = firstAllowedCpu();
+    EXPECT_EQ(enterRealtime(0, cpu), "");
+    const cpu_set_t set = affinityOfThisThread();
+    EXPECT_EQ(CPU_COUNT(&set), 1);
+    EXPECT_TRUE(CPU_ISSET(cpu, &set));
+  });
+  t.join();
+}
+
 TEST(ThreadName, YokeAndRoleFromTheNodeName) {
   EXPECT_EQ(threadName("/pilot/controller", "ctrl"), "pilot/ctrl");
   EXPECT_EQ(threadName("/pair/copilot/hardware", "hw"), "copilot/hw");

@@ -4,14 +4,13 @@
 // Without the right to them (no CAP_SYS_NICE / rtprio or memlock limit) the caller warns and runs normally.
 #pragma once
 
+#include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
-
-#include <atomic>
-#include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -19,7 +18,6 @@
 
 namespace active_yoke {
 
-// priority 0 = leave the thread as it is. Returns "" on success, else why it was refused.
 // Names the calling thread for `top -H`, perf and scripts/loop_benchmark's per-thread CPU (which reads
 // "<yoke>/..." as that yoke's stack); Linux keeps 15 characters.
 inline void nameThisThread(const std::string& name) { pthread_setname_np(pthread_self(), name.substr(0, 15).c_str()); }
@@ -34,6 +32,7 @@ inline std::string threadName(const std::string& node_name, const std::string& r
   return node_name.substr(from, last - from) + "/" + role;
 }
 
+// priority 0 = leave the thread as it is. Returns "" on success, else why it was refused.
 inline std::string setRealtimePriority(int priority) {
   if (priority <= 0) return "";
   sched_param sp{};
@@ -118,6 +117,22 @@ inline void prefaultStack(std::size_t bytes = 64 * 1024) {
   volatile unsigned char buffer[64 * 1024];
   const std::size_t n = bytes < sizeof(buffer) ? bytes : sizeof(buffer);
   for (std::size_t i = 0; i < n; i += 4096) buffer[i] = 0;
+}
+
+// What a 1 kHz thread does first: SCHED_FIFO `priority` and, when it is > 0, the process's memory locked and
+// this stack pre-faulted; pinned to `cpu` (-1 = free). Returns "" when all of it held, else what was refused
+// ("; "-separated); what was refused leaves the thread as it was in that respect.
+inline std::string enterRealtime(int priority, int cpu) {
+  std::string refused = setRealtimePriority(priority);
+  const auto add = [&refused](const char* what, const std::string& why) {
+    if (!why.empty()) refused += (refused.empty() ? "" : "; ") + std::string(what) + why;
+  };
+  add("not pinned: ", pinThisThread(cpu));
+  if (priority > 0) {
+    add("mlockall: ", lockProcessMemory());
+    prefaultStack();
+  }
+  return refused;
 }
 
 }  // namespace active_yoke

@@ -32,14 +32,7 @@ class RealtimeQueueThread {
     running_.store(true);
     thread_ = std::thread([this, queue, priority, on_refused, name, cpu] {
       nameThisThread(name);
-      std::string refused = setRealtimePriority(priority);
-      const std::string pinned = pinThisThread(cpu);
-      if (!pinned.empty()) refused += (refused.empty() ? "" : "; ") + std::string("not pinned: ") + pinned;
-      if (priority > 0) {
-        const std::string memory = lockProcessMemory();
-        if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;
-        prefaultStack();
-      }
+      const std::string refused = enterRealtime(priority, cpu);
       if (!refused.empty() && on_refused) on_refused(refused);
       while (running_.load(std::memory_order_relaxed) && ros::ok()) queue->callAvailable(ros::WallDuration(0.01));
     });
