@@ -91,4 +91,20 @@ ay_core_library(active_yoke_robust
   LINK active_yoke_config active_yoke_model active_yoke_control ${NLOPT_LIBRARIES} ${YAML_CPP_LIBRARIES})
 target_include_directories(active_yoke_robust PUBLIC ${NLOPT_INCLUDE_DIRS} PRIVATE ${YAML_CPP_INCLUDE_DIR})
 
+# The Foxglove WebSocket bridge (issue 21): protocol, per-client queues and decimation, access policy, static files
+# and the websocketpp/asio transport. Not real time; it links nothing of the suite.
+find_package(Threads REQUIRED)
+find_path(WEBSOCKETPP_INCLUDE_DIR websocketpp/server.hpp)
+find_path(ASIO_INCLUDE_DIR asio.hpp)
+if(NOT WEBSOCKETPP_INCLUDE_DIR OR NOT ASIO_INCLUDE_DIR)
+  message(FATAL_ERROR "active_yoke: the bridge needs websocketpp and standalone asio (apt: libwebsocketpp-dev libasio-dev)")
+endif()
+ay_core_library(active_yoke_bridge
+  SOURCES ${AY_CORE_SRC}/bridge/protocol.cpp ${AY_CORE_SRC}/bridge/client_queue.cpp
+          ${AY_CORE_SRC}/bridge/access_policy.cpp ${AY_CORE_SRC}/bridge/static_files.cpp
+          ${AY_CORE_SRC}/bridge/bridge.cpp ${AY_CORE_SRC}/bridge/websocket_server.cpp
+  LINK nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(active_yoke_bridge SYSTEM PUBLIC ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
+target_compile_definitions(active_yoke_bridge PUBLIC ASIO_STANDALONE)
+
 include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)
