@@ -26,4 +26,7 @@
   <class name="active_yoke/BaselineEcho" type="active_yoke::BaselineEcho" base_class_type="nodelet::Nodelet">
     <description>scripts/loop_benchmark's naive baseline: answers every ping with a pong.</description>
   </class>
+  <class name="active_yoke/Bridge" type="active_yoke::BridgeNodelet" base_class_type="nodelet::Nodelet">
+    <description>The Foxglove WebSocket bridge (ros1 encoding) and the console page's HTTP server: the suite's topics for Lichtblick, Foxglove and the browser console; allow-listed controls (impedance and coupling reconfigure, trip reset, enable).</description>
+  </class>
 </library>

@@ -41,3 +41,8 @@ ay_node(baseline_echo)
 catkin_install_python(PROGRAMS
   scripts/plot_csv.py scripts/session_report.py scripts/plot_analysis.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION} OPTIONAL)
+
+# The Foxglove WebSocket bridge (issue 21, docs/console.md): a nodelet of the same library, run as its own node.
+target_sources(active_yoke_nodelets PRIVATE src/nodes/bridge_nodelet.cpp)
+target_link_libraries(active_yoke_nodelets active_yoke_bridge)
+ay_node(bridge)

@@ -33,6 +33,10 @@
   <arg name="pilot_cpu" default="0"
        doc="with realtime_priority &gt; 0: the CPU the pilot's real-time threads (hardware loop, controller, monitor, their telemetry) are pinned to, so the controller runs on the loop's CPU as soon as it sleeps (docs/performance.md); -1 = any CPU; a CPU the machine lacks: a warning, not pinned"/>
   <arg name="copilot_cpu" default="1" doc="the same for the copilot's threads"/>
+  <arg name="console" default="false" doc="true: the browser console and Foxglove WebSocket bridge (launch/console.launch; prints the URL, docs/console.md)"/>
+  <arg name="console_address" default="127.0.0.1" doc="console:=true: the address the bridge listens on; a non-loopback one needs console_token for controls"/>
+  <arg name="console_port" default="8765" doc="console:=true: TCP port of the console and the bridge (0 = any free port)"/>
+  <arg name="console_token" default="" doc="console:=true on a non-loopback address: the token for controls (?token=...); empty = generated and printed"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
   <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else find('active_yoke') + '/config/scenarios/' + scenario)"/>
@@ -131,5 +135,11 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="manager" value="$(arg _manager)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+  </include>
+
+  <include if="$(arg console)" file="$(find active_yoke)/launch/console.launch">
+    <arg name="address" value="$(arg console_address)"/>
+    <arg name="port" value="$(arg console_port)"/>
+    <arg name="token" value="$(arg console_token)"/>
   </include>
 </launch>

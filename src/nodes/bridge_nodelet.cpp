@@ -1,0 +1,477 @@
+// The Foxglove WebSocket bridge node: see include/active_yoke/ros/bridge_nodelet.h and docs/console.md.
+#include "active_yoke/ros/bridge_nodelet.h"
+
+#include <cmath>
+#include <iomanip>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/package.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <topic_tools/shape_shifter.h>
+
+#include "active_yoke/ControllerState.h"
+#include "active_yoke/CouplingState.h"
+#include "active_yoke/CouplingTorque.h"
+#include "active_yoke/MotorCommand.h"
+#include "active_yoke/SafetyState.h"
+#include "active_yoke/SafetyVerdict.h"
+#include "active_yoke/YokeState.h"
+#include "active_yoke/ros/param_helpers.h"
+
+namespace active_yoke {
+
+namespace {
+
+class FunctionCallback : public ros::CallbackInterface {
+ public:
+  explicit FunctionCallback(std::function<void()> fn) : fn_(std::move(fn)) {}
+  CallResult call() override {
+    fn_();
+    return Success;
+  }
+
+ private:
+  std::function<void()> fn_;
+};
+
+template <class M>
+bridge::Channel channelFor(uint32_t id, const std::string& topic) {
+  return bridge::Channel{id, topic, "ros1", ros::message_traits::datatype<M>(), ros::message_traits::definition<M>()};
+}
+
+std::string randomToken() {
+  std::random_device rd;
+  std::ostringstream s;
+  for (int i = 0; i < 16; ++i) s << std::hex << std::setw(2) << std::setfill('0') << (rd() & 0xff);
+  return s.str();
+}
+
+template <class S>
+std::vector<uint8_t> serialize(const S& m) {
+  std::vector<uint8_t> out(ros::serialization::serializationLength(m));
+  ros::serialization::OStream s(out.data(), out.size());
+  ros::serialization::serialize(s, m);
+  return out;
+}
+
+bool sameValue(double a, double b) { return a == b || std::fabs(a - b) <= 1e-12 * std::max(1.0, std::fabs(a)); }
+
+}  // namespace
+
+BridgeNodelet::~BridgeNodelet() {
+  if (server_) server_->stop();
+  if (control_spinner_) control_spinner_->stop();
+}
+
+void BridgeNodelet::defer(std::function<void()> fn) {
+  control_queue_.addCallback(boost::make_shared<FunctionCallback>(std::move(fn)));
+}
+
+void BridgeNodelet::onInit() {
+  nh_ = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  bridge::BridgeOptions options;
+  bridge::WebSocketServerOptions wso;
+  std::vector<std::string> yokes{"pilot", "copilot"};
+  std::vector<std::string> targets;
+  try {
+    options.policy.bind_address = params::getString(pnh, "address", "127.0.0.1");
+    wso.port = static_cast<uint16_t>(params::getInt(pnh, "port", 8765, 0, 65535, "TCP port; 0 = any free port"));
+    options.policy.token = params::getString(pnh, "token", "");
+    wso.static_root = params::getString(pnh, "web_root", ros::package::getPath("active_yoke") + "/web");
+    options.default_max_rate_hz = params::getDouble(pnh, "default_rate_hz", 60.0, 0.1, 1000.0, "Hz");
+    options.queue.max_frames =
+        static_cast<std::size_t>(params::getInt(pnh, "queue_frames", 512, 1, 100000, "messages per client"));
+    if (pnh.hasParam("yokes")) pnh.getParam("yokes", yokes);
+  } catch (const params::ParamError& e) {
+    NODELET_FATAL("%s", e.what());
+    throw;
+  }
+  if (options.policy.tokenRequired() && options.policy.token.empty()) {
+    options.policy.token = randomToken();
+    NODELET_WARN("%s: bound to %s (not loopback) without ~token: generated one; controls need ?token=%s",
+                 getName().c_str(), options.policy.bind_address.c_str(), options.policy.token.c_str());
+  }
+  for (const std::string& y : yokes) {
+    targets.push_back("/" + y + "/controller");
+    options.policy.settable_parameters.push_back("/" + y + "/controller/*");
+    options.policy.callable_services.push_back("/" + y + "/safety/reset");
+    options.policy.callable_services.push_back("/" + y + "/hw/enable");
+  }
+  targets.push_back("/coupling");
+  options.policy.settable_parameters.push_back("/coupling/*");
+  const std::string name = getName();
+  options.name = "active_yoke " + name;
+  options.log = [name](int level, const std::string& text) {
+    if (level >= 2) ROS_ERROR("%s: %s", name.c_str(), text.c_str());
+    else if (level == 1) ROS_WARN("%s: %s", name.c_str(), text.c_str());
+    else ROS_INFO("%s: %s", name.c_str(), text.c_str());
+  };
+
+  try {
+    server_.reset(new bridge::WebSocketServer(wso, options, this));
+  } catch (const std::exception& e) {
+    NODELET_FATAL("%s: %s", name.c_str(), e.what());
+    throw;
+  }
+
+  // Channels: per yoke, then the pair's. Ids are stable for a given ~yokes.
+  uint32_t id = 1;
+  std::vector<bridge::Channel> channels;
+  auto add = [&](bridge::Channel c) {
+    topics_[c.id] = Topic{c.topic, c.schema_name, ros::Subscriber()};
+    channels.push_back(std::move(c));
+  };
+  for (const std::string& y : yokes) {
+    const std::string ns = "/" + y + "/";
+    add(channelFor<YokeState>(id++, ns + "hw/state"));
+    add(channelFor<MotorCommand>(id++, ns + "hw/command"));
+    add(channelFor<ControllerState>(id++, ns + "controller/state"));
+    add(channelFor<SafetyState>(id++, ns + "safety/state"));
+    add(channelFor<SafetyVerdict>(id++, ns + "safety/verdict"));
+    add(channelFor<CouplingTorque>(id++, ns + "coupling/torque"));
+    add(channelFor<std_msgs::String>(id++, ns + "hw/configuration"));
+    add(channelFor<std_msgs::String>(id++, ns + "controller/configuration"));
+  }
+  add(channelFor<CouplingState>(id++, "/coupling/state"));
+  add(channelFor<sensor_msgs::JointState>(id++, "/joint_states"));
+  add(channelFor<diagnostic_msgs::DiagnosticArray>(id++, "/diagnostics"));
+  add(channelFor<rosgraph_msgs::Log>(id++, "/rosout_agg"));
+  std::vector<bridge::Service> services;
+  uint32_t sid = 1;
+  for (const std::string& y : yokes) {
+    services.push_back({sid++, "/" + y + "/safety/reset", "std_srvs/Trigger",
+                        ros::message_traits::definition<std_srvs::TriggerRequest>(),
+                        ros::message_traits::definition<std_srvs::TriggerResponse>()});
+    services.push_back({sid++, "/" + y + "/hw/enable", "std_srvs/SetBool",
+                        ros::message_traits::definition<std_srvs::SetBoolRequest>(),
+                        ros::message_traits::definition<std_srvs::SetBoolResponse>()});
+  }
+  server_->post([channels, services](bridge::Bridge& b) {
+    for (const bridge::Channel& c : channels) b.addChannel(c);
+    for (const bridge::Service& s : services) b.addService(s);
+  });
+
+  for (const std::string& t : targets) {
+    Target& target = targets_[t];
+    target.name = t;
+    target.updates = nh_.subscribe<dynamic_reconfigure::Config>(
+        t + "/parameter_updates", 1, [this, t](const dynamic_reconfigure::ConfigConstPtr& c) { onConfig(t, c); });
+  }
+  log_sub_ = nh_.subscribe("/rosout_agg", 100, &BridgeNodelet::onLog, this);
+
+  control_spinner_.reset(new ros::AsyncSpinner(1, &control_queue_));
+  control_spinner_->start();
+  try {
+    server_->start();
+  } catch (const std::exception& e) {
+    NODELET_FATAL("%s: %s", name.c_str(), e.what());
+    throw;
+  }
+  pnh.setParam("bound_port", static_cast<int>(server_->port()));
+  const std::string host = options.policy.bind_address == "0.0.0.0" ? "<this machine>" : options.policy.bind_address;
+  const std::string query = options.policy.tokenRequired() ? "?token=" + options.policy.token : "";
+  NODELET_INFO("%s: console at http://%s:%u/%s  (Foxglove / Lichtblick: Foxglove WebSocket ws://%s:%u/%s)",
+               name.c_str(), host.c_str(), server_->port(), query.c_str(), host.c_str(), server_->port(),
+               query.c_str());
+}
+
+// ------------------------------------------------------------------------------------------------ topics
+
+void BridgeNodelet::onFirstSubscriber(uint32_t channel_id) {
+  defer([this, channel_id] { subscribeTopic(channel_id); });
+}
+
+void BridgeNodelet::onLastUnsubscribed(uint32_t channel_id) {
+  defer([this, channel_id] {
+    auto it = topics_.find(channel_id);
+    if (it != topics_.end()) it->second.sub.shutdown();
+  });
+}
+
+void BridgeNodelet::subscribeTopic(uint32_t channel_id) {
+  auto it = topics_.find(channel_id);
+  if (it == topics_.end() || it->second.sub) return;
+  Topic& t = it->second;
+  ros::SubscribeOptions ops;
+  ops.topic = t.name;
+  ops.queue_size = 50;  // roscpp drops the oldest for a slow bridge; the publisher never waits
+  ops.md5sum = ros::message_traits::md5sum<topic_tools::ShapeShifter>();
+  ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
+  const std::string type = t.type;
+  bridge::WebSocketServer* server = server_.get();
+  std::atomic<uint64_t>* mismatches = &type_mismatches_;
+  ops.helper = boost::make_shared<
+      ros::SubscriptionCallbackHelperT<const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(
+      [server, channel_id, type, mismatches](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
+        const auto& m = *e.getConstMessage();
+        if (m.getDataType() != type) {  // the channel advertises this type's definition
+          mismatches->fetch_add(1, std::memory_order_relaxed);
+          return;
+        }
+        auto bytes = std::make_shared<std::vector<uint8_t>>(m.size());
+        ros::serialization::OStream s(bytes->data(), bytes->size());
+        m.write(s);
+        server->publish(channel_id, e.getReceiptTime().toNSec(), std::move(bytes));
+      });
+  ops.transport_hints = ros::TransportHints().tcpNoDelay();
+  t.sub = nh_.subscribe(ops);
+}
+
+// ------------------------------------------------------------------------------------------------ parameters
+
+void BridgeNodelet::onConfig(const std::string& target, const dynamic_reconfigure::ConfigConstPtr& config) {
+  std::vector<bridge::Parameter> params;
+  {
+    std::lock_guard<std::mutex> lock(targets_mutex_);
+    Target& t = targets_[target];
+    t.config = *config;
+    t.known = true;
+    params = parametersOf(target, *config);
+  }
+  server_->post([params](bridge::Bridge& b) { b.updateParameters(params); });
+}
+
+std::vector<bridge::Parameter> BridgeNodelet::parametersOf(const std::string& target,
+                                                           const dynamic_reconfigure::Config& c) const {
+  std::vector<bridge::Parameter> out;
+  for (const auto& p : c.doubles) out.push_back({target + "/" + p.name, p.value});
+  for (const auto& p : c.ints) out.push_back({target + "/" + p.name, p.value});
+  for (const auto& p : c.bools) out.push_back({target + "/" + p.name, static_cast<bool>(p.value)});
+  for (const auto& p : c.strs) out.push_back({target + "/" + p.name, p.value});
+  return out;
+}
+
+std::vector<bridge::Parameter> BridgeNodelet::currentParameters(const std::vector<std::string>& names) {
+  std::lock_guard<std::mutex> lock(targets_mutex_);
+  std::vector<bridge::Parameter> all;
+  for (const auto& kv : targets_) {
+    if (!kv.second.known) continue;
+    for (bridge::Parameter& p : parametersOf(kv.first, kv.second.config)) all.push_back(std::move(p));
+  }
+  if (names.empty()) return all;
+  std::vector<bridge::Parameter> out;
+  for (const std::string& n : names) {
+    for (const bridge::Parameter& p : all) {
+      if (p.name == n) out.push_back(p);
+    }
+  }
+  return out;
+}
+
+void BridgeNodelet::getParameters(bridge::ClientId client, const std::vector<std::string>& names,
+                                  const std::string& request_id) {
+  const std::vector<bridge::Parameter> params = currentParameters(names);
+  server_->post([client, params, request_id](bridge::Bridge& b) { b.sendParameterValues(client, params, request_id); });
+}
+
+void BridgeNodelet::onLog(const rosgraph_msgs::LogConstPtr& log) {
+  if (log->level < rosgraph_msgs::Log::ERROR) return;
+  std::lock_guard<std::mutex> lock(log_mutex_);
+  recent_errors_.emplace_back(ros::WallTime::now(), *log);
+  while (recent_errors_.size() > 200) recent_errors_.pop_front();
+}
+
+// The reconfigured node's own error text ("<target>: ... refused ..."), waited for up to 2 s: it comes over
+// /rosout_agg, which may lag the service's answer.
+std::string BridgeNodelet::refusalText(const std::string& target, const ros::WallTime& since) {
+  const std::string prefix = target + ": ";
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(2.0);
+  while (ros::ok() && ros::WallTime::now() < until) {
+    {
+      std::lock_guard<std::mutex> lock(log_mutex_);
+      for (auto it = recent_errors_.rbegin(); it != recent_errors_.rend(); ++it) {
+        if (it->first < since) break;
+        if (it->second.msg.compare(0, prefix.size(), prefix) == 0 && it->second.msg.find("refused") != std::string::npos) {
+          return it->second.msg.substr(prefix.size());
+        }
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return "";
+}
+
+void BridgeNodelet::setParameters(bridge::ClientId client, const std::string& origin,
+                                  const std::vector<bridge::Parameter>& parameters, const std::string& request_id) {
+  defer([this, client, origin, parameters, request_id] {
+    // Group by target; each group is one set_parameters call with only its fields (what dynparam sends).
+    std::map<std::string, std::vector<bridge::Parameter>> groups;
+    std::vector<std::string> names, errors;
+    for (const bridge::Parameter& p : parameters) {
+      names.push_back(p.name);
+      const std::size_t slash = p.name.rfind('/');
+      const std::string target = slash == std::string::npos ? "" : p.name.substr(0, slash);
+      bool known;
+      {
+        std::lock_guard<std::mutex> lock(targets_mutex_);
+        known = targets_.count(target) && targets_[target].known;
+      }
+      if (!known) errors.push_back(p.name + ": no such reconfigurable node (or it has not published its values)");
+      else groups[target].push_back(p);
+    }
+    for (auto& g : groups) {
+      const std::string& target = g.first;
+      dynamic_reconfigure::Config current;
+      {
+        std::lock_guard<std::mutex> lock(targets_mutex_);
+        current = targets_[target].config;
+      }
+      dynamic_reconfigure::Reconfigure srv;
+      std::vector<std::string> asked;
+      for (const bridge::Parameter& p : g.second) {
+        const std::string field = p.name.substr(target.size() + 1);
+        bool found = false;
+        for (const auto& d : current.doubles) {
+          if (d.name != field) continue;
+          found = true;
+          if (!p.value.is_number()) {
+            errors.push_back(p.name + " = " + p.value.dump() + " refused: must be a number");
+          } else {
+            dynamic_reconfigure::DoubleParameter dp;
+            dp.name = field;
+            dp.value = p.value.get<double>();
+            srv.request.config.doubles.push_back(dp);
+            asked.push_back(field);
+          }
+        }
+        for (const auto& d : current.ints) {
+          if (d.name != field) continue;
+          found = true;
+          if (!p.value.is_number_integer()) {
+            errors.push_back(p.name + " = " + p.value.dump() + " refused: must be an integer");
+          } else {
+            dynamic_reconfigure::IntParameter ip;
+            ip.name = field;
+            ip.value = p.value.get<int>();
+            srv.request.config.ints.push_back(ip);
+            asked.push_back(field);
+          }
+        }
+        for (const auto& d : current.bools) {
+          if (d.name != field) continue;
+          found = true;
+          if (!p.value.is_boolean()) {
+            errors.push_back(p.name + " = " + p.value.dump() + " refused: must be true or false");
+          } else {
+            dynamic_reconfigure::BoolParameter bp;
+            bp.name = field;
+            bp.value = p.value.get<bool>();
+            srv.request.config.bools.push_back(bp);
+            asked.push_back(field);
+          }
+        }
+        if (!found) errors.push_back(p.name + ": no such parameter of " + target);
+      }
+      if (asked.empty()) continue;
+      const ros::WallTime before = ros::WallTime::now();
+      if (!ros::service::call(target + "/set_parameters", srv)) {
+        errors.push_back(target + "/set_parameters could not be called (is " + target + " running?)");
+        continue;
+      }
+      // A value the node answered differently is refused (the node keeps the old one, or clamps nothing: the
+      // .cfg bounds are wider than the accepted ranges).
+      std::vector<std::string> refused;
+      for (const auto& d : srv.request.config.doubles) {
+        for (const auto& r : srv.response.config.doubles) {
+          if (r.name == d.name && !sameValue(r.value, d.value)) {
+            std::ostringstream s;
+            s << target << "/" << d.name << " = " << d.value << " refused, " << r.value << " stays";
+            refused.push_back(s.str());
+          }
+        }
+      }
+      for (const auto& d : srv.request.config.ints) {
+        for (const auto& r : srv.response.config.ints) {
+          if (r.name == d.name && r.value != d.value) {
+            refused.push_back(target + "/" + d.name + " = " + std::to_string(d.value) + " refused, " +
+                              std::to_string(r.value) + " stays");
+          }
+        }
+      }
+      for (const auto& d : srv.request.config.bools) {
+        for (const auto& r : srv.response.config.bools) {
+          if (r.name == d.name && r.value != d.value) refused.push_back(target + "/" + d.name + " refused");
+        }
+      }
+      {
+        std::lock_guard<std::mutex> lock(targets_mutex_);
+        targets_[target].config = srv.response.config;
+      }
+      if (refused.empty()) {
+        NODELET_INFO("%s: %s: %s accepted", getName().c_str(), origin.c_str(), target.c_str());
+        continue;
+      }
+      std::string text;
+      for (const std::string& r : refused) text += (text.empty() ? "" : "; ") + r;
+      const std::string why = refusalText(target, before);
+      if (!why.empty()) text += ": " + why;
+      NODELET_WARN("%s: %s: %s", getName().c_str(), origin.c_str(), text.c_str());
+      errors.push_back(text);
+    }
+    const std::vector<bridge::Parameter> values = currentParameters(names);
+    server_->post([client, values, request_id, errors](bridge::Bridge& b) {
+      for (const std::string& e : errors) b.sendStatus(client, bridge::StatusLevel::Error, e);
+      b.sendParameterValues(client, values, request_id);
+    });
+  });
+}
+
+// ------------------------------------------------------------------------------------------------ services
+
+void BridgeNodelet::callService(bridge::ClientId client, const std::string& origin, const bridge::Service& service,
+                                uint32_t call_id, const std::string& /*encoding*/, const std::vector<uint8_t>& payload) {
+  defer([this, client, origin, service, call_id, payload] { serviceCall(client, origin, service, call_id, payload); });
+}
+
+void BridgeNodelet::serviceCall(bridge::ClientId client, const std::string& origin, const bridge::Service& service,
+                                uint32_t call_id, const std::vector<uint8_t>& payload) {
+  std::string failure;
+  std::vector<uint8_t> response;
+  try {
+    if (service.type == "std_srvs/Trigger") {
+      std_srvs::Trigger srv;
+      if (!ros::service::call(service.name, srv)) failure = service.name + " could not be called";
+      else response = serialize(srv.response);
+      if (failure.empty()) {
+        NODELET_INFO("%s: %s: %s -> %s%s", getName().c_str(), origin.c_str(), service.name.c_str(),
+                     srv.response.success ? "success" : "refused", srv.response.message.empty() ? "" :
+                     (": " + srv.response.message).c_str());
+      }
+    } else if (service.type == "std_srvs/SetBool") {
+      std_srvs::SetBool srv;
+      std::vector<uint8_t> copy = payload;
+      ros::serialization::IStream s(copy.data(), static_cast<uint32_t>(copy.size()));
+      ros::serialization::deserialize(s, srv.request);
+      if (!ros::service::call(service.name, srv)) failure = service.name + " could not be called";
+      else response = serialize(srv.response);
+      if (failure.empty()) {
+        NODELET_INFO("%s: %s: %s(%s) -> %s%s", getName().c_str(), origin.c_str(), service.name.c_str(),
+                     srv.request.data ? "true" : "false", srv.response.success ? "success" : "refused",
+                     srv.response.message.empty() ? "" : (": " + srv.response.message).c_str());
+      }
+    } else {
+      failure = "service type " + service.type + " not supported";
+    }
+  } catch (const ros::Exception& e) {
+    failure = "request does not decode as " + service.type + ": " + e.what();
+  }
+  if (!failure.empty()) NODELET_WARN("%s: %s: %s", getName().c_str(), origin.c_str(), failure.c_str());
+  const uint32_t service_id = service.id;
+  server_->post([client, service_id, call_id, failure, response](bridge::Bridge& b) {
+    if (failure.empty()) b.sendServiceResponse(client, service_id, call_id, "ros1", response);
+    else b.sendServiceFailure(client, service_id, call_id, failure);
+  });
+}
+
+}  // namespace active_yoke
+
+PLUGINLIB_EXPORT_CLASS(active_yoke::BridgeNodelet, nodelet::Nodelet)
