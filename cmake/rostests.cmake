@@ -40,6 +40,9 @@ active_yoke_add_rostest_gtest(can_free_step)    # issue 10: free step over CAN =
 active_yoke_add_rostest_gtest(can_faults)       # issue 10: EMCY, heartbeat loss, malformed frames over CAN
 active_yoke_add_rostest_gtest(can_bus_off_kill) # issue 10: bus-off, no re-enable; hardware killed -> the drive quick-stops itself
 active_yoke_add_rostest_gtest(can_startup)      # issue 10: start-up SDO abort / SDO timeout -> named error, drive never enabled
+active_yoke_add_rostest_gtest(bridge)           # issue 21: the Foxglove WebSocket bridge on the lockstep bench (docs/console.md)
+target_link_libraries(rostest_bridge active_yoke_bridge)
+add_dependencies(rostest_bridge bridge)
 # The CAN rostests watch the bus themselves (test/ros/can_spy.h).
 foreach(t can_faults can_bus_off_kill can_startup)
   target_link_libraries(rostest_${t} active_yoke_can)
@@ -57,3 +60,5 @@ add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} $
 foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch launch/record.launch test/ros/yoke_check.launch)
   roslaunch_add_file_check(${launch_file} DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 endforeach()
+# issue 21: the console's launch file (its node is not in the runtime list above).
+roslaunch_add_file_check(launch/console.launch DEPENDENCIES bridge)

@@ -166,7 +166,8 @@ void BridgeNodelet::onInit() {
     target.updates = nh_.subscribe<dynamic_reconfigure::Config>(
         t + "/parameter_updates", 1, [this, t](const dynamic_reconfigure::ConfigConstPtr& c) { onConfig(t, c); });
   }
-  log_sub_ = nh_.subscribe("/rosout_agg", 100, &BridgeNodelet::onLog, this);
+  // /rosout itself, not /rosout_agg: no rosout node is needed (rostest), and only errors are kept.
+  log_sub_ = nh_.subscribe("/rosout", 100, &BridgeNodelet::onLog, this);
 
   control_spinner_.reset(new ros::AsyncSpinner(1, &control_queue_));
   control_spinner_->start();
@@ -281,7 +282,7 @@ void BridgeNodelet::onLog(const rosgraph_msgs::LogConstPtr& log) {
 }
 
 // The reconfigured node's own error text ("<target>: ... refused ..."), waited for up to 2 s: it comes over
-// /rosout_agg, which may lag the service's answer.
+// /rosout, which may lag the service's answer.
 std::string BridgeNodelet::refusalText(const std::string& target, const ros::WallTime& since) {
   const std::string prefix = target + ": ";
   const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(2.0);

@@ -7,7 +7,7 @@
 //  - parameters: `<target>/<name>` for every dynamic_reconfigure server in ~reconfigure (the yokes' controllers,
 //    /coupling): a set is a `<target>/set_parameters` call with only the named fields, the very request
 //    `dynparam set` makes, so every check of the node applies; a value the node sent back unchanged is a refusal,
-//    and its text (the node's ROS_ERROR, read from /rosout_agg) goes to the client as an error status.
+//    and its text (the node's ROS_ERROR, read from /rosout) goes to the client as an error status.
 //  - services: each yoke's safety/reset (std_srvs/Trigger) and hw/enable (std_srvs/SetBool).
 // Every control action is logged with the client it came from. Calls to ROS (subscribe, services) run on a
 // callback queue of their own, never on the bridge's I/O thread.
