@@ -104,7 +104,9 @@ ay_core_library(active_yoke_bridge
           ${AY_CORE_SRC}/bridge/access_policy.cpp ${AY_CORE_SRC}/bridge/static_files.cpp
           ${AY_CORE_SRC}/bridge/bridge.cpp ${AY_CORE_SRC}/bridge/websocket_server.cpp
   LINK nlohmann_json::nlohmann_json Threads::Threads)
-target_include_directories(active_yoke_bridge SYSTEM PUBLIC ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
-target_compile_definitions(active_yoke_bridge PUBLIC ASIO_STANDALONE)
+# websocketpp and asio stay private (websocket_server.h hides them): whatever links the bridge, e.g. the nodelet
+# library, compiles with its flags unchanged. The tests that speak WebSocket themselves add them (tests.cmake).
+target_include_directories(active_yoke_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
+target_compile_definitions(active_yoke_bridge PRIVATE ASIO_STANDALONE)
 
 include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)

@@ -42,6 +42,8 @@ active_yoke_add_rostest_gtest(can_bus_off_kill) # issue 10: bus-off, no re-enabl
 active_yoke_add_rostest_gtest(can_startup)      # issue 10: start-up SDO abort / SDO timeout -> named error, drive never enabled
 active_yoke_add_rostest_gtest(bridge)           # issue 21: the Foxglove WebSocket bridge on the lockstep bench (docs/console.md)
 target_link_libraries(rostest_bridge active_yoke_bridge)
+target_include_directories(rostest_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
+target_compile_definitions(rostest_bridge PRIVATE ASIO_STANDALONE)
 add_dependencies(rostest_bridge bridge)
 # The CAN rostests watch the bus themselves (test/ros/can_spy.h).
 foreach(t can_faults can_bus_off_kill can_startup)

@@ -62,6 +62,8 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_bridge_protocol active_yoke_bridge)
   ay_core_gtest(test_bridge_session active_yoke_bridge)
   ay_core_gtest(test_bridge_server active_yoke_bridge)
+  target_include_directories(test_bridge_server SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
+  target_compile_definitions(test_bridge_server PRIVATE ASIO_STANDALONE)
 
   # The nodes' real-time helpers (include/active_yoke/ros/realtime_priority.h: pthread and /dev only, no master).
   catkin_add_gtest(test_realtime_priority test/ros/test_realtime_priority.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -178,6 +178,25 @@ void BridgeNodelet::onInit() {
     throw;
   }
   pnh.setParam("bound_port", static_cast<int>(server_->port()));
+  // The counters of core/bridge (what was refused, dropped, malformed) on /diagnostics, 1 Hz.
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh, name);
+  updater_->setHardwareID("console bridge");
+  updater_->add("bridge", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    const bridge::BridgeCounters c = server_->counters();
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, std::to_string(server_->clientCount()) + " clients");
+    status.add("port", server_->port());
+    status.add("clients now", server_->clientCount());
+    status.add("connections", c.connections);
+    status.add("control actions passed to the suite", c.control_actions);
+    status.add("controls refused (policy, no token)", c.refused);
+    status.add("malformed frames refused", c.malformed);
+    status.add("oversized frames refused", c.oversized);
+    status.add("message frames dropped (slow clients)", c.dropped);
+    status.add("message frames queued", c.queued_data);
+    status.add("messages of the wrong type dropped", type_mismatches_.load());
+  });
+  diagnostics_timer_ =
+      nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->force_update(); });
   const std::string host = options.policy.bind_address == "0.0.0.0" ? "<this machine>" : options.policy.bind_address;
   const std::string query = options.policy.tokenRequired() ? "?token=" + options.policy.token : "";
   NODELET_INFO("%s: console at http://%s:%u/%s  (Foxglove / Lichtblick: Foxglove WebSocket ws://%s:%u/%s)",

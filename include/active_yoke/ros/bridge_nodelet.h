@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/Config.h>
 #include <nodelet/nodelet.h>
 #include <ros/callback_queue.h>
@@ -79,6 +80,8 @@ class BridgeNodelet : public nodelet::Nodelet, public bridge::BridgeHandler {
   std::mutex log_mutex_;
   std::deque<std::pair<ros::WallTime, rosgraph_msgs::Log>> recent_errors_;
   std::atomic<uint64_t> type_mismatches_{0};
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::WallTimer diagnostics_timer_;
 };
 
 }  // namespace active_yoke
