@@ -31,6 +31,8 @@
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
   <depend>libnlopt-cxx-dev</depend>
+  <depend>libceres-dev</depend>
+  <depend>fftw3</depend>
   <build_depend>cli11</build_depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>

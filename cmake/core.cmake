@@ -13,6 +13,7 @@
 #   config    YAML schemas (yoke, controller, bench) + factories  model control safety can + yaml-cpp
 #   scenario  the scenario schema (config/scenario_config)    config sim
 #   robust    mu, margins, H-inf, synthesis, safe impedance   config + NLopt
+#   identify  excitation, FRFs, two-mass fit, static fit      lti + Ceres, FFTW (identify_sim: + sim)
 # The real-time libraries (lti, control, safety, coupling, hardware) link neither yaml-cpp, NLopt nor the simulator.
 
 set(AY_CORE_SRC ${PROJECT_SOURCE_DIR}/src/core)
@@ -90,5 +91,20 @@ ay_core_library(active_yoke_robust
           ${AY_CORE_SRC}/robust/coupled_pair_stability.cpp ${AY_CORE_SRC}/robust/instability_modes.cpp
   LINK active_yoke_config active_yoke_model active_yoke_control ${NLOPT_LIBRARIES} ${YAML_CPP_LIBRARIES})
 target_include_directories(active_yoke_robust PUBLIC ${NLOPT_INCLUDE_DIRS} PRIVATE ${YAML_CPP_INCLUDE_DIR})
+
+# identify: plant identification (issue 19): excitation, periodic FRFs (FFTW), the two-mass fit (Ceres Solver with
+# its covariance), the static ramp fit, validation. identify_sim: the experiment on the core simulator.
+find_package(Ceres REQUIRED)
+find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
+find_library(FFTW3_LIBRARY NAMES fftw3 REQUIRED)
+ay_core_library(active_yoke_identify
+  SOURCES ${AY_CORE_SRC}/identify/excitation.cpp ${AY_CORE_SRC}/identify/frf.cpp ${AY_CORE_SRC}/identify/two_mass_fit.cpp
+          ${AY_CORE_SRC}/identify/static_fit.cpp ${AY_CORE_SRC}/identify/validation.cpp
+          ${AY_CORE_SRC}/identify/identification.cpp
+  LINK active_yoke_lti ${CERES_LIBRARIES} ${FFTW3_LIBRARY})
+target_include_directories(active_yoke_identify PRIVATE ${FFTW3_INCLUDE_DIR} ${CERES_INCLUDE_DIRS})
+ay_core_library(active_yoke_identify_sim
+  SOURCES ${AY_CORE_SRC}/identify/sim_experiment.cpp
+  LINK active_yoke_identify active_yoke_sim)
 
 include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)

@@ -17,6 +17,9 @@ set(AY_LAYER_config "util;lti;model;control;safety;can")  # can: bench.yaml is c
 set(AY_LAYER_robust "util;lti;model;control;config")
 # The scenario schema is the one file of config/ that describes a simulated session.
 set(AY_LAYER_EXTRA_scenario_config "sim")
+# Plant identification (issue 19); its experiment on the simulator is the one file that needs sim.
+set(AY_LAYER_identify "util;lti;model")
+set(AY_LAYER_EXTRA_sim_experiment "sim;model;control;safety;hardware")
 
 function(ay_check_layers)
   set(violations "")

@@ -23,6 +23,7 @@ ay_packages() {
         libdiagnostic-msgs-dev python3-diagnostic-msgs python3-tf2-ros python3-rospy python3-roslaunch \
         python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-catkin-pkg \
         libeigen3-dev libgtest-dev libgmock-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
+        libceres-dev libfftw3-dev \
         libbenchmark-dev python3-matplotlib python3-numpy python3-yaml python3-can cmake g++ make
       ;;
     ubuntu:focal)
@@ -31,6 +32,7 @@ ay_packages() {
         ros-noetic-rosbag-storage ros-noetic-topic-tools \
         ros-noetic-std-srvs ros-noetic-sensor-msgs ros-noetic-diagnostic-msgs \
         libeigen3-dev libgtest-dev libgmock-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
+        libceres-dev libfftw3-dev \
         libbenchmark-dev python3-matplotlib python3-numpy python3-yaml python3-can cmake g++ make
       ;;
     *) ay_die "unsupported platform $(ay_os): use Debian 12 or Ubuntu 20.04 + ROS Noetic (see README)";;

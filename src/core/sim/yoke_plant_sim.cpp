@@ -28,6 +28,16 @@ const PlantSimConfig& validated(const PlantSimConfig& c) {
           "an integer in [0, 100000] [samples]");
   require(c.substeps >= 1 && c.substeps <= kMaxSubsteps, "substeps", c.substeps, "an integer in [1, 1000000] [-]");
   require(std::isfinite(c.motor_kt) && c.motor_kt > 0.0, "motor_kt", c.motor_kt, "a finite number > 0 [N.m/A]");
+  require(std::isfinite(c.coulomb_friction) && c.coulomb_friction >= 0.0, "coulomb_friction", c.coulomb_friction,
+          "a finite number >= 0 [N.m]");
+  require(std::isfinite(c.coulomb_velocity) && c.coulomb_velocity > 0.0, "coulomb_velocity", c.coulomb_velocity,
+          "a finite number > 0 [rad/s]");
+  require(std::isfinite(c.true_motor_kt) && c.true_motor_kt >= 0.0, "true_motor_kt", c.true_motor_kt,
+          "0 (= motor_kt) or a finite number > 0 [N.m/A]");
+  require(std::isfinite(c.fixture_stiffness) && c.fixture_stiffness >= 0.0, "fixture_stiffness", c.fixture_stiffness,
+          "a finite number >= 0 [N.m/rad] (0 = free yoke)");
+  require(std::isfinite(c.fixture_damping) && c.fixture_damping >= 0.0, "fixture_damping", c.fixture_damping,
+          "a finite number >= 0 [N.m.s/rad]");
   return c;
 }
 
@@ -82,6 +92,11 @@ void YokePlantSim::advance() {
   Eigen::Vector2d u;
   u(plant_index::kPilotTorque) = pilot_.torque.at(t0);
   u(plant_index::kMotorTorque) = delay_line_[delay_head_];
+  if (config_.true_motor_kt > 0.0) u(plant_index::kMotorTorque) *= config_.true_motor_kt / config_.motor_kt;
+  if (config_.coulomb_friction > 0.0) {
+    u(plant_index::kMotorTorque) -=
+        config_.coulomb_friction * std::tanh(x_(plant_index::kOmegaM) / config_.coulomb_velocity);
+  }
 
   if (!pilot_.impedance.changesWithin(t0, t0 + T_)) {
     const PilotImpedance imp = pilot_.impedance.at(t0);
@@ -119,7 +134,10 @@ void YokePlantSim::setPilot(const PilotModel& pilot) {
 
 void YokePlantSim::discretizeFor(const PilotImpedance& imp, double dt, Eigen::Matrix4d& Ad,
                                  Eigen::Matrix<double, 4, 2>& Bd) const {
-  const StateSpace d = discretizeZoh(yokePlantModel(config_.plant, imp), dt);
+  PilotImpedance with_fixture = imp;
+  with_fixture.Kp += config_.fixture_stiffness;
+  with_fixture.Dp += config_.fixture_damping;
+  const StateSpace d = discretizeZoh(yokePlantModel(config_.plant, with_fixture), dt);
   Ad = d.A;
   Bd = d.B;
 }

@@ -20,6 +20,18 @@ struct PlantSimConfig {
   int substeps = 10;          // ZOH sub-steps per period while the pilot impedance changes, >= 1
   double motor_kt = 0.1;      // motor torque constant, motor side [N.m/A]; current = C_m / (n kt)
   SensorModelSpec sensors;
+  // Sim-only truths the configured model (eq. (1)) does not hold, for identification (issue 19); the defaults
+  // leave the plant exactly linear. Coulomb friction on the motor side, -Fc tanh(w_m / coulomb_velocity), taken
+  // at the period start and held over it (the smoothing keeps that explicit term stable near standstill:
+  // coulomb_velocity > Fc T / Jm).
+  double coulomb_friction = 0.0;   // Fc [N.m], >= 0
+  double coulomb_velocity = 0.005; // smoothing speed of the friction's sign [rad/s], > 0
+  // A drive whose true torque constant differs from motor_kt: the current is computed with motor_kt, the torque
+  // is n true_motor_kt i, i.e. the command times true_motor_kt / motor_kt. 0 = motor_kt.
+  double true_motor_kt = 0.0;      // [N.m/A], motor side; 0 or > 0
+  // The blocked-yoke fixture: a spring and damper from the yoke to the frame at theta = 0 (0 = free yoke).
+  double fixture_stiffness = 0.0;  // [N.m/rad], >= 0; e.g. 1e7 holds theta_y within 1e-6 rad at 10 N.m
+  double fixture_damping = 0.0;    // [N.m.s/rad], >= 0
 };
 
 // What the sensors report at sample k, plus the truth for logging.
