@@ -60,6 +60,7 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_spsc_ring active_yoke_util)
   ay_core_gtest(test_message_pool active_yoke_util)
   ay_core_gtest(test_identify active_yoke_identify)
+  ay_core_gtest(test_identify_sim active_yoke_identify_sim)
 
   # The nodes' real-time helpers (include/active_yoke/ros/realtime_priority.h: pthread and /dev only, no master).
   catkin_add_gtest(test_realtime_priority test/ros/test_realtime_priority.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -336,7 +336,7 @@ TEST(StaticFit, RecoversGainCoulombAndOffsetFromARampAndItsIntervalsCover) {
     const std::vector<double> ramp = ay::triangleRamp(1000.0, 8.0, 1.0, 2);
     double theta = 0.0;
     for (std::size_t i = 0; i < ramp.size(); ++i) {
-      const double ua = i >= 1 ? ramp[i - 1] : 0.0;
+      const double ua = i >= 2 ? 0.5 * (ramp[i - 1] + ramp[i - 2]) : 0.0;  // the held staircase, centred
       const double du = i >= 2 ? ramp[i - 1] - ramp[i - 2] : 0.0;
       const double w = g * du * 1000.0 / k;  // quasi-static motor speed
       const double s = du > 0 ? 1.0 : (du < 0 ? -1.0 : 0.0);
@@ -346,6 +346,7 @@ TEST(StaticFit, RecoversGainCoulombAndOffsetFromARampAndItsIntervalsCover) {
       in.c_mes.push_back(-g * ua + Fc * s + f * w + off + 0.01 * n01(rng));
     }
     in.f = f;
+    in.batches = 2;
     return in;
   };
   const std::array<double, 3> truth = {g, Fc, off};

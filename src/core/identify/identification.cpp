@@ -1,5 +1,6 @@
 #include "active_yoke/core/identify/identification.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "active_yoke/core/identify/validation.h"
@@ -65,6 +66,35 @@ IdentifiedPlant identifyPlant(const std::vector<SetupRecording>& recordings, con
   fo.sample_time = 1.0 / o.rate_hz;
   fo.delay = o.delay;
   out.dynamic = fitTwoMass(data, initial, fo);
+  // Model error: the statistical interval only holds what varies between realizations, not a deterministic
+  // mismatch of the model (the Coulomb friction's BLA is only nearly a damper, quantization, the fixture's
+  // compliance). With both set-ups the same k, Jm and gain are seen twice, through different physics: the two
+  // set-ups fitted alone must agree. Half their difference is added (in quadrature) to the interval of k, Jm and
+  // gain, and the largest relative disagreement of those to Jy and f (seen by the free yoke only).
+  bool have_free = false, have_blocked = false;
+  for (const FrfData& d : data) (d.setup == IdentSetup::kFree ? have_free : have_blocked) = true;
+  if (have_free && have_blocked) {
+    std::vector<FrfData> free_data, blocked_data;
+    for (const FrfData& d : data) (d.setup == IdentSetup::kFree ? free_data : blocked_data).push_back(d);
+    const TwoMassFit a = fitTwoMass(free_data, out.dynamic.params, fo);
+    const TwoMassFit b = fitTwoMass(blocked_data, out.dynamic.params, fo);
+    double rel = 0.0;
+    for (int i : {0, 2, 4}) {
+      const std::size_t u = static_cast<std::size_t>(i);
+      const double half = 0.5 * std::abs(a.params.array()[u] - b.params.array()[u]);
+      out.dynamic.model_error[u] = half;
+      rel = std::max(rel, half / std::abs(out.dynamic.params.array()[u]));
+    }
+    for (int i : {1, 3}) {
+      const std::size_t u = static_cast<std::size_t>(i);
+      out.dynamic.model_error[u] = rel * std::abs(out.dynamic.params.array()[u]);
+    }
+    const auto p = out.dynamic.params.array();
+    for (std::size_t u = 0; u < 5; ++u) {
+      out.dynamic.std_dev[u] = std::hypot(out.dynamic.std_dev[u], out.dynamic.model_error[u]);
+      out.dynamic.interval95[u] = {p[u] - 1.959964 * out.dynamic.std_dev[u], p[u] + 1.959964 * out.dynamic.std_dev[u]};
+    }
+  }
   out.k = fromFit(out.dynamic, 0);
   out.f = fromFit(out.dynamic, 1);
   out.Jm = fromFit(out.dynamic, 2);
@@ -78,6 +108,8 @@ IdentifiedPlant identifyPlant(const std::vector<SetupRecording>& recordings, con
     in.rate_hz = o.rate_hz;
     in.delay = o.delay;
     in.f = out.dynamic.params.f;
+    in.f_std = out.dynamic.std_dev[1];
+    in.batches = o.ramp_cycles;
     in.settle_time = o.ramp_settle_time;
     out.statics = fitStaticTerms(in);
     const StaticFit& s = out.statics;

@@ -29,7 +29,8 @@ struct IdentificationOptions {
   int skip_periods = 1;          // transient periods dropped per realization
   int validation_realizations = 1;  // the last ones of each set-up, kept out of the estimate
   double configured_motor_kt = 0.1;  // the kt the drive assumes [N.m/A], motor side
-  double ramp_settle_time = 0.3;     // [s]
+  double ramp_settle_time = 0.5;     // [s]
+  int ramp_cycles = 3;               // cycles of the recorded ramp (its intervals come from their scatter) [-]
 };
 
 // A value with its 95 % interval.

@@ -20,7 +20,9 @@ struct StaticFitInput {
   double rate_hz = 1000.0;      // [Hz]
   int delay = 1;                // command delay: u[k] acts from sample k + delay [samples]
   double f = 0.0;               // viscous damping from the dynamic fit [N.m.s/rad]
+  double f_std = 0.0;           // its standard deviation, carried into Fc's interval [N.m.s/rad]
   double settle_time = 0.3;     // dropped after each ramp reversal [s]
+  int batches = 1;              // ramp cycles (equal lengths): >= 2 gives intervals from their scatter [-]
 };
 
 struct StaticFit {
@@ -28,7 +30,7 @@ struct StaticFit {
   double coulomb = 0.0;         // Fc [N.m]
   double offset = 0.0;          // torque-sensor offset [N.m]
   std::array<double, 3> std_dev{};                 // gain, coulomb, offset
-  std::array<std::array<double, 2>, 3> interval95{};
+  std::array<std::array<double, 2>, 3> interval95{};  // Student's t over the cycles when batches >= 2
   double residual_rms = 0.0;    // [N.m]
   int samples_used = 0;
 };

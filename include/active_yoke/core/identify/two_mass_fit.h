@@ -58,6 +58,8 @@ struct TwoMassFit {
   std::array<double, TwoMassParams::kCount> std_dev{};        // 0 for a parameter held fixed
   std::array<std::array<double, 2>, TwoMassParams::kCount> interval95{};  // [low, high]
   std::array<bool, TwoMassParams::kCount> fitted{};           // false: held at its initial value
+  // Set by identifyPlant: the model-error part of std_dev (the set-ups' disagreement), 0 from fitTwoMass.
+  std::array<double, TwoMassParams::kCount> model_error{};
   double chi2 = 0.0;                 // sum of squared weighted residuals
   int residuals = 0;
   int dof = 0;                       // residuals - fitted parameters

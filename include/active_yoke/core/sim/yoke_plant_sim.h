@@ -25,7 +25,7 @@ struct PlantSimConfig {
   // at the period start and held over it (the smoothing keeps that explicit term stable near standstill:
   // coulomb_velocity > Fc T / Jm).
   double coulomb_friction = 0.0;   // Fc [N.m], >= 0
-  double coulomb_velocity = 0.005; // smoothing speed of the friction's sign [rad/s], > 0
+  double coulomb_velocity = 0.002; // smoothing speed of the friction's sign [rad/s], > 0
   // A drive whose true torque constant differs from motor_kt: the current is computed with motor_kt, the torque
   // is n true_motor_kt i, i.e. the command times true_motor_kt / motor_kt. 0 = motor_kt.
   double true_motor_kt = 0.0;      // [N.m/A], motor side; 0 or > 0
