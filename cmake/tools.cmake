@@ -10,3 +10,8 @@ add_executable(yoke_analysis
   src/tools/yoke_analysis_modes.cpp)
 target_link_libraries(yoke_analysis active_yoke_robust active_yoke_scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS yoke_analysis RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# Plant identification on the simulator and the re-check of the safe envelope (issue 19, docs/identification.md).
+add_executable(yoke_identify src/tools/yoke_identify.cpp src/tools/yoke_identify_verdict.cpp)
+target_link_libraries(yoke_identify active_yoke_identify_sim active_yoke_robust active_yoke_scenario CLI11::CLI11)
+install(TARGETS yoke_identify RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

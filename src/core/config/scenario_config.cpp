@@ -2,6 +2,7 @@
 // yoke and controller schemas.
 #include "active_yoke/core/config/scenario_config.h"
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <utility>
@@ -127,12 +128,55 @@ std::string resolveControllerFile(const Section& top) {
                               "package root (looked for: " + looked + ")");
 }
 
+TruePlant readTruePlant(const Section& s) {
+  TruePlant t;
+  if (s.has("k")) t.k = s.number("k", positive(), "N.m/rad", 0.0);
+  if (s.has("f")) t.f = s.number("f", nonNegative(), "N.m.s/rad", 0.0);
+  if (s.has("Jm")) t.Jm = s.number("Jm", positive(), "kg.m^2", 0.0);
+  if (s.has("Jy")) t.Jy = s.number("Jy", positive(), "kg.m^2", 0.0);
+  if (s.has("coulomb_friction")) t.coulomb_friction = s.number("coulomb_friction", nonNegative(), "N.m", 0.0);
+  if (s.has("torque_offset")) t.torque_offset = s.number("torque_offset", anyNumber(), "N.m", 0.0);
+  if (s.has("motor_kt")) t.motor_kt = s.number("motor_kt", positive(), "N.m/A", 0.0);
+  return t;
+}
+
+const std::vector<std::string> kTruePlantKeys = {"k", "f", "Jm", "Jy", "coulomb_friction", "torque_offset", "motor_kt"};
+
 }  // namespace
+
+TruePlant parseTruePlant(const YAML::Node& node, const std::string& source) {
+  const Section top(node, source, "", {"plant", "intervals", "verdict", "identified"});
+  return readTruePlant(top.child("plant", kTruePlantKeys));
+}
+
+TruePlant loadTruePlantFile(const std::string& path) { return parseTruePlant(loadYamlFile(path), path); }
+
+void applyTruePlant(PlantSimConfig& c, const TruePlant& t) {
+  if (t.k) c.plant.k = *t.k;
+  if (t.f) c.plant.f = *t.f;
+  if (t.Jm) c.plant.Jm = *t.Jm;
+  if (t.Jy) c.plant.Jy = *t.Jy;
+  if (t.coulomb_friction) c.coulomb_friction = *t.coulomb_friction;
+  if (t.torque_offset) c.sensors.torque.offset = *t.torque_offset;
+  if (t.motor_kt) c.true_motor_kt = *t.motor_kt;
+}
+
+void applyBlockedFixture(PlantSimConfig& c) {
+  c.fixture_stiffness = 1e7;
+  c.fixture_damping = 2.0 * std::sqrt(1e7 * c.plant.Jy);
+}
+
+PlantSimConfig makeScenarioPlantSimConfig(const YokeConfig& yoke, const ScenarioConfig& scenario) {
+  PlantSimConfig c = makePlantSimConfig(yoke, scenario.sensors);
+  applyTruePlant(c, scenario.true_plant);
+  if (scenario.fixture_blocked) applyBlockedFixture(c);
+  return c;
+}
 
 ScenarioConfig parseScenarioConfig(const YAML::Node& node, const std::string& source) {
   const Section top(node, source, "",
                     {"name", "description", "controller", "admittance", "duration", "pilot", "external_torque",
-                     "sensors", "expected_final_theta_y", "yoke_overrides"});
+                     "sensors", "expected_final_theta_y", "yoke_overrides", "true_plant", "fixture"});
   ScenarioConfig c;
   c.name = top.requiredString("name");
   c.description = top.string("description", "");
@@ -167,6 +211,8 @@ ScenarioConfig parseScenarioConfig(const YAML::Node& node, const std::string& so
   if (ov.has("smoothing_time")) o.smoothing_time = ov.number("smoothing_time", nonNegative(), "s", 0.0);
   if (ov.has("fade_in_time")) o.fade_in_time = ov.number("fade_in_time", nonNegative(), "s", 0.0);
   if (ov.has("compensate_yoke")) o.compensate_yoke = ov.boolean("compensate_yoke", false);
+  c.true_plant = readTruePlant(top.child("true_plant", kTruePlantKeys));
+  c.fixture_blocked = top.choice("fixture", {"free", "blocked"}, "free") == "blocked";
   return c;
 }
 
