@@ -8,3 +8,8 @@ if(benchmark_FOUND)
     target_compile_definitions(${bench_name} PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()
+# The identification's cost (issue 19, docs/performance.md).
+if(benchmark_FOUND)
+  add_executable(bench_identify ${PROJECT_SOURCE_DIR}/test/benchmark/bench_identify.cpp)
+  target_link_libraries(bench_identify active_yoke_identify_sim benchmark::benchmark)
+endif()

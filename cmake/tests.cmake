@@ -61,6 +61,10 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_message_pool active_yoke_util)
   ay_core_gtest(test_identify active_yoke_identify)
   ay_core_gtest(test_identify_sim active_yoke_identify_sim)
+  ay_core_gtest(test_identify_verdict active_yoke_identify_sim active_yoke_robust active_yoke_scenario)
+  target_sources(test_identify_verdict PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/yoke_identify_verdict.cpp)
+  target_include_directories(test_identify_verdict PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_identify_verdict ${YAML_CPP_LIBRARIES})
 
   # The nodes' real-time helpers (include/active_yoke/ros/realtime_priority.h: pthread and /dev only, no master).
   catkin_add_gtest(test_realtime_priority test/ros/test_realtime_priority.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

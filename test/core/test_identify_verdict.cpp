@@ -1,0 +1,98 @@
+// yoke_identify's verdict (issue 19): a wrong configured plant is caught (the true Jy 40 % above the configured
+// one: the verdict names plant.Jy, the felt-inertia error and the controller whose Ja_min rises), and a correct
+// one passes. The experiment and fit run on the simulator, the re-check with the shipped config and controllers.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "../../src/tools/yoke_identify_verdict.h"
+#include "active_yoke/core/config/controller_config.h"
+#include "active_yoke/core/config/scenario_config.h"
+#include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/identify/sim_experiment.h"
+
+namespace ay = active_yoke;
+
+namespace {
+
+const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
+
+ay::IdentifiedPlant identifyOn(const ay::YokeConfig& yoke, const ay::TruePlant& truth_keys) {
+  ay::SensorModelSpec sensors;
+  sensors.seed = 4;
+  sensors.theta_y = {0.0, 2.0e-4, 1.0e-4};
+  sensors.theta_m = {0.0, 0.0, 9.6e-7};
+  sensors.torque = {0.0, 0.01, 0.005};
+  ay::PlantSimConfig truth = ay::makePlantSimConfig(yoke, sensors);
+  ay::applyTruePlant(truth, truth_keys);
+  ay::IdentExperimentSpec spec;
+  spec.multisine.seed = 4000;
+  std::vector<ay::SetupRecording> recs;
+  recs.push_back(ay::runSimExperiment(truth, ay::IdentSetup::kFree, spec));
+  ay::applyBlockedFixture(truth);
+  recs.push_back(ay::runSimExperiment(truth, ay::IdentSetup::kBlocked, spec));
+  ay::TwoMassParams start;
+  start.k = yoke.plant.k;
+  start.f = yoke.plant.f;
+  start.Jm = yoke.plant.Jm;
+  start.Jy = yoke.plant.Jy;
+  return ay::identifyPlant(recs, start, {});
+}
+
+std::vector<std::pair<std::string, ay::ControllerConfig>> shippedControllers() {
+  std::vector<std::pair<std::string, ay::ControllerConfig>> c;
+  for (const char* f : {"hinf.yaml", "hinf_mixsens.yaml", "pd.yaml"}) {
+    c.emplace_back(f, ay::loadControllerConfig(kRoot + "/config/controllers/" + f));
+  }
+  return c;
+}
+
+std::string joined(const ay::RobustnessVerdict& v) {
+  std::string s;
+  for (const auto& l : v.lines) s += l + "\n";
+  return s;
+}
+
+}  // namespace
+
+TEST(IdentifyVerdict, AYokeFortyPercentHeavierThanConfiguredIsCaughtAndNamed) {
+  const ay::YokeConfig yoke = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  const ay::TruePlant heavy = ay::loadTruePlantFile(kRoot + "/config/identify/true_plant_heavy_yoke.yaml");
+  ASSERT_TRUE(heavy.Jy.has_value());
+  EXPECT_NEAR(*heavy.Jy, 1.4 * yoke.plant.Jy, 1e-12);
+  const ay::IdentifiedPlant id = identifyOn(yoke, heavy);
+  EXPECT_NEAR(id.Jy.value, *heavy.Jy, 0.03 * *heavy.Jy);
+  const ay::RobustnessVerdict v = ay::checkIdentifiedPlant(yoke, id, shippedControllers());
+  const std::string text = joined(v);
+  EXPECT_FALSE(v.all_hold) << text;
+  EXPECT_NE(text.find("plant.Jy = 0.03 kg.m^2 is outside"), std::string::npos) << text;
+  EXPECT_NE(text.find("felt inertia"), std::string::npos) << text;
+  EXPECT_NEAR(v.felt_inertia_error_low, 0.012, 0.001);
+  // The limit that no longer holds: a controller whose safe Ja rises above what the check on the configured plant
+  // accepts, with the Ja_min to set.
+  EXPECT_NE(text.find("Ja_min rises to"), std::string::npos) << text;
+  EXPECT_NE(text.find("set admittance_limits.Ja_min >="), std::string::npos) << text;
+  // k, f, Jm were configured right: not named.
+  EXPECT_EQ(text.find("plant.k ="), std::string::npos) << text;
+  EXPECT_EQ(text.find("plant.Jm ="), std::string::npos) << text;
+}
+
+TEST(IdentifyVerdict, TheConfiguredPlantItselfPasses) {
+  const ay::YokeConfig yoke = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  const ay::IdentifiedPlant id = identifyOn(yoke, ay::TruePlant{});
+  const ay::RobustnessVerdict v = ay::checkIdentifiedPlant(yoke, id, shippedControllers());
+  EXPECT_TRUE(v.all_hold) << joined(v);
+  EXPECT_NE(joined(v).find("the shipped admittance_limits hold"), std::string::npos);
+}
+
+TEST(TruePlantFile, RefusesABadValueNamingTheKey) {
+  try {
+    ay::parseTruePlant(YAML::Load("plant: {Jy: -1}"), "t.yaml");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("plant.Jy = -1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ay::parseTruePlant(YAML::Load("plant: {mass: 1}"), "t.yaml"), std::exception);
+}
