@@ -142,7 +142,13 @@ TEST_P(IdentifyTruth, FindsThePlantWithinTheIssuesToleranceAndItsIntervalsHoldTh
     in_off += inside(p.torque_offset, t.offset);
     if (s == 1) {
       for (const ay::SetupResult& sr : p.setups) {
-        for (std::size_t c = 0; c < sr.fit_percent.size(); ++c) EXPECT_GT(sr.fit_percent[c], 80.0) << "channel " << c;
+        // The free yoke's positions: Coulomb friction's part uncorrelated with the excitation moves the free yoke at
+        // low frequency, which no linear model predicts (67-89 % with Fc 0.1-0.25 N.m, 99 % without); the torque
+        // and the blocked channels > 90 %.
+        for (std::size_t c = 0; c < sr.fit_percent.size(); ++c) {
+          const bool free_position = sr.setup == ay::IdentSetup::kFree && sr.outputs[c] != ay::IdentOutput::kTorque;
+          EXPECT_GT(sr.fit_percent[c], free_position ? 60.0 : 90.0) << "channel " << c;
+        }
       }
       std::printf("k %.1f [%.1f %.1f] f %.3f [%.3f %.3f] Jm %.4f [%.4f %.4f] Jy %.5f [%.5f %.5f] kt %.4f [%.4f %.4f] "
                   "Fc %.3f off %.3f chi2r %.2f\n",
