@@ -107,4 +107,9 @@ ay_core_library(active_yoke_identify_sim
   SOURCES ${AY_CORE_SRC}/identify/sim_experiment.cpp
   LINK active_yoke_identify active_yoke_sim)
 
+# An identified plant.yaml over the yoke config (issue 19); its own library so the control path's config
+# library is unchanged until the nodes load it (plant_overlay).
+ay_core_library(active_yoke_plant_overlay SOURCES ${AY_CORE_SRC}/config/plant_overlay.cpp LINK active_yoke_config)
+target_include_directories(active_yoke_plant_overlay PRIVATE ${YAML_CPP_INCLUDE_DIR})
+
 include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)

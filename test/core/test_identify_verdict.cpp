@@ -1,6 +1,7 @@
 // yoke_identify's verdict (issue 19): a wrong configured plant is caught (the true Jy 40 % above the configured
 // one: the verdict names plant.Jy, the felt-inertia error and the controller whose Ja_min rises), and a correct
 // one passes. The experiment and fit run on the simulator, the re-check with the shipped config and controllers.
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 
 #include "../../src/tools/yoke_identify_verdict.h"
 #include "active_yoke/core/config/controller_config.h"
+#include "active_yoke/core/config/plant_overlay.h"
 #include "active_yoke/core/config/scenario_config.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/identify/sim_experiment.h"
@@ -95,4 +97,42 @@ TEST(TruePlantFile, RefusesABadValueNamingTheKey) {
     EXPECT_NE(std::string(e.what()).find("plant.Jy = -1"), std::string::npos) << e.what();
   }
   EXPECT_THROW(ay::parseTruePlant(YAML::Load("plant: {mass: 1}"), "t.yaml"), std::exception);
+}
+
+TEST(PlantOverlay, LoadsTheIdentifiedPlantOverTheConfiguredOneAndSaysSo) {
+  const ay::YokeConfig yoke = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  const std::string path = testing::TempDir() + "identify_overlay.yaml";
+  {
+    std::ofstream o(path);
+    o << "plant:\n  k: 650\n  Jy: 0.036\n  motor_kt: 0.104\n  coulomb_friction: 0.15\n"
+      << "intervals:\n  k: [640, 660]\nverdict: |\n  the shipped limits do not all hold\n";
+  }
+  std::string summary;
+  const ay::YokeConfig c = ay::applyPlantOverlay(yoke, path, &summary);
+  EXPECT_DOUBLE_EQ(c.plant.k, 650.0);
+  EXPECT_DOUBLE_EQ(c.plant.Jy, 0.036);
+  EXPECT_DOUBLE_EQ(c.motor_kt, 0.104);
+  EXPECT_DOUBLE_EQ(c.plant.Jm, yoke.plant.Jm);  // absent: the configured one
+  EXPECT_NE(summary.find("k 650 (configured 800)"), std::string::npos) << summary;
+  // A Jy the compensated limits cannot render is refused, naming the limit.
+  {
+    std::ofstream o(path);
+    o << "plant:\n  Jy: 0.06\n";
+  }
+  try {
+    ay::applyPlantOverlay(yoke, path);
+    FAIL();
+  } catch (const ay::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("admittance_limits.Ja_min = 0.05"), std::string::npos) << e.what();
+  }
+  {
+    std::ofstream o(path);
+    o << "plant:\n  k: -3\n";
+  }
+  try {
+    ay::applyPlantOverlay(yoke, path);
+    FAIL();
+  } catch (const ay::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("plant.k = -3"), std::string::npos) << e.what();
+  }
 }
