@@ -33,6 +33,8 @@
   <depend>libnlopt-cxx-dev</depend>
   <build_depend>libwebsocketpp-dev</build_depend>
   <build_depend>asio</build_depend>
+  <depend>libceres-dev</depend>
+  <depend>fftw3</depend>
   <build_depend>cli11</build_depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
