@@ -91,4 +91,11 @@ ay_core_library(active_yoke_robust
   LINK active_yoke_config active_yoke_model active_yoke_control ${NLOPT_LIBRARIES} ${YAML_CPP_LIBRARIES})
 target_include_directories(active_yoke_robust PUBLIC ${NLOPT_INCLUDE_DIRS} PRIVATE ${YAML_CPP_INCLUDE_DIR})
 
+# Force feel (issue 20): force law, trim, autopilot back-drive, q schedule, cues, profile blend (real time).
+ay_core_library(active_yoke_feel
+  SOURCES ${AY_CORE_SRC}/feel/force_gradient.cpp ${AY_CORE_SRC}/feel/force_law.cpp ${AY_CORE_SRC}/feel/trim.cpp
+          ${AY_CORE_SRC}/feel/autopilot_backdrive.cpp ${AY_CORE_SRC}/feel/q_schedule.cpp ${AY_CORE_SRC}/feel/cues.cpp
+          ${AY_CORE_SRC}/feel/feel_profile.cpp ${AY_CORE_SRC}/feel/feel_system.cpp
+  LINK active_yoke_control active_yoke_util)
+
 include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)

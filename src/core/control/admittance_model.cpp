@@ -6,6 +6,18 @@
 
 namespace active_yoke {
 namespace {
+// Tustin (trapezoid) matrices of x' = [[0, 1], [-K/J, -D/J]] x + [0, 1/J] u.
+void tustin(double J, double D, double K, double T, Eigen::Matrix2d& Phi, Eigen::Vector2d& Gamma) {
+  Eigen::Matrix2d A;
+  A << 0.0, 1.0, -K / J, -D / J;
+  const Eigen::Vector2d B(0.0, 1.0 / J);
+  const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+  // det(I - A T/2) = 1 + D T/(2 J) + K T^2/(4 J) >= 1 for J > 0, D, K >= 0: never singular.
+  const Eigen::Matrix2d M_inv = (I - A * (T / 2.0)).inverse();
+  Phi = M_inv * (I + A * (T / 2.0));
+  Gamma = M_inv * B * (T / 2.0);
+}
+
 std::string complaint(const char* name, double value, const char* allowed) {
   std::ostringstream os;
   os << "admittance." << name << " = " << value << ": must be " << allowed;
@@ -31,15 +43,27 @@ AdmittanceModel::AdmittanceModel(double sample_time, const AdmittanceParams& par
   recompute();
 }
 
-void AdmittanceModel::recompute() {
-  Eigen::Matrix2d A;
-  A << 0.0, 1.0, -params_.Ka / params_.Ja, -params_.Da / params_.Ja;
-  const Eigen::Vector2d B(0.0, 1.0 / params_.Ja);
-  const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
-  // det(I - A T/2) = 1 + Da T/(2 Ja) + Ka T^2/(4 Ja) >= 1 for every valid parameter set: never singular.
-  const Eigen::Matrix2d M_inv = (I - A * (T_ / 2.0)).inverse();
-  Phi_ = M_inv * (I + A * (T_ / 2.0));
-  Gamma_ = M_inv * B * (T_ / 2.0);
+void AdmittanceModel::recompute() { tustin(params_.Ja, params_.Da, params_.Ka, T_, Phi_, Gamma_); }
+
+void AdmittanceModel::setForceLaw(const AdmittanceForce* law) {
+  if (law == law_) return;
+  // The remembered input is re-expressed for the new law, so the trapezoid does not see a fictitious jump.
+  double k = 0.0, d = 0.0;
+  const double u = law_ ? u_prev_ - residualInput(0.0, &k, &d) : u_prev_;  // residualInput(u) = u - r
+  law_ = law;
+  u_prev_ = law_ ? residualInput(u, &k, &d) : u;
+}
+
+double AdmittanceModel::residualInput(double torque, double* k, double* d) const {
+  const AdmittanceForceValue f = law_->evaluate(x_(0), x_(1));
+  if (!(std::isfinite(f.force) && std::isfinite(f.stiffness) && std::isfinite(f.damping))) {
+    *k = params_.Ka;  // a broken law: the model's linear spring and damper for this sample
+    *d = params_.Da;
+    return torque;
+  }
+  *k = f.stiffness > 0.0 ? f.stiffness : 0.0;
+  *d = f.damping > 0.0 ? f.damping : 0.0;
+  return torque - (f.force - *k * x_(0) - *d * x_(1));
 }
 
 bool AdmittanceModel::setParams(const AdmittanceParams& params) {
@@ -58,10 +82,26 @@ void AdmittanceModel::reset(double theta, double omega, double torque) {
   x_(0) = std::isfinite(theta) ? theta : 0.0;
   x_(1) = (std::isfinite(omega) && mode_ == AdmittanceMode::kNormal) ? omega : 0.0;
   u_prev_ = std::isfinite(torque) ? torque : 0.0;
+  if (law_) {
+    double k = 0.0, d = 0.0;
+    u_prev_ = residualInput(u_prev_, &k, &d);
+  }
 }
 
 double AdmittanceModel::step(double torque) {
   const double u = std::isfinite(torque) ? torque : 0.0;
+  if (law_) {
+    double k = 0.0, d = 0.0;
+    const double v = residualInput(u, &k, &d);
+    if (mode_ == AdmittanceMode::kNormal) {
+      Eigen::Matrix2d Phi;
+      Eigen::Vector2d Gamma;
+      tustin(params_.Ja, d, k, T_, Phi, Gamma);  // fixed-size: allocation-free
+      x_ = Phi * x_ + Gamma * (u_prev_ + v);
+    }
+    u_prev_ = v;
+    return x_(0);
+  }
   if (mode_ == AdmittanceMode::kNormal) x_ = Phi_ * x_ + Gamma_ * (u_prev_ + u);
   // In minimal mode the input is still remembered so that leaving it resumes the trapezoid correctly.
   u_prev_ = u;

@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "active_yoke/core/control/admittance_force.h"
+
 namespace active_yoke {
 
 struct AdmittanceParams {
@@ -49,12 +51,21 @@ class AdmittanceModel {
   // A non-finite input is treated as 0 (the caller should flag it).
   double step(double torque);
 
+  // Renders a force law in place of Da omega + Ka theta (Ja stays the model's): Ja theta'' = u - F(theta, omega),
+  // Tustin around F's local linearization at the state of each step (its positive stiffness and damping in the
+  // matrices, the rest as input), so a linear F = Da omega + Ka theta gives this model's own output to
+  // round-off. nullptr (the default) restores the linear model exactly. Not owned; must outlive its use.
+  void setForceLaw(const AdmittanceForce* law);
+  const AdmittanceForce* forceLaw() const { return law_; }
+
   double theta() const { return x_(0); }
   double omega() const { return x_(1); }
   double sampleTime() const { return T_; }
 
  private:
   void recompute();
+  // The residual input u - (F - k theta - d omega) at the state, and the local (k, d) >= 0 it leaves in Phi.
+  double residualInput(double torque, double* k, double* d) const;
 
   double T_;
   AdmittanceParams params_;
@@ -62,7 +73,8 @@ class AdmittanceModel {
   Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d Phi_ = Eigen::Matrix2d::Identity();
   Eigen::Vector2d Gamma_ = Eigen::Vector2d::Zero();
-  double u_prev_ = 0.0;
+  double u_prev_ = 0.0;  // previous input; with a force law the previous residual input
+  const AdmittanceForce* law_ = nullptr;
 };
 
 }  // namespace active_yoke

@@ -95,6 +95,10 @@ class YokeControlLaw {
   // Negative or non-finite values are refused (returns false).
   bool setSmoothingTime(double seconds);
   void setAdmittanceMode(AdmittanceMode mode) { admittance_.setMode(mode); }
+  // A force law in place of the admittance's Da omega + Ka theta (core/feel's FeelSystem); Ja stays the one in
+  // force (felt, with compensation). nullptr restores the linear admittance. Not owned.
+  void setForceLaw(const AdmittanceForce* law) { admittance_.setForceLaw(law); }
+  const AdmittanceModel& admittance() const { return admittance_; }
 
   const AdmittanceParams& target() const { return target_; }
   // The impedance in force as set (felt Ja with compensation); the admittance model runs internalInForce().
