@@ -40,7 +40,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES active_yoke_util active_yoke_lti active_yoke_model active_yoke_control active_yoke_safety
             active_yoke_coupling active_yoke_hardware active_yoke_can active_yoke_can_hardware active_yoke_sim
-            active_yoke_config active_yoke_scenario active_yoke_robust active_yoke_feel
+            active_yoke_config active_yoke_scenario active_yoke_robust active_yoke_feel active_yoke_feel_config active_yoke_feel_check
             active_yoke_nodelets
   CATKIN_DEPENDS roscpp roslib std_msgs std_srvs sensor_msgs rosgraph_msgs geometry_msgs diagnostic_msgs
                  diagnostic_updater dynamic_reconfigure nodelet tf2_ros message_runtime

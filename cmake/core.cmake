@@ -97,5 +97,14 @@ ay_core_library(active_yoke_feel
           ${AY_CORE_SRC}/feel/autopilot_backdrive.cpp ${AY_CORE_SRC}/feel/q_schedule.cpp ${AY_CORE_SRC}/feel/cues.cpp
           ${AY_CORE_SRC}/feel/feel_profile.cpp ${AY_CORE_SRC}/feel/feel_system.cpp
   LINK active_yoke_control active_yoke_util)
+# The feel profile schema (config/feel_profile_config) and the safety check of a profile (robust/feel_profile_check):
+# libraries of their own, so that neither active_yoke_config nor active_yoke_robust depends on core/feel.
+ay_core_library(active_yoke_feel_config
+  SOURCES ${AY_CORE_SRC}/config/feel_profile_config.cpp
+  LINK active_yoke_config active_yoke_feel ${YAML_CPP_LIBRARIES})
+target_include_directories(active_yoke_feel_config PRIVATE ${YAML_CPP_INCLUDE_DIR})
+ay_core_library(active_yoke_feel_check
+  SOURCES ${AY_CORE_SRC}/robust/feel_profile_check.cpp
+  LINK active_yoke_robust active_yoke_feel)
 
 include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)

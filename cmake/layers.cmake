@@ -17,6 +17,9 @@ set(AY_LAYER_config "util;lti;model;control;safety;can")  # can: bench.yaml is c
 set(AY_LAYER_robust "util;lti;model;control;config")
 # Force feel (issue 20): the force law is an AdmittanceForce of control/ (the interface only).
 set(AY_LAYER_feel "util;control")
+# The profile schema and the profile safety check are the files of config/ and robust/ that know core/feel.
+set(AY_LAYER_EXTRA_feel_profile_config "feel")
+set(AY_LAYER_EXTRA_feel_profile_check "feel")
 # The scenario schema is the one file of config/ that describes a simulated session.
 set(AY_LAYER_EXTRA_scenario_config "sim")
 

@@ -62,6 +62,7 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_feel_force_law active_yoke_feel)
   ay_core_gtest(test_feel_admittance active_yoke_feel active_yoke_control)
   ay_core_gtest(test_feel_system active_yoke_feel)
+  ay_core_gtest(test_feel_profile active_yoke_feel_config active_yoke_feel_check)
 
   # The nodes' real-time helpers (include/active_yoke/ros/realtime_priority.h: pthread and /dev only, no master).
   catkin_add_gtest(test_realtime_priority test/ros/test_realtime_priority.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
