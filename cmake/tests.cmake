@@ -63,6 +63,9 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_feel_admittance active_yoke_feel active_yoke_control)
   ay_core_gtest(test_feel_system active_yoke_feel)
   ay_core_gtest(test_feel_profile active_yoke_feel_config active_yoke_feel_check)
+  ay_core_gtest(test_feel_test yoke_feel_test_bench nlohmann_json::nlohmann_json)
+  add_dependencies(test_feel_test yoke_feel_test)
+  target_compile_definitions(test_feel_test PRIVATE YOKE_FEEL_TEST_BIN="$<TARGET_FILE:yoke_feel_test>")
 
   # The nodes' real-time helpers (include/active_yoke/ros/realtime_priority.h: pthread and /dev only, no master).
   catkin_add_gtest(test_realtime_priority test/ros/test_realtime_priority.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

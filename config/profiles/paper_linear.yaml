@@ -9,3 +9,4 @@ travel: 0.5            # the static test sweeps +-travel [rad]
 force:
   gradient: 1.0        # linear spring [N.m/rad]
   damping: 0.44        # viscous damping [N.m.s/rad]
+trim: {rate: 0.01, neutral_min: -0.5, neutral_max: 0.5}  # slow trim: the free yoke (period 6.4 s) follows it [rad/s], [rad]

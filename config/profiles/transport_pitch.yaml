@@ -8,10 +8,10 @@ inertia: 0.4           # Ja [kg.m^2]
 blend_time: 1.5        # [s]
 travel: 0.45           # [rad]
 force:
-  breakout: {force: 0.5, width: 0.015}
+  breakout: {force: 0.5, width: 0.01}
   gradient:
-    positive: [{to: 0.1, slope: 8.0}, {to: 0.6, slope: 12.0}]
-    negative: [{to: -0.1, slope: 7.0}, {to: -0.6, slope: 10.0}]
+    positive: [{to: 0.15, slope: 8.0}, {to: 0.6, slope: 12.0}]
+    negative: [{to: -0.15, slope: 7.0}, {to: -0.6, slope: 10.0}]
   damping: 1.2
   friction: {force: 0.08, velocity: 0.05}
   soft_stops: {start_positive: 0.5, start_negative: -0.5, stiffness: 60.0, width: 0.05}

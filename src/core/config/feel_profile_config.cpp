@@ -62,7 +62,7 @@ VibrationConfig readVibration(const Section& s, VibrationConfig v, double T) {
 
 FeelProfile parseFeelProfile(const YAML::Node& node, const std::string& source, double T) {
   const Section top(node, source, "",
-                    {"name", "description", "inertia", "blend_time", "travel", "force", "trim", "autopilot",
+                    {"name", "description", "inertia", "blend_time", "travel", "lever_arm", "force", "trim", "autopilot",
                      "schedule", "shaker", "buffet", "ground_roll"});
   FeelProfile p;
   setProfileName(p, top.requiredString("name"));
@@ -71,6 +71,7 @@ FeelProfile parseFeelProfile(const YAML::Node& node, const std::string& source, 
   p.inertia = top.requiredNumber("inertia", Bound{0.0, 10.0, true, false}, "kg.m^2");
   p.blend_time = top.number("blend_time", Bound{0.0, 10.0, true, false}, "s", p.blend_time);
   p.travel = top.number("travel", Bound{0.0, 1.6, true, false}, "rad", p.travel);
+  p.lever_arm = top.number("lever_arm", Bound{0.0, 1.0, true, false}, "m", p.lever_arm);
 
   const Section f = top.child("force", {"breakout", "gradient", "damping", "friction", "soft_stops", "detents"});
   ForceLawParams& law = p.force;

@@ -36,6 +36,10 @@ std::optional<std::string> checkFeelProfile(const FeelProfile& p, double T) {
     os << "travel = " << p.travel << ": must be a finite number > 0 [rad]";
     return os.str();
   }
+  if (!(std::isfinite(p.lever_arm) && p.lever_arm > 0.0)) {
+    os << "lever_arm = " << p.lever_arm << ": must be a finite number > 0 [m]";
+    return os.str();
+  }
   if (auto why = checkForceLaw(p.force)) return why;
   if (auto why = checkTrim(p.trim)) return why;
   if (auto why = checkAutopilot(p.autopilot)) return why;

@@ -28,6 +28,9 @@ struct FeelProfile {
   double blend_time = 1.0;  // a switch to this profile is blended over this time [s], > 0
   // Reference values for the feel test of a sweep (0 = not given: derived from the force law).
   double travel = 0.5;      // half travel swept by the static test, stop to stop [rad], > 0
+  // Converts Part 60's tolerances in lbf into torques for the feel test (2 lbf breakout, 5 lbf force): the
+  // grip's distance from the yoke's axis [m], > 0.
+  double lever_arm = 0.05;
 };
 
 void setProfileName(FeelProfile& p, const std::string& name);

@@ -1,0 +1,413 @@
+// The bench, the reference and the figures of yoke_feel_test (see yoke_feel_test.h).
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+
+#include "active_yoke/core/config/factories.h"
+#include "active_yoke/core/config/scenario_config.h"
+#include "active_yoke/core/control/control_law.h"
+#include "active_yoke/core/feel/feel_system.h"
+#include "active_yoke/core/sim/yoke_plant_sim.h"
+#include "yoke_feel_test.h"
+
+namespace active_yoke {
+namespace feel_test {
+namespace {
+
+constexpr double kLbf = 4.4482216152605;  // [N]
+
+// The rig's commanded position: piecewise linear through knots, then released (the arm lets go) at `release`.
+struct Rig {
+  std::vector<double> t, theta;
+  double release = std::numeric_limits<double>::infinity();
+  double Kr = 0.0, Dr = 0.0;
+
+  double position(double s) const {
+    if (s <= t.front()) return theta.front();
+    for (std::size_t i = 1; i < t.size(); ++i)
+      if (s <= t[i]) return theta[i - 1] + (theta[i] - theta[i - 1]) * (s - t[i - 1]) / (t[i] - t[i - 1]);
+    return theta.back();
+  }
+  double rate(double s) const {
+    for (std::size_t i = 1; i < t.size(); ++i)
+      if (s >= t[i - 1] && s < t[i]) return (theta[i] - theta[i - 1]) / (t[i] - t[i - 1]);
+    return 0.0;
+  }
+  // The force of the arm on the yoke at (theta, omega) [N.m].
+  double force(double s, double th, double om) const {
+    if (s >= release) return 0.0;
+    return Kr * (position(s) - th) + Dr * (rate(s) - om);
+  }
+  // The same arm as the plant's pilot: impedance (Jp 0, Dr, Kr) to theta = 0 plus the intended torque
+  // Kr theta_rig(t) + Dr theta_rig'(t) (ramps and steps), both dropped at the release.
+  PilotModel pilot() const {
+    PilotModel p;
+    std::vector<ImpedanceEvent> events;
+    if (std::isfinite(release)) events.push_back({release, 0.0, PilotImpedance{0.0, 0.0, 0.0}});
+    p.impedance = PilotImpedanceProfile(PilotImpedance{0.0, Dr, Kr}, events);
+    std::vector<TorqueComponent> c;
+    if (theta.front() != 0.0) {
+      TorqueComponent s;
+      s.shape = TorqueShape::kStep;
+      s.amplitude = Kr * theta.front();
+      c.push_back(s);
+    }
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      const double dth = theta[i] - theta[i - 1], dt = t[i] - t[i - 1];
+      if (dth == 0.0) continue;
+      TorqueComponent r;
+      r.shape = TorqueShape::kRampHold;
+      r.t_start = t[i - 1];
+      r.ramp_time = dt;
+      r.amplitude = Kr * dth;
+      c.push_back(r);
+      if (Dr > 0.0) {
+        TorqueComponent d;
+        d.shape = TorqueShape::kStep;
+        d.t_start = t[i - 1];
+        d.duration = dt;
+        d.amplitude = Dr * dth / dt;
+        c.push_back(d);
+      }
+    }
+    if (std::isfinite(release) && position(release) != 0.0) {
+      TorqueComponent off;
+      off.shape = TorqueShape::kStep;
+      off.t_start = release;
+      off.amplitude = -Kr * position(release);
+      c.push_back(off);
+    }
+    p.torque = PilotTorqueProfile(c);
+    return p;
+  }
+};
+
+struct Trace {
+  std::vector<double> t, theta, force;  // truth: yoke angle [rad], rig force [N.m]
+  bool diverged = false;
+};
+
+using TrimSchedule = std::function<TrimInput(double t)>;
+
+FeelModulation referenceModulation(const FeelProfile& p, double q) {
+  FeelModulation m;
+  const QScales s = scheduleAt(p.schedule, q);
+  m.gradient_scale = s.gradient;
+  m.damping_scale = s.damping;
+  return m;
+}
+
+// The bench: plant + sensors + control law + feel, the rig as the pilot.
+Trace bench(const BenchOptions& o, double q, const Rig& rig, double duration, const TrimSchedule& trim = nullptr) {
+  YokeConfig yoke = o.yoke;
+  if (o.compensation >= 0) yoke.compensate_yoke = o.compensation == 1;
+  const PlantSimConfig pc = makePlantSimConfig(yoke);
+  YokePlantSim plant(pc, rig.pilot());
+  const double T = plant.samplePeriod();
+  const ControlLawConfig lc = makeControlLawConfig(yoke);
+  const ForceLawParams& f = o.profile.force;
+  YokeControlLaw law(makeController(o.controller, T),
+                     AdmittanceParams{o.profile.inertia, f.damping, f.gradient.positive.segments[0].slope}, lc);
+  FeelSystemConfig fc;
+  fc.sample_time = T;
+  fc.fallback_on_stale_link = false;
+  FeelSystem feel(o.profile, o.profile, fc);
+  law.setForceLaw(&feel);
+  FeelInputs in;
+  in.dynamic_pressure = q;
+  in.on_ground = true;  // Part 60's feel tests are ground tests: air-only cues stay off
+  Trace tr;
+  PlantMeasurement m = plant.measure();
+  law.start(m.theta_y, m.theta_m, o.torque_sensor_gain * m.torque_measured);
+  const long n = std::lround(duration / T);
+  for (long k = 0; k < n; ++k) {
+    if (k > 0) m = plant.measure();
+    const double t = m.t;
+    in.flight_stamp = in.autopilot_stamp = in.trim_stamp = t;
+    in.trim = trim ? trim(t) : TrimInput{};
+    const double c_mes = o.torque_sensor_gain * m.torque_measured;
+    feel.update(t, in, law.admittance().theta(), c_mes);
+    ControlLawInput ci;
+    ci.theta_y = m.theta_y;
+    ci.theta_m = m.theta_m;
+    ci.torque_measured = c_mes;
+    const ControlLawOutput out = law.step(ci);
+    plant.command(out.torque_command);
+    tr.t.push_back(t);
+    tr.theta.push_back(m.x_true(0));
+    tr.force.push_back(rig.force(t, m.x_true(0), m.x_true(2)));
+    if (!std::isfinite(m.x_true(0)) || std::abs(m.x_true(0)) > 3.0) {
+      tr.diverged = true;
+      break;
+    }
+    plant.advance();
+  }
+  return tr;
+}
+
+// The ideal feel under the same rig: Ja theta'' = C_rig - F(theta, omega), RK4 at 0.1 ms, sampled at 1 ms.
+Trace reference(const FeelProfile& p, double q, const Rig& rig, double duration) {
+  const FeelModulation m = referenceModulation(p, q);
+  const double h = 1e-4, J = p.inertia;
+  auto acc = [&](double s, double th, double om) {
+    return (rig.force(s, th, om) - evaluateForceLaw(p.force, m, th, om).force) / J;
+  };
+  Trace tr;
+  double th = 0.0, om = 0.0, s = 0.0;
+  const long n = std::lround(duration / 1e-3);
+  for (long k = 0; k < n; ++k) {
+    tr.t.push_back(s);
+    tr.theta.push_back(th);
+    tr.force.push_back(rig.force(s, th, om));
+    for (int i = 0; i < 10; ++i) {
+      // The release is a discontinuity of the rig force: step exactly onto it.
+      const double a1 = acc(s, th, om);
+      const double a2 = acc(s + h / 2, th + h / 2 * om, om + h / 2 * a1);
+      const double a3 = acc(s + h / 2, th + h / 2 * (om + h / 2 * a1), om + h / 2 * a2);
+      const double a4 = acc(s + h, th + h * (om + h / 2 * a2), om + h * a3);
+      th += h / 6 * (om + 2 * (om + h / 2 * a1) + 2 * (om + h / 2 * a2) + (om + h * a3));
+      om += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+      s = (k * 10 + i + 1) * h;
+    }
+  }
+  return tr;
+}
+
+// Static force of the ideal law at theta, moving away from the neutral (friction at its Coulomb level).
+double staticForce(const FeelProfile& p, double q, double theta) {
+  const FeelModulation m = referenceModulation(p, q);
+  return evaluateForceLaw(p.force, m, theta, 0.0).force + (theta >= 0 ? 1.0 : -1.0) * p.force.friction.force;
+}
+
+TestItem item(const std::string& name, double measured, double reference, double tolerance, const std::string& unit) {
+  TestItem i{name, measured, reference, tolerance, unit, false};
+  i.pass = std::isfinite(measured) && std::abs(measured - reference) <= tolerance;
+  return i;
+}
+
+// The force on one branch [i0, i1) where theta first passes x (moving in the sense of `dir`), interpolated.
+double forceAt(const Trace& tr, std::size_t i0, std::size_t i1, double x, double dir) {
+  for (std::size_t i = i0 + 1; i < i1; ++i) {
+    const double a = dir * (tr.theta[i - 1] - x), b = dir * (tr.theta[i] - x);
+    if (a < 0.0 && b >= 0.0) {
+      const double w = a / (a - b);
+      return tr.force[i - 1] + w * (tr.force[i] - tr.force[i - 1]);
+    }
+  }
+  return std::nan("");
+}
+
+// Least-squares slope dF/dtheta of the samples of [i0, i1) with theta in [lo, hi].
+double slope(const Trace& tr, std::size_t i0, std::size_t i1, double lo, double hi) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double x = tr.theta[i], y = tr.force[i];
+    if (x < lo || x > hi) continue;
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  if (n < 10) return std::nan("");
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+std::size_t indexAt(const Trace& tr, double t) {
+  return std::min(tr.t.size(), static_cast<std::size_t>(std::max(0.0, std::round(t / 1e-3))));
+}
+
+struct FreeResponse {
+  double Ad = 0.0, final = 0.0;
+  std::vector<double> zeros;   // zero crossings of theta - final after the release [s from release]
+  std::vector<double> peaks;   // |overshoot| between successive crossings, as a fraction of Ad [-]
+  double t09 = std::nan(""), t01 = std::nan("");  // first time |theta - final| <= 0.9 Ad, 0.1 Ad
+};
+
+FreeResponse analyse(const Trace& tr, double t_release) {
+  FreeResponse r;
+  const std::size_t i0 = indexAt(tr, t_release), n = tr.t.size();
+  const std::size_t tail = std::max<std::size_t>(n - (n - i0) / 10, i0 + 1);
+  double sum = 0.0;
+  for (std::size_t i = tail; i < n; ++i) sum += tr.theta[i];
+  r.final = sum / static_cast<double>(n - tail);
+  r.Ad = tr.theta[i0] - r.final;
+  const double s = r.Ad >= 0.0 ? 1.0 : -1.0, A = std::abs(r.Ad);
+  double peak = 0.0;
+  for (std::size_t i = i0 + 1; i < n; ++i) {
+    const double y0 = s * (tr.theta[i - 1] - r.final), y1 = s * (tr.theta[i] - r.final);
+    const double t = tr.t[i] - t_release;
+    if (std::isnan(r.t09) && y1 <= 0.9 * A) r.t09 = t;
+    if (std::isnan(r.t01) && std::abs(y1) <= 0.1 * A) r.t01 = t;
+    if ((y0 > 0.0) != (y1 > 0.0)) {
+      if (!r.zeros.empty()) r.peaks.push_back(peak / A);
+      r.zeros.push_back(tr.t[i - 1] - t_release + 1e-3 * y0 / (y0 - y1));
+      peak = 0.0;
+    }
+    if (!r.zeros.empty()) peak = std::max(peak, std::abs(y1));
+  }
+  if (!r.zeros.empty()) r.peaks.push_back(peak / A);
+  return r;
+}
+
+Curve curve(const std::string& name, const Trace& tr, std::size_t i0, std::size_t i1, bool vs_theta, double t0,
+            std::size_t max_points = 1500) {
+  Curve c{name, {}, {}};
+  const std::size_t step = std::max<std::size_t>(1, (i1 - i0) / max_points);
+  for (std::size_t i = i0; i < i1; i += step) {
+    c.x.push_back(vs_theta ? tr.theta[i] : tr.t[i] - t0);
+    c.y.push_back(vs_theta ? tr.force[i] : tr.theta[i]);
+  }
+  return c;
+}
+
+}  // namespace
+
+Report run(const BenchOptions& o) {
+  Report rep;
+  const FeelProfile& p = o.profile;
+  rep.profile = profileName(p);
+  const double q = o.q >= 0.0 ? o.q : p.schedule.q_default;
+  rep.q = q;
+  const double Kr = o.rig_stiffness, Dr = o.rig_damping;
+  const double breakout_tol = 2.0 * kLbf * p.lever_arm, force_floor = 5.0 * kLbf * p.lever_arm;
+  const double settle = 2.0;  // fade-in and the q filter
+
+  // ---- static: one slow uninterrupted sweep 0 -> +travel -> -travel -> 0 (Part 60 A 2.a.1) ----
+  const double A = p.travel;
+  const double Rp = A + staticForce(p, q, A) / Kr, Rn = -A + staticForce(p, q, -A) / Kr;
+  Rig sweep;
+  sweep.Kr = Kr;
+  sweep.Dr = Dr;
+  // Slow enough to be quasi-static: 40 periods of the yoke on the rig per sweep at least.
+  const double K1 = scheduleAt(p.schedule, q).gradient * p.force.gradient.positive.segments[0].slope;
+  const double ts = std::max(o.sweep_time, 40.0 * 2.0 * M_PI / std::sqrt((K1 + Kr) / p.inertia));
+  sweep.t = {0.0, settle, settle + ts / 4, settle + 3 * ts / 4, settle + ts, settle + ts + 1.0};
+  sweep.theta = {0.0, 0.0, Rp, Rn, 0.0, 0.0};
+  const double dur = settle + ts + 1.0;
+  const Trace mb = bench(o, q, sweep, dur), rb = reference(p, q, sweep, dur);
+  rep.diverged = rep.diverged || mb.diverged;
+  const std::size_t b0 = indexAt(mb, settle), b1 = indexAt(mb, settle + ts / 4), b2 = indexAt(mb, settle + ts / 2),
+                    b3 = indexAt(mb, settle + 3 * ts / 4), b4 = std::min(indexAt(mb, settle + ts), mb.t.size());
+  auto branches = [&](const Trace& tr, int which) -> std::pair<std::size_t, std::size_t> {
+    const std::size_t e[] = {b0, b1, b2, b3, std::min(b4, tr.t.size())};
+    return {std::min(e[which], tr.t.size()), std::min(e[which + 1], tr.t.size())};
+  };
+  rep.curves.push_back(curve("sweep_measured", mb, b0, std::min(b4, mb.t.size()), true, 0.0));
+  rep.curves.push_back(curve("sweep_reference", rb, b0, b4, true, 0.0));
+  const double xb = std::max(3.0 * p.force.breakout.width, 0.01);
+  for (int side = 0; side < 2; ++side) {
+    const double dir = side == 0 ? 1.0 : -1.0;
+    const char* tag = side == 0 ? "positive" : "negative";
+    // Outgoing branch: 0 -> +A is branch 0, 0 -> -A is branch 2; returning: 1 (+A -> 0) and 3 (-A -> 0).
+    const auto out_m = branches(mb, side == 0 ? 0 : 2), out_r = branches(rb, side == 0 ? 0 : 2);
+    const auto ret_m = branches(mb, side == 0 ? 1 : 3), ret_r = branches(rb, side == 0 ? 1 : 3);
+    rep.tests.push_back(item(std::string("static.breakout_") + tag, std::abs(forceAt(mb, out_m.first, out_m.second, dir * xb, dir)),
+                             std::abs(forceAt(rb, out_r.first, out_r.second, dir * xb, dir)), breakout_tol, "N.m"));
+    // Gradient per segment within the swept travel, away from the breakout and the segment's ends.
+    const GradientSide& gs = side == 0 ? p.force.gradient.positive : p.force.gradient.negative;
+    const double scale = scheduleAt(p.schedule, q).gradient;
+    double start = 0.0;
+    for (std::size_t i = 0; i < gs.count; ++i) {
+      const double end = (i + 1 == gs.count) ? 1e9 : std::abs(gs.segments[i].to);
+      const double a = std::max(start, 2.0 * xb), b = std::min(end, 0.95 * A);
+      start = end;
+      const double len = b - a;
+      if (len < 0.03) continue;
+      const double lo = a + 0.15 * len, hi = b - 0.15 * len;
+      const double x0 = side == 0 ? lo : -hi, x1 = side == 0 ? hi : -lo;
+      const double s_out = slope(mb, out_m.first, out_m.second, x0, x1), s_ret = slope(mb, ret_m.first, ret_m.second, x0, x1);
+      const double ref = scale * gs.segments[i].slope;
+      rep.tests.push_back(item(std::string("static.gradient_") + tag + "[" + std::to_string(i) + "]",
+                               0.5 * (s_out + s_ret), ref, 0.1 * ref, "N.m/rad"));
+    }
+    const double fm = forceAt(mb, out_m.first, out_m.second, dir * 0.95 * A, dir);
+    const double fr = forceAt(rb, out_r.first, out_r.second, dir * 0.95 * A, dir);
+    rep.tests.push_back(item(std::string("static.force_at_") + tag + "_travel", std::abs(fm), std::abs(fr),
+                             std::max(0.1 * std::abs(fr), force_floor), "N.m"));
+    // Friction as the hysteresis width at half travel: outgoing minus returning force.
+    const double hm = std::abs(forceAt(mb, out_m.first, out_m.second, dir * 0.5 * A, dir) -
+                               forceAt(mb, ret_m.first, ret_m.second, dir * 0.5 * A, -dir));
+    const double hr = std::abs(forceAt(rb, out_r.first, out_r.second, dir * 0.5 * A, dir) -
+                               forceAt(rb, ret_r.first, ret_r.second, dir * 0.5 * A, -dir));
+    rep.tests.push_back(item(std::string("static.hysteresis_") + tag, hm, hr, breakout_tol, "N.m"));
+  }
+
+  // ---- dynamic: free release from 40 % of travel, both directions (Part 60 A 2.b, Att. 2) ----
+  const double wn = std::sqrt(std::max(K1, 1e-3) / p.inertia);
+  const double record = std::min(60.0, std::max(8.0, 5.0 * 2.0 * M_PI / wn));
+  for (int side = 0; side < 2; ++side) {
+    const double dir = side == 0 ? 1.0 : -1.0;
+    const char* tag = side == 0 ? "positive" : "negative";
+    const double th0 = dir * 0.4 * A;
+    Rig hold;
+    hold.Kr = Kr;
+    hold.Dr = Dr;
+    const double R = th0 + staticForce(p, q, th0) / Kr;
+    hold.t = {0.0, settle, settle + 1.5, settle + 3.5};
+    hold.theta = {0.0, 0.0, R, R};
+    hold.release = settle + 3.5;
+    const double d = hold.release + record;
+    const Trace md = bench(o, q, hold, d), rd = reference(p, q, hold, d);
+    rep.diverged = rep.diverged || md.diverged;
+    const std::size_t ir = indexAt(md, hold.release);
+    rep.curves.push_back(curve(std::string("release_") + tag + "_measured", md, ir, md.t.size(), false, hold.release));
+    rep.curves.push_back(curve(std::string("release_") + tag + "_reference", rd, ir, rd.t.size(), false, hold.release));
+    const FreeResponse fm = analyse(md, hold.release), fr = analyse(rd, hold.release);
+    const std::string pre = std::string("dynamic_") + tag + ".";
+    const bool underdamped = fr.peaks.size() >= 1 && fr.peaks[0] > 0.05;
+    if (!underdamped) {
+      rep.tests.push_back(item(pre + "t_0.9_to_0.1", fm.t01 - fm.t09, fr.t01 - fr.t09, 0.1 * (fr.t01 - fr.t09), "s"));
+      continue;
+    }
+    const double t0m = fm.zeros.empty() ? std::nan("") : fm.zeros[0] - fm.t09;
+    rep.tests.push_back(item(pre + "t_0.9_to_first_zero", t0m, fr.zeros[0] - fr.t09, 0.1 * (fr.zeros[0] - fr.t09), "s"));
+    for (std::size_t n = 0; n < 3 && 2 * n + 2 < fr.zeros.size(); ++n) {
+      const double pr = fr.zeros[2 * n + 2] - fr.zeros[2 * n];
+      const double pm = 2 * n + 2 < fm.zeros.size() ? fm.zeros[2 * n + 2] - fm.zeros[2 * n] : std::nan("");
+      rep.tests.push_back(item(pre + "P" + std::to_string(n), pm, pr, 0.1 * (n + 1) * pr, "s"));
+    }
+    rep.tests.push_back(item(pre + "A1", fm.peaks.empty() ? std::nan("") : fm.peaks[0], fr.peaks[0], 0.1 * fr.peaks[0],
+                             "fraction of Ad"));
+    auto overshoots = [](const FreeResponse& f) {
+      int c = 0;
+      for (double a : f.peaks) c += a > 0.05;
+      return static_cast<double>(c);
+    };
+    rep.tests.push_back(item(pre + "overshoots_above_5pct", overshoots(fm), overshoots(fr), 1.0, "-"));
+  }
+
+  // ---- trim rate (Part 60 A 2.a.7), the yoke free: it follows the neutral ----
+  for (int side = 0; side < 2; ++side) {
+    const double dir = side == 0 ? 1.0 : -1.0;
+    // Long enough for the yoke's lag behind the moving neutral to settle (6 decay times 2 Ja / D of the free
+    // yoke), short of the trim range; the rate is fitted over the last 40 %.
+    const double D = scheduleAt(p.schedule, q).damping * p.force.damping + p.force.friction.maxDamping();
+    const double span = std::min(std::max(4.0, 6.0 * 2.0 * p.inertia / std::max(D, 1e-3)),
+                                 0.9 * std::min(p.trim.neutral_max, -p.trim.neutral_min) / p.trim.rate);
+    const double t_on = settle, t_off = settle + span;
+    Rig none;
+    none.t = {0.0, 1.0};
+    none.theta = {0.0, 0.0};
+    const TrimSchedule trim = [&](double t) {
+      TrimInput in;
+      if (t >= t_on && t < t_off) in.command = side == 0 ? TrimCommand::kUp : TrimCommand::kDown;
+      return in;
+    };
+    const Trace tt = bench(o, q, none, t_off + 1.0, trim);
+    rep.diverged = rep.diverged || tt.diverged;
+    const std::size_t i0 = indexAt(tt, t_on + 0.6 * span), i1 = std::min(indexAt(tt, t_off), tt.t.size() - 1);
+    const double rate = (tt.theta[i1] - tt.theta[i0]) / (tt.t[i1] - tt.t[i0]);
+    rep.tests.push_back(item(std::string("trim_rate_") + (side == 0 ? "up" : "down"), dir * rate, p.trim.rate,
+                             0.1 * p.trim.rate, "rad/s"));
+  }
+
+  rep.pass = !rep.diverged && !rep.tests.empty() &&
+             std::all_of(rep.tests.begin(), rep.tests.end(), [](const TestItem& i) { return i.pass; });
+  return rep;
+}
+
+}  // namespace feel_test
+}  // namespace active_yoke

@@ -1,0 +1,109 @@
+// yoke_feel_test on the core simulator: every shipped profile passes its Part 60 style tests; a wrong bench
+// (a torque sensor reading 30 % high, or yoke compensation off) fails the tests it should; the tool's JSON
+// carries the interface other checks rely on (tests[] with name, measured, reference, tolerance, unit, pass).
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "active_yoke/core/config/controller_config.h"
+#include "active_yoke/core/config/feel_profile_config.h"
+#include "active_yoke/core/config/yoke_config.h"
+#include "../../src/tools/yoke_feel_test.h"
+
+namespace active_yoke {
+namespace {
+
+const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
+
+feel_test::BenchOptions options(const std::string& profile) {
+  feel_test::BenchOptions o;
+  o.yoke = loadYokeConfig(kRoot + "/config/yoke.yaml");
+  o.controller = loadControllerConfig(kRoot + "/config/controllers/pd.yaml");
+  o.profile = loadFeelProfile(resolveFeelProfile(profile, kRoot));
+  return o;
+}
+
+const feel_test::TestItem* find(const feel_test::Report& r, const std::string& name) {
+  for (const auto& t : r.tests)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+TEST(FeelTest, EveryShippedProfilePasses) {
+  for (const std::string& n : shippedFeelProfiles(kRoot)) {
+    const feel_test::Report r = feel_test::run(options(n));
+    EXPECT_TRUE(r.pass) << n;
+    EXPECT_FALSE(r.diverged) << n;
+    for (const auto& t : r.tests) EXPECT_TRUE(t.pass) << n << ": " << t.name << " " << t.measured << " vs " << t.reference;
+    // Every gradient segment inside the swept travel is measured, and the free response has its periods.
+    EXPECT_TRUE(find(r, "static.gradient_positive[0]")) << n;
+    EXPECT_TRUE(find(r, "static.gradient_negative[0]")) << n;
+    EXPECT_TRUE(find(r, "static.breakout_positive")) << n;
+    EXPECT_TRUE(find(r, "dynamic_positive.P0")) << n;
+    EXPECT_TRUE(find(r, "trim_rate_up")) << n;
+  }
+}
+
+TEST(FeelTest, TheGradientOfTheLinearProfileIsItsKa) {
+  // Independent of the reference simulation: the profile's own number, and the servo's finite stiffness
+  // (PD, Kp = 150 N.m/rad in series) is the only bias: K_meas ~ 1 / (1/Ka + 1/Kp).
+  const feel_test::Report r = feel_test::run(options("paper_linear"));
+  const auto* g = find(r, "static.gradient_positive[0]");
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->measured, 1.0 / (1.0 + 1.0 / 150.0), 0.01);
+}
+
+TEST(FeelTest, ATorqueSensorReading30PercentHighFailsTheGradients) {
+  feel_test::BenchOptions o = options("light_aircraft_pitch");
+  o.torque_sensor_gain = 1.3;
+  const feel_test::Report r = feel_test::run(o);
+  EXPECT_FALSE(r.pass);
+  int gradients = 0;
+  for (const auto& t : r.tests) {
+    if (t.name.find("static.gradient_") != 0) continue;
+    ++gradients;
+    EXPECT_FALSE(t.pass) << t.name;
+    EXPECT_NEAR(t.measured / t.reference, 0.96 / 1.3, 0.03) << t.name;  // the sensor's 1/1.3 on the bench's 0.96
+  }
+  EXPECT_EQ(gradients, 4);
+  EXPECT_TRUE(find(r, "trim_rate_up")->pass);  // the free yoke's trim following does not involve the sensor's scale
+}
+
+TEST(FeelTest, CompensationOffFailsTheDynamicTestsOnly) {
+  feel_test::BenchOptions o = options("light_aircraft_pitch");
+  o.compensation = 0;  // the pilot feels Ja + Jy = 0.18 kg.m^2 instead of 0.15
+  const feel_test::Report r = feel_test::run(o);
+  EXPECT_FALSE(r.pass);
+  EXPECT_FALSE(find(r, "dynamic_positive.P0")->pass);
+  EXPECT_GT(find(r, "dynamic_positive.P0")->measured, find(r, "dynamic_positive.P0")->reference);
+  for (const auto& t : r.tests)
+    if (t.name.find("static.") == 0) {
+      EXPECT_TRUE(t.pass) << t.name;
+    }
+}
+
+TEST(FeelTest, TheToolWritesTheJsonInterface) {
+  const std::string out = std::string(::testing::TempDir()) + "feel_test_light.json";
+  const std::string cmd = std::string(YOKE_FEEL_TEST_BIN) + " --profile " + kRoot +
+                          "/config/profiles/light_aircraft_pitch.yaml --json " + out + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream f(out);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j.at("pass"), true);
+  ASSERT_GT(j.at("tests").size(), 10u);
+  for (const auto& t : j.at("tests")) {
+    for (const char* k : {"name", "measured", "reference", "tolerance", "unit", "pass"}) EXPECT_TRUE(t.contains(k)) << k;
+  }
+  // A wrong bench exits 1 and says so.
+  const std::string bad = std::string(YOKE_FEEL_TEST_BIN) + " --profile light_aircraft_pitch --torque-sensor-gain 1.3 --json " +
+                          out + " > /dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
+  std::remove(out.c_str());
+}
+
+}  // namespace
+}  // namespace active_yoke
