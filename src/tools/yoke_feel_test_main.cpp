@@ -10,6 +10,7 @@
 #include "active_yoke/core/config/config_error.h"
 #include "active_yoke/core/config/feel_profile_config.h"
 #include "active_yoke/core/config/package_root.h"
+#include "active_yoke/core/robust/feel_profile_check.h"
 #include "yoke_feel_test.h"
 
 using namespace active_yoke;
@@ -37,6 +38,11 @@ int main(int argc, char** argv) {
                                   : *root + "/config/controllers/" + controller + ".yaml";
     o.controller = loadControllerConfig(cpath);
     o.profile = loadFeelProfile(resolveFeelProfile(profile, *root), o.yoke.samplePeriod());
+    // A profile the safety check refuses is not flown, here as in the controller (docs/force_feel.md).
+    const SafeImpedanceCheck impedance(o.yoke, o.controller);
+    const FeelSafetyReport safety =
+        checkFeelProfileSafety(o.profile, impedance, o.yoke.admittance_limits, o.yoke.safety.oscillation);
+    if (!safety.safe) throw ConfigError("profile '" + profileName(o.profile) + "' refused: " + safety.summary());
     o.q = q;
     o.torque_sensor_gain = gain;
     o.compensation = compensation;
@@ -47,6 +53,12 @@ int main(int argc, char** argv) {
     j["torque_sensor_gain"] = gain;
     j["compensation"] = compensation < 0 ? o.yoke.compensate_yoke : compensation == 1;
     j["diverged"] = r.diverged;
+    j["safety"] = {{"safe", safety.safe},
+                   {"smallest_safe_inertia", safety.smallest_safe_inertia},
+                   {"stiffness_range", {safety.range.stiffness_min, safety.range.stiffness_max}},
+                   {"damping_range", {safety.range.damping_min, safety.range.damping_max}},
+                   {"shaker_rate_rms", safety.shaker_rate_rms},
+                   {"cue_rate_limit", safety.cue_rate_limit}};
     j["pass"] = r.pass;
     j["tests"] = nlohmann::json::array();
     for (const auto& t : r.tests) {
