@@ -128,5 +128,20 @@ ay_core_library(active_yoke_identify_sim
 # library is unchanged until the nodes load it (plant_overlay).
 ay_core_library(active_yoke_plant_overlay SOURCES ${AY_CORE_SRC}/config/plant_overlay.cpp LINK active_yoke_config)
 target_include_directories(active_yoke_plant_overlay PRIVATE ${YAML_CPP_INCLUDE_DIR})
+# Force feel (issue 20): force law, trim, autopilot back-drive, q schedule, cues, profile blend (real time).
+ay_core_library(active_yoke_feel
+  SOURCES ${AY_CORE_SRC}/feel/force_gradient.cpp ${AY_CORE_SRC}/feel/force_law.cpp ${AY_CORE_SRC}/feel/trim.cpp
+          ${AY_CORE_SRC}/feel/autopilot_backdrive.cpp ${AY_CORE_SRC}/feel/q_schedule.cpp ${AY_CORE_SRC}/feel/cues.cpp
+          ${AY_CORE_SRC}/feel/feel_profile.cpp ${AY_CORE_SRC}/feel/feel_system.cpp
+  LINK active_yoke_control active_yoke_util)
+# The feel profile schema (config/feel_profile_config) and the safety check of a profile (robust/feel_profile_check):
+# libraries of their own, so that neither active_yoke_config nor active_yoke_robust depends on core/feel.
+ay_core_library(active_yoke_feel_config
+  SOURCES ${AY_CORE_SRC}/config/feel_profile_config.cpp
+  LINK active_yoke_config active_yoke_feel ${YAML_CPP_LIBRARIES})
+target_include_directories(active_yoke_feel_config PRIVATE ${YAML_CPP_INCLUDE_DIR})
+ay_core_library(active_yoke_feel_check
+  SOURCES ${AY_CORE_SRC}/robust/feel_profile_check.cpp
+  LINK active_yoke_robust active_yoke_feel)
 
 include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)
