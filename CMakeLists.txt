@@ -48,6 +48,7 @@ catkin_package(
 # Each part of the build lives in its own file; the core ones never see a ROS include directory.
 include(cmake/core.cmake)       # the ROS-free core, one library per folder (see the file's header)
 include(cmake/can.cmake)        # active_yoke_can: SocketCAN + CANopen master layer, ROS-free
+include(cmake/flightgear.cmake) # active_yoke_flightgear: the FlightGear generic-protocol link, ROS-free
 include(cmake/tools.cmake)      # yoke_sim, yoke_analysis command-line tools (no ROS master)
 include(cmake/nodes.cmake)      # nodes and nodelets (roscpp)
 include(cmake/tests.cmake)      # gtest unit tests, rostests, launch-file checks

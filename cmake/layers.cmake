@@ -15,6 +15,8 @@ set(AY_LAYER_can_hardware "util;safety;hardware;can;config")
 set(AY_LAYER_sim "util;lti;model;control;safety;hardware")
 set(AY_LAYER_config "util;lti;model;control;safety;can")  # can: bench.yaml is checked by the PDO/SDO validators
 set(AY_LAYER_robust "util;lti;model;control;config")
+# The FlightGear link: protocol files, datagrams, flight state (tinyxml2).
+set(AY_LAYER_flightgear "util")
 # The scenario schema is the one file of config/ that describes a simulated session.
 set(AY_LAYER_EXTRA_scenario_config "sim")
 
