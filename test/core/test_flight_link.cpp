@@ -47,6 +47,10 @@ TEST(YokeAxis, PullIsNoseUpAndTrimIsTakenOffTheElevatorSent) {
     a.pull_sign = sign;
     for (double theta : {-0.4, -0.1, 0.0, 0.2, 0.45}) {
       for (double trim : {-0.2, 0.0, 0.15}) {
+        if (std::fabs(a.pull(theta) + trim) > 1.0) {  // beyond full elevator: saturated, shown at full travel
+          EXPECT_DOUBLE_EQ(std::fabs(a.elevatorFor(theta, trim)), 1.0);
+          continue;
+        }
         EXPECT_NEAR(a.thetaFor(a.elevatorFor(theta, trim), trim), theta, 1e-12) << theta << " " << trim;
       }
     }

@@ -25,13 +25,6 @@ namespace {
 
 const std::string kProtocolDir = std::string(ACTIVE_YOKE_SOURCE_DIR) + "/flightgear/Protocol/";
 
-std::string fileText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The chunks of a file as the test reads them, independently of the bridge's reader.
 struct RawChunk { std::string node, type, format; };
 std::vector<RawChunk> rawChunks(const std::string& path, const char* block) {
@@ -180,7 +173,7 @@ TEST(FlightGearProtocol, MalformedDatagramsAreRefusedWithTheirCause) {
   EXPECT_EQ(errorFor("nan,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0,0\n"), fg::DatagramError::kNonFinite);
   EXPECT_EQ(errorFor("100,inf,0.000,1,0,-0.1200,0.0000,0.0500,0,0\n"), fg::DatagramError::kNonFinite);
   EXPECT_EQ(errorFor(std::string(5000, '1') + "\n"), fg::DatagramError::kTooLong);
-  EXPECT_EQ(errorFor(std::string("100.000,33.84\0,0.000,1,0,-0.12,0,0.05,0,0\n", 43)), fg::DatagramError::kNotANumber);
+  EXPECT_EQ(errorFor(std::string("100.000,33.84\0,0.000,1,0,-0.12,0,0.05,0,0\n", 42)), fg::DatagramError::kNotANumber);
   EXPECT_EQ(errorFor(""), fg::DatagramError::kNoLineSeparator);
 }
 
