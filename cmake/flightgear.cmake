@@ -10,6 +10,7 @@ endif()
 ay_core_library(active_yoke_flightgear
   SOURCES ${AY_CORE_SRC}/flightgear/generic_protocol.cpp ${AY_CORE_SRC}/flightgear/generic_codec.cpp
           ${AY_CORE_SRC}/flightgear/flight_state.cpp ${AY_CORE_SRC}/flightgear/flight_link.cpp
+          ${AY_CORE_SRC}/flightgear/udp_socket.cpp ${AY_CORE_SRC}/flightgear/flightgear_bridge.cpp
   LINK active_yoke_util ${AY_TINYXML2_LIBRARY})
 target_include_directories(active_yoke_flightgear PRIVATE ${AY_TINYXML2_INCLUDE_DIR})
 
