@@ -14,3 +14,9 @@ ay_core_library(active_yoke_flightgear
   LINK active_yoke_util ${AY_TINYXML2_LIBRARY})
 target_include_directories(active_yoke_flightgear PRIVATE ${AY_TINYXML2_INCLUDE_DIR})
 
+
+# config/flightgear/<aircraft>.yaml's schema: its own library so that the loop's configuration does not link tinyxml2.
+ay_core_library(active_yoke_flightgear_config
+  SOURCES ${AY_CORE_SRC}/config/flightgear_config.cpp
+  LINK active_yoke_config active_yoke_flightgear ${YAML_CPP_LIBRARIES})
+target_include_directories(active_yoke_flightgear_config PRIVATE ${YAML_CPP_INCLUDE_DIR})

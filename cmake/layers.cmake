@@ -19,6 +19,8 @@ set(AY_LAYER_robust "util;lti;model;control;config")
 set(AY_LAYER_flightgear "util")
 # The scenario schema is the one file of config/ that describes a simulated session.
 set(AY_LAYER_EXTRA_scenario_config "sim")
+# config/flightgear/<aircraft>.yaml is read into the FlightGear link's structs.
+set(AY_LAYER_EXTRA_flightgear_config "flightgear")
 
 function(ay_check_layers)
   set(violations "")

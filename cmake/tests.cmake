@@ -62,6 +62,7 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_flightgear_protocol PRIVATE ${AY_TINYXML2_INCLUDE_DIR})
   ay_core_gtest(test_flight_link active_yoke_flightgear)
   ay_core_gtest(test_flightgear_bridge active_yoke_flightgear)
+  ay_core_gtest(test_flightgear_config active_yoke_flightgear_config)
   ay_core_gtest(test_message_pool active_yoke_util)
 
   # The nodes' real-time helpers (include/active_yoke/ros/realtime_priority.h: pthread and /dev only, no master).
