@@ -26,4 +26,7 @@
   <class name="active_yoke/BaselineEcho" type="active_yoke::BaselineEcho" base_class_type="nodelet::Nodelet">
     <description>scripts/loop_benchmark's naive baseline: answers every ping with a pong.</description>
   </class>
+  <class name="active_yoke/FlightGearBridge" type="active_yoke::FlightGearBridgeNodelet" base_class_type="nodelet::Nodelet">
+    <description>FlightGear's generic-protocol link: the flight state in as the force-feel inputs, the yoke out as the elevator, not while the autopilot owns the pitch axis (docs/flightgear.md).</description>
+  </class>
 </library>

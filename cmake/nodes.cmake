@@ -4,13 +4,13 @@
 add_library(active_yoke_nodelets
   src/nodes/hardware_nodelet.cpp src/nodes/controller_nodelet.cpp src/nodes/monitor_nodelet.cpp
   src/nodes/coupling_nodelet.cpp src/nodes/lockstep_clock_nodelet.cpp src/nodes/lockstep_recorder_nodelet.cpp
-  src/nodes/recorder_nodelet.cpp
+  src/nodes/recorder_nodelet.cpp src/nodes/flightgear_bridge_nodelet.cpp
   src/nodes/common/hardware_guard.cpp src/nodes/common/nodelet_as_node.cpp
   src/nodes/common/config_params.cpp
   src/benchmark/loop_baseline_nodelets.cpp)
 target_include_directories(active_yoke_nodelets PUBLIC ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
 target_link_libraries(active_yoke_nodelets active_yoke_robust active_yoke_scenario active_yoke_coupling
-  active_yoke_can_hardware
+  active_yoke_can_hardware active_yoke_flightgear_config
   ${catkin_LIBRARIES})
 add_dependencies(active_yoke_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 install(TARGETS active_yoke_nodelets
@@ -34,6 +34,7 @@ ay_node(monitor)
 ay_node(coupling)
 ay_node(lockstep_clock)
 ay_node(lockstep_recorder)
+ay_node(flightgear_bridge)  # FlightGear's generic-protocol link (docs/flightgear.md)
 ay_node(yoke_manager)  # the nodelet manager of a yoke (SCHED_FIFO with ~realtime_priority)
 ay_node(baseline_ping)  # scripts/loop_benchmark's naive two-process baseline
 ay_node(baseline_echo)

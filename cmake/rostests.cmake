@@ -7,7 +7,7 @@ find_package(roslaunch REQUIRED)
 
 # Everything a suite launch starts: nodelet library (also loaded by the plain nodes), node executables.
 set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets hardware controller monitor coupling lockstep_clock
-    lockstep_recorder can_hub virtual_can_bench)
+    lockstep_recorder can_hub virtual_can_bench flightgear_bridge)
 
 # gtest rostest: test/ros/<name>.test starts the stack and the C++ test node rostest_<name> (test/ros/<name>.cpp).
 function(active_yoke_add_rostest_gtest name)
@@ -40,6 +40,8 @@ active_yoke_add_rostest_gtest(can_free_step)    # issue 10: free step over CAN =
 active_yoke_add_rostest_gtest(can_faults)       # issue 10: EMCY, heartbeat loss, malformed frames over CAN
 active_yoke_add_rostest_gtest(can_bus_off_kill) # issue 10: bus-off, no re-enable; hardware killed -> the drive quick-stops itself
 active_yoke_add_rostest_gtest(can_startup)      # issue 10: start-up SDO abort / SDO timeout -> named error, drive never enabled
+active_yoke_add_rostest_gtest(flightgear_bridge)  # issue 22: a fake FlightGear at 8 Hz: flight state in, elevator out, autopilot, stale
+target_link_libraries(rostest_flightgear_bridge active_yoke_flightgear)
 # The CAN rostests watch the bus themselves (test/ros/can_spy.h).
 foreach(t can_faults can_bus_off_kill can_startup)
   target_link_libraries(rostest_${t} active_yoke_can)
