@@ -56,6 +56,7 @@ add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} $
 # Static checks of every shipped launch file (node executables must exist, hence the dependencies).
 # yoke.launch: its required arg `yoke` (no default) feeds $(eval), which IGNORE_UNSET_ARGS cannot skip, so it is
 # checked through test/ros/yoke_check.launch (both the nodelet and the plain-node form).
-foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch launch/record.launch test/ros/yoke_check.launch)
+foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch launch/record.launch launch/flight.launch
+                    test/ros/yoke_check.launch)
   roslaunch_add_file_check(${launch_file} DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 endforeach()
