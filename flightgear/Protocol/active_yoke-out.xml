@@ -20,6 +20,8 @@
       <chunk><name>elevator trim [-1,1]</name><node>/controls/flight/elevator-trim</node><type>float</type><format>%.4f</format></chunk>
       <chunk><name>weight on wheels</name><node>/gear/gear[0]/wow</node><type>bool</type><format>%d</format></chunk>
       <chunk><name>paused</name><node>/sim/freeze/master</node><type>bool</type><format>%d</format></chunk>
+      <chunk><name>pitch [deg]</name><node>/orientation/pitch-deg</node><type>float</type><format>%.3f</format></chunk>
+      <chunk><name>roll [deg]</name><node>/orientation/roll-deg</node><type>float</type><format>%.3f</format></chunk>
     </output>
   </generic>
 </PropertyList>

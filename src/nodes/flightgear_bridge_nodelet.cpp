@@ -4,6 +4,7 @@
 #include <limits>
 
 #include <pluginlib/class_list_macros.hpp>
+#include <geometry_msgs/Vector3Stamped.h>
 #include <ros/package.h>
 
 #include "active_yoke/FeelAutopilot.h"
@@ -52,6 +53,7 @@ void FlightGearBridgeNodelet::onInit() {
     io_[i].feel_state = nh.subscribe<FeelState>(ns + "/controller/feel_state", 5,
                                                 [this, i](const FeelState::ConstPtr& m) { onFeelState(i, m); });
   }
+  attitude_pub_ = nh.advertise<geometry_msgs::Vector3Stamped>("/flightgear/attitude", 10);
   yoke_state_sub_ = nh.subscribe("/" + elevator_yoke + "/hw/state", 1, &FlightGearBridgeNodelet::onYokeState, this,
                                  ros::TransportHints().tcpNoDelay());
   publish_timer_ = nh.createTimer(ros::Duration(1.0 / config_.publish_rate), &FlightGearBridgeNodelet::onPublishTimer,
@@ -116,6 +118,14 @@ void FlightGearBridgeNodelet::onPublishTimer(const ros::TimerEvent&) {
         t.target = in.trim_theta;
         io.trim.publish(t);
       }
+    }
+    const flightgear::FlightState& s = bridge_->link().last();
+    if (s.has_attitude) {
+      geometry_msgs::Vector3Stamped a;
+      a.header.stamp = now;
+      a.vector.x = s.roll;
+      a.vector.y = s.pitch;
+      attitude_pub_.publish(a);
     }
     if (publish_trim) {
       last_trim_theta_ = in.trim_theta;

@@ -30,9 +30,9 @@ struct FakeFlightGear {
 
   // airspeed kt, qbar psf, stall, ap pitch, ap roll, elevator, aileron, trim, wow, paused: as FlightGear writes them.
   void sendState(double kt, double qbar, bool ap_pitch, double elevator, double trim = 0.0, bool paused = false) {
-    const double v[10] = {kt, qbar, 0.0, ap_pitch ? 1.0 : 0.0, 0.0, elevator, 0.0, trim, 0.0, paused ? 1.0 : 0.0};
+    const double v[12] = {kt, qbar, 0.0, ap_pitch ? 1.0 : 0.0, 0.0, elevator, 0.0, trim, 0.0, paused ? 1.0 : 0.0, 3.0, 0.0};
     char buf[256];
-    const int n = fg::writeDatagram(out, v, 10, buf, sizeof buf);
+    const int n = fg::writeDatagram(out, v, 12, buf, sizeof buf);
     ASSERT_GT(n, 0);
     ASSERT_TRUE(tx->send(buf, static_cast<std::size_t>(n)));
   }
@@ -132,9 +132,9 @@ TEST(FlightGearBridge, MalformedImplausibleAndOversizedDatagramsAreCountedAndIgn
   peer.connect(bridge.listenPort());
   peer.sendState(100.0, 33.84, false, 0.0);
   peer.sendRaw("garbage\n");
-  peer.sendRaw("100.0,33.8,0.0,1,0,-0.1,0.0,0.0,0\n");         // a field missing
-  peer.sendRaw("100.0,33.8,0.0,1,0,-7.5,0.0,0.0,0,0\n");       // elevator -7.5
-  peer.sendRaw("nan,33.8,0.0,1,0,-0.1,0.0,0.0,0,0\n");
+  peer.sendRaw("100.0,33.8,0.0,1,0,-0.1,0.0,0.0,0,0,1.0\n");         // a field missing
+  peer.sendRaw("100.0,33.8,0.0,1,0,-7.5,0.0,0.0,0,0,1.0,0.0\n");       // elevator -7.5
+  peer.sendRaw("nan,33.8,0.0,1,0,-0.1,0.0,0.0,0,0,1.0,0.0\n");
   peer.sendRaw(std::string(4000, '7'));
   receiveFor(bridge, 2.0, 6);
   const fg::BridgeCounters& c = bridge.counters();

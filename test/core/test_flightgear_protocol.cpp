@@ -162,18 +162,19 @@ TEST(FlightGearProtocol, MalformedDatagramsAreRefusedWithTheirCause) {
   const fg::GenericProtocol p = fg::loadGenericProtocol(kProtocolDir + "active_yoke-out.xml", fg::Direction::kOutput);
   double v[fg::FlightStateDecoder::kMaxChunks];
   auto errorFor = [&](const std::string& d) { return fg::readDatagram(p, d.data(), d.size(), v, 64).error; };
-  const std::string good = "100.000,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0,0\n";
+  const std::string good = "100.000,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0,0,2.500,-1.000\n";
   EXPECT_EQ(errorFor(good), fg::DatagramError::kNone);
   EXPECT_EQ(errorFor(good.substr(0, good.size() - 1)), fg::DatagramError::kNoLineSeparator);
-  EXPECT_EQ(errorFor("100.000,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0\n"), fg::DatagramError::kFieldCount);
-  EXPECT_EQ(errorFor("100.000,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0,0,7\n"), fg::DatagramError::kFieldCount);
-  EXPECT_EQ(errorFor("100.000,abc,0.000,1,0,-0.1200,0.0000,0.0500,0,0\n"), fg::DatagramError::kNotANumber);
-  EXPECT_EQ(errorFor("100.000,,0.000,1,0,-0.1200,0.0000,0.0500,0,0\n"), fg::DatagramError::kNotANumber);
-  EXPECT_EQ(errorFor("100.000,33.84,0.000,1.5,0,-0.1200,0.0000,0.0500,0,0\n"), fg::DatagramError::kNotANumber);
-  EXPECT_EQ(errorFor("nan,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0,0\n"), fg::DatagramError::kNonFinite);
-  EXPECT_EQ(errorFor("100,inf,0.000,1,0,-0.1200,0.0000,0.0500,0,0\n"), fg::DatagramError::kNonFinite);
+  EXPECT_EQ(errorFor("100.000,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0,0,2.500\n"), fg::DatagramError::kFieldCount);
+  EXPECT_EQ(errorFor("100.000,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0,0,2.500,-1.000,7\n"), fg::DatagramError::kFieldCount);
+  EXPECT_EQ(errorFor("100.000,abc,0.000,1,0,-0.1200,0.0000,0.0500,0,0,2.500,-1.000\n"), fg::DatagramError::kNotANumber);
+  EXPECT_EQ(errorFor("100.000,,0.000,1,0,-0.1200,0.0000,0.0500,0,0,2.500,-1.000\n"), fg::DatagramError::kNotANumber);
+  EXPECT_EQ(errorFor("100.000,33.84,0.000,1.5,0,-0.1200,0.0000,0.0500,0,0,2.500,-1.000\n"), fg::DatagramError::kNotANumber);
+  EXPECT_EQ(errorFor("nan,33.8400,0.000,1,0,-0.1200,0.0000,0.0500,0,0,2.500,-1.000\n"), fg::DatagramError::kNonFinite);
+  EXPECT_EQ(errorFor("100,inf,0.000,1,0,-0.1200,0.0000,0.0500,0,0,2.500,-1.000\n"), fg::DatagramError::kNonFinite);
   EXPECT_EQ(errorFor(std::string(5000, '1') + "\n"), fg::DatagramError::kTooLong);
-  EXPECT_EQ(errorFor(std::string("100.000,33.84\0,0.000,1,0,-0.12,0,0.05,0,0\n", 42)), fg::DatagramError::kNotANumber);
+  static const char kNul[] = "100.000,33.84\0,0.000,1,0,-0.12,0,0.05,0,0,2.500,-1.000\n";
+  EXPECT_EQ(errorFor(std::string(kNul, sizeof kNul - 1)), fg::DatagramError::kNotANumber);
   EXPECT_EQ(errorFor(""), fg::DatagramError::kNoLineSeparator);
 }
 
@@ -221,7 +222,7 @@ TEST(FlightGearProtocol, SeparatorsAsFlightGearSpellsThem) {
 TEST(FlightGearFlightState, DecodesTheShippedOutputIntoSiUnits) {
   const fg::GenericProtocol p = fg::loadGenericProtocol(kProtocolDir + "active_yoke-out.xml", fg::Direction::kOutput);
   fg::FlightStateDecoder decoder(p, fg::FlightProperties{});
-  const std::string d = "100.000,33.8400,0.250,1,0,-0.1200,0.0300,0.0500,0,0\n";
+  const std::string d = "100.000,33.8400,0.250,1,0,-0.1200,0.0300,0.0500,0,0,2.500,-1.000\n";
   fg::FlightState s;
   ASSERT_TRUE(decoder.decode(d.data(), d.size(), &s).ok());
   EXPECT_NEAR(s.airspeed, 100.0 * 1852.0 / 3600.0, 1e-9);
@@ -235,6 +236,9 @@ TEST(FlightGearFlightState, DecodesTheShippedOutputIntoSiUnits) {
   EXPECT_DOUBLE_EQ(s.elevator_trim, 0.05);
   EXPECT_FALSE(s.on_ground);
   EXPECT_FALSE(s.paused);
+  ASSERT_TRUE(s.has_attitude);
+  EXPECT_NEAR(s.pitch, 2.5 * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(s.roll, -M_PI / 180.0, 1e-12);
 }
 
 TEST(FlightGearFlightState, WithoutQbarTheDynamicPressureIsHalfRhoZeroVSquared) {
@@ -242,7 +246,7 @@ TEST(FlightGearFlightState, WithoutQbarTheDynamicPressureIsHalfRhoZeroVSquared) 
       "<chunk><node>/velocities/airspeed-kt</node><type>float</type><format>%.3f</format></chunk>");
   const fg::GenericProtocol p = fg::parseGenericProtocol(xml, fg::Direction::kOutput, "t.xml");
   fg::FlightProperties props;
-  props = fg::FlightProperties{"/velocities/airspeed-kt", "", "", "", "", "", "", "", "", ""};
+  props = fg::FlightProperties{"/velocities/airspeed-kt", "", "", "", "", "", "", "", "", "", "", ""};
   fg::FlightStateDecoder decoder(p, props);
   fg::FlightState s;
   ASSERT_TRUE(decoder.decode("120.000\n", 8, &s).ok());
@@ -256,13 +260,13 @@ TEST(FlightGearFlightState, ImplausibleValuesAndMissingPropertiesAreRefused) {
   fg::FlightStateDecoder decoder(p, fg::FlightProperties{});
   fg::FlightState s;
   s.airspeed = 7.0;
-  const std::string stall = "100.000,33.8400,1.500,1,0,-0.1200,0.0300,0.0500,0,0\n";
+  const std::string stall = "100.000,33.8400,1.500,1,0,-0.1200,0.0300,0.0500,0,0,2.500,-1.000\n";
   const fg::DecodeResult r = decoder.decode(stall.data(), stall.size(), &s);
   EXPECT_EQ(r.error, fg::StateError::kOutOfRange);
   EXPECT_STREQ(r.field, "stall_warning");
   EXPECT_DOUBLE_EQ(r.value, 1.5);
   EXPECT_EQ(s.airspeed, 7.0);  // untouched
-  const std::string elevator = "100.000,33.8400,0.0,1,0,-3.0,0.0300,0.0500,0,0\n";
+  const std::string elevator = "100.000,33.8400,0.0,1,0,-3.0,0.0300,0.0500,0,0,2.500,-1.000\n";
   EXPECT_STREQ(decoder.decode(elevator.data(), elevator.size(), &s).field, "elevator");
 
   fg::FlightProperties other;

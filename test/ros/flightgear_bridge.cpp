@@ -58,13 +58,13 @@ struct FakeFlightGear {
     std::uniform_int_distribution<int> jitter(-40, 40);
     while (run) {
       if (sending) {
-        const double v[10] = {kt, qbar, 0.0, ap_pitch ? 1.0 : 0.0, 0.0, elevator, 0.0, trim, 0.0, 0.0};
+        const double v[12] = {kt, qbar, 0.0, ap_pitch ? 1.0 : 0.0, 0.0, elevator, 0.0, trim, 0.0, 0.0, 3.0, 0.0};
         char buf[256];
-        const int n = fg::writeDatagram(out, v, 10, buf, sizeof buf);
+        const int n = fg::writeDatagram(out, v, 12, buf, sizeof buf);
         if (n > 0) tx.send(buf, static_cast<std::size_t>(n));
       }
       if (garbage > 0) {
-        const std::string bad = garbage % 2 ? "100.0,nan,0,0,0,0,0,0,0,0\n" : "nonsense";
+        const std::string bad = garbage % 2 ? "100.0,nan,0,0,0,0,0,0,0,0,0,0\n" : "nonsense";
         tx.send(bad.data(), bad.size());
         --garbage;
       }

@@ -16,6 +16,8 @@ flightgear:
     elevator_trim: /controls/flight/elevator-trim
     on_ground: /gear/gear[0]/wow
     paused: /sim/freeze/master
+    pitch_deg: /orientation/pitch-deg          # attitude, recorded on /flightgear/attitude
+    roll_deg: /orientation/roll-deg
   network:
     listen_host: 127.0.0.1         # where FlightGear's --generic=socket,out,...,HOST,PORT,udp sends
     listen_port: 15701

@@ -7,7 +7,8 @@
 // older hw/state sends nothing].
 // Publishes, while the link is live (FlightGear sending, not paused): /<yoke>/feel/flight_state
 // (FeelFlightState), /<yoke>/feel/autopilot (FeelAutopilot); /<yoke>/feel/trim (FeelTrim) when FlightGear's trim
-// moves. While it is not, nothing: the feel's staleness checks fade it to its safe profile and stop every cue.
+// moves; /flightgear/attitude (geometry_msgs/Vector3Stamped: x roll, y pitch [rad]) for the record. While it
+// is not, nothing: the feel's staleness checks fade it to its safe profile and stop every cue.
 // Subscribes: /<elevator_yoke>/hw/state (theta_y), /<yoke>/controller/feel_state (an "overridden" autopilot:
 // the pilot's force disengaged it, so FlightGear's autopilot lock is sent off).
 // Timers on the node's clock (sim time in lockstep), off every real-time thread; /diagnostics: the link's status
@@ -51,6 +52,7 @@ class FlightGearBridgeNodelet : public nodelet::Nodelet {
   };
   std::vector<YokeIo> io_;
   ros::Subscriber yoke_state_sub_;
+  ros::Publisher attitude_pub_;
   ros::Timer publish_timer_, send_timer_;
   double theta_y_ = 0.0;
   ros::Time theta_stamp_;

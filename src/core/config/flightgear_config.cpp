@@ -31,7 +31,7 @@ FlightGearConfig parse(const YAML::Node& root, const std::string& source, const 
   flightgear::FlightProperties& pr = b.properties;
   const Section ps = s.child("properties", {"airspeed_kt", "qbar_psf", "stall_warning", "ap_pitch_engaged",
                                             "ap_roll_engaged", "elevator", "aileron", "elevator_trim", "on_ground",
-                                            "paused"});
+                                            "paused", "pitch_deg", "roll_deg"});
   pr.airspeed_kt = ps.string("airspeed_kt", pr.airspeed_kt);
   if (pr.airspeed_kt.empty()) ps.failValue("airspeed_kt", "a property path (the airspeed is required)");
   pr.qbar_psf = ps.string("qbar_psf", pr.qbar_psf);
@@ -44,6 +44,8 @@ FlightGearConfig parse(const YAML::Node& root, const std::string& source, const 
   pr.elevator_trim = ps.string("elevator_trim", pr.elevator_trim);
   pr.on_ground = ps.string("on_ground", pr.on_ground);
   pr.paused = ps.string("paused", pr.paused);
+  pr.pitch_deg = ps.string("pitch_deg", pr.pitch_deg);
+  pr.roll_deg = ps.string("roll_deg", pr.roll_deg);
 
   const Section n = s.child("network", {"listen_host", "listen_port", "flightgear_host", "elevator_port",
                                         "autopilot_port"});

@@ -37,6 +37,9 @@ constexpr Range kAirspeedKt{-50.0, 1000.0};  // slightly negative at rest or sli
 constexpr Range kQbarPsf{-50.0, 3000.0};
 constexpr Range kUnit{0.0, 1.0};
 constexpr Range kNorm{-1.001, 1.001};
+constexpr Range kPitchDeg{-90.001, 90.001};
+constexpr Range kRollDeg{-180.001, 180.001};
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 bool inRange(double v, Range r) { return v >= r.lo && v <= r.hi; }
 
@@ -61,6 +64,8 @@ FlightStateDecoder::FlightStateDecoder(const GenericProtocol& output_protocol, c
   trim_ = find(p_, props.elevator_trim, "elevator_trim", false);
   ground_ = find(p_, props.on_ground, "on_ground", false);
   paused_ = find(p_, props.paused, "paused", false);
+  pitch_ = find(p_, props.pitch_deg, "pitch_deg", false);
+  roll_ = find(p_, props.roll_deg, "roll_deg", false);
   requireBool(p_, ap_pitch_, "ap_pitch_engaged");
   requireBool(p_, ap_roll_, "ap_roll_engaged");
   requireBool(p_, ground_, "on_ground");
@@ -84,7 +89,8 @@ DecodeResult FlightStateDecoder::decode(const char* data, std::size_t length, Fl
   };
   if (!check(airspeed_, kAirspeedKt, "airspeed_kt") || !check(qbar_, kQbarPsf, "qbar_psf") ||
       !check(stall_, kUnit, "stall_warning") || !check(elevator_, kNorm, "elevator") ||
-      !check(aileron_, kNorm, "aileron") || !check(trim_, kNorm, "elevator_trim")) {
+      !check(aileron_, kNorm, "aileron") || !check(trim_, kNorm, "elevator_trim") ||
+      !check(pitch_, kPitchDeg, "pitch_deg") || !check(roll_, kRollDeg, "roll_deg")) {
     return r;
   }
   FlightState s;
@@ -104,6 +110,11 @@ DecodeResult FlightStateDecoder::decode(const char* data, std::size_t length, Fl
   if (trim_ >= 0) { s.elevator_trim = norm(values_[trim_]); s.has_trim = true; }
   if (ground_ >= 0) s.on_ground = values_[ground_] != 0.0;
   if (paused_ >= 0) s.paused = values_[paused_] != 0.0;
+  if (pitch_ >= 0 && roll_ >= 0) {
+    s.pitch = values_[pitch_] * kDegree;
+    s.roll = values_[roll_] * kDegree;
+    s.has_attitude = true;
+  }
   *out = s;
   return r;
 }

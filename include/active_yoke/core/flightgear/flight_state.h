@@ -29,6 +29,8 @@ struct FlightProperties {
   std::string elevator_trim = "/controls/flight/elevator-trim";
   std::string on_ground = "/gear/gear[0]/wow";
   std::string paused = "/sim/freeze/master";
+  std::string pitch_deg = "/orientation/pitch-deg";  // attitude, for the record (the feel does not use it)
+  std::string roll_deg = "/orientation/roll-deg";
 };
 
 struct FlightState {
@@ -43,7 +45,9 @@ struct FlightState {
   double elevator_trim = 0.0;  // [-1, 1]
   bool on_ground = false;
   bool paused = false;
-  bool has_elevator = false, has_aileron = false, has_trim = false;
+  double pitch = 0.0;          // [rad], nose up > 0
+  double roll = 0.0;           // [rad], right wing down > 0
+  bool has_elevator = false, has_aileron = false, has_trim = false, has_attitude = false;
 };
 
 enum class StateError { kNone, kMalformed, kOutOfRange };
@@ -72,7 +76,7 @@ class FlightStateDecoder {
  private:
   GenericProtocol p_;
   int airspeed_ = -1, qbar_ = -1, stall_ = -1, ap_pitch_ = -1, ap_roll_ = -1, elevator_ = -1, aileron_ = -1,
-      trim_ = -1, ground_ = -1, paused_ = -1;
+      trim_ = -1, ground_ = -1, paused_ = -1, pitch_ = -1, roll_ = -1;
   double values_[kMaxChunks] = {};
 };
 
