@@ -15,7 +15,7 @@
   <arg name="controller" default="pd" doc="inner position controller of both yokes (config/controllers/CONTROLLER.yaml)"/>
   <arg name="coupling" default="rigid" doc="pilot/copilot coupling: independent | rigid | spring | priority (rigid: both yokes one column, as in an aircraft)"/>
   <arg name="scenario" default="" doc="sim only: pilot scenario (config/scenarios/...), e.g. a pilot model flying a pitch doublet; empty = free yoke"/>
-  <arg name="record" default="false" doc="record every suite topic to a bag (the bridge's inputs with them)"/>
+  <arg name="record" default="false" doc="record the flight to a bag: both yokes' hw/state, safety/state and feel inputs, /flightgear/attitude, /diagnostics (rosbag record beside the suite)"/>
   <arg name="bag" default="/tmp/active_yoke_flight.bag" doc="bag file path for record:=true"/>
   <arg name="duration" default="0" doc="sim only: run time [s], 0 = until interrupted"/>
   <arg name="output" default="screen" doc="roslaunch output: screen | log"/>
@@ -24,17 +24,18 @@
     <arg name="controller" value="$(arg controller)"/>
     <arg name="coupling" value="$(arg coupling)"/>
     <arg name="scenario" value="$(arg scenario)"/>
-    <arg name="record" value="$(arg record)"/>
-    <arg name="bag" value="$(arg bag)"/>
     <arg name="duration" value="$(arg duration)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <include if="$(eval suite == 'bench')" file="$(find active_yoke)/launch/bench.launch">
     <arg name="controller" value="$(arg controller)"/>
     <arg name="coupling" value="$(arg coupling)"/>
-    <arg name="record" value="$(arg record)"/>
-    <arg name="bag" value="$(arg bag)"/>
   </include>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="flight_record" output="$(arg output)"
+        args="--tcpnodelay -b 512 -O $(arg bag) /pilot/hw/state /copilot/hw/state /pilot/safety/state /copilot/safety/state
+              /pilot/feel/flight_state /pilot/feel/autopilot /pilot/feel/trim /pilot/controller/feel_state
+              /flightgear/attitude /diagnostics /rosout"/>
 
   <node pkg="active_yoke" type="flightgear_bridge" name="flightgear_bridge" output="$(arg output)">
     <param name="config_file" value="$(arg fg_config)"/>

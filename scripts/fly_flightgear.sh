@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Flies FlightGear once with the simulated bench as its control loading and records it (docs/flightgear.md, "Flown
+# on this machine"): flight.launch in real time with a pilot model flying pitch doublets through the yoke
+# (config/scenarios/flight_pitch_doublet.yaml, rigid coupling), fgfs headless under Xvfb on the three generic links,
+# a screenshot of FlightGear's window during the first doublet, the bag, and a plot of the yoke, the elevator sent
+# and the aircraft's pitch (scripts/plot_flight.py). Not in CI: FlightGear is 2.9 GB and needs about 2 GB of memory.
+#   scripts/fly_flightgear.sh [output dir, default output/flight]     (FG_ROOT, FGFS_EXTRA may be set)
+# Needs: apt-get install flightgear xvfb xauth libgl1-mesa-dri imagemagick; the package built (scripts/test.sh or
+# the README's build).
+set -eo pipefail
+source "$(dirname "$0")/lib/common.sh"
+OUT="${1:-$AY_ROOT/output/flight}"
+FG_ROOT="${FG_ROOT:-/usr/share/games/flightgear}"
+DURATION=100
+mkdir -p "$OUT"
+command -v fgfs >/dev/null || ay_die "fgfs not found: apt-get install flightgear xvfb xauth libgl1-mesa-dri"
+command -v xvfb-run >/dev/null || ay_die "xvfb-run not found: apt-get install xvfb xauth"
+ay_devel_env
+
+# FlightGear reads protocol files only from $FG_ROOT/Protocol.
+for f in "$AY_ROOT"/flightgear/Protocol/*.xml; do
+  if ! cmp -s "$f" "$FG_ROOT/Protocol/$(basename "$f")"; then
+    sudo=""; [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo cp "$f" "$FG_ROOT/Protocol/"
+  fi
+done
+
+ay_log "flight.launch (simulated bench, $DURATION s) -> $OUT"
+roslaunch active_yoke flight.launch scenario:=flight_pitch_doublet.yaml record:=true bag:="$OUT/flight.bag" \
+  duration:=$DURATION output:=log > "$OUT/roslaunch.log" 2>&1 &
+launch_pid=$!
+sleep 5
+
+ay_log "fgfs (c172p over KSFO at 3000 ft, 100 kt) on display :99"
+DBUS_FATAL_WARNINGS=0 xvfb-run -n 99 -s "-screen 0 1024x768x24" fgfs \
+  --aircraft=c172p --fdm=jsb --airport=KSFO --in-air --altitude=3000 --vc=100 --heading=280 --timeofday=noon \
+  --disable-sound --disable-terrasync --disable-ai-models --max-fps=20 \
+  --generic=socket,out,30,127.0.0.1,5701,udp,active_yoke-out \
+  --generic=socket,in,30,,5702,udp,active_yoke-in \
+  --generic=socket,in,30,,5703,udp,active_yoke-in-ap \
+  ${FGFS_EXTRA} > "$OUT/fgfs.log" 2>&1 &
+fg_pid=$!
+
+sleep 47   # the first doublet is at 45 s of the suite's run
+DISPLAY=:99 import -window root "$OUT/flightgear.png" 2>/dev/null || ay_log "no screenshot (imagemagick's import missing?)"
+wait "$launch_pid" || true
+pkill -P "$fg_pid" 2>/dev/null || true
+kill "$fg_pid" 2>/dev/null || true
+pkill -x fgfs 2>/dev/null || true
+wait "$fg_pid" 2>/dev/null || true
+
+/usr/bin/python3 "$AY_ROOT/scripts/plot_flight.py" "$OUT/flight.bag" -o "$OUT/flight.png"
+ay_log "done: $OUT/flight.png, $OUT/flightgear.png, $OUT/flight.bag, logs in $OUT"
