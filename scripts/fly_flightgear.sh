@@ -11,6 +11,7 @@ set -eo pipefail
 source "$(dirname "$0")/lib/common.sh"
 OUT="${1:-$AY_ROOT/output/flight}"
 FG_ROOT="${FG_ROOT:-/usr/share/games/flightgear}"
+export PATH="$PATH:/usr/games"   # Debian installs fgfs there
 DURATION=100
 mkdir -p "$OUT"
 command -v fgfs >/dev/null || ay_die "fgfs not found: apt-get install flightgear xvfb xauth libgl1-mesa-dri"

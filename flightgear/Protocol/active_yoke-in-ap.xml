@@ -2,7 +2,7 @@
 <!-- active_yoke: the autopilot's pitch lock, sent (false) only for a moment after the pilot overrode the
      autopilot on the yoke, on a link of its own: a generic input writes its properties on every datagram, so a
      lock in active_yoke-in.xml would keep the autopilot from ever engaging.
-     --generic=socket,in,30,,5703,udp,active_yoke-in-ap  (docs/flightgear.md). The c172p's KAP140 property. -->
+     The generic option socket,in,30,,5703,udp,active_yoke-in-ap (docs/flightgear.md); the c172p KAP140 property. -->
 <PropertyList>
   <generic>
     <input>

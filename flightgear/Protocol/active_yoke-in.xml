@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- active_yoke: what the bench sends FlightGear: the yoke's pitch as the elevator, -1 (nose up, pull) to 1.
-     --generic=socket,in,30,,5702,udp,active_yoke-in  (docs/flightgear.md). FlightGear writes the property on
+     the generic option socket,in,30,,5702,udp,active_yoke-in (docs/flightgear.md). FlightGear writes the property on
      every datagram it reads, so the bridge sends none while the autopilot owns the pitch axis. -->
 <PropertyList>
   <generic>

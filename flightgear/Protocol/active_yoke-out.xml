@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- active_yoke: what FlightGear sends the bench (fgfs generic protocol, ASCII, one UDP datagram per frame).
      Install: copy into $FG_ROOT/Protocol/ (Debian: /usr/share/games/flightgear/Protocol/) and start fgfs with
-     --generic=socket,out,30,127.0.0.1,5701,udp,active_yoke-out  (docs/flightgear.md).
+     the generic option socket,out,30,127.0.0.1,5701,udp,active_yoke-out (docs/flightgear.md).
      The bridge reads this same file: which property is which quantity is config/flightgear/<aircraft>.yaml.
      The autopilot lock properties below are the c172p's KAP140; another aircraft needs its own file. -->
 <PropertyList>

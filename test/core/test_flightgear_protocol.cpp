@@ -25,6 +25,13 @@ namespace {
 
 const std::string kProtocolDir = std::string(ACTIVE_YOKE_SOURCE_DIR) + "/flightgear/Protocol/";
 
+std::string fileText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 // The chunks of a file as the test reads them, independently of the bridge's reader.
 struct RawChunk { std::string node, type, format; };
 std::vector<RawChunk> rawChunks(const std::string& path, const char* block) {
@@ -80,6 +87,14 @@ TEST(FlightGearProtocol, ShippedFilesAgreeWithTheReaderFieldByField) {
     SCOPED_TRACE(f.name);
     const std::string path = kProtocolDir + f.name;
     const fg::GenericProtocol p = fg::loadGenericProtocol(path, f.d);
+    // FlightGear's reader (expat) refuses "--" inside a comment (XML 1.0, 2.5) where tinyxml2 takes it: FlightGear
+    // 2020.3 then drops the link with "not well-formed (invalid token)", as it did with an fgfs option quoted there.
+    const std::string text = fileText(path);
+    for (std::size_t at = text.find("<!--"); at != std::string::npos; at = text.find("<!--", at + 4)) {
+      const std::size_t end = text.find("-->", at + 4);
+      ASSERT_NE(end, std::string::npos);
+      EXPECT_EQ(text.substr(at + 4, end - at - 4).find("--"), std::string::npos) << "a comment holds '--'";
+    }
     const std::vector<RawChunk> raw = rawChunks(path, f.block);
     ASSERT_EQ(p.chunks.size(), raw.size());
     EXPECT_EQ(p.var_separator, ",");
