@@ -32,8 +32,11 @@ roslaunch active_yoke flight.launch scenario:=flight_pitch_doublet.yaml record:=
 launch_pid=$!
 sleep 5
 
-ay_log "fgfs (c172p over KSFO at 3000 ft, 100 kt) on display :99"
-DBUS_FATAL_WARNINGS=0 xvfb-run -n 99 -s "-screen 0 1024x768x24" fgfs \
+# A display number no X server holds (a killed Xvfb leaves its lock behind and the next one on it fails to start).
+disp=99
+while [ -e "/tmp/.X$disp-lock" ] && [ "$disp" -gt 50 ]; do disp=$((disp - 1)); done
+ay_log "fgfs (c172p over KSFO at 3000 ft, 100 kt) on display :$disp"
+DBUS_FATAL_WARNINGS=0 xvfb-run -n "$disp" -s "-screen 0 1024x768x24" fgfs \
   --aircraft=c172p --fdm=jsb --airport=KSFO --in-air --altitude=3000 --vc=100 --heading=280 --timeofday=noon \
   --disable-sound --disable-terrasync --disable-ai-models --max-fps=20 \
   --generic=socket,out,30,127.0.0.1,5701,udp,active_yoke-out \
@@ -43,7 +46,7 @@ DBUS_FATAL_WARNINGS=0 xvfb-run -n 99 -s "-screen 0 1024x768x24" fgfs \
 fg_pid=$!
 
 sleep 47   # the first doublet is at 45 s of the suite's run
-DISPLAY=:99 import -window root "$OUT/flightgear.png" 2>/dev/null || ay_log "no screenshot (imagemagick's import missing?)"
+DISPLAY=:$disp import -window root "$OUT/flightgear.png" 2>/dev/null || ay_log "no screenshot (imagemagick's import missing?)"
 wait "$launch_pid" || true
 pkill -P "$fg_pid" 2>/dev/null || true
 kill "$fg_pid" 2>/dev/null || true
