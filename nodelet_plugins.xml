@@ -29,4 +29,7 @@
   <class name="active_yoke/Bridge" type="active_yoke::BridgeNodelet" base_class_type="nodelet::Nodelet">
     <description>The Foxglove WebSocket bridge (ros1 encoding) and the console page's HTTP server: the suite's topics for Lichtblick, Foxglove and the browser console; allow-listed controls (impedance and coupling reconfigure, trip reset, enable).</description>
   </class>
+  <class name="active_yoke/FlightGearBridge" type="active_yoke::FlightGearBridgeNodelet" base_class_type="nodelet::Nodelet">
+    <description>FlightGear's generic-protocol link: the flight state in as the force-feel inputs, the yoke out as the elevator, not while the autopilot owns the pitch axis (docs/flightgear.md).</description>
+  </class>
 </library>

@@ -27,6 +27,10 @@ set(AY_LAYER_EXTRA_scenario_config "sim")
 # Plant identification (issue 19); its experiment on the simulator is the one file that needs sim.
 set(AY_LAYER_identify "util;lti;model")
 set(AY_LAYER_EXTRA_sim_experiment "sim;model;control;safety;hardware")
+# The FlightGear link: protocol files, datagrams, flight state (tinyxml2).
+set(AY_LAYER_flightgear "util")
+# config/flightgear/<aircraft>.yaml is read into the FlightGear link's structs.
+set(AY_LAYER_EXTRA_flightgear_config "flightgear")
 
 function(ay_check_layers)
   set(violations "")

@@ -7,7 +7,7 @@ find_package(roslaunch REQUIRED)
 
 # Everything a suite launch starts: nodelet library (also loaded by the plain nodes), node executables.
 set(ACTIVE_YOKE_ROSTEST_RUNTIME active_yoke_nodelets hardware controller monitor coupling lockstep_clock
-    lockstep_recorder can_hub virtual_can_bench)
+    lockstep_recorder can_hub virtual_can_bench flightgear_bridge)
 
 # gtest rostest: test/ros/<name>.test starts the stack and the C++ test node rostest_<name> (test/ros/<name>.cpp).
 function(active_yoke_add_rostest_gtest name)
@@ -45,6 +45,8 @@ target_link_libraries(rostest_bridge active_yoke_bridge)
 target_include_directories(rostest_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
 target_compile_definitions(rostest_bridge PRIVATE ASIO_STANDALONE)
 add_dependencies(rostest_bridge bridge)
+active_yoke_add_rostest_gtest(flightgear_bridge)  # issue 22: a fake FlightGear at 8 Hz: flight state in, elevator out, autopilot, stale
+target_link_libraries(rostest_flightgear_bridge active_yoke_flightgear)
 # The CAN rostests watch the bus themselves (test/ros/can_spy.h).
 foreach(t can_faults can_bus_off_kill can_startup)
   target_link_libraries(rostest_${t} active_yoke_can)
@@ -59,7 +61,8 @@ add_rostest(test/ros/sessions.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} $
 # Static checks of every shipped launch file (node executables must exist, hence the dependencies).
 # yoke.launch: its required arg `yoke` (no default) feeds $(eval), which IGNORE_UNSET_ARGS cannot skip, so it is
 # checked through test/ros/yoke_check.launch (both the nodelet and the plain-node form).
-foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch launch/record.launch test/ros/yoke_check.launch)
+foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch launch/record.launch launch/flight.launch
+                    test/ros/yoke_check.launch)
   roslaunch_add_file_check(${launch_file} DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 endforeach()
 # issue 21: the console's launch file (its node is not in the runtime list above).
