@@ -36,7 +36,8 @@ install(TARGETS active_yoke_can
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 
 # The hardware node's CAN backend (core/can_hardware/): real time, ROS-free, no yaml-cpp.
-add_library(active_yoke_can_hardware src/core/can_hardware/can_drive_backend.cpp)
+add_library(active_yoke_can_hardware src/core/can_hardware/can_drive_backend.cpp
+  src/core/can_hardware/loop_watchdog.cpp)
 target_include_directories(active_yoke_can_hardware PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(active_yoke_can_hardware PUBLIC active_yoke_can active_yoke_hardware)
 install(TARGETS active_yoke_can_hardware
@@ -111,5 +112,18 @@ if(CATKIN_ENABLE_TESTING)
       target_link_libraries(test_can_drive_backend gtest_main)
     endif()
     target_compile_definitions(test_can_drive_backend PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  # Issue 18: the loop watchdog against the virtual drive, in explicit time (no threads, no sockets).
+  catkin_add_gtest(test_loop_watchdog test/core/can_hardware/test_loop_watchdog.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(TARGET test_loop_watchdog)
+    target_link_libraries(test_loop_watchdog active_yoke_can_hardware)
+    if(TARGET GTest::gtest_main)
+      target_link_libraries(test_loop_watchdog GTest::gtest_main)
+    else()
+      target_link_libraries(test_loop_watchdog gtest_main)
+    endif()
   endif()
 endif()

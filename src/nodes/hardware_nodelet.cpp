@@ -128,6 +128,12 @@ std::unique_ptr<HardwareBackend> HardwareNodelet::makeBackend(const std::string&
     // Lockstep: wait (wall time) for a SYNC's TPDOs however loaded the machine is; real time: bench.yaml's deadline.
     if (lockstep_)
       c.receive_timeout = params::getDouble(pnh, "lockstep_receive_timeout", 0.5, 1e-3, 60.0, "s, wall");
+    // Issue 18: the heartbeat tied to the loop, and the drive's own deadline on the command RPDO (docs/can.md
+    // "the loop watchdog"). Off in lockstep, where the loop waits for /clock as long as the clock source likes.
+    c.loop_stall_timeout =
+        lockstep_ ? 0.0 : params::getDouble(pnh, "loop_stall_timeout", 0.02, 0.002, 0.25, "s, wall");
+    c.rpdo_timeout_ms = lockstep_ ? 0 : static_cast<std::uint16_t>(
+        params::getInt(pnh, "rpdo_timeout_ms", 50, 0, 250, "ms, 0x1400:05 of the drive; 0 = off"));
     try {
       auto backend = std::make_unique<CanDriveBackend>(c);
       can_backend_ = backend.get();

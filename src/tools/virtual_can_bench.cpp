@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
     VirtualCanDrive drive(vdc);
     // PDO communication parameters (transmission type) that the start-up list writes.
     for (std::uint16_t idx : {0x1400, 0x1800, 0x1801}) {
-      drive.od().addInteger(idx, 0, 1, OdAccess::kConst, 2);
+      drive.od().addInteger(idx, 0, 1, OdAccess::kConst, idx == 0x1400 ? 5 : 2);  // 0x1400:05 is the drive's
       drive.od().addInteger(idx, 2, 1, OdAccess::kReadWrite, 0xFF);
     }
     VirtualSensorConfig vsc;

@@ -39,6 +39,7 @@ VirtualCanDrive::VirtualCanDrive(const VirtualDriveConfig& c)
   od_.addInteger(0x1016, 0, 1, OdAccess::kConst, 1);
   od_.addInteger(0x1016, 1, 4, OdAccess::kReadWrite, 0);  // (master id << 16) | time [ms]; 0: off
   od_.addInteger(0x1017, 0, 2, OdAccess::kReadWrite, c.heartbeat_ms);
+  od_.addInteger(0x1400, 5, 2, OdAccess::kReadWrite, 0);  // RPDO1 event timer: deadline monitoring [ms]; 0: off
   od_.addInteger(0x603F, 0, 2, OdAccess::kReadOnly, 0);
   od_.addInteger(0x6007, 0, 2, OdAccess::kReadWrite, abort_connection::kFault);
   od_.addInteger(0x6040, 0, 2, OdAccess::kReadWrite, 0);
@@ -80,6 +81,8 @@ void VirtualCanDrive::bootUp(double now_s, FrameSink& sink) {
   last_cw_ = 0;
   master_seen_ = false;
   master_lost_ = false;
+  rpdo_watch_ = false;
+  rpdo_timed_out_ = false;
   nmt_.bootUp(now_s, sink);
 }
 
@@ -219,7 +222,19 @@ void VirtualCanDrive::handleFrame(const CanFrame& f, double now_s, FrameSink& si
   const NmtSlave::Event e = nmt_.onFrame(f);
   if (e == NmtSlave::Event::kReset) bootUp(now_s, sink);
   if (e != NmtSlave::Event::kNotNmt) return;
-  if (nmt_.state() != NmtState::kStopped && sdo_.onFrame(f, sink)) return;
+  if (nmt_.state() != NmtState::kStopped && sdo_.onFrame(f, sink)) {
+    // An expedited download of the controlword acts at once (not at the next SYNC, which may never come).
+    const bool cw_download = f.len == 8 && (f.data[0] & 0xE3) == 0x23 && getU16(f.data + 1) == 0x6040 &&
+                             f.data[3] == 0;
+    if (cw_download) {
+      applyControlword(static_cast<std::uint16_t>(od_.get(0x6040)), sink);
+      if (state_ != DriveState::kOperationEnabled) {
+        applied_torque_ = 0;
+        od_.set(0x6077, 0, 0);
+      }
+    }
+    return;
+  }
   const std::uint32_t consumer = od_.get(0x1016, 1);
   const std::uint8_t master_id = static_cast<std::uint8_t>(consumer >> 16);
   if (consumer != 0 && id == heartbeatCobId(master_id) && f.len == 1) {
@@ -239,6 +254,30 @@ void VirtualCanDrive::handleFrame(const CanFrame& f, double now_s, FrameSink& si
     rpdo_cw_ = static_cast<std::uint16_t>(v[0]);
     rpdo_target_ = static_cast<std::int16_t>(v[1]);
     rpdo_pending_ = true;
+    rpdo_watch_ = od_.get(0x1400, 5) != 0;
+    rpdo_timed_out_ = false;
+    rpdo_last_s_ = now_s;
+  }
+}
+
+void VirtualCanDrive::abortConnection(std::uint16_t code, FrameSink& sink) {
+  const std::uint16_t option = static_cast<std::uint16_t>(od_.get(0x6007));
+  const bool enabled = state_ == DriveState::kOperationEnabled;
+  const bool powered_stage = enabled || state_ == DriveState::kReadyToSwitchOn || state_ == DriveState::kSwitchedOn;
+  if (option == abort_connection::kFault && state_ != DriveState::kFault) {
+    enterFault(code, sink);
+  } else {
+    sendEmcy(code, 0x11, sink);  // generic + communication
+    if (enabled && option == abort_connection::kQuickStop) {
+      state_ = DriveState::kQuickStopActive;  // 11, then 12 after the stop
+      quick_stop_left_ = c_.quick_stop_cycles;
+    } else if (powered_stage && option != abort_connection::kNoAction) {
+      state_ = DriveState::kSwitchOnDisabled;
+    }
+  }
+  if (option != abort_connection::kNoAction) {
+    applied_torque_ = 0;
+    od_.set(0x6077, 0, 0);  // what an SDO upload reads now, with no SYNC coming from the lost master
   }
 }
 
@@ -250,22 +289,13 @@ void VirtualCanDrive::poll(double now_s, FrameSink& sink) {
   if (consumer_time > 0.0 && master_seen_ && !master_lost_ && now_s - master_last_s_ > consumer_time) {
     master_lost_ = true;
     ++master_losses_;
-    const std::uint16_t option = static_cast<std::uint16_t>(od_.get(0x6007));
-    const bool enabled = state_ == DriveState::kOperationEnabled;
-    const bool powered_stage = enabled || state_ == DriveState::kReadyToSwitchOn || state_ == DriveState::kSwitchedOn;
-    if (option == abort_connection::kFault && state_ != DriveState::kFault) {
-      enterFault(0x8130, sink);
-    } else {
-      sendEmcy(0x8130, 0x11, sink);  // heartbeat error: generic + communication
-      if (enabled && option == abort_connection::kQuickStop) {
-        state_ = DriveState::kQuickStopActive;  // 11, then 12 after the stop
-        quick_stop_left_ = c_.quick_stop_cycles;
-      } else if (powered_stage && option != abort_connection::kNoAction) {
-        state_ = DriveState::kSwitchOnDisabled;
-      }
-    }
-    applied_torque_ = 0;
-    od_.set(0x6077, 0, 0);  // what an SDO upload reads now, with no SYNC coming from the lost master
+    abortConnection(0x8130, sink);  // heartbeat error
+  }
+  const double event_time = od_.get(0x1400, 5) * 1e-3;
+  if (event_time > 0.0 && rpdo_watch_ && !rpdo_timed_out_ && now_s - rpdo_last_s_ > event_time) {
+    rpdo_timed_out_ = true;
+    ++rpdo_timeouts_;
+    abortConnection(0x8250, sink);  // RPDO timeout (CiA 301)
   }
   od_.set(0x6041, 0, statusword());
 }

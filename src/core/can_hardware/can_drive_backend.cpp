@@ -71,7 +71,9 @@ CanDriveBackend::CanDriveBackend(const CanDriveBackendConfig& config)
       drive_hb_(config.bus.drive.node_id, config.bus.drive.heartbeat_ms * 1e-3, config.bus.drive.heartbeat_timeout),
       sensor_hb_(config.bus.sensor.node_id, config.bus.sensor.heartbeat_ms * 1e-3,
                  config.bus.sensor.heartbeat_timeout),
-      sdo_(config.bus.drive.node_id, config.bus.sdo_timeout) {
+      sdo_(config.bus.drive.node_id, config.bus.sdo_timeout),
+      watchdog_(LoopWatchdogConfig{config.master_node_id, config.master_heartbeat_ms * 1e-3, config.bus.drive.node_id,
+                                   config.loop_stall_timeout}) {
   std::vector<PdoConfig> tpdos = c_.bus.drive.tpdos;
   tpdos.insert(tpdos.end(), c_.bus.sensor.tpdos.begin(), c_.bus.sensor.tpdos.end());
   cycle_ = std::make_unique<SyncCycle>(compilePdoSet(tpdos), compilePdoSet(c_.bus.drive.rpdos));
@@ -101,6 +103,11 @@ CanDriveBackend::CanDriveBackend(const CanDriveBackendConfig& config)
       torque_sensor_.pdo < 0 || pot_.pdo < 0 || cycle_->rpdo(rpdo_index_).fieldIndex("controlword") < 0)
     throw std::invalid_argument(where(c_) + ": the PDO mapping lacks a required field (config/bench.yaml)");
   receive_window_ = c_.receive_timeout > 0.0 ? c_.receive_timeout : c_.bus.receive_deadline;
+  // The drive's own deadline on the command RPDO (CiA 301 event timer of RPDO i = 0x1400 + i, sub 5): written
+  // last, so that the RPDO only starts to be watched once the drive is configured.
+  if (c_.rpdo_timeout_ms > 0)
+    c_.startup_writes.push_back(SdoWrite{static_cast<std::uint16_t>(0x1400 + rpdo_index_), 5, 2, c_.rpdo_timeout_ms,
+                                         "RPDO event timer: the drive's deadline on the master's command [ms]"});
   // The drive's EDS, before any frame: every object the start-up writes or the PDOs map must be there.
   if (!c_.bus.drive.eds_file.empty()) {
     const auto problems = checkAgainstEds(Eds::load(c_.bus.drive.eds_file), c_.bus.drive.node_id, c_.startup_writes,
@@ -150,10 +157,9 @@ void CanDriveBackend::heartbeatLoop() {
   } catch (const std::exception&) {
     return;  // the main port opened; a second failure leaves the drive's consumer to stop it
   }
-  HeartbeatProducer producer(c_.master_node_id, c_.master_heartbeat_ms * 1e-3);
   CanFrame f;
   while (hb_running_.load(std::memory_order_relaxed)) {
-    producer.poll(monotonicS(), NmtState::kOperational, hb);
+    watchdog_.poll(monotonicS(), hb);  // the heartbeat while the loop advances; the drive disabled when it stalls
     while (hb.receive(f) == ReceiveResult::kFrame) {
     }  // this connection only sends; what the bus delivers to it is discarded
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -331,6 +337,12 @@ void CanDriveBackend::decodeSample() {
   const bool faulted = ds == DriveState::kFault || ds == DriveState::kFaultReactionActive;
   if (!faulted) reset_requested_ = false;
   if (was_faulted_ && !faulted) emcy_latched_ = false;  // reset done: the EMCY's cause is gone
+  // An EMCY that left the drive out of fault (a warning, a quick stop by 0x6007, an RPDO timeout) and is never
+  // followed by "error reset" must not lock the yoke until a restart: the latch holds while the node still
+  // wishes the drive enabled (so the old wish is never taken again) and is released once it has dropped it;
+  // torque then needs a new enable, as after every fault.
+  if (emcy_latched_ && !faulted && !enable_wish_) emcy_latched_ = false;
+  if (sensor_emcy_latched_ && !enable_wish_) sensor_emcy_latched_ = false;
   was_faulted_ = faulted;
 
   if (faulted || emcy_latched_) {
@@ -356,6 +368,14 @@ void CanDriveBackend::decodeSample() {
                   "configure it again", c_.bus.can_interface.c_str());
   }
   if (bus_off_) bits |= fault::kDrive;
+  const std::uint64_t stalls = watchdog_.trips();
+  if (stalls != watchdog_trips_seen_) {  // one cycle of FAULT_DRIVE: the drive comes back only by a new enable
+    watchdog_trips_seen_ = stalls;
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "the control loop stalled for %.3f s (> loop_stall_timeout %.3f s): the "
+                  "watchdog stopped the master heartbeat and disabled drive node %u by SDO (0x6040 = 0)",
+                  watchdog_.lastStallS(), c_.loop_stall_timeout, c_.bus.drive.node_id);
+  }
   if (drive_missing_run_ >= c_.missing_cycles_fault) {
     bits |= fault::kDrive;
     std::snprintf(text, sizeof text, "no TPDO from drive node %u for %d cycles", c_.bus.drive.node_id,
@@ -414,6 +434,8 @@ void CanDriveBackend::advance() {
   const std::uint32_t arrived = cycle_->endReceive();
   drive_missing_run_ = (arrived & drive_mask_) == drive_mask_ ? 0 : drive_missing_run_ + 1;
   ++k_;
+  if (k_ == 1) watchdog_.arm();  // from the first cycle on, not from start-up (the loop may start later)
+  watchdog_.beat();
   decodeSample();
 }
 
@@ -423,6 +445,7 @@ void CanDriveBackend::publishDiagnostics() {
   diag_.transport = port_.counters();
   diag_.cycle = cycle_->counters();
   diag_.emcy = emcy_count_;
+  diag_.loop_stalls = watchdog_trips_seen_;
   diag_.heartbeat_losses = drive_hb_.lostEvents() + sensor_hb_.lostEvents();
   diag_.malformed_ignored = malformed_ + cycle_->counters().malformed;
   diag_.load = load_;

@@ -31,12 +31,12 @@ TEST(Eds, TheVirtualDrivesEdsAgreesWithItsObjectDictionary) {
   ASSERT_GE(eds.size(), 27u);
   VirtualCanDrive drive;
   for (std::uint16_t idx : {0x1400, 0x1800, 0x1801}) {  // what virtual_can_bench adds
-    drive.od().addInteger(idx, 0, 1, OdAccess::kConst, 2);
+    drive.od().addInteger(idx, 0, 1, OdAccess::kConst, idx == 0x1400 ? 5 : 2);
     drive.od().addInteger(idx, 2, 1, OdAccess::kReadWrite, 0xFF);
   }
   int checked = 0;
   for (std::uint32_t index = 0x1000; index <= 0x6FFF; ++index)
-    for (unsigned sub = 0; sub < 4; ++sub) {
+    for (unsigned sub = 0; sub < 8; ++sub) {
       const EdsEntry* e = eds.find(static_cast<std::uint16_t>(index), static_cast<std::uint8_t>(sub));
       if (!e) continue;
       ++checked;

@@ -47,6 +47,7 @@ class VirtualBus {
   std::atomic<int> applied_torque{0};          // the drive's torque in effect [per mille]
   std::atomic<double> last_master_hb{0.0};     // when the drive last received the master's heartbeat [s]
   std::atomic<double> master_loss_at{0.0};     // when the drive's consumer declared the master lost [s]
+  std::atomic<double> torque_zero_at{0.0};     // when the drive's applied torque last went from nonzero to 0 [s]
   std::function<void(VirtualCanDrive&)> before_power_on;
 
   // On a hub of its own, or (socketcan_interface, e.g. "vcan0") on a SocketCAN interface.
@@ -118,6 +119,7 @@ class VirtualBus {
       sensor.poll(now(), port);
       if (drive.state() == DriveState::kOperationEnabled) ever_enabled = true;
       state = static_cast<int>(drive.state());
+      if (applied_torque.load() != 0 && drive.appliedTorque() == 0) torque_zero_at = now();
       applied_torque = drive.appliedTorque();
       if (drive.masterHeartbeatLosses() != master_losses) master_loss_at = now();
       master_losses = drive.masterHeartbeatLosses();
@@ -141,6 +143,8 @@ CanDriveBackendConfig configFor(const std::string& iface) {
   c.startup_writes = benchDriveStartupWrites(bench, c.bus, yc);
   c.gear_ratio = yc.plant.gear_ratio;
   c.receive_timeout = 0.2;
+  c.loop_stall_timeout = 0.0;  // lockstep-like: the loop watchdog and the drive's RPDO deadline off
+  c.rpdo_timeout_ms = 0;
   return c;
 }
 
@@ -313,6 +317,38 @@ TEST(CanDriveBackend, TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
   EXPECT_EQ(bus.applied_torque.load(), 0);
   const int s = bus.state.load();
   EXPECT_EQ(s, static_cast<int>(DriveState::kQuickStopActive)) << driveStateName(static_cast<DriveState>(s));
+}
+
+// Issue 18 item 1, end to end on sockets and threads: the loop stops advancing for 0.5 s while the process (and
+// its heartbeat thread) lives. The drive's applied torque (measured at the drive) is zero within the watchdog's
+// bound (stall timeout + one 5 ms poll of the heartbeat thread + the SDO's transit), and the drive's own RPDO
+// deadline is the independent second path. When the loop resumes: FAULT_DRIVE naming the stall, and torque
+// only after a new enable. The timeouts are wider than on the bench so a loaded host cannot trip them early.
+TEST(CanDriveBackend, AStalledLoopTakesTheTorqueOffAtTheDriveWhileTheProcessLives) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  c.loop_stall_timeout = 0.1;
+  c.rpdo_timeout_ms = 150;
+  c.bus.drive.eds_file = kRoot + "/config/eds/virtual_cia402_drive.eds";  // 0x1400:05 is in the EDS
+  CanDriveBackend b(c);
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  ASSERT_EQ(bus.applied_torque.load(), 31);
+  const double t_stall = now();  // the loop's last cycle ended just before
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(bus.applied_torque.load(), 0) << "the drive still pushes after a 0.5 s stall of the loop";
+  const double dt = bus.torque_zero_at.load() - t_stall;
+  EXPECT_GT(dt, 0.1 - 0.01);
+  EXPECT_LE(dt, 0.1 + 0.005 + 0.1) << "stall timeout + poll period, plus room for a loaded host";
+  EXPECT_EQ(bus.state.load(), static_cast<int>(DriveState::kSwitchOnDisabled)) << "disabled by the SDO";
+  // The loop resumes: the stall is reported as a drive fault, and the old enable wish is not taken again.
+  ASSERT_GT(cycles(b, 1.0, true, 5, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "control loop stalled"), nullptr) << b.measure().fault_text;
+  EXPECT_EQ(cycles(b, 1.0, true, 30, [](const BackendSample& s) { return s.torque_applied != 0.0; }), -1);
+  EXPECT_EQ(b.diagnostics().loop_stalls, 1u);
+  // A new enable brings it back.
+  EXPECT_GT(cycles(b, 0.0, false, 5, nullptr), -2);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
 }
 
 // drive.eds_file: the shipped EDS of the virtual drive lets the start-up through; an EDS where a configured

@@ -2,6 +2,10 @@
 // boot-up, SDO server over a small object dictionary, the device-side CiA 402 state machine driven by the
 // controlword, cyclic synchronous torque (mode 10), PDOs on SYNC (the mapping of docs/can.md), heartbeat
 // producer (0x1017) and consumer of the master (0x1016:1), the 0x6007 reaction to a lost master, EMCY.
+// Deadline monitoring of RPDO1 (CiA 301 0x1400:05 event timer [ms], 0 = off): armed by the first RPDO after
+// the timer is set, an RPDO missing for longer sends EMCY 0x8250 (RPDO timeout) and applies the 0x6007
+// reaction, so a master whose loop stalls cannot leave the last target torque in effect. A controlword written
+// by SDO (0x6040:00) acts at once, as on a real drive (the master's loop watchdog disables the drive that way).
 // The plant is outside: setFeedback() gives position, velocity and current, appliedTorque() is the torque
 // in effect. Single-threaded; feed it every bus frame and poll it with a monotonic time [s].
 #pragma once
@@ -64,6 +68,7 @@ class VirtualCanDrive {
   const ObjectDictionary& od() const { return od_; }
   std::uint64_t syncs() const { return syncs_; }
   std::uint64_t masterHeartbeatLosses() const { return master_losses_; }
+  std::uint64_t rpdoTimeouts() const { return rpdo_timeouts_; }
 
  private:
   void bootUp(double now_s, FrameSink& sink);
@@ -72,6 +77,8 @@ class VirtualCanDrive {
   void applyControlword(std::uint16_t cw, FrameSink& sink);
   void sendEmcy(std::uint16_t code, std::uint8_t reg, FrameSink& sink);
   void enterFault(std::uint16_t code, FrameSink& sink);
+  // The 0x6007 abort-connection reaction (lost master, RPDO timeout, NMT stop): EMCY `code`, then the option.
+  void abortConnection(std::uint16_t code, FrameSink& sink);
 
   VirtualDriveConfig c_;
   ObjectDictionary od_;
@@ -95,6 +102,10 @@ class VirtualCanDrive {
   bool master_lost_ = false;
   double master_last_s_ = 0.0;
   std::uint64_t master_losses_ = 0;
+  bool rpdo_watch_ = false;      // the event timer is armed (an RPDO arrived since it was set)
+  bool rpdo_timed_out_ = false;  // until the next RPDO
+  double rpdo_last_s_ = 0.0;
+  std::uint64_t rpdo_timeouts_ = 0;
   std::uint64_t syncs_ = 0;
 };
 

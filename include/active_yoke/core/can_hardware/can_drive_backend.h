@@ -16,8 +16,11 @@
 // module's heartbeat lost. On any fault the backend itself commands zero torque and disables the drive; torque
 // comes back only after a new enable wish (a rising edge of drive_enabled) once the cause is gone.
 //
-// The master's heartbeat is produced by its own thread on its own connection to the bus, so it keeps going while
-// a lockstep clock pauses, and stops when the process dies: the drive then quick-stops by itself (0x6007).
+// The master's heartbeat is produced by its own thread on its own connection to the bus, and stops when the
+// process dies: the drive then quick-stops by itself (0x6007). In real time it is tied to the loop
+// (LoopWatchdog, loop_stall_timeout): a loop that stops advancing silences it and the watchdog disables the drive
+// by SDO; the drive's own RPDO deadline (0x1400:05 = rpdo_timeout_ms) is a third, independent path. In lockstep
+// both are off (the loop waits for /clock as long as the clock source likes).
 // The destructor commands zero torque, disables the drive and stops the nodes' PDOs.
 #pragma once
 
@@ -36,6 +39,7 @@
 #include "active_yoke/core/can/heartbeat.h"
 #include "active_yoke/core/can/sdo_sequence.h"
 #include "active_yoke/core/can/sync_cycle.h"
+#include "active_yoke/core/can_hardware/loop_watchdog.h"
 #include "active_yoke/core/config/bench_config.h"
 #include "active_yoke/core/hardware/hardware_backend.h"
 
@@ -51,6 +55,9 @@ struct CanDriveBackendConfig {
   double receive_timeout = 0.0;               // [s] wall: if > 0, replaces bus.receive_deadline (lockstep)
   bool tare_on_enable = false;                // tare the torque sensor at each enable (config/yoke.yaml)
   int missing_cycles_fault = 10;              // consecutive cycles without the drive's TPDOs -> FAULT_DRIVE
+  // Issue 18 item 1 (docs/can.md "the loop watchdog"); both 0 in lockstep.
+  double loop_stall_timeout = 0.02;           // [s] no loop cycle for this long: heartbeat off, drive disabled by SDO
+  std::uint16_t rpdo_timeout_ms = 50;         // [ms] 0x1400+i:05 of the drive's command RPDO (event timer); 0: off
 };
 
 // What /diagnostics shows; copied out of the cycle without blocking it.
@@ -58,6 +65,7 @@ struct CanDiagnostics {
   can::CanCounters transport;
   can::CycleCounters cycle;
   std::uint64_t emcy = 0;
+  std::uint64_t loop_stalls = 0;       // times the loop watchdog took the drive down
   std::uint64_t heartbeat_losses = 0;
   std::uint64_t malformed_ignored = 0;  // malformed PDOs and frames of no known service
   can::BusLoad load;
@@ -133,6 +141,8 @@ class CanDriveBackend : public HardwareBackend {
   mutable std::mutex diag_mutex_;
   CanDiagnostics diag_;
 
+  LoopWatchdog watchdog_;
+  std::uint64_t watchdog_trips_seen_ = 0;
   std::atomic<bool> hb_running_{false};
   std::thread hb_thread_;
 };
