@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "active_yoke/core/hardware/drive_supervisor.h"
 #include "active_yoke/core/hardware/rate_estimator.h"
 #include "active_yoke/core/safety/command_guard.h"
@@ -171,6 +173,29 @@ TEST(SimulatedDrive, CommandActsOneCycleLaterAndADisableDropsTheQueue) {
   d.apply(4.0, true);
   d.advance();
   EXPECT_EQ(d.measure().torque_applied, 4.0);  // the 3 N.m queued while disabled never acts
+}
+
+// Issue 18 item 2: the simulated drive, like the CAN one, is not walked back to operation by the old wish.
+TEST(SimulatedDrive, APowerStageCutNeedsADisableAndANewEnable) {
+  SimulatedDrive d(plantConfig(0), PilotModel{});
+  d.apply(2.0, true);
+  d.advance();
+  EXPECT_EQ(d.measure().torque_applied, 2.0);
+  d.cutPowerStage();
+  for (int i = 0; i < 20; ++i) {
+    d.apply(2.0, true);
+    d.advance();
+    const BackendSample s = d.measure();
+    EXPECT_EQ(s.torque_applied, 0.0) << i;
+    EXPECT_NE(s.fault_bits & fault::kDrive, 0u) << i;
+    EXPECT_NE(std::string(s.fault_text).find("by itself"), std::string::npos);
+  }
+  d.apply(0.0, false);
+  d.advance();
+  EXPECT_EQ(d.measure().fault_bits & fault::kDrive, 0u);
+  d.apply(2.0, true);
+  d.advance();
+  EXPECT_EQ(d.measure().torque_applied, 2.0);
 }
 
 TEST(SimulatedDrive, InjectedDropoutAndStaleLink) {

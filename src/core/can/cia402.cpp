@@ -46,6 +46,30 @@ Cia402Supervisor::Cia402Supervisor(std::int8_t target_mode) : target_mode_(targe
 void Cia402Supervisor::requestEnable() {
   want_enabled_ = true;
   want_quick_stop_ = false;
+  exit_state_ = DriveState::kUnknown;
+}
+
+const char* Cia402Supervisor::unexpectedExitReason() const {
+  switch (exit_state_) {
+    case DriveState::kSwitchOnDisabled:
+      return "the drive left operation enabled by itself to switch on disabled (STO, a power stage cut, "
+             "under-voltage or another master's controlword)";
+    case DriveState::kReadyToSwitchOn:
+    case DriveState::kSwitchedOn:
+      return "the drive left operation enabled by itself to ready to switch on / switched on (another master's "
+             "controlword?)";
+    case DriveState::kQuickStopActive:
+      return "the drive started a quick stop by itself (its quick stop input or 0x6007)";
+    case DriveState::kNotReadyToSwitchOn:
+      return "the drive left operation enabled by itself to not ready to switch on (power loss or a reset)";
+    case DriveState::kFault:
+    case DriveState::kFaultReactionActive:
+      return "the drive left operation enabled into fault";
+    case DriveState::kUnknown:
+    case DriveState::kOperationEnabled:
+      break;
+  }
+  return "";
 }
 
 void Cia402Supervisor::requestDisable() {
@@ -78,6 +102,14 @@ std::uint16_t Cia402Supervisor::update(std::uint16_t statusword, std::int8_t mod
     want_quick_stop_ = false;
   }
   in_fault_ = faulted;
+  // An exit from operation enabled the master did not ask for (it still wanted the drive enabled, and no quick
+  // stop of its own): the request is dropped and the reason kept until a new requestEnable().
+  if (previous == DriveState::kOperationEnabled && state_ != DriveState::kOperationEnabled && want_enabled_ &&
+      !want_quick_stop_ && state_ != DriveState::kUnknown) {
+    want_enabled_ = false;
+    exit_state_ = state_;
+    ++unexpected_exits_;
+  }
   if (state_ == DriveState::kQuickStopActive && previous != DriveState::kQuickStopActive) want_enabled_ = false;
 
   // Fault reset: one rising edge of bit 7. Every command below clears bit 7, so the previous controlword

@@ -122,6 +122,16 @@ void VirtualCanDrive::injectFault(std::uint16_t error_code, double, FrameSink& s
   enterFault(error_code, sink);
 }
 
+void VirtualCanDrive::cutPowerStage() {
+  if (!powered_) return;
+  if (state_ == DriveState::kOperationEnabled || state_ == DriveState::kSwitchedOn ||
+      state_ == DriveState::kReadyToSwitchOn || state_ == DriveState::kQuickStopActive)
+    state_ = DriveState::kSwitchOnDisabled;
+  applied_torque_ = 0;
+  od_.set(0x6077, 0, 0);
+  od_.set(0x6041, 0, statusword());
+}
+
 void VirtualCanDrive::applyControlword(std::uint16_t cw, FrameSink& sink) {
   const bool reset_edge = (cw & 0x80) && !(last_cw_ & 0x80);
   last_cw_ = cw;

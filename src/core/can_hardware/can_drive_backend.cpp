@@ -368,6 +368,12 @@ void CanDriveBackend::decodeSample() {
                   "configure it again", c_.bus.can_interface.c_str());
   }
   if (bus_off_) bits |= fault::kDrive;
+  // The drive left operation enabled by itself: a fault while the node still wishes it enabled (the old wish is
+  // never taken again; a new enable walks the normal path).
+  if (cia402_.unexpectedExit() && enable_wish_) {
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "drive node %u: %s", c_.bus.drive.node_id, cia402_.unexpectedExitReason());
+  }
   const std::uint64_t stalls = watchdog_.trips();
   if (stalls != watchdog_trips_seen_) {  // one cycle of FAULT_DRIVE: the drive comes back only by a new enable
     watchdog_trips_seen_ = stalls;

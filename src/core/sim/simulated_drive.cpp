@@ -33,11 +33,26 @@ BackendSample SimulatedDrive::measure() {
   s.torque_measured = im.torque_measured;
   s.motor_current = im.motor_current;
   s.publish = !faults_.suppressPublishing(m.t);
+  if (limp_) {
+    s.fault_bits |= fault::kDrive;
+    if (s.fault_text == nullptr || s.fault_text[0] == '\0')
+      s.fault_text = "the simulated drive left operation enabled by itself (power stage cut): disable, then enable";
+  }
   return s;
 }
 
 void SimulatedDrive::apply(double torque, bool drive_enabled) {
   if (!drive_enabled) {
+    limp_ = false;  // the node dropped its wish: a new enable may bring the torque back
+    pipeline_.clear();
+    plant_->command(0.0);
+    return;
+  }
+  if (power_cut_) {
+    power_cut_ = false;
+    limp_ = true;
+  }
+  if (limp_) {  // never walked back on the old wish
     pipeline_.clear();
     plant_->command(0.0);
     return;

@@ -155,8 +155,62 @@ TEST(Cia402Supervisor, DriveQuickStopByItselfDropsTheEnable) {
   s.update(kOpEnabled, kCst);
   EXPECT_EQ(s.update(kQuickStopActive, kCst), 0x000B);
   EXPECT_FALSE(s.enableRequested());
+  EXPECT_EQ(s.unexpectedExitState(), DriveState::kQuickStopActive);
   EXPECT_EQ(s.update(kSwitchOnDisabled, kCst) & 0x0002, 0);
   EXPECT_EQ(s.update(kSwitchOnDisabled, kCst) & 0x0002, 0);  // not back to shutdown/enable by itself
+}
+
+// Issue 18 item 2: a drive that left operation enabled by itself (STO or an E-stop cutting only the power
+// stage -> switch on disabled; another master's controlword -> ready to switch on / switched on; under-voltage
+// -> not ready) is not walked back: the request is dropped, the reason kept, and only a new requestEnable()
+// walks the enabling sequence again.
+TEST(Cia402Supervisor, AnExitFromOperationEnabledTheMasterDidNotAskForIsNotWalkedBack) {
+  for (std::uint16_t exit_sw : {kSwitchOnDisabled, kReady, kSwitchedOn, kNotReady}) {
+    SCOPED_TRACE(exit_sw);
+    Cia402Supervisor s;
+    s.requestEnable();
+    s.update(kSwitchedOn, kCst);
+    s.update(kOpEnabled, kCst);
+    ASSERT_TRUE(s.torqueActive());
+    EXPECT_FALSE(s.unexpectedExit());
+    const std::uint16_t cw = s.update(exit_sw, kCst);
+    EXPECT_EQ(cw & 0x0002, 0) << "disable voltage, not shutdown / switch on";
+    EXPECT_FALSE(s.enableRequested());
+    EXPECT_TRUE(s.unexpectedExit());
+    EXPECT_EQ(s.unexpectedExits(), 1u);
+    EXPECT_NE(std::string(s.unexpectedExitReason()).find("by itself"), std::string::npos) << s.unexpectedExitReason();
+    // The drive is ready again (STO released, power back): it stays off for as many cycles as it likes.
+    for (int i = 0; i < 10; ++i) {
+      EXPECT_EQ(s.update(kSwitchOnDisabled, kCst), 0x0000);
+      EXPECT_EQ(s.update(kReady, kCst) & 0x0001, 0);
+    }
+    EXPECT_FALSE(s.torqueActive());
+    EXPECT_TRUE(s.unexpectedExit()) << "the reason stays until a new enable";
+    // A new enable walks the normal path and clears the reason.
+    s.requestEnable();
+    EXPECT_FALSE(s.unexpectedExit());
+    EXPECT_EQ(s.update(kSwitchOnDisabled, kCst), 0x0006);
+    EXPECT_EQ(s.update(kReady, kCst), 0x0007);
+    EXPECT_EQ(s.update(kSwitchedOn, kCst), 0x000F);
+    EXPECT_EQ(s.update(kOpEnabled, kCst), 0x000F);
+    EXPECT_TRUE(s.torqueActive());
+  }
+  // An exit the master asked for is not one.
+  Cia402Supervisor s;
+  s.requestEnable();
+  s.update(kSwitchedOn, kCst);
+  s.update(kOpEnabled, kCst);
+  s.requestDisable();
+  s.update(kOpEnabled, kCst);
+  s.update(kSwitchOnDisabled, kCst);
+  EXPECT_FALSE(s.unexpectedExit());
+  s.requestEnable();
+  s.update(kSwitchedOn, kCst);
+  s.update(kOpEnabled, kCst);
+  s.requestQuickStop();
+  s.update(kOpEnabled, kCst);
+  s.update(kQuickStopActive, kCst);
+  EXPECT_FALSE(s.unexpectedExit());
 }
 
 TEST(Cia402Supervisor, FaultResetIsOneRisingEdgeNeverRepeated) {

@@ -242,6 +242,23 @@ TEST(VirtualDrive, InjectedFaultSendsEmcyAndNeedsOneResetEdge) {
   EXPECT_EQ(b.drive.appliedTorque(), 300);
 }
 
+// Issue 18 item 2: STO (the power stage cut, no fault): the master does not walk the drive back.
+TEST(VirtualDrive, APowerStageCutIsNotWalkedBackToOperationEnabled) {
+  Bench b;
+  bringUp(b, abort_connection::kQuickStop);
+  for (int i = 0; i < 3; ++i) b.cycleOnce(300);
+  ASSERT_EQ(b.drive.appliedTorque(), 300);
+  b.drive.cutPowerStage();
+  EXPECT_EQ(b.drive.appliedTorque(), 0);
+  for (int i = 0; i < 50; ++i) b.cycleOnce(300);  // the power stage is back at once: nothing re-enables it
+  EXPECT_EQ(b.drive.state(), DriveState::kSwitchOnDisabled);
+  EXPECT_EQ(b.drive.appliedTorque(), 0);
+  EXPECT_TRUE(b.supervisor.unexpectedExit());
+  b.supervisor.requestEnable();
+  for (int i = 0; i < 8; ++i) b.cycleOnce(300);
+  EXPECT_EQ(b.drive.appliedTorque(), 300);
+}
+
 TEST(VirtualDrive, SuppressedTpdosAreCountedMissingAndHeartbeatLossIsSeen) {
   Bench b;
   bringUp(b, abort_connection::kQuickStop);

@@ -40,7 +40,7 @@ const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
 // A hub and, in their own thread, the virtual drive and sensor module with fixed feedback.
 class VirtualBus {
  public:
-  std::atomic<bool> emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
+  std::atomic<bool> sto{false}, emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
   std::atomic<bool> ever_enabled{false};
   std::atomic<int> state{-1};
   std::atomic<std::uint64_t> master_losses{0};
@@ -106,6 +106,7 @@ class VirtualBus {
           port.send(makeFrame(0x3F0, {1, 2, 3, 4, 5, 6, 7, 8}));
         }
       }
+      if (sto.exchange(false)) drive.cutPowerStage();
       if (emcy && !emcy_sent) {
         emcy_sent = true;
         drive.injectFault(0x2310, now(), port);
@@ -348,6 +349,28 @@ TEST(CanDriveBackend, AStalledLoopTakesTheTorqueOffAtTheDriveWhileTheProcessLive
   EXPECT_EQ(b.diagnostics().loop_stalls, 1u);
   // A new enable brings it back.
   EXPECT_GT(cycles(b, 0.0, false, 5, nullptr), -2);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 2: a drive that left operation enabled by itself (STO) is a fault with the reason, is not walked
+// back while the node keeps its old wish, and comes back with one new enable through the normal path.
+TEST(CanDriveBackend, ADriveThatLeftOperationEnabledByItselfIsAFaultAndNotWalkedBack) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.sto = true;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "left operation enabled by itself"), nullptr) << b.measure().fault_text;
+  bool ever = false;
+  for (int i = 0; i < 50; ++i) {
+    cycles(b, 1.0, true, 1, nullptr);
+    ever = ever || bus.state.load() != static_cast<int>(DriveState::kSwitchOnDisabled);
+    EXPECT_NE(b.measure().fault_bits & fault::kDrive, 0u) << "the fault holds while the old wish does";
+  }
+  EXPECT_FALSE(ever) << "the drive was walked back toward operation enabled";
+  EXPECT_EQ(bus.applied_torque.load(), 0);
+  ASSERT_GT(cycles(b, 0.0, false, 5, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
   EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
 }
 

@@ -70,6 +70,10 @@ constexpr std::int8_t kModeCyclicSynchronousTorque = 10;
 //    while 0x6061 reports the target mode.
 //  * Fault, quick stop active, a mode change while enabled, or requestDisable() drop the enable request:
 //    torque is never re-enabled by itself; a new requestEnable() is needed once the cause is gone.
+//  * Any exit from operation enabled that the master did not ask for (switch on disabled after STO or an
+//    E-stop that cuts only the power stage, under-voltage, another master's controlword, a quick stop the
+//    drive started itself) drops the enable request and sets unexpectedExit() with the reason, until the next
+//    requestEnable(): the drive is never walked back to operation enabled by itself.
 //  * requestFaultReset() makes exactly one rising edge of bit 7 (bit 7 clear in the cycle before, set for one
 //    cycle, clear again); it is never repeated automatically while the drive stays in fault.
 class Cia402Supervisor {
@@ -91,6 +95,12 @@ class Cia402Supervisor {
   bool torqueActive() const { return state_ == DriveState::kOperationEnabled && mode_confirmed_; }
   std::uint64_t faultsSeen() const { return faults_; }      // entries into fault / fault reaction
   std::uint64_t modeLosses() const { return mode_losses_; }  // 0x6061 left the target mode while enabled
+  // The drive left operation enabled without being asked (cleared by requestEnable()); the reason names the
+  // state it went to ("" when none).
+  bool unexpectedExit() const { return exit_state_ != DriveState::kUnknown; }
+  DriveState unexpectedExitState() const { return exit_state_; }
+  const char* unexpectedExitReason() const;
+  std::uint64_t unexpectedExits() const { return unexpected_exits_; }
 
  private:
   std::int8_t target_mode_;
@@ -104,6 +114,8 @@ class Cia402Supervisor {
   bool in_fault_ = false;
   std::uint64_t faults_ = 0;
   std::uint64_t mode_losses_ = 0;
+  DriveState exit_state_ = DriveState::kUnknown;  // kUnknown: no unexpected exit pending
+  std::uint64_t unexpected_exits_ = 0;
 };
 
 // Unit conversion between the drive's objects and SI values at the yoke (gear output).

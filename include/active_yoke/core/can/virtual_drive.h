@@ -57,6 +57,8 @@ class VirtualCanDrive {
 
   // Fault injection.
   void injectFault(std::uint16_t error_code, double now_s, FrameSink& sink);  // EMCY, fault reaction, fault
+  // STO / an E-stop that cuts only the power stage: operation enabled -> switch on disabled, no fault, no EMCY.
+  void cutPowerStage();
   void setHeartbeatStopped(bool stopped) { heartbeat_stopped_ = stopped; }
   void setTpdosSuppressed(bool suppressed) { tpdos_suppressed_ = suppressed; }
   SdoServer& sdoServer() { return sdo_; }

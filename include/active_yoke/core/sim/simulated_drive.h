@@ -25,10 +25,19 @@ class SimulatedDrive : public HardwareBackend {
 
   const YokePlantSim& plant() const { return *plant_; }
 
+  // Fault injection (issue 18 item 2): STO or an E-stop that cuts only the power stage. Like a CiA 402 drive
+  // that left operation enabled by itself, the simulated drive applies no torque from the next command on, and
+  // reports FAULT_DRIVE with the reason while the node keeps its old enable wish; only a disable followed by a
+  // new enable brings the torque back (never the old wish).
+  void cutPowerStage() { power_cut_ = true; }
+  bool limp() const { return limp_; }
+
  private:
   std::unique_ptr<YokePlantSim> plant_;
   CommandPipeline pipeline_;
   FaultInjection faults_;
+  bool power_cut_ = false;  // injected, taken by the next apply()
+  bool limp_ = false;       // out of operation by itself; until a disable
 };
 
 }  // namespace active_yoke
