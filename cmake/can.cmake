@@ -26,6 +26,7 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/virtual_drive.cpp
   src/core/can/virtual_sensor_module.cpp
   src/core/can/eds.cpp
+  src/core/can/nmt_watch.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -83,6 +84,7 @@ if(CATKIN_ENABLE_TESTING)
   active_yoke_can_gtest(test_virtual_drive)
   active_yoke_can_gtest(test_can_over_hub)
   active_yoke_can_gtest(test_eds)
+  active_yoke_can_gtest(test_nmt_watch)
   if(TARGET test_eds)
     target_link_libraries(test_eds active_yoke_config)  # config/bench.yaml's writes against the shipped EDS
   endif()

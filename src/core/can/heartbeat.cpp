@@ -65,6 +65,7 @@ bool HeartbeatConsumer::onFrame(const CanFrame& frame, double now_s) {
     return false;
   }
   if (state == NmtState::kBootUp) ++boot_ups_;
+  ++received_;
   state_ = state;
   last_s_ = now_s;
   status_ = HeartbeatStatus::kAlive;

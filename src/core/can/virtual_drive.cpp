@@ -229,8 +229,14 @@ void VirtualCanDrive::onFrame(const CanFrame& f, double now_s, FrameSink& sink) 
 
 void VirtualCanDrive::handleFrame(const CanFrame& f, double now_s, FrameSink& sink) {
   const std::uint32_t id = frameId(f);
+  const NmtState nmt_before = nmt_.state();
   const NmtSlave::Event e = nmt_.onFrame(f);
   if (e == NmtSlave::Event::kReset) bootUp(now_s, sink);
+  if (e == NmtSlave::Event::kStateChanged && nmt_before != NmtState::kStopped &&
+      nmt_.state() == NmtState::kStopped) {
+    ++nmt_stop_reactions_;
+    abortConnection(0, sink);  // CiA 402: NMT stopped is a communication abort
+  }
   if (e != NmtSlave::Event::kNotNmt) return;
   if (nmt_.state() != NmtState::kStopped && sdo_.onFrame(f, sink)) {
     // An expedited download of the controlword acts at once (not at the next SYNC, which may never come).
@@ -275,9 +281,13 @@ void VirtualCanDrive::abortConnection(std::uint16_t code, FrameSink& sink) {
   const bool enabled = state_ == DriveState::kOperationEnabled;
   const bool powered_stage = enabled || state_ == DriveState::kReadyToSwitchOn || state_ == DriveState::kSwitchedOn;
   if (option == abort_connection::kFault && state_ != DriveState::kFault) {
-    enterFault(code, sink);
+    if (code != 0) {
+      enterFault(code, sink);
+    } else {
+      state_ = DriveState::kFault;  // stopped: no SYNC to end a fault reaction, no EMCY
+    }
   } else {
-    sendEmcy(code, 0x11, sink);  // generic + communication
+    if (code != 0) sendEmcy(code, 0x11, sink);  // generic + communication
     if (enabled && option == abort_connection::kQuickStop) {
       state_ = DriveState::kQuickStopActive;  // 11, then 12 after the stop
       quick_stop_left_ = c_.quick_stop_cycles;

@@ -71,6 +71,8 @@ CanDriveBackend::CanDriveBackend(const CanDriveBackendConfig& config)
       drive_hb_(config.bus.drive.node_id, config.bus.drive.heartbeat_ms * 1e-3, config.bus.drive.heartbeat_timeout),
       sensor_hb_(config.bus.sensor.node_id, config.bus.sensor.heartbeat_ms * 1e-3,
                  config.bus.sensor.heartbeat_timeout),
+      drive_nmt_(config.bus.drive.node_id, true),
+      sensor_nmt_(config.bus.sensor.node_id, false),
       sdo_(config.bus.drive.node_id, config.bus.sdo_timeout),
       watchdog_(LoopWatchdogConfig{config.master_node_id, config.master_heartbeat_ms * 1e-3, config.bus.drive.node_id,
                                    config.loop_stall_timeout}) {
@@ -221,6 +223,8 @@ void CanDriveBackend::startUp() {
   // 3. Operational; the first SYNCs give sample 0 and confirm the mode (0x6061 in the TPDO).
   port_.send(nmtFrame(NmtCommand::kStart, d.node_id));
   port_.send(nmtFrame(NmtCommand::kStart, s.node_id));
+  drive_nmt_.arm(drive_hb_);
+  sensor_nmt_.arm(sensor_hb_);
   bool ok = false;
   for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
     sendCommand(controlword::kDisableVoltage.apply(0), 0.0);
@@ -292,6 +296,7 @@ void CanDriveBackend::handleFrame(const CanFrame& f, double now_s) {
     raise(drive ? fault::kDrive : fault::kSensor, describeEmcy(m, buf, sizeof buf));
     return;
   }
+  if (drive_nmt_.onFrame(f) | sensor_nmt_.onFrame(f)) return;  // an NMT command: never this master's own
   const std::uint32_t id = frameId(f);
   std::uint8_t node = 0;
   NmtState st;
@@ -368,6 +373,17 @@ void CanDriveBackend::decodeSample() {
                   "configure it again", c_.bus.can_interface.c_str());
   }
   if (bus_off_) bits |= fault::kDrive;
+  // NMT: a node out of operational takes no PDO; the watch takes the drive's torque off by NMT + SDO, and restarts
+  // the node once the node dropped its enable wish (never after a reboot: it lost its configuration).
+  const bool may_restart = !enable_wish_ && !rebooted_;
+  if (drive_nmt_.update(drive_hb_, may_restart, now, port_)) {
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "drive %.150s", drive_nmt_.text());
+  }
+  if (sensor_nmt_.update(sensor_hb_, may_restart, now, port_)) {
+    bits |= fault::kSensor;
+    std::snprintf(text, sizeof text, "sensor module %.140s", sensor_nmt_.text());
+  }
   // The drive left operation enabled by itself: a fault while the node still wishes it enabled (the old wish is
   // never taken again; a new enable walks the normal path).
   if (cia402_.unexpectedExit() && enable_wish_) {

@@ -259,6 +259,46 @@ TEST(VirtualDrive, APowerStageCutIsNotWalkedBackToOperationEnabled) {
   EXPECT_EQ(b.drive.appliedTorque(), 300);
 }
 
+// Issue 18 item 3: an NMT stop while enabled applies the 0x6007 reaction (no EMCY: a stopped node sends only its
+// heartbeat), and a stopped node answers no SDO and takes no RPDO.
+TEST(VirtualDrive, NmtStopAppliesThe6007ReactionAndAStoppedNodeAnswersNoSdo) {
+  Bench b;
+  bringUp(b, abort_connection::kQuickStop);
+  for (int i = 0; i < 3; ++i) b.cycleOnce(300);
+  ASSERT_EQ(b.drive.appliedTorque(), 300);
+  const std::size_t emcy_before = b.emcy.size();
+  b.to_drive.send(nmtFrame(NmtCommand::kStop, 1));
+  b.settle();
+  EXPECT_EQ(b.drive.nmtState(), NmtState::kStopped);
+  EXPECT_EQ(b.drive.appliedTorque(), 0);
+  EXPECT_EQ(b.drive.state(), DriveState::kQuickStopActive);
+  EXPECT_EQ(b.drive.nmtStopReactions(), 1u);
+  EXPECT_EQ(b.emcy.size(), emcy_before);
+  ASSERT_TRUE(b.sdo.startUpload(0x6041, 0, b.now, b.to_drive));
+  EXPECT_EQ(b.finish(), SdoState::kTimedOut);
+  for (int i = 0; i < 5; ++i) b.cycleOnce(300);
+  EXPECT_EQ(b.drive.appliedTorque(), 0);
+}
+
+// 0x6007 = 0 (no action): the hole of issue 18 item 3 on a drive that does not react (a stopped node ignores the
+// master's zero-torque RPDO), which is why the master must not rely on PDOs to take the torque off.
+TEST(VirtualDrive, ADriveWithoutAReactionKeepsPushingWhenStopped) {
+  Bench b;
+  bringUp(b, abort_connection::kNoAction);
+  for (int i = 0; i < 3; ++i) b.cycleOnce(300);
+  b.to_drive.send(nmtFrame(NmtCommand::kStop, 1));
+  b.settle();
+  for (int i = 0; i < 5; ++i) b.cycleOnce(0);
+  EXPECT_EQ(b.drive.appliedTorque(), 300);
+  EXPECT_EQ(b.drive.state(), DriveState::kOperationEnabled);
+  // What the master's NmtWatch does: NMT pre-operational, then SDO disable voltage.
+  b.to_drive.send(nmtFrame(NmtCommand::kEnterPreOperational, 1));
+  b.to_drive.send(makeFrame(0x601, {0x2B, 0x40, 0x60, 0x00, 0x00, 0x00, 0x00, 0x00}));
+  b.settle();
+  EXPECT_EQ(b.drive.appliedTorque(), 0);
+  EXPECT_EQ(b.drive.state(), DriveState::kSwitchOnDisabled);
+}
+
 TEST(VirtualDrive, SuppressedTpdosAreCountedMissingAndHeartbeatLossIsSeen) {
   Bench b;
   bringUp(b, abort_connection::kQuickStop);

@@ -40,7 +40,7 @@ const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
 // A hub and, in their own thread, the virtual drive and sensor module with fixed feedback.
 class VirtualBus {
  public:
-  std::atomic<bool> sto{false}, emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
+  std::atomic<bool> sto{false}, nmt_stop{false}, emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
   std::atomic<bool> ever_enabled{false};
   std::atomic<int> state{-1};
   std::atomic<std::uint64_t> master_losses{0};
@@ -107,6 +107,11 @@ class VirtualBus {
         }
       }
       if (sto.exchange(false)) drive.cutPowerStage();
+      if (nmt_stop.exchange(false)) {  // cansend can0 000#0201 from another tool: the master and the drive get it
+        const CanFrame stop = nmtFrame(NmtCommand::kStop, 1);
+        port.send(stop);
+        drive.onFrame(stop, now(), port);
+      }
       if (emcy && !emcy_sent) {
         emcy_sent = true;
         drive.injectFault(0x2310, now(), port);
@@ -371,6 +376,28 @@ TEST(CanDriveBackend, ADriveThatLeftOperationEnabledByItselfIsAFaultAndNotWalked
   EXPECT_FALSE(ever) << "the drive was walked back toward operation enabled";
   EXPECT_EQ(bus.applied_torque.load(), 0);
   ASSERT_GT(cycles(b, 0.0, false, 5, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 3: an NMT stop from another tool. The drive's torque is zero at the drive (its 0x6007 reaction,
+// and the master's NMT pre-operational + SDO disable voltage), FAULT_DRIVE names the command; the master restarts
+// the drive (NMT start) once the node dropped its wish, and a new enable brings the torque back.
+TEST(CanDriveBackend, AnNmtStopFromAnotherToolIsADriveFaultAndTheTorqueGoesOffAtTheDrive) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.nmt_stop = true;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "NMT stop"), nullptr) << b.measure().fault_text;
+  EXPECT_EQ(bus.applied_torque.load(), 0);
+  // (Each cycle waits the 0.2 s receive window for the TPDOs a stopped drive does not send.)
+  EXPECT_EQ(cycles(b, 1.0, true, 5, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) == 0; }), -1)
+      << "the fault holds while the old wish does";
+  EXPECT_EQ(bus.applied_torque.load(), 0);
+  EXPECT_NE(bus.state.load(), static_cast<int>(DriveState::kOperationEnabled));
+  // The node drops its wish: the master restarts the drive; the fault clears at its next heartbeat (100 ms).
+  ASSERT_GT(cycles(b, 0.0, false, 2000, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
   EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
 }
 

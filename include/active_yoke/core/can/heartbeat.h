@@ -52,6 +52,7 @@ class HeartbeatConsumer {
   std::uint64_t bootUps() const { return boot_ups_; }    // boot-up messages seen (a node reset itself)
   std::uint64_t lostEvents() const { return lost_; }     // alive -> lost transitions
   std::uint64_t malformed() const { return malformed_; }
+  std::uint64_t received() const { return received_; }  // well-formed heartbeats (and boot-ups) of this node
   // True once per boot-up seen since the last call (the caller must redo the node's configuration).
   bool takeBootUp();
   void reset();
@@ -66,6 +67,7 @@ class HeartbeatConsumer {
   std::uint64_t boot_ups_taken_ = 0;
   std::uint64_t lost_ = 0;
   std::uint64_t malformed_ = 0;
+  std::uint64_t received_ = 0;
 };
 
 }  // namespace can

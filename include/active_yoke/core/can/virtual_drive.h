@@ -6,6 +6,8 @@
 // the timer is set, an RPDO missing for longer sends EMCY 0x8250 (RPDO timeout) and applies the 0x6007
 // reaction, so a master whose loop stalls cannot leave the last target torque in effect. A controlword written
 // by SDO (0x6040:00) acts at once, as on a real drive (the master's loop watchdog disables the drive that way).
+// NMT stop from operational applies the 0x6007 reaction too (CiA 402 lists it), without EMCY (a stopped node
+// sends only its heartbeat); a stopped node answers no SDO and takes no PDO or SYNC.
 // The plant is outside: setFeedback() gives position, velocity and current, appliedTorque() is the torque
 // in effect. Single-threaded; feed it every bus frame and poll it with a monotonic time [s].
 #pragma once
@@ -71,6 +73,7 @@ class VirtualCanDrive {
   std::uint64_t syncs() const { return syncs_; }
   std::uint64_t masterHeartbeatLosses() const { return master_losses_; }
   std::uint64_t rpdoTimeouts() const { return rpdo_timeouts_; }
+  std::uint64_t nmtStopReactions() const { return nmt_stop_reactions_; }
 
  private:
   void bootUp(double now_s, FrameSink& sink);
@@ -80,6 +83,7 @@ class VirtualCanDrive {
   void sendEmcy(std::uint16_t code, std::uint8_t reg, FrameSink& sink);
   void enterFault(std::uint16_t code, FrameSink& sink);
   // The 0x6007 abort-connection reaction (lost master, RPDO timeout, NMT stop): EMCY `code`, then the option.
+  // code 0: no EMCY (a stopped node sends none).
   void abortConnection(std::uint16_t code, FrameSink& sink);
 
   VirtualDriveConfig c_;
@@ -108,6 +112,7 @@ class VirtualCanDrive {
   bool rpdo_timed_out_ = false;  // until the next RPDO
   double rpdo_last_s_ = 0.0;
   std::uint64_t rpdo_timeouts_ = 0;
+  std::uint64_t nmt_stop_reactions_ = 0;
   std::uint64_t syncs_ = 0;
 };
 

@@ -37,6 +37,7 @@
 #include "active_yoke/core/can/cia401.h"
 #include "active_yoke/core/can/cia402.h"
 #include "active_yoke/core/can/heartbeat.h"
+#include "active_yoke/core/can/nmt_watch.h"
 #include "active_yoke/core/can/sdo_sequence.h"
 #include "active_yoke/core/can/sync_cycle.h"
 #include "active_yoke/core/can_hardware/loop_watchdog.h"
@@ -108,6 +109,7 @@ class CanDriveBackend : public HardwareBackend {
   can::AnalogInput torque_in_, pot_in_;
   can::Cia402Supervisor cia402_;
   can::HeartbeatConsumer drive_hb_, sensor_hb_;
+  can::NmtWatch drive_nmt_, sensor_nmt_;  // NMT operational kept (issue 18 items 3, 4)
   can::SdoClient sdo_;  // start-up only
   can::BusLoad load_;
   double receive_window_ = 6e-4;  // [s]
