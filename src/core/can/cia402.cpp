@@ -104,8 +104,10 @@ std::uint16_t Cia402Supervisor::update(std::uint16_t statusword, std::int8_t mod
   in_fault_ = faulted;
   // An exit from operation enabled the master did not ask for (it still wanted the drive enabled, and no quick
   // stop of its own): the request is dropped and the reason kept until a new requestEnable().
+  // The statusword answers the controlword of the previous cycle (one more under a late TPDO): only an exit after
+  // two cycles of "enable operation" sent is the drive's own, not the answer to a disable the master just sent.
   if (previous == DriveState::kOperationEnabled && state_ != DriveState::kOperationEnabled && want_enabled_ &&
-      !want_quick_stop_ && state_ != DriveState::kUnknown) {
+      !want_quick_stop_ && state_ != DriveState::kUnknown && enable_run_ >= 2) {
     want_enabled_ = false;
     exit_state_ = state_;
     ++unexpected_exits_;
@@ -154,6 +156,7 @@ std::uint16_t Cia402Supervisor::update(std::uint16_t statusword, std::int8_t mod
   }
   if (state_ != DriveState::kOperationEnabled && state_ != DriveState::kQuickStopActive) want_quick_stop_ = false;
   if (edge_now) cw = kFaultReset.apply(cw);
+  enable_run_ = (cw & 0x008F) == 0x000F ? enable_run_ + 1 : 0;
   controlword_ = cw;
   return cw;
 }

@@ -403,6 +403,12 @@ void CanDriveBackend::decodeSample() {
     std::snprintf(text, sizeof text, "no TPDO from drive node %u for %d cycles", c_.bus.drive.node_id,
                   drive_missing_run_);
   }
+  // A frozen module (TPDOs lost, its NMT stopped) would leave theta_y and C_mes at their last values.
+  if (sensor_missing_run_ >= c_.missing_cycles_fault) {
+    bits |= fault::kSensor;
+    std::snprintf(text, sizeof text, "no TPDO from sensor module node %u for %d cycles: theta_y and the torque "
+                  "sensor are frozen", c_.bus.sensor.node_id, sensor_missing_run_);
+  }
   if (!tq.in_range || !pot.in_range) {
     bits |= fault::kSensor;
     std::snprintf(text, sizeof text, "%s out of range: %.4g (allowed %.4g .. %.4g)",
@@ -455,6 +461,7 @@ void CanDriveBackend::advance() {
   collect(monotonicS() + receive_window_);
   const std::uint32_t arrived = cycle_->endReceive();
   drive_missing_run_ = (arrived & drive_mask_) == drive_mask_ ? 0 : drive_missing_run_ + 1;
+  sensor_missing_run_ = (arrived & sensor_mask_) == sensor_mask_ ? 0 : sensor_missing_run_ + 1;
   ++k_;
   if (k_ == 1) watchdog_.arm();  // from the first cycle on, not from start-up (the loop may start later)
   watchdog_.beat();

@@ -195,7 +195,20 @@ TEST(Cia402Supervisor, AnExitFromOperationEnabledTheMasterDidNotAskForIsNotWalke
     EXPECT_EQ(s.update(kOpEnabled, kCst), 0x000F);
     EXPECT_TRUE(s.torqueActive());
   }
-  // An exit the master asked for is not one.
+  // An exit the master asked for is not one, even when it re-enables before the drive reported the disable.
+  {
+    Cia402Supervisor r;
+    r.requestEnable();
+    r.update(kSwitchedOn, kCst);
+    r.update(kOpEnabled, kCst);
+    r.update(kOpEnabled, kCst);
+    r.requestDisable();
+    EXPECT_EQ(r.update(kOpEnabled, kCst) & 0x0002, 0);
+    r.requestEnable();
+    EXPECT_EQ(r.update(kOpEnabled, kCst), 0x000F);         // the statusword is a cycle behind
+    EXPECT_EQ(r.update(kSwitchOnDisabled, kCst), 0x0006);  // the answer to the disable: walk up again
+    EXPECT_FALSE(r.unexpectedExit());
+  }
   Cia402Supervisor s;
   s.requestEnable();
   s.update(kSwitchedOn, kCst);

@@ -20,7 +20,9 @@
 
 #include "active_yoke/core/can/can_hub.h"
 #include "active_yoke/core/can/cob_id.h"
+#include "active_yoke/core/can/emcy.h"
 #include "active_yoke/core/can/error_frame.h"
+#include "active_yoke/core/can/nmt.h"
 #include "active_yoke/core/can/virtual_drive.h"
 #include "active_yoke/core/can/virtual_sensor_module.h"
 #include "active_yoke/core/can_hardware/can_drive_backend.h"
@@ -40,7 +42,7 @@ const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
 // A hub and, in their own thread, the virtual drive and sensor module with fixed feedback.
 class VirtualBus {
  public:
-  std::atomic<bool> sto{false}, nmt_stop{false}, emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
+  std::atomic<bool> sto{false}, nmt_stop{false}, sensor_tpdos_off{false}, sensor_emcy{false}, sensor_nmt_stop{false}, emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
   std::atomic<bool> ever_enabled{false};
   std::atomic<int> state{-1};
   std::atomic<std::uint64_t> master_losses{0};
@@ -107,6 +109,19 @@ class VirtualBus {
         }
       }
       if (sto.exchange(false)) drive.cutPowerStage();
+      sensor.setTpdosSuppressed(sensor_tpdos_off);
+      if (sensor_emcy.exchange(false)) {
+        EmcyMessage m;
+        m.node_id = 17;
+        m.error_code = 0x5000;  // device hardware
+        m.error_register = 0x01;
+        port.send(emcyFrame(m));
+      }
+      if (sensor_nmt_stop.exchange(false)) {
+        const CanFrame stop = nmtFrame(NmtCommand::kStop, 17);
+        port.send(stop);
+        sensor.onFrame(stop, now(), port);
+      }
       if (nmt_stop.exchange(false)) {  // cansend can0 000#0201 from another tool: the master and the drive get it
         const CanFrame stop = nmtFrame(NmtCommand::kStop, 1);
         port.send(stop);
@@ -397,6 +412,40 @@ TEST(CanDriveBackend, AnNmtStopFromAnotherToolIsADriveFaultAndTheTorqueGoesOffAt
   EXPECT_EQ(bus.applied_torque.load(), 0);
   EXPECT_NE(bus.state.load(), static_cast<int>(DriveState::kOperationEnabled));
   // The node drops its wish: the master restarts the drive; the fault clears at its next heartbeat (100 ms).
+  ASSERT_GT(cycles(b, 0.0, false, 2000, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 4: the sensor module cannot freeze silently: its TPDOs counted like the drive's (10 missing
+// cycles -> FAULT_SENSOR), an NMT stop of the module, and its EMCY; each disables the drive and names the module.
+TEST(CanDriveBackend, AFrozenSensorModuleIsASensorFault) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  c.receive_timeout = 0.02;  // the module's TPDOs do not come: do not wait 0.2 s for them every cycle
+  CanDriveBackend b(c);
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.sensor_tpdos_off = true;
+  const int n = cycles(b, 1.0, true, 100, [](const BackendSample& s) { return (s.fault_bits & fault::kSensor) != 0; });
+  ASSERT_GT(n, 0);
+  EXPECT_GE(n, 10);
+  EXPECT_LE(n, 12);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "no TPDO from sensor module node 17"), nullptr) << b.measure().fault_text;
+  EXPECT_GT(cycles(b, 1.0, true, 5, [](const BackendSample& s) { return s.torque_applied == 0.0; }), 0);
+  bus.sensor_tpdos_off = false;
+  ASSERT_GT(cycles(b, 0.0, false, 50, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  // The module's EMCY.
+  bus.sensor_emcy = true;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kSensor) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "node 17 EMCY 0x5000"), nullptr) << b.measure().fault_text;
+  ASSERT_GT(cycles(b, 0.0, false, 50, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0)
+      << b.measure().fault_bits << " " << b.measure().fault_text << " " << b.diagnostics().drive_state;
+  // An NMT stop of the module (its TPDOs stop with it): named at once, restarted once the wish is dropped.
+  bus.sensor_nmt_stop = true;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kSensor) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "node 17: NMT stop"), nullptr) << b.measure().fault_text;
   ASSERT_GT(cycles(b, 0.0, false, 2000, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
   EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
 }

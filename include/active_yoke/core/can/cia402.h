@@ -116,6 +116,7 @@ class Cia402Supervisor {
   std::uint64_t mode_losses_ = 0;
   DriveState exit_state_ = DriveState::kUnknown;  // kUnknown: no unexpected exit pending
   std::uint64_t unexpected_exits_ = 0;
+  int enable_run_ = 0;  // consecutive cycles whose controlword was "enable operation"
 };
 
 // Unit conversion between the drive's objects and SI values at the yoke (gear output).

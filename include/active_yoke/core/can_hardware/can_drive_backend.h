@@ -135,6 +135,7 @@ class CanDriveBackend : public HardwareBackend {
   bool was_faulted_ = false;
   bool reset_requested_ = false;
   int drive_missing_run_ = 0;
+  int sensor_missing_run_ = 0;  // the module's TPDOs, counted like the drive's (issue 18 item 4)
   std::uint64_t emcy_count_ = 0, malformed_ = 0;
   char fault_text_[160] = "";
   bool fault_active_ = false;
