@@ -46,9 +46,9 @@ yokes:
         - {index: 0x1800, subindex: 2, size: 1, value: 1, what: "TPDO1 transmission type = synchronous"}
         - {index: 0x1801, subindex: 2, size: 1, value: 1, what: "TPDO2 transmission type = synchronous"}
         - {index: 0x1400, subindex: 2, size: 1, value: 1, what: "RPDO1 transmission type = synchronous"}
-    sensor: &sensor
+    sensor: &sensor            # a third-party CiA 401 module: docs/can.md "A third-party CiA 401 module" (node_id, TPDO 0x280 + id, transmission type, heartbeat)
       node_id: 17
-      heartbeat_ms: 100        # the module's heartbeat producer 0x1017 [ms]
+      heartbeat_ms: 100        # the module's heartbeat producer 0x1017 [ms], written to the module at start-up
       heartbeat_timeout: 0.3   # [s]
       tpdos:
         - cob_id: 0x191

@@ -134,6 +134,12 @@ std::unique_ptr<HardwareBackend> HardwareNodelet::makeBackend(const std::string&
         lockstep_ ? 0.0 : params::getDouble(pnh, "loop_stall_timeout", 0.02, 0.002, 0.25, "s, wall");
     c.rpdo_timeout_ms = lockstep_ ? 0 : static_cast<std::uint16_t>(
         params::getInt(pnh, "rpdo_timeout_ms", 50, 0, 250, "ms, 0x1400:05 of the drive; 0 = off"));
+    c.heartbeat_priority = lockstep_ ? 0 : realtime_priority_;  // the heartbeat at the loop's priority
+    // Lockstep turns the loop watchdog and the drive's RPDO deadline off: never on a real drive (issue 18).
+    if (lockstep_ && c.bus.can_interface.compare(0, 5, "unix:") != 0)
+      throw params::ParamError(pnh.getNamespace() + ": can_interface = '" + c.bus.can_interface +
+                               "': lockstep (/active_yoke/lockstep true) is refused on a real CAN interface; it is "
+                               "for the virtual bench (unix:<path>) only");
     try {
       auto backend = std::make_unique<CanDriveBackend>(c);
       can_backend_ = backend.get();
@@ -644,6 +650,13 @@ void HardwareNodelet::diagnoseCan(diagnostic_updater::DiagnosticStatusWrapper& s
   status.add("kernel RX drops", d.transport.rx_dropped);
   status.add("EMCY received", d.emcy);
   status.add("heartbeat losses", d.heartbeat_losses);
+  status.add("loop stalls (watchdog)", d.loop_stalls);                  // issue 18
+  status.add("foreign SYNCs", d.foreign_syncs);
+  status.add("foreign NMT commands", d.foreign_nmt);
+  status.add("conflicting TPDO copies", d.cycle.conflicting);
+  status.add("master heartbeats refused by the bus", d.heartbeat_send_failures);
+  if (d.heartbeat_priority_error != 0)
+    status.add("heartbeat thread priority", std::string("refused: ") + std::strerror(d.heartbeat_priority_error));
   status.add("bus load worst case [%]", 100.0 * d.load.load_worst);
   status.add("bus load nominal [%]", 100.0 * d.load.load_nominal);
   status.add("bits per cycle worst case", d.load.bits_per_cycle_worst);

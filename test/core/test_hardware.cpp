@@ -119,7 +119,11 @@ TEST(DriveSupervisor, DriveFaultIsHeldUntilAnEnableAfterItIsGone) {
   const DriveDecision f = s.update(input(false, EnableRequest::kNone, true));
   EXPECT_EQ(f.state, DriveState::kFault);
   EXPECT_EQ(f.fault_bits & fault::kDrive, fault::kDrive);
-  EXPECT_EQ(s.update(input(false)).state, DriveState::kFault);  // the cause went away: still faulted
+  // The cause went away: disabled, not faulted (issue 18 item 8: the monitor's reset must not read a latch as a
+  // fault still reported), and never enabled by itself.
+  EXPECT_EQ(s.update(input(false)).state, DriveState::kDisabled);
+  EXPECT_EQ(s.update(input(false)).state, DriveState::kDisabled);
+  EXPECT_EQ(s.update(input(false, EnableRequest::kNone, true)).state, DriveState::kFault);
   EXPECT_EQ(s.update(input(false, EnableRequest::kEnable, true)).state, DriveState::kFault);  // still present
   EXPECT_TRUE(s.update(input(false, EnableRequest::kEnable)).enabled());
   EXPECT_STRNE(s.enableRefusal(false, true), "");

@@ -131,7 +131,8 @@ TEST(CanStartup, SdoAbortExitsNamingNodeObjectAndAbortTextAndNeverEnablesTheDriv
   EXPECT_TRUE(has(e.err, "the drive was not enabled")) << e.err;
   ros::WallDuration(0.3).sleep();  // drive heartbeats after the exit
   const DriveOnTheBus d = examine(spy.snapshot());
-  EXPECT_EQ(d.sdo_requests, 1) << "0x6060:00 (bench_rostest.yaml has no drive-model writes before it), and no more";
+  EXPECT_EQ(d.sdo_requests, 2) << "the identity read 0x1000:00 (issue 18), then 0x6060:00 (bench_rostest.yaml has no "
+                                  "drive-model writes before it), and no more";
   EXPECT_EQ(d.nmt_starts, 0);
   EXPECT_EQ(d.rpdos, 0);
   EXPECT_EQ(d.operational_beats, 0);
@@ -149,7 +150,7 @@ TEST(CanStartup, SdoSilenceExitsNamingNodeObjectAndTimeoutAndNeverEnablesTheDriv
   ASSERT_TRUE(e.exited) << "the hardware node did not exit within 60 s:\n" << e.err;
   EXPECT_NE(e.code, 0) << e.err;
   EXPECT_TRUE(has(e.err, "node 1")) << e.err;
-  EXPECT_TRUE(has(e.err, "0x6060:00")) << e.err;  // the first write (bench_rostest.yaml: no drive-model list)
+  EXPECT_TRUE(has(e.err, "0x1000:00")) << e.err;  // the first request: the identity read (issue 18)
   EXPECT_TRUE(has(e.err, "timed out")) << e.err;
   EXPECT_TRUE(has(e.err, "the drive was not enabled")) << e.err;
   ros::WallDuration(0.3).sleep();

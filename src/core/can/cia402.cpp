@@ -219,6 +219,11 @@ std::uint16_t DriveUnits::maxTorque(double yoke_torque_limit) const {
     throw std::invalid_argument("drive torque limit = " + std::to_string(yoke_torque_limit) +
                                 " N.m: beyond 65535 per mille of the rated torque (0x6072 is UNSIGNED16)");
   }
+  if (pm < 1.0) {  // 0x6072 = 0 would be no torque at all on some drives and no limit on others
+    throw std::invalid_argument("drive torque limit = " + std::to_string(yoke_torque_limit) +
+                                " N.m: rounds down to 0 per mille of the rated torque (0x6072); the smallest is " +
+                                std::to_string(s_.gear_ratio * s_.rated_torque / 1000.0) + " N.m");
+  }
   return static_cast<std::uint16_t>(pm);
 }
 
@@ -228,6 +233,11 @@ std::uint16_t DriveUnits::maxCurrent(double current_limit) const {
   if (pm > 65535.0) {
     throw std::invalid_argument("drive current limit = " + std::to_string(current_limit) +
                                 " A: beyond 65535 per mille of the rated current (0x6073 is UNSIGNED16)");
+  }
+  if (pm < 1.0) {
+    throw std::invalid_argument("drive current limit = " + std::to_string(current_limit) +
+                                " A: rounds down to 0 per mille of the rated current (0x6073); the smallest is " +
+                                std::to_string(s_.rated_current / 1000.0) + " A");
   }
   return static_cast<std::uint16_t>(pm);
 }

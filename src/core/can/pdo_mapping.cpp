@@ -113,7 +113,9 @@ std::int64_t PdoCodec::raw(const CanFrame& frame, std::size_t i) const {
 }
 
 bool PdoCodec::decode(const CanFrame& frame, double* values, std::size_t n) const {
-  if (frame.can_id != cob_id_ || frame.len < length_) return false;  // flags in can_id make it differ too
+  // A PDO longer than its mapping is refused too (CiA 301: the lengths must agree; a longer one means another
+  // mapping, or a spoofed frame). Flags in can_id make it differ too.
+  if (frame.can_id != cob_id_ || frame.len != length_) return false;
   const std::size_t m = n < count_ ? n : count_;
   for (std::size_t i = 0; i < m; ++i) values[i] = static_cast<double>(raw(frame, i)) * fields_[i].scale;
   return true;

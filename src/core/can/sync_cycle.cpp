@@ -1,5 +1,6 @@
 #include "active_yoke/core/can/sync_cycle.h"
 
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -30,6 +31,7 @@ SyncCycle::SyncCycle(std::vector<PdoCodec> tpdos, std::vector<PdoCodec> rpdos, S
 bool SyncCycle::beginCycle(FrameSink& sink) {
   ++counters_.cycles;
   arrived_ = 0;
+  ambiguous_ = 0;
   receiving_ = true;
   const bool ok = sink.send(sync_.next());
   if (!ok) ++counters_.sync_not_sent;
@@ -39,7 +41,7 @@ bool SyncCycle::beginCycle(FrameSink& sink) {
 FrameUse SyncCycle::onFrame(const CanFrame& frame) {
   for (std::size_t i = 0; i < tpdos_.size(); ++i) {
     if (frame.can_id != tpdos_[i].cobId()) continue;
-    if (frame.len < tpdos_[i].length()) {
+    if (frame.len != tpdos_[i].length()) {  // short, or longer than the mapping: refused
       ++counters_.malformed;
       return FrameUse::kMalformed;
     }
@@ -50,8 +52,15 @@ FrameUse SyncCycle::onFrame(const CanFrame& frame) {
     const std::uint32_t bit = 1u << i;
     if (arrived_ & bit) {
       ++counters_.duplicates;
+      if (!(ambiguous_ & bit) && std::memcmp(first_data_[i], frame.data, frame.len) != 0) {
+        ambiguous_ |= bit;  // which copy is the device's cannot be told: neither is taken
+        ++counters_.conflicting;
+        std::memcpy(values_[i], prev_values_[i], sizeof values_[i]);
+      }
       return FrameUse::kDuplicate;
     }
+    std::memcpy(prev_values_[i], values_[i], sizeof values_[i]);
+    std::memcpy(first_data_[i], frame.data, 8);
     tpdos_[i].decode(frame, values_[i], PdoCodec::kMaxFields);
     arrived_ |= bit;
     ++counters_.tpdos;
@@ -62,9 +71,10 @@ FrameUse SyncCycle::onFrame(const CanFrame& frame) {
 
 std::uint32_t SyncCycle::endReceive() {
   receiving_ = false;
-  const std::uint32_t missing = all_mask_ & ~arrived_;
+  const std::uint32_t taken = arrived_ & ~ambiguous_;
+  const std::uint32_t missing = all_mask_ & ~taken;
   counters_.missing += static_cast<std::uint64_t>(__builtin_popcount(missing));
-  return arrived_;
+  return taken;
 }
 
 bool SyncCycle::sendRpdo(std::size_t i, const double* values, std::size_t n, FrameSink& sink) {

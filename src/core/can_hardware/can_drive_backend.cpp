@@ -1,6 +1,8 @@
 #include "active_yoke/core/can_hardware/can_drive_backend.h"
 
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <time.h>
 
 #include <chrono>
@@ -152,18 +154,47 @@ CanDriveBackend::~CanDriveBackend() {
   if (hb_thread_.joinable()) hb_thread_.join();
 }
 
+namespace {
+
+// Counts what the bus refused, so that a failing heartbeat connection is loud (a fault of the cycle).
+struct CountingSink : FrameSink {
+  FrameSink& out;
+  std::atomic<std::uint64_t>& failures;
+  CountingSink(FrameSink& o, std::atomic<std::uint64_t>& f) : out(o), failures(f) {}
+  bool send(const CanFrame& frame) override {
+    const bool ok = out.send(frame);
+    if (!ok) failures.fetch_add(1, std::memory_order_relaxed);
+    return ok;
+  }
+};
+
+}  // namespace
+
 void CanDriveBackend::heartbeatLoop() {
+  if (c_.heartbeat_priority > 0) {  // at the loop's priority: a busy host must not starve the heartbeat
+    sched_param sp{};
+    sp.sched_priority = c_.heartbeat_priority;
+    hb_priority_error_.store(pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp), std::memory_order_release);
+  }
   CanTransport hb;
   try {
     hb = openBus(c_.bus.can_interface, 1.0);
   } catch (const std::exception&) {
-    return;  // the main port opened; a second failure leaves the drive's consumer to stop it
+    hb_bus_failed_.store(true, std::memory_order_release);  // loud: a drive fault from the next cycle on
+    return;
   }
+  CountingSink sink(hb, hb_send_failures_);
   CanFrame f;
   while (hb_running_.load(std::memory_order_relaxed)) {
-    watchdog_.poll(monotonicS(), hb);  // the heartbeat while the loop advances; the drive disabled when it stalls
-    while (hb.receive(f) == ReceiveResult::kFrame) {
-    }  // this connection only sends; what the bus delivers to it is discarded
+    watchdog_.poll(monotonicS(), sink);  // the heartbeat while the loop advances; the drive disabled when it stalls
+    for (;;) {  // this connection only sends; what the bus delivers to it is discarded
+      const ReceiveResult r = hb.receive(f);
+      if (r == ReceiveResult::kClosed) {
+        hb_bus_failed_.store(true, std::memory_order_release);
+        return;
+      }
+      if (r != ReceiveResult::kFrame) break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
 }
@@ -182,23 +213,71 @@ void CanDriveBackend::startUp() {
       handleFrame(f, now);
     }
   };
-  // 1. Both nodes alive (boot-up or heartbeat).
-  while ((drive_hb_.status() != HeartbeatStatus::kAlive || sensor_hb_.status() != HeartbeatStatus::kAlive) &&
-         monotonicS() - t0 < c_.bus.boot_timeout) {
-    pump(monotonicS() + 0.01);
+  SdoClient sensor_sdo(s.node_id, c_.bus.sdo_timeout);
+  // 1. Both nodes present: a heartbeat or boot-up, or (a node whose 0x1017 is 0 and that was powered before the
+  //    master sends neither) an answer to an SDO upload of 0x1000, sent once a heartbeat period has passed
+  //    without one. Retried every sdo_timeout until boot_timeout.
+  SdoClient* probe[2] = {&sdo_, &sensor_sdo};
+  HeartbeatConsumer* hbs[2] = {&drive_hb_, &sensor_hb_};
+  const double probe_after[2] = {1.5e-3 * d.heartbeat_ms, 1.5e-3 * s.heartbeat_ms};
+  bool answered[2] = {false, false};
+  auto present = [&](int i) { return hbs[i]->status() == HeartbeatStatus::kAlive || answered[i]; };
+  auto pumpProbes = [&](double until_s) {
+    waitUntil(port_.fd(), until_s);
+    CanFrame f;
+    while (port_.receive(f) == ReceiveResult::kFrame) {
+      const double now = monotonicS();
+      if (sdo_.onFrame(f, now, port_) || sensor_sdo.onFrame(f, now, port_)) continue;
+      handleFrame(f, now);
+    }
+  };
+  while ((!present(0) || !present(1)) && monotonicS() - t0 < c_.bus.boot_timeout) {
+    const double now = monotonicS();
+    for (int i = 0; i < 2; ++i) {
+      SdoClient& p = *probe[i];
+      if (p.state() == SdoState::kDone) answered[i] = true;
+      if (present(i) || p.busy() || now - t0 < probe_after[i]) continue;
+      p.startUpload(0x1000, 0, now, port_);
+    }
+    pumpProbes(monotonicS() + 0.005);
+    sdo_.poll(monotonicS(), port_);
+    sensor_sdo.poll(monotonicS(), port_);
     drive_hb_.poll(monotonicS());
     sensor_hb_.poll(monotonicS());
+    for (int i = 0; i < 2; ++i)
+      if (probe[i]->state() == SdoState::kDone) answered[i] = true;
   }
-  if (drive_hb_.status() != HeartbeatStatus::kAlive || sensor_hb_.status() != HeartbeatStatus::kAlive) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "%s: node %u (%s): no heartbeat within boot_timeout = %.3g s",
-                  where(c_).c_str(),
-                  drive_hb_.status() != HeartbeatStatus::kAlive ? d.node_id : s.node_id,
-                  drive_hb_.status() != HeartbeatStatus::kAlive ? "drive" : "sensor module", c_.bus.boot_timeout);
+  if (!present(0) || !present(1)) {
+    char buf[240];
+    const bool drive_missing = !present(0);
+    std::snprintf(buf, sizeof buf, "%s: node %u (%s): neither a heartbeat nor an SDO answer (0x1000) within "
+                  "boot_timeout = %.3g s", where(c_).c_str(), drive_missing ? d.node_id : s.node_id,
+                  drive_missing ? "drive" : "sensor module", c_.bus.boot_timeout);
     throw std::runtime_error(buf);
   }
+  for (int i = 0; i < 2; ++i)
+    while (probe[i]->busy()) {  // a probe still out: let it end (answer or timeout) before the next request
+      pumpProbes(monotonicS() + 0.002);
+      probe[i]->poll(monotonicS(), port_);
+    }
   drive_hb_.takeBootUp();
   sensor_hb_.takeBootUp();
+  // 1b. Identity: the device type 0x1000 of each node (CiA 402 drive; CiA 401 module with analogue inputs).
+  auto deviceType = [&](SdoClient& client, std::uint8_t node, const char* what) {
+    client.startUpload(0x1000, 0, monotonicS(), port_);
+    while (client.busy()) {
+      pumpProbes(monotonicS() + 0.002);
+      client.poll(monotonicS(), port_);
+    }
+    if (client.state() != SdoState::kDone) {
+      char why[200];
+      client.describe(why, sizeof why);
+      throw std::runtime_error(where(c_) + ": " + what + " start-up configuration failed: " + why +
+                               " (device type 0x1000:00, node " + std::to_string(node) + "); the drive was not enabled");
+    }
+    return client.valueU32();
+  };
+  checkIdentity(deviceType(sdo_, d.node_id, "drive"), deviceType(sensor_sdo, s.node_id, "sensor module"));
   // 2. Configuration by SDO, in pre-operational.
   port_.send(nmtFrame(NmtCommand::kEnterPreOperational, d.node_id));
   port_.send(nmtFrame(NmtCommand::kEnterPreOperational, s.node_id));
@@ -213,13 +292,41 @@ void CanDriveBackend::startUp() {
   };
   validateSdoWrites(c_.startup_writes);
   runSequence(sdo_, c_.startup_writes, "drive");
+  // Read back: the PDO mapping and the safety writes (limits, 0x6007, 0x1016, the RPDO deadline) took effect. A
+  // drive that acknowledges a write and keeps another value (a clamped limit, a read-only copy) stops the start-up.
+  for (const SdoWrite& w : c_.startup_writes) {
+    sdo_.startUpload(w.index, w.sub_index, monotonicS(), port_);
+    active_sdo = &sdo_;
+    while (sdo_.busy()) {
+      pump(monotonicS() + 0.002);
+      sdo_.poll(monotonicS(), port_);
+    }
+    active_sdo = nullptr;
+    const std::uint32_t mask = w.size >= 4 ? 0xFFFFFFFFu : ((1u << (8 * w.size)) - 1u);
+    char buf[300];
+    if (sdo_.state() != SdoState::kDone) {
+      char why[200];
+      sdo_.describe(why, sizeof why);
+      std::snprintf(buf, sizeof buf, "%s: drive start-up read-back failed: %s (%s); the drive was not enabled",
+                    where(c_).c_str(), why, w.what.c_str());
+      throw std::runtime_error(buf);
+    }
+    if ((sdo_.valueU32() & mask) != (w.value & mask)) {
+      std::snprintf(buf, sizeof buf, "%s: node %u 0x%04X:%02X (%s): written %u, read back %u; the drive was not "
+                    "enabled", where(c_).c_str(), d.node_id, w.index, w.sub_index, w.what.c_str(), w.value & mask,
+                    sdo_.valueU32() & mask);
+      throw std::runtime_error(buf);
+    }
+  }
   // A CiA 301 heartbeat consumer starts with the first heartbeat it receives after 0x1016 is set. The producer
   // thread's next one may come a whole period later, after the drive is already enabled: a master that died in
   // that window would leave the drive running. One heartbeat now, on this connection and so in order before
   // NMT start, arms the drive's consumer (and its 0x6007 reaction) before it can ever be enabled.
   port_.send(heartbeatFrame(c_.master_node_id, NmtState::kOperational));
-  SdoClient sensor_sdo(s.node_id, c_.bus.sdo_timeout);
-  runSequence(sensor_sdo, s.startup_sdo, "sensor module");
+  // The module's heartbeat time from the configuration first (so it is watched even if it was 0), then its list.
+  std::vector<SdoWrite> sensor_writes{{0x1017, 0, 2, s.heartbeat_ms, "producer heartbeat time"}};
+  sensor_writes.insert(sensor_writes.end(), s.startup_sdo.begin(), s.startup_sdo.end());
+  runSequence(sensor_sdo, sensor_writes, "sensor module");
   // 3. Operational; the first SYNCs give sample 0 and confirm the mode (0x6061 in the TPDO).
   port_.send(nmtFrame(NmtCommand::kStart, d.node_id));
   port_.send(nmtFrame(NmtCommand::kStart, s.node_id));
@@ -245,6 +352,27 @@ void CanDriveBackend::startUp() {
   starting_ = false;
   k_ = 0;
   decodeSample();
+}
+
+void CanDriveBackend::checkIdentity(std::uint32_t drive_type, std::uint32_t sensor_type) const {
+  // CiA 301 0x1000: bits 0..15 the device profile number, bits 16..31 additional information (CiA 401: bit 2 of
+  // it (bit 18) = analogue inputs).
+  std::string m;
+  char buf[240];
+  if ((drive_type & 0xFFFF) != 402) {
+    std::snprintf(buf, sizeof buf, "\n  node %u 0x1000:00 device type = 0x%08X: profile %u, not CiA 402 (drive)",
+                  c_.bus.drive.node_id, drive_type, drive_type & 0xFFFF);
+    m += buf;
+  }
+  if ((sensor_type & 0xFFFF) != 401 || (sensor_type & (1u << 18)) == 0) {
+    std::snprintf(buf, sizeof buf, "\n  node %u 0x1000:00 device type = 0x%08X: not a CiA 401 module with "
+                  "analogue inputs (expected profile 401 and bit 18 set, e.g. 0x00040191)", c_.bus.sensor.node_id,
+                  sensor_type);
+    m += buf;
+  }
+  if (!m.empty())
+    throw std::runtime_error(where(c_) + ": the devices on the bus are not the configured ones (config/bench.yaml "
+                             "node_id):" + m + "\nthe drive was not enabled");
 }
 
 void CanDriveBackend::sendCommand(std::uint16_t controlword, double torque) {
@@ -298,6 +426,13 @@ void CanDriveBackend::handleFrame(const CanFrame& f, double now_s) {
   }
   if (drive_nmt_.onFrame(f) | sensor_nmt_.onFrame(f)) return;  // an NMT command: never this master's own
   const std::uint32_t id = frameId(f);
+  if (id == kSyncCobId && !isRemote(f) && !isExtended(f) && f.len <= 1) {
+    // The master never receives its own frames: this SYNC came from a second producer, whose SYNCs make the
+    // drive and the module run (and sample) at the wrong rate.
+    ++foreign_syncs_;
+    last_foreign_sync_s_ = now_s;
+    return;
+  }
   std::uint8_t node = 0;
   NmtState st;
   if (decodeHeartbeat(f, node, st)) return;  // the master's own, or another node's
@@ -366,13 +501,25 @@ void CanDriveBackend::decodeSample() {
     std::snprintf(text, sizeof text, "sensor module node %u heartbeat lost (none for %.3f s)",
                   c_.bus.sensor.node_id, sensor_hb_.deadlineS());
   }
-  if (drive_hb_.takeBootUp() || sensor_hb_.takeBootUp()) rebooted_ = true;
+  const bool drive_boot = drive_hb_.takeBootUp();
+  const bool sensor_boot = sensor_hb_.takeBootUp();
+  if (drive_boot || sensor_boot) {
+    if (!rebooted_) rebooted_node_ = drive_boot ? c_.bus.drive.node_id : c_.bus.sensor.node_id;
+    rebooted_ = true;
+  }
   if (rebooted_) {
     bits |= fault::kDrive;
-    std::snprintf(text, sizeof text, "a node on %s rebooted (boot-up seen): restart the hardware node to "
-                  "configure it again", c_.bus.can_interface.c_str());
+    std::snprintf(text, sizeof text, "%s node %u on %s rebooted (boot-up seen): restart the hardware node to "
+                  "configure it again", rebooted_node_ == c_.bus.drive.node_id ? "drive" : "sensor module",
+                  rebooted_node_, c_.bus.can_interface.c_str());
   }
   if (bus_off_) bits |= fault::kDrive;
+  if (now - last_foreign_sync_s_ < 0.1) {  // for 0.1 s after the last foreign SYNC
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "a SYNC on %s that this master did not send (%llu so far): a second SYNC "
+                  "producer on the bus (two masters?): zero torque, drive disabled", c_.bus.can_interface.c_str(),
+                  static_cast<unsigned long long>(foreign_syncs_));
+  }
   // NMT: a node out of operational takes no PDO; the watch takes the drive's torque off by NMT + SDO, and restarts
   // the node once the node dropped its enable wish (never after a reboot: it lost its configuration).
   const bool may_restart = !enable_wish_ && !rebooted_;
@@ -389,6 +536,20 @@ void CanDriveBackend::decodeSample() {
   if (cia402_.unexpectedExit() && enable_wish_) {
     bits |= fault::kDrive;
     std::snprintf(text, sizeof text, "drive node %u: %s", c_.bus.drive.node_id, cia402_.unexpectedExitReason());
+  } else if (enable_wish_ && !cia402_.enableRequested() && !starting_) {
+    // Issue 18 item 13: any other way the enable was dropped here (a mode change, a fault already cleared):
+    // the node must never show DRIVE_ENABLED for a limp drive, and one new enable must bring it back.
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "drive node %u is disabled by the CAN backend (%s, 0x6061 %s) although the "
+                  "node asks for torque: enable again", c_.bus.drive.node_id, driveStateName(cia402_.state()),
+                  cia402_.modeConfirmed() ? "confirmed" : "not the target mode");
+  }
+  const std::uint64_t hb_failures = hb_send_failures_.load(std::memory_order_relaxed);
+  if (hb_bus_failed_.load(std::memory_order_acquire) || hb_failures != hb_send_failures_seen_) {
+    hb_send_failures_seen_ = hb_failures;
+    bits |= fault::kDrive;
+    std::snprintf(text, sizeof text, "the master's heartbeat thread %s on %s: the drive's consumer will stop it",
+                  hb_bus_failed_.load() ? "lost its connection" : "could not send", c_.bus.can_interface.c_str());
   }
   const std::uint64_t stalls = watchdog_.trips();
   if (stalls != watchdog_trips_seen_) {  // one cycle of FAULT_DRIVE: the drive comes back only by a new enable
@@ -475,6 +636,10 @@ void CanDriveBackend::publishDiagnostics() {
   diag_.cycle = cycle_->counters();
   diag_.emcy = emcy_count_;
   diag_.loop_stalls = watchdog_trips_seen_;
+  diag_.foreign_syncs = foreign_syncs_;
+  diag_.heartbeat_send_failures = hb_send_failures_seen_;
+  diag_.heartbeat_priority_error = hb_priority_error_.load(std::memory_order_relaxed);
+  diag_.foreign_nmt = drive_nmt_.foreignCommands() + sensor_nmt_.foreignCommands();
   diag_.heartbeat_losses = drive_hb_.lostEvents() + sensor_hb_.lostEvents();
   diag_.malformed_ignored = malformed_ + cycle_->counters().malformed;
   diag_.load = load_;

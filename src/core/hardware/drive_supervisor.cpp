@@ -18,6 +18,11 @@ DriveDecision DriveSupervisor::update(const DriveCycleInput& in) {
   if (in.drive_fault) {
     state_ = DriveState::kFault;
     d.fault_bits |= fault::kDrive;
+  } else if (state_ == DriveState::kFault) {
+    // The cause is gone: disabled (no torque until an enable), no longer "faulted". A latched DRIVE_FAULT after
+    // its cause made the monitor's reset say "the drive still reports a fault" (issue 18 item 8): the recovery
+    // is one sequence, safety/reset then hw/enable true.
+    state_ = DriveState::kDisabled;
   }
   if (in.tripped) {
     if (state_ == DriveState::kEnabled) state_ = DriveState::kDisabled;

@@ -332,6 +332,16 @@ TEST(DriveUnits, RejectsBadScalingNamingTheField) {
   const DriveUnits u(scaling());
   EXPECT_THROW(u.maxTorque(0.0), std::invalid_argument);
   EXPECT_THROW(u.maxTorque(5000.0), std::invalid_argument);  // > 65535 per mille
+  // Issue 18: a limit that rounds down to 0 per mille is refused (1 per mille at the yoke = n * rated / 1000).
+  const double one_pm = u.scaling().gear_ratio * u.scaling().rated_torque / 1000.0;
+  EXPECT_EQ(u.maxTorque(one_pm * 1.01), 1);
+  try {
+    u.maxTorque(one_pm * 0.99);
+    ADD_FAILURE() << "a 0x6072 of 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rounds down to 0"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(u.maxCurrent(u.scaling().rated_current / 1000.0 * 0.5), std::invalid_argument);
 }
 
 AnalogInputConfig torqueSensor() {

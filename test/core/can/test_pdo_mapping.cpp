@@ -63,6 +63,9 @@ TEST(PdoMapping, SignExtensionAtTheExtremes) {
   const PdoCodec u(PdoConfig{"u", 0x282, {{"big", "uint32", 0, 1.0}}});
   ASSERT_TRUE(u.decode(candumpFrame("282#FFFFFFFF"), v, 1));
   EXPECT_EQ(v[0], 4294967295.0);
+  // Issue 18: a PDO longer than its mapping is refused (another mapping, or a spoofed frame).
+  EXPECT_FALSE(u.decode(candumpFrame("282#0000000001"), v, 1));
+  EXPECT_EQ(v[0], 4294967295.0);
 }
 
 TEST(PdoMapping, RefusesOtherFramesAndShortOnes) {

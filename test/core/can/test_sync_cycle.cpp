@@ -90,6 +90,38 @@ TEST(SyncCycle, MissingLateDuplicateMalformedAndForeignFrames) {
   EXPECT_TRUE(bus.done()) << bus.report();
 }
 
+// Issue 18 item 8: a spoofed TPDO (a different second copy in the cycle, before or after the device's) does not
+// replace the real sample: the cycle keeps the values of the cycle before and counts the TPDO missing. A spoofed
+// fault statusword therefore never reaches the supervisor (no fault-reset pulse at a healthy drive).
+TEST(SyncCycle, AConflictingSecondCopyOfATpdoKeepsTheLastGoodSample) {
+  ScriptedBus bus({"> 080#", "< 181#37060CFE90D00300", "< 281#102700002C010A", "< 191#88134006",
+                   "> 080#", "< 181#1806000000000000", "< 181#37060CFE90D00300", "< 281#102700002C010A",
+                   "< 191#88134006"});
+  SyncCycle c = yokeCycle();
+  CanFrame f;
+  c.beginCycle(bus);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(bus.receive(f));
+    EXPECT_EQ(c.onFrame(f), FrameUse::kTpdo);
+  }
+  EXPECT_EQ(c.endReceive(), 0x7u);
+  EXPECT_EQ(c.values(0)[0], 0x0637);
+  c.beginCycle(bus);
+  ASSERT_TRUE(bus.receive(f));
+  EXPECT_EQ(c.onFrame(f), FrameUse::kTpdo);  // the spoofer's, first: statusword 0x0618 (fault)
+  ASSERT_TRUE(bus.receive(f));
+  EXPECT_EQ(c.onFrame(f), FrameUse::kDuplicate);  // the drive's own
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(bus.receive(f));
+    EXPECT_EQ(c.onFrame(f), FrameUse::kTpdo);
+  }
+  EXPECT_EQ(c.endReceive(), 0x6u) << "TPDO1 of this cycle is ambiguous";
+  EXPECT_EQ(c.values(0)[0], 0x0637) << "the last good statusword, not the spoofed fault";
+  EXPECT_EQ(c.counters().conflicting, 1u);
+  EXPECT_EQ(c.counters().missing, 1u);
+  EXPECT_TRUE(bus.done()) << bus.report();
+}
+
 TEST(SyncCycle, NonFiniteCommandIsNotSent) {
   ScriptedBus bus({"> 080#"});
   SyncCycle c = yokeCycle();

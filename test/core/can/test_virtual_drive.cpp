@@ -327,8 +327,8 @@ TEST(VirtualSensorModule, AnswersSdoAndSendsItsInputsOnSync) {
   m.setInputs(5000, -1234);
   m.onFrame(candumpFrame("080#"), 0.0, out);  // pre-operational: no PDO
   EXPECT_EQ(out.log.size(), 1u);
-  m.onFrame(candumpFrame("611#4000100000000000"), 0.0, out);  // device type
-  EXPECT_EQ(out.log.back(), "591#4300100091010000");
+  m.onFrame(candumpFrame("611#4000100000000000"), 0.0, out);  // device type: 401, analogue inputs (bit 18)
+  EXPECT_EQ(out.log.back(), "591#4300100091010400");
   m.onFrame(candumpFrame("611#4001640200000000"), 0.0, out);  // 0x6401:2 = -1234 = 0xFB2E
   EXPECT_EQ(out.log.back(), "591#4B0164022EFB0000");
   m.onFrame(candumpFrame("000#0111"), 0.0, out);  // start node 0x11

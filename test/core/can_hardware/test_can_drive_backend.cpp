@@ -42,6 +42,7 @@ const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
 // A hub and, in their own thread, the virtual drive and sensor module with fixed feedback.
 class VirtualBus {
  public:
+  std::atomic<int> foreign_syncs{0};
   std::atomic<bool> sto{false}, nmt_stop{false}, sensor_tpdos_off{false}, sensor_emcy{false}, sensor_nmt_stop{false}, emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
   std::atomic<bool> ever_enabled{false};
   std::atomic<int> state{-1};
@@ -51,6 +52,13 @@ class VirtualBus {
   std::atomic<double> master_loss_at{0.0};     // when the drive's consumer declared the master lost [s]
   std::atomic<double> torque_zero_at{0.0};     // when the drive's applied torque last went from nonzero to 0 [s]
   std::function<void(VirtualCanDrive&)> before_power_on;
+  std::function<void(VirtualSensorModule&)> before_sensor_power_on;
+  VirtualSensorConfig sensor_config = [] {
+    VirtualSensorConfig c;
+    c.node_id = 17;
+    return c;
+  }();
+  std::atomic<int> sensor_1017{-1};  // the module's 0x1017 [ms] as the master left it
 
   // On a hub of its own, or (socketcan_interface, e.g. "vcan0") on a SocketCAN interface.
   explicit VirtualBus(const std::string& socketcan_interface = "")
@@ -83,10 +91,9 @@ class VirtualBus {
     dc.rated_current_ma = 3000;
     VirtualCanDrive drive(dc);
     for (std::uint16_t idx : {0x1400, 0x1800, 0x1801}) drive.od().addInteger(idx, 2, 1, OdAccess::kReadWrite, 0xFF);
-    VirtualSensorConfig sc;
-    sc.node_id = 17;
-    VirtualSensorModule sensor(sc);
+    VirtualSensorModule sensor(sensor_config);
     if (before_power_on) before_power_on(drive);
+    if (before_sensor_power_on) before_sensor_power_on(sensor);
     drive.powerOn(now(), port);
     sensor.powerOn(now(), port);
     powered_ = true;
@@ -109,6 +116,13 @@ class VirtualBus {
         }
       }
       if (sto.exchange(false)) drive.cutPowerStage();
+      if (foreign_syncs > 0) {  // a second SYNC producer: the drive and the module answer it too
+        --foreign_syncs;
+        const CanFrame sync = makeFrame(kSyncCobId, {});
+        port.send(sync);
+        drive.onFrame(sync, now(), port);
+        sensor.onFrame(sync, now(), port);
+      }
       sensor.setTpdosSuppressed(sensor_tpdos_off);
       if (sensor_emcy.exchange(false)) {
         EmcyMessage m;
@@ -140,6 +154,7 @@ class VirtualBus {
       sensor.poll(now(), port);
       if (drive.state() == DriveState::kOperationEnabled) ever_enabled = true;
       state = static_cast<int>(drive.state());
+      sensor_1017 = static_cast<int>(sensor.od().get(0x1017));
       if (applied_torque.load() != 0 && drive.appliedTorque() == 0) torque_zero_at = now();
       applied_torque = drive.appliedTorque();
       if (drive.masterHeartbeatLosses() != master_losses) master_loss_at = now();
@@ -233,7 +248,7 @@ TEST(CanDriveBackend, StartupSdoSilenceIsATimeoutNamingTheObject) {
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("node 1"), std::string::npos) << m;
-    EXPECT_NE(m.find("0x1800:02"), std::string::npos) << m;  // the first write of bench.yaml's list
+    EXPECT_NE(m.find("0x1000:00"), std::string::npos) << m;  // the identity check's upload comes first (issue 18)
     EXPECT_NE(m.find("timed out"), std::string::npos) << m;
   }
   EXPECT_FALSE(bus.ever_enabled.load());
@@ -448,6 +463,93 @@ TEST(CanDriveBackend, AFrozenSensorModuleIsASensorFault) {
   EXPECT_NE(std::strstr(b.measure().fault_text, "node 17: NMT stop"), nullptr) << b.measure().fault_text;
   ASSERT_GT(cycles(b, 0.0, false, 2000, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
   EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 6: a SYNC this master did not send (a second master, cangen) is a bus fault: FAULT_DRIVE naming
+// it, the drive disabled; cleared 0.1 s after the last one, torque after a new enable.
+TEST(CanDriveBackend, ASecondSyncProducerIsABusFault) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.foreign_syncs = 20;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "did not send"), nullptr) << b.measure().fault_text;
+  EXPECT_GT(cycles(b, 1.0, true, 10, [](const BackendSample& s) { return s.torque_applied == 0.0; }), 0);
+  while (bus.foreign_syncs.load() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GT(cycles(b, 0.0, false, 500, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  EXPECT_EQ(b.diagnostics().foreign_syncs, 20u);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 7: a module whose 0x1017 is 0 and that was powered before the master (no heartbeat, its boot-up
+// missed) is found by an SDO upload of 0x1000, and gets its heartbeat time from config/bench.yaml.
+TEST(CanDriveBackend, AModuleWithoutHeartbeatIsFoundBySdoAndGetsItsHeartbeatTime) {
+  VirtualBus bus;
+  bus.sensor_config.heartbeat_ms = 0;
+  bus.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the boot-up is long gone
+  const double t0 = now();
+  CanDriveBackend b(configFor(bus.iface()));
+  EXPECT_LT(now() - t0, 1.5) << "start-up waited for a heartbeat that never comes";
+  EXPECT_EQ(bus.sensor_1017.load(), 100) << "bench.yaml's sensor.heartbeat_ms written";
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 7: the device type 0x1000 of each node is checked (a CiA 401 module with analogue inputs).
+TEST(CanDriveBackend, AModuleThatIsNotACia401AnalogueInputModuleStopsTheStartUp) {
+  VirtualBus bus;
+  bus.before_sensor_power_on = [](VirtualSensorModule& m) { m.od().set(0x1000, 0, 0x00000191); };
+  bus.start();
+  try {
+    CanDriveBackend b(configFor(bus.iface()));
+    ADD_FAILURE() << "expected the start-up to fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("node 17 0x1000:00 device type = 0x00000191"), std::string::npos) << m;
+    EXPECT_NE(m.find("not enabled"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(bus.ever_enabled.load());
+}
+
+// Issue 18 item 7, docs/can.md "A third-party CiA 401 module": what the bench user changes in bench.yaml (node
+// ID, its analogue-input TPDO 0x280 + id, the transmission type by startup_sdo, the heartbeat) is all it takes.
+TEST(CanDriveBackend, AThirdPartyCia401ModuleWorksWithTheBenchYamlChangesOfDocsCan) {
+  std::ifstream in(kRoot + "/config/bench.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string y = text.str();
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = y.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    y.replace(at, a.size(), b);
+  };
+  replace("      node_id: 17\n", "      node_id: 5\n");
+  replace("        - cob_id: 0x191\n", "        - cob_id: 0x285\n");
+  replace("      startup_sdo: []\n",
+          "      startup_sdo:\n        - {index: 0x1801, subindex: 2, size: 1, value: 1, what: \"TPDO2 transmission type = "
+          "synchronous\"}\n");
+  const std::string path = "/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + "_bench.yaml";
+  std::ofstream(path) << y;
+  VirtualBus bus;
+  bus.sensor_config.node_id = 5;
+  bus.sensor_config.tpdo_number = 2;          // analogue inputs on TPDO2 (0x280 + id)
+  bus.sensor_config.transmission_type = 0xFF;  // event-driven until configured
+  bus.sensor_config.heartbeat_ms = 0;          // no heartbeat until configured
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  const BenchConfig bench = loadBenchConfig(path);
+  c.bus = bench.yoke("pilot", path);
+  c.bus.can_interface = bus.iface();
+  c.bus.boot_timeout = 3.0;
+  std::remove(path.c_str());
+  CanDriveBackend b(c);
+  EXPECT_NEAR(b.measure().theta_y, 0.1, 1e-12);
+  EXPECT_NEAR(b.measure().torque_measured, 0.1, 1e-12);
+  EXPECT_EQ(bus.sensor_1017.load(), 100);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  EXPECT_EQ(b.diagnostics().cycle.missing, 0u);
 }
 
 // drive.eds_file: the shipped EDS of the virtual drive lets the start-up through; an EDS where a configured

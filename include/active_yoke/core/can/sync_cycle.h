@@ -31,6 +31,7 @@ struct CycleCounters {
   std::uint64_t missing = 0;     // TPDOs absent at a receive deadline
   std::uint64_t late = 0;
   std::uint64_t duplicates = 0;
+  std::uint64_t conflicting = 0;  // duplicates whose data differed from the first copy (the cycle's sample dropped)
   std::uint64_t malformed = 0;
   std::uint64_t sync_not_sent = 0;  // SYNCs a full queue refused
   std::uint64_t rpdo_not_sent = 0;  // RPDOs refused (full queue) or not built (non-finite value)
@@ -66,6 +67,12 @@ class SyncCycle {
   std::vector<PdoCodec> rpdos_;
   SyncProducer sync_;
   double values_[kMaxPdos][PdoCodec::kMaxFields] = {};
+  // Issue 18 item 8: a second, different copy of a TPDO in one cycle (a spoofer, a second device on the COB-ID)
+  // makes that TPDO's sample of the cycle ambiguous: the values of the cycle before are kept and it counts as
+  // missing (so a persistent spoofer becomes a missing-TPDO fault). An identical copy is a plain duplicate.
+  double prev_values_[kMaxPdos][PdoCodec::kMaxFields] = {};
+  std::uint8_t first_data_[kMaxPdos][8] = {};
+  std::uint32_t ambiguous_ = 0;
   std::uint32_t arrived_ = 0;
   std::uint32_t all_mask_ = 0;
   bool receiving_ = false;

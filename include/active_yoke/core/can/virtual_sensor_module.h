@@ -1,5 +1,6 @@
 // A CiA 401 analogue input module simulated on the CAN level (the bench's torque sensor and potentiometer
-// module): NMT slave with boot-up and heartbeat, SDO server over its object dictionary (0x1000 = 0x00000191,
+// module): NMT slave with boot-up and heartbeat, SDO server over its object dictionary (0x1000 = 0x00040191:
+// profile 401 with the analogue-input bit 18,
 // 0x6401:1..n INTEGER16), and TPDO1 = 0x6401:1, 0x6401:2 on every SYNC while operational.
 #pragma once
 
@@ -19,6 +20,11 @@ struct VirtualSensorConfig {
   std::uint8_t node_id = 0x11;
   std::string device_name = "active_yoke virtual CiA 401 analogue input module";
   std::uint16_t heartbeat_ms = 100;  // 0x1017 at power-on [ms]
+  // Which TPDO carries the analogue inputs, and its transmission type at power-on (0x1800 + n-1 : 02):
+  // 1..240 = every that many SYNCs, else (0xFF, event-driven) not on SYNC. The defaults are the bench's module;
+  // {2, 0xFF} is a typical third-party CiA 401 module (analogue inputs on TPDO2, 0x280 + id, until configured).
+  unsigned tpdo_number = 1;
+  std::uint8_t transmission_type = 1;
 };
 
 class VirtualSensorModule {
@@ -47,6 +53,8 @@ class VirtualSensorModule {
   bool powered_ = false;
   bool heartbeat_stopped_ = false;
   bool tpdos_suppressed_ = false;
+  std::uint16_t tpdo_comm_index_;
+  std::uint64_t syncs_ = 0;
 };
 
 }  // namespace can

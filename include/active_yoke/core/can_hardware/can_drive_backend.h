@@ -59,6 +59,7 @@ struct CanDriveBackendConfig {
   // Issue 18 item 1 (docs/can.md "the loop watchdog"); both 0 in lockstep.
   double loop_stall_timeout = 0.02;           // [s] no loop cycle for this long: heartbeat off, drive disabled by SDO
   std::uint16_t rpdo_timeout_ms = 50;         // [ms] 0x1400+i:05 of the drive's command RPDO (event timer); 0: off
+  int heartbeat_priority = 0;                 // SCHED_FIFO priority of the heartbeat thread (the loop's); 0: normal
 };
 
 // What /diagnostics shows; copied out of the cycle without blocking it.
@@ -67,6 +68,10 @@ struct CanDiagnostics {
   can::CycleCounters cycle;
   std::uint64_t emcy = 0;
   std::uint64_t loop_stalls = 0;       // times the loop watchdog took the drive down
+  std::uint64_t foreign_syncs = 0;     // SYNCs this master did not send (a second SYNC producer)
+  std::uint64_t heartbeat_send_failures = 0;  // master heartbeats the bus refused
+  int heartbeat_priority_error = 0;    // errno of setting the heartbeat thread's SCHED_FIFO priority (0: fine)
+  std::uint64_t foreign_nmt = 0;       // NMT commands this master did not send, for the drive or the module
   std::uint64_t heartbeat_losses = 0;
   std::uint64_t malformed_ignored = 0;  // malformed PDOs and frames of no known service
   can::BusLoad load;
@@ -93,6 +98,7 @@ class CanDriveBackend : public HardwareBackend {
 
  private:
   void startUp();
+  void checkIdentity(std::uint32_t drive_type, std::uint32_t sensor_type) const;
   void handleFrame(const can::CanFrame& f, double now_s);
   void collect(double deadline_s);
   void drain();
@@ -132,10 +138,13 @@ class CanDriveBackend : public HardwareBackend {
   bool sensor_emcy_latched_ = false;
   bool bus_off_ = false;
   bool rebooted_ = false;
+  std::uint8_t rebooted_node_ = 0;
   bool was_faulted_ = false;
   bool reset_requested_ = false;
   int drive_missing_run_ = 0;
-  int sensor_missing_run_ = 0;  // the module's TPDOs, counted like the drive's (issue 18 item 4)
+  int sensor_missing_run_ = 0;
+  std::uint64_t foreign_syncs_ = 0;  // a SYNC received: never this master's own (issue 18 item 6)
+  double last_foreign_sync_s_ = -1e9;  // the module's TPDOs, counted like the drive's (issue 18 item 4)
   std::uint64_t emcy_count_ = 0, malformed_ = 0;
   char fault_text_[160] = "";
   bool fault_active_ = false;
@@ -147,6 +156,10 @@ class CanDriveBackend : public HardwareBackend {
   LoopWatchdog watchdog_;
   std::uint64_t watchdog_trips_seen_ = 0;
   std::atomic<bool> hb_running_{false};
+  std::atomic<bool> hb_bus_failed_{false};        // the heartbeat thread could not open its connection
+  std::atomic<std::uint64_t> hb_send_failures_{0};  // heartbeats (or watchdog SDOs) the bus refused
+  std::uint64_t hb_send_failures_seen_ = 0;
+  std::atomic<int> hb_priority_error_{0};  // pthread_setschedparam's error (EPERM: no real-time rights)
   std::thread hb_thread_;
 };
 

@@ -26,8 +26,8 @@ struct DriveDecision {
   std::uint32_t fault_bits = 0;  // fault::kSafetyTrip, fault::kDrive, fault::kVerdictStale
 };
 
-// Rules: a trip disables the drive in the cycle it is seen, and so does a drive fault (state kFault, held until an
-// explicit enable after the fault is gone) and a missing or stale monitor verdict (no torque without a live
+// Rules: a trip disables the drive in the cycle it is seen, and so does a drive fault (state kFault while the
+// backend reports it, then kDisabled: torque needs an explicit enable after the fault is gone) and a missing or stale monitor verdict (no torque without a live
 // monitor). Torque never comes back by itself: only an enable request, refused while tripped, faulted or without
 // a fresh verdict. The start-up auto-enable waits for the first fresh verdict. A disable request always wins.
 class DriveSupervisor {
