@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "active_yoke/core/hardware/drive_supervisor.h"
 #include "active_yoke/core/hardware/rate_estimator.h"
 #include "active_yoke/core/safety/command_guard.h"
@@ -117,7 +119,11 @@ TEST(DriveSupervisor, DriveFaultIsHeldUntilAnEnableAfterItIsGone) {
   const DriveDecision f = s.update(input(false, EnableRequest::kNone, true));
   EXPECT_EQ(f.state, DriveState::kFault);
   EXPECT_EQ(f.fault_bits & fault::kDrive, fault::kDrive);
-  EXPECT_EQ(s.update(input(false)).state, DriveState::kFault);  // the cause went away: still faulted
+  // The cause went away: disabled, not faulted (issue 18 item 8: the monitor's reset must not read a latch as a
+  // fault still reported), and never enabled by itself.
+  EXPECT_EQ(s.update(input(false)).state, DriveState::kDisabled);
+  EXPECT_EQ(s.update(input(false)).state, DriveState::kDisabled);
+  EXPECT_EQ(s.update(input(false, EnableRequest::kNone, true)).state, DriveState::kFault);
   EXPECT_EQ(s.update(input(false, EnableRequest::kEnable, true)).state, DriveState::kFault);  // still present
   EXPECT_TRUE(s.update(input(false, EnableRequest::kEnable)).enabled());
   EXPECT_STRNE(s.enableRefusal(false, true), "");
@@ -171,6 +177,29 @@ TEST(SimulatedDrive, CommandActsOneCycleLaterAndADisableDropsTheQueue) {
   d.apply(4.0, true);
   d.advance();
   EXPECT_EQ(d.measure().torque_applied, 4.0);  // the 3 N.m queued while disabled never acts
+}
+
+// Issue 18 item 2: the simulated drive, like the CAN one, is not walked back to operation by the old wish.
+TEST(SimulatedDrive, APowerStageCutNeedsADisableAndANewEnable) {
+  SimulatedDrive d(plantConfig(0), PilotModel{});
+  d.apply(2.0, true);
+  d.advance();
+  EXPECT_EQ(d.measure().torque_applied, 2.0);
+  d.cutPowerStage();
+  for (int i = 0; i < 20; ++i) {
+    d.apply(2.0, true);
+    d.advance();
+    const BackendSample s = d.measure();
+    EXPECT_EQ(s.torque_applied, 0.0) << i;
+    EXPECT_NE(s.fault_bits & fault::kDrive, 0u) << i;
+    EXPECT_NE(std::string(s.fault_text).find("by itself"), std::string::npos);
+  }
+  d.apply(0.0, false);
+  d.advance();
+  EXPECT_EQ(d.measure().fault_bits & fault::kDrive, 0u);
+  d.apply(2.0, true);
+  d.advance();
+  EXPECT_EQ(d.measure().torque_applied, 2.0);
 }
 
 TEST(SimulatedDrive, InjectedDropoutAndStaleLink) {

@@ -46,6 +46,30 @@ Cia402Supervisor::Cia402Supervisor(std::int8_t target_mode) : target_mode_(targe
 void Cia402Supervisor::requestEnable() {
   want_enabled_ = true;
   want_quick_stop_ = false;
+  exit_state_ = DriveState::kUnknown;
+}
+
+const char* Cia402Supervisor::unexpectedExitReason() const {
+  switch (exit_state_) {
+    case DriveState::kSwitchOnDisabled:
+      return "the drive left operation enabled by itself to switch on disabled (STO, a power stage cut, "
+             "under-voltage or another master's controlword)";
+    case DriveState::kReadyToSwitchOn:
+    case DriveState::kSwitchedOn:
+      return "the drive left operation enabled by itself to ready to switch on / switched on (another master's "
+             "controlword?)";
+    case DriveState::kQuickStopActive:
+      return "the drive started a quick stop by itself (its quick stop input or 0x6007)";
+    case DriveState::kNotReadyToSwitchOn:
+      return "the drive left operation enabled by itself to not ready to switch on (power loss or a reset)";
+    case DriveState::kFault:
+    case DriveState::kFaultReactionActive:
+      return "the drive left operation enabled into fault";
+    case DriveState::kUnknown:
+    case DriveState::kOperationEnabled:
+      break;
+  }
+  return "";
 }
 
 void Cia402Supervisor::requestDisable() {
@@ -78,6 +102,16 @@ std::uint16_t Cia402Supervisor::update(std::uint16_t statusword, std::int8_t mod
     want_quick_stop_ = false;
   }
   in_fault_ = faulted;
+  // An exit from operation enabled the master did not ask for (it still wanted the drive enabled, and no quick
+  // stop of its own): the request is dropped and the reason kept until a new requestEnable().
+  // The statusword answers the controlword of the previous cycle (one more under a late TPDO): only an exit after
+  // two cycles of "enable operation" sent is the drive's own, not the answer to a disable the master just sent.
+  if (previous == DriveState::kOperationEnabled && state_ != DriveState::kOperationEnabled && want_enabled_ &&
+      !want_quick_stop_ && state_ != DriveState::kUnknown && enable_run_ >= 2) {
+    want_enabled_ = false;
+    exit_state_ = state_;
+    ++unexpected_exits_;
+  }
   if (state_ == DriveState::kQuickStopActive && previous != DriveState::kQuickStopActive) want_enabled_ = false;
 
   // Fault reset: one rising edge of bit 7. Every command below clears bit 7, so the previous controlword
@@ -122,6 +156,7 @@ std::uint16_t Cia402Supervisor::update(std::uint16_t statusword, std::int8_t mod
   }
   if (state_ != DriveState::kOperationEnabled && state_ != DriveState::kQuickStopActive) want_quick_stop_ = false;
   if (edge_now) cw = kFaultReset.apply(cw);
+  enable_run_ = (cw & 0x008F) == 0x000F ? enable_run_ + 1 : 0;
   controlword_ = cw;
   return cw;
 }
@@ -184,6 +219,11 @@ std::uint16_t DriveUnits::maxTorque(double yoke_torque_limit) const {
     throw std::invalid_argument("drive torque limit = " + std::to_string(yoke_torque_limit) +
                                 " N.m: beyond 65535 per mille of the rated torque (0x6072 is UNSIGNED16)");
   }
+  if (pm < 1.0) {  // 0x6072 = 0 would be no torque at all on some drives and no limit on others
+    throw std::invalid_argument("drive torque limit = " + std::to_string(yoke_torque_limit) +
+                                " N.m: rounds down to 0 per mille of the rated torque (0x6072); the smallest is " +
+                                std::to_string(s_.gear_ratio * s_.rated_torque / 1000.0) + " N.m");
+  }
   return static_cast<std::uint16_t>(pm);
 }
 
@@ -193,6 +233,11 @@ std::uint16_t DriveUnits::maxCurrent(double current_limit) const {
   if (pm > 65535.0) {
     throw std::invalid_argument("drive current limit = " + std::to_string(current_limit) +
                                 " A: beyond 65535 per mille of the rated current (0x6073 is UNSIGNED16)");
+  }
+  if (pm < 1.0) {
+    throw std::invalid_argument("drive current limit = " + std::to_string(current_limit) +
+                                " A: rounds down to 0 per mille of the rated current (0x6073); the smallest is " +
+                                std::to_string(s_.rated_current / 1000.0) + " A");
   }
   return static_cast<std::uint16_t>(pm);
 }

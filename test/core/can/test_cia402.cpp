@@ -155,8 +155,75 @@ TEST(Cia402Supervisor, DriveQuickStopByItselfDropsTheEnable) {
   s.update(kOpEnabled, kCst);
   EXPECT_EQ(s.update(kQuickStopActive, kCst), 0x000B);
   EXPECT_FALSE(s.enableRequested());
+  EXPECT_EQ(s.unexpectedExitState(), DriveState::kQuickStopActive);
   EXPECT_EQ(s.update(kSwitchOnDisabled, kCst) & 0x0002, 0);
   EXPECT_EQ(s.update(kSwitchOnDisabled, kCst) & 0x0002, 0);  // not back to shutdown/enable by itself
+}
+
+// Issue 18 item 2: a drive that left operation enabled by itself (STO or an E-stop cutting only the power
+// stage -> switch on disabled; another master's controlword -> ready to switch on / switched on; under-voltage
+// -> not ready) is not walked back: the request is dropped, the reason kept, and only a new requestEnable()
+// walks the enabling sequence again.
+TEST(Cia402Supervisor, AnExitFromOperationEnabledTheMasterDidNotAskForIsNotWalkedBack) {
+  for (std::uint16_t exit_sw : {kSwitchOnDisabled, kReady, kSwitchedOn, kNotReady}) {
+    SCOPED_TRACE(exit_sw);
+    Cia402Supervisor s;
+    s.requestEnable();
+    s.update(kSwitchedOn, kCst);
+    s.update(kOpEnabled, kCst);
+    ASSERT_TRUE(s.torqueActive());
+    EXPECT_FALSE(s.unexpectedExit());
+    const std::uint16_t cw = s.update(exit_sw, kCst);
+    EXPECT_EQ(cw & 0x0002, 0) << "disable voltage, not shutdown / switch on";
+    EXPECT_FALSE(s.enableRequested());
+    EXPECT_TRUE(s.unexpectedExit());
+    EXPECT_EQ(s.unexpectedExits(), 1u);
+    EXPECT_NE(std::string(s.unexpectedExitReason()).find("by itself"), std::string::npos) << s.unexpectedExitReason();
+    // The drive is ready again (STO released, power back): it stays off for as many cycles as it likes.
+    for (int i = 0; i < 10; ++i) {
+      EXPECT_EQ(s.update(kSwitchOnDisabled, kCst), 0x0000);
+      EXPECT_EQ(s.update(kReady, kCst) & 0x0001, 0);
+    }
+    EXPECT_FALSE(s.torqueActive());
+    EXPECT_TRUE(s.unexpectedExit()) << "the reason stays until a new enable";
+    // A new enable walks the normal path and clears the reason.
+    s.requestEnable();
+    EXPECT_FALSE(s.unexpectedExit());
+    EXPECT_EQ(s.update(kSwitchOnDisabled, kCst), 0x0006);
+    EXPECT_EQ(s.update(kReady, kCst), 0x0007);
+    EXPECT_EQ(s.update(kSwitchedOn, kCst), 0x000F);
+    EXPECT_EQ(s.update(kOpEnabled, kCst), 0x000F);
+    EXPECT_TRUE(s.torqueActive());
+  }
+  // An exit the master asked for is not one, even when it re-enables before the drive reported the disable.
+  {
+    Cia402Supervisor r;
+    r.requestEnable();
+    r.update(kSwitchedOn, kCst);
+    r.update(kOpEnabled, kCst);
+    r.update(kOpEnabled, kCst);
+    r.requestDisable();
+    EXPECT_EQ(r.update(kOpEnabled, kCst) & 0x0002, 0);
+    r.requestEnable();
+    EXPECT_EQ(r.update(kOpEnabled, kCst), 0x000F);         // the statusword is a cycle behind
+    EXPECT_EQ(r.update(kSwitchOnDisabled, kCst), 0x0006);  // the answer to the disable: walk up again
+    EXPECT_FALSE(r.unexpectedExit());
+  }
+  Cia402Supervisor s;
+  s.requestEnable();
+  s.update(kSwitchedOn, kCst);
+  s.update(kOpEnabled, kCst);
+  s.requestDisable();
+  s.update(kOpEnabled, kCst);
+  s.update(kSwitchOnDisabled, kCst);
+  EXPECT_FALSE(s.unexpectedExit());
+  s.requestEnable();
+  s.update(kSwitchedOn, kCst);
+  s.update(kOpEnabled, kCst);
+  s.requestQuickStop();
+  s.update(kOpEnabled, kCst);
+  s.update(kQuickStopActive, kCst);
+  EXPECT_FALSE(s.unexpectedExit());
 }
 
 TEST(Cia402Supervisor, FaultResetIsOneRisingEdgeNeverRepeated) {
@@ -265,6 +332,16 @@ TEST(DriveUnits, RejectsBadScalingNamingTheField) {
   const DriveUnits u(scaling());
   EXPECT_THROW(u.maxTorque(0.0), std::invalid_argument);
   EXPECT_THROW(u.maxTorque(5000.0), std::invalid_argument);  // > 65535 per mille
+  // Issue 18: a limit that rounds down to 0 per mille is refused (1 per mille at the yoke = n * rated / 1000).
+  const double one_pm = u.scaling().gear_ratio * u.scaling().rated_torque / 1000.0;
+  EXPECT_EQ(u.maxTorque(one_pm * 1.01), 1);
+  try {
+    u.maxTorque(one_pm * 0.99);
+    ADD_FAILURE() << "a 0x6072 of 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rounds down to 0"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(u.maxCurrent(u.scaling().rated_current / 1000.0 * 0.5), std::invalid_argument);
 }
 
 AnalogInputConfig torqueSensor() {

@@ -20,7 +20,9 @@
 
 #include "active_yoke/core/can/can_hub.h"
 #include "active_yoke/core/can/cob_id.h"
+#include "active_yoke/core/can/emcy.h"
 #include "active_yoke/core/can/error_frame.h"
+#include "active_yoke/core/can/nmt.h"
 #include "active_yoke/core/can/virtual_drive.h"
 #include "active_yoke/core/can/virtual_sensor_module.h"
 #include "active_yoke/core/can_hardware/can_drive_backend.h"
@@ -40,14 +42,23 @@ const std::string kRoot = ACTIVE_YOKE_SOURCE_DIR;
 // A hub and, in their own thread, the virtual drive and sensor module with fixed feedback.
 class VirtualBus {
  public:
-  std::atomic<bool> emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
+  std::atomic<int> foreign_syncs{0};
+  std::atomic<bool> sto{false}, nmt_stop{false}, sensor_tpdos_off{false}, sensor_emcy{false}, sensor_nmt_stop{false}, emcy{false}, heartbeat_stop{false}, malformed{false}, bus_off{false}, deaf_to_master{false};
   std::atomic<bool> ever_enabled{false};
   std::atomic<int> state{-1};
   std::atomic<std::uint64_t> master_losses{0};
   std::atomic<int> applied_torque{0};          // the drive's torque in effect [per mille]
   std::atomic<double> last_master_hb{0.0};     // when the drive last received the master's heartbeat [s]
   std::atomic<double> master_loss_at{0.0};     // when the drive's consumer declared the master lost [s]
+  std::atomic<double> torque_zero_at{0.0};     // when the drive's applied torque last went from nonzero to 0 [s]
   std::function<void(VirtualCanDrive&)> before_power_on;
+  std::function<void(VirtualSensorModule&)> before_sensor_power_on;
+  VirtualSensorConfig sensor_config = [] {
+    VirtualSensorConfig c;
+    c.node_id = 17;
+    return c;
+  }();
+  std::atomic<int> sensor_1017{-1};  // the module's 0x1017 [ms] as the master left it
 
   // On a hub of its own, or (socketcan_interface, e.g. "vcan0") on a SocketCAN interface.
   explicit VirtualBus(const std::string& socketcan_interface = "")
@@ -80,10 +91,9 @@ class VirtualBus {
     dc.rated_current_ma = 3000;
     VirtualCanDrive drive(dc);
     for (std::uint16_t idx : {0x1400, 0x1800, 0x1801}) drive.od().addInteger(idx, 2, 1, OdAccess::kReadWrite, 0xFF);
-    VirtualSensorConfig sc;
-    sc.node_id = 17;
-    VirtualSensorModule sensor(sc);
+    VirtualSensorModule sensor(sensor_config);
     if (before_power_on) before_power_on(drive);
+    if (before_sensor_power_on) before_sensor_power_on(sensor);
     drive.powerOn(now(), port);
     sensor.powerOn(now(), port);
     powered_ = true;
@@ -105,6 +115,32 @@ class VirtualBus {
           port.send(makeFrame(0x3F0, {1, 2, 3, 4, 5, 6, 7, 8}));
         }
       }
+      if (sto.exchange(false)) drive.cutPowerStage();
+      if (foreign_syncs > 0) {  // a second SYNC producer: the drive and the module answer it too
+        --foreign_syncs;
+        const CanFrame sync = makeFrame(kSyncCobId, {});
+        port.send(sync);
+        drive.onFrame(sync, now(), port);
+        sensor.onFrame(sync, now(), port);
+      }
+      sensor.setTpdosSuppressed(sensor_tpdos_off);
+      if (sensor_emcy.exchange(false)) {
+        EmcyMessage m;
+        m.node_id = 17;
+        m.error_code = 0x5000;  // device hardware
+        m.error_register = 0x01;
+        port.send(emcyFrame(m));
+      }
+      if (sensor_nmt_stop.exchange(false)) {
+        const CanFrame stop = nmtFrame(NmtCommand::kStop, 17);
+        port.send(stop);
+        sensor.onFrame(stop, now(), port);
+      }
+      if (nmt_stop.exchange(false)) {  // cansend can0 000#0201 from another tool: the master and the drive get it
+        const CanFrame stop = nmtFrame(NmtCommand::kStop, 1);
+        port.send(stop);
+        drive.onFrame(stop, now(), port);
+      }
       if (emcy && !emcy_sent) {
         emcy_sent = true;
         drive.injectFault(0x2310, now(), port);
@@ -118,6 +154,8 @@ class VirtualBus {
       sensor.poll(now(), port);
       if (drive.state() == DriveState::kOperationEnabled) ever_enabled = true;
       state = static_cast<int>(drive.state());
+      sensor_1017 = static_cast<int>(sensor.od().get(0x1017));
+      if (applied_torque.load() != 0 && drive.appliedTorque() == 0) torque_zero_at = now();
       applied_torque = drive.appliedTorque();
       if (drive.masterHeartbeatLosses() != master_losses) master_loss_at = now();
       master_losses = drive.masterHeartbeatLosses();
@@ -141,6 +179,8 @@ CanDriveBackendConfig configFor(const std::string& iface) {
   c.startup_writes = benchDriveStartupWrites(bench, c.bus, yc);
   c.gear_ratio = yc.plant.gear_ratio;
   c.receive_timeout = 0.2;
+  c.loop_stall_timeout = 0.0;  // lockstep-like: the loop watchdog and the drive's RPDO deadline off
+  c.rpdo_timeout_ms = 0;
   return c;
 }
 
@@ -208,7 +248,7 @@ TEST(CanDriveBackend, StartupSdoSilenceIsATimeoutNamingTheObject) {
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("node 1"), std::string::npos) << m;
-    EXPECT_NE(m.find("0x1800:02"), std::string::npos) << m;  // the first write of bench.yaml's list
+    EXPECT_NE(m.find("0x1000:00"), std::string::npos) << m;  // the identity check's upload comes first (issue 18)
     EXPECT_NE(m.find("timed out"), std::string::npos) << m;
   }
   EXPECT_FALSE(bus.ever_enabled.load());
@@ -313,6 +353,203 @@ TEST(CanDriveBackend, TheDriveQuickStopsByItselfWhenTheMastersHeartbeatIsLost) {
   EXPECT_EQ(bus.applied_torque.load(), 0);
   const int s = bus.state.load();
   EXPECT_EQ(s, static_cast<int>(DriveState::kQuickStopActive)) << driveStateName(static_cast<DriveState>(s));
+}
+
+// Issue 18 item 1, end to end on sockets and threads: the loop stops advancing for 0.5 s while the process (and
+// its heartbeat thread) lives. The drive's applied torque (measured at the drive) is zero within the watchdog's
+// bound (stall timeout + one 5 ms poll of the heartbeat thread + the SDO's transit), and the drive's own RPDO
+// deadline is the independent second path. When the loop resumes: FAULT_DRIVE naming the stall, and torque
+// only after a new enable. The timeouts are wider than on the bench so a loaded host cannot trip them early.
+TEST(CanDriveBackend, AStalledLoopTakesTheTorqueOffAtTheDriveWhileTheProcessLives) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  c.loop_stall_timeout = 0.1;
+  c.rpdo_timeout_ms = 150;
+  c.bus.drive.eds_file = kRoot + "/config/eds/virtual_cia402_drive.eds";  // 0x1400:05 is in the EDS
+  CanDriveBackend b(c);
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  ASSERT_EQ(bus.applied_torque.load(), 31);
+  const double t_stall = now();  // the loop's last cycle ended just before
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(bus.applied_torque.load(), 0) << "the drive still pushes after a 0.5 s stall of the loop";
+  const double dt = bus.torque_zero_at.load() - t_stall;
+  EXPECT_GT(dt, 0.1 - 0.01);
+  EXPECT_LE(dt, 0.1 + 0.005 + 0.1) << "stall timeout + poll period, plus room for a loaded host";
+  EXPECT_EQ(bus.state.load(), static_cast<int>(DriveState::kSwitchOnDisabled)) << "disabled by the SDO";
+  // The loop resumes: the stall is reported as a drive fault, and the old enable wish is not taken again.
+  ASSERT_GT(cycles(b, 1.0, true, 5, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "control loop stalled"), nullptr) << b.measure().fault_text;
+  EXPECT_EQ(cycles(b, 1.0, true, 30, [](const BackendSample& s) { return s.torque_applied != 0.0; }), -1);
+  EXPECT_EQ(b.diagnostics().loop_stalls, 1u);
+  // A new enable brings it back.
+  EXPECT_GT(cycles(b, 0.0, false, 5, nullptr), -2);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 2: a drive that left operation enabled by itself (STO) is a fault with the reason, is not walked
+// back while the node keeps its old wish, and comes back with one new enable through the normal path.
+TEST(CanDriveBackend, ADriveThatLeftOperationEnabledByItselfIsAFaultAndNotWalkedBack) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.sto = true;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "left operation enabled by itself"), nullptr) << b.measure().fault_text;
+  bool ever = false;
+  for (int i = 0; i < 50; ++i) {
+    cycles(b, 1.0, true, 1, nullptr);
+    ever = ever || bus.state.load() != static_cast<int>(DriveState::kSwitchOnDisabled);
+    EXPECT_NE(b.measure().fault_bits & fault::kDrive, 0u) << "the fault holds while the old wish does";
+  }
+  EXPECT_FALSE(ever) << "the drive was walked back toward operation enabled";
+  EXPECT_EQ(bus.applied_torque.load(), 0);
+  ASSERT_GT(cycles(b, 0.0, false, 5, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 3: an NMT stop from another tool. The drive's torque is zero at the drive (its 0x6007 reaction,
+// and the master's NMT pre-operational + SDO disable voltage), FAULT_DRIVE names the command; the master restarts
+// the drive (NMT start) once the node dropped its wish, and a new enable brings the torque back.
+TEST(CanDriveBackend, AnNmtStopFromAnotherToolIsADriveFaultAndTheTorqueGoesOffAtTheDrive) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.nmt_stop = true;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "NMT stop"), nullptr) << b.measure().fault_text;
+  EXPECT_EQ(bus.applied_torque.load(), 0);
+  // (Each cycle waits the 0.2 s receive window for the TPDOs a stopped drive does not send.)
+  EXPECT_EQ(cycles(b, 1.0, true, 5, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) == 0; }), -1)
+      << "the fault holds while the old wish does";
+  EXPECT_EQ(bus.applied_torque.load(), 0);
+  EXPECT_NE(bus.state.load(), static_cast<int>(DriveState::kOperationEnabled));
+  // The node drops its wish: the master restarts the drive; the fault clears at its next heartbeat (100 ms).
+  ASSERT_GT(cycles(b, 0.0, false, 2000, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 4: the sensor module cannot freeze silently: its TPDOs counted like the drive's (10 missing
+// cycles -> FAULT_SENSOR), an NMT stop of the module, and its EMCY; each disables the drive and names the module.
+TEST(CanDriveBackend, AFrozenSensorModuleIsASensorFault) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  c.receive_timeout = 0.02;  // the module's TPDOs do not come: do not wait 0.2 s for them every cycle
+  CanDriveBackend b(c);
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.sensor_tpdos_off = true;
+  const int n = cycles(b, 1.0, true, 100, [](const BackendSample& s) { return (s.fault_bits & fault::kSensor) != 0; });
+  ASSERT_GT(n, 0);
+  EXPECT_GE(n, 10);
+  EXPECT_LE(n, 12);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "no TPDO from sensor module node 17"), nullptr) << b.measure().fault_text;
+  EXPECT_GT(cycles(b, 1.0, true, 5, [](const BackendSample& s) { return s.torque_applied == 0.0; }), 0);
+  bus.sensor_tpdos_off = false;
+  ASSERT_GT(cycles(b, 0.0, false, 50, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  // The module's EMCY.
+  bus.sensor_emcy = true;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kSensor) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "node 17 EMCY 0x5000"), nullptr) << b.measure().fault_text;
+  ASSERT_GT(cycles(b, 0.0, false, 50, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0)
+      << b.measure().fault_bits << " " << b.measure().fault_text << " " << b.diagnostics().drive_state;
+  // An NMT stop of the module (its TPDOs stop with it): named at once, restarted once the wish is dropped.
+  bus.sensor_nmt_stop = true;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kSensor) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "node 17: NMT stop"), nullptr) << b.measure().fault_text;
+  ASSERT_GT(cycles(b, 0.0, false, 2000, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 6: a SYNC this master did not send (a second master, cangen) is a bus fault: FAULT_DRIVE naming
+// it, the drive disabled; cleared 0.1 s after the last one, torque after a new enable.
+TEST(CanDriveBackend, ASecondSyncProducerIsABusFault) {
+  VirtualBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  bus.foreign_syncs = 20;
+  ASSERT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return (s.fault_bits & fault::kDrive) != 0; }), 0);
+  EXPECT_NE(std::strstr(b.measure().fault_text, "did not send"), nullptr) << b.measure().fault_text;
+  EXPECT_GT(cycles(b, 1.0, true, 10, [](const BackendSample& s) { return s.torque_applied == 0.0; }), 0);
+  while (bus.foreign_syncs.load() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GT(cycles(b, 0.0, false, 500, [](const BackendSample& s) { return s.fault_bits == 0; }), 0);
+  EXPECT_EQ(b.diagnostics().foreign_syncs, 20u);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 7: a module whose 0x1017 is 0 and that was powered before the master (no heartbeat, its boot-up
+// missed) is found by an SDO upload of 0x1000, and gets its heartbeat time from config/bench.yaml.
+TEST(CanDriveBackend, AModuleWithoutHeartbeatIsFoundBySdoAndGetsItsHeartbeatTime) {
+  VirtualBus bus;
+  bus.sensor_config.heartbeat_ms = 0;
+  bus.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the boot-up is long gone
+  const double t0 = now();
+  CanDriveBackend b(configFor(bus.iface()));
+  EXPECT_LT(now() - t0, 1.5) << "start-up waited for a heartbeat that never comes";
+  EXPECT_EQ(bus.sensor_1017.load(), 100) << "bench.yaml's sensor.heartbeat_ms written";
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+}
+
+// Issue 18 item 7: the device type 0x1000 of each node is checked (a CiA 401 module with analogue inputs).
+TEST(CanDriveBackend, AModuleThatIsNotACia401AnalogueInputModuleStopsTheStartUp) {
+  VirtualBus bus;
+  bus.before_sensor_power_on = [](VirtualSensorModule& m) { m.od().set(0x1000, 0, 0x00000191); };
+  bus.start();
+  try {
+    CanDriveBackend b(configFor(bus.iface()));
+    ADD_FAILURE() << "expected the start-up to fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("node 17 0x1000:00 device type = 0x00000191"), std::string::npos) << m;
+    EXPECT_NE(m.find("not enabled"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(bus.ever_enabled.load());
+}
+
+// Issue 18 item 7, docs/can.md "A third-party CiA 401 module": what the bench user changes in bench.yaml (node
+// ID, its analogue-input TPDO 0x280 + id, the transmission type by startup_sdo, the heartbeat) is all it takes.
+TEST(CanDriveBackend, AThirdPartyCia401ModuleWorksWithTheBenchYamlChangesOfDocsCan) {
+  std::ifstream in(kRoot + "/config/bench.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string y = text.str();
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = y.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    y.replace(at, a.size(), b);
+  };
+  replace("      node_id: 17\n", "      node_id: 5\n");
+  replace("        - cob_id: 0x191\n", "        - cob_id: 0x285\n");
+  replace("      startup_sdo: []\n",
+          "      startup_sdo:\n        - {index: 0x1801, subindex: 2, size: 1, value: 1, what: \"TPDO2 transmission type = "
+          "synchronous\"}\n");
+  const std::string path = "/tmp/active_yoke_test_backend_" + std::to_string(::getpid()) + "_bench.yaml";
+  std::ofstream(path) << y;
+  VirtualBus bus;
+  bus.sensor_config.node_id = 5;
+  bus.sensor_config.tpdo_number = 2;          // analogue inputs on TPDO2 (0x280 + id)
+  bus.sensor_config.transmission_type = 0xFF;  // event-driven until configured
+  bus.sensor_config.heartbeat_ms = 0;          // no heartbeat until configured
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  const BenchConfig bench = loadBenchConfig(path);
+  c.bus = bench.yoke("pilot", path);
+  c.bus.can_interface = bus.iface();
+  c.bus.boot_timeout = 3.0;
+  std::remove(path.c_str());
+  CanDriveBackend b(c);
+  EXPECT_NEAR(b.measure().theta_y, 0.1, 1e-12);
+  EXPECT_NEAR(b.measure().torque_measured, 0.1, 1e-12);
+  EXPECT_EQ(bus.sensor_1017.load(), 100);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  EXPECT_EQ(b.diagnostics().cycle.missing, 0u);
 }
 
 // drive.eds_file: the shipped EDS of the virtual drive lets the start-up through; an EDS where a configured
