@@ -41,12 +41,18 @@ DBUS_FATAL_WARNINGS=0 xvfb-run -n "$disp" -s "-screen 0 1024x768x24" fgfs \
   --disable-sound --disable-terrasync --disable-ai-models --max-fps=20 \
   --generic=socket,out,30,127.0.0.1,5701,udp,active_yoke-out \
   --generic=socket,in,30,,5702,udp,active_yoke-in \
-  --generic=socket,in,30,,5703,udp,active_yoke-in-ap \
+  --generic=socket,in,30,,5703,udp,active_yoke-in-ap --telnet=5401 \
   ${FGFS_EXTRA} > "$OUT/fgfs.log" 2>&1 &
 fg_pid=$!
 
 sleep 47   # the first doublet is at 45 s of the suite's run
-DISPLAY=:$disp import -window root "$OUT/flightgear.png" 2>/dev/null || ay_log "no screenshot (imagemagick's import missing?)"
+# FlightGear's own screen-capture command over its telnet server (an X client would need xvfb-run's auth file).
+/usr/bin/python3 - "$OUT" <<'PY' || ay_log "no screenshot (FlightGear's telnet server did not answer)"
+import socket, sys, time
+s = socket.create_connection(("127.0.0.1", 5401), timeout=10)
+s.sendall(("set /sim/paths/screenshot-dir %s\r\nrun screen-capture\r\n" % sys.argv[1]).encode())
+time.sleep(8)
+PY
 wait "$launch_pid" || true
 pkill -P "$fg_pid" 2>/dev/null || true
 kill "$fg_pid" 2>/dev/null || true
@@ -54,4 +60,4 @@ pkill -x fgfs 2>/dev/null || true
 wait "$fg_pid" 2>/dev/null || true
 
 /usr/bin/python3 "$AY_ROOT/scripts/plot_flight.py" "$OUT/flight.bag" -o "$OUT/flight.png"
-ay_log "done: $OUT/flight.png, $OUT/flightgear.png, $OUT/flight.bag, logs in $OUT"
+ay_log "done: $OUT/flight.png, FlightGear's window $OUT/fgfs-*.png, $OUT/flight.bag, logs in $OUT"
