@@ -19,10 +19,18 @@ struct CanHub::Peer {
   std::vector<CanFrame> ring;  // bounded backlog
   std::size_t head = 0;        // oldest
   std::size_t size = 0;
-  bool closed = false;
+  // Its socket takes no more frames (the peer is gone or shut its end): nothing is delivered to it any more,
+  // but what it sent before it went is still read out.
+  bool write_dead = false;
+  bool closed = false;  // read out to end of file (or a hard read error): forgotten at the end of the round
 };
 
 namespace {
+
+// ECONNRESET on an AF_UNIX socket means the other end closed while frames we sent it were unread
+// (unix_release_sock sets it); the kernel reports it once, on the next recv or send, ahead of the frames the
+// peer sent before it closed, which are still queued. It is not end of file (readPeer reads on).
+bool transient(int e) { return e == EAGAIN || e == EWOULDBLOCK || e == EINTR; }
 
 std::runtime_error sysError(const std::string& what, const std::string& path) {
   return std::runtime_error("can_hub '" + path + "': " + what + " failed: " + std::strerror(errno));
@@ -77,7 +85,8 @@ void CanHub::flush(Peer& p) {
     const ssize_t n = ::send(p.fd, &p.ring[p.head], sizeof(CanFrame), MSG_DONTWAIT | MSG_NOSIGNAL);
     if (n != static_cast<ssize_t>(sizeof(CanFrame))) {
       if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) return;
-      p.closed = true;
+      p.write_dead = true;  // gone for writing; its own frames are still read until end of file
+      p.size = 0;
       return;
     }
     ++counters_.deliveries;
@@ -89,7 +98,7 @@ void CanHub::flush(Peer& p) {
 void CanHub::deliver(const CanFrame& frame, const Peer* from) {
   for (auto& up : peers_) {
     Peer& p = *up;
-    if (&p == from || p.closed) continue;
+    if (&p == from || p.closed || p.write_dead) continue;
     if (p.size == 0) {  // in order: write directly only when nothing is waiting
       const ssize_t n = ::send(p.fd, &frame, sizeof frame, MSG_DONTWAIT | MSG_NOSIGNAL);
       if (n == static_cast<ssize_t>(sizeof frame)) {
@@ -97,7 +106,7 @@ void CanHub::deliver(const CanFrame& frame, const Peer* from) {
         continue;
       }
       if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != ENOBUFS) {
-        p.closed = true;
+        p.write_dead = true;  // not closed: what it sent before it went is still to be read
         continue;
       }
     }
@@ -119,7 +128,11 @@ void CanHub::readPeer(std::size_t index) {
     CanFrame f;
     const ssize_t n = ::recv(p.fd, &f, sizeof f, MSG_DONTWAIT | MSG_TRUNC);
     if (n < 0) {
-      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) p.closed = true;
+      if (errno == ECONNRESET) {  // reported once; the frames behind it are read on
+        p.write_dead = true;
+        continue;
+      }
+      if (!transient(errno)) p.closed = true;
       return;
     }
     if (n == 0) {
@@ -141,12 +154,14 @@ void CanHub::runOnce(int timeout_ms) {
   std::vector<pollfd>& fds = fds_;  // kept between rounds: no allocation once the peers are known
   fds.clear();
   fds.push_back(pollfd{listen_fd_, POLLIN, 0});
-  for (auto& p : peers_) fds.push_back(pollfd{p->fd, static_cast<short>(POLLIN | (p->size ? POLLOUT : 0)), 0});
+  for (auto& p : peers_) {
+    fds.push_back(pollfd{p->fd, static_cast<short>(POLLIN | (p->size && !p->write_dead ? POLLOUT : 0)), 0});
+  }
   if (::poll(fds.data(), fds.size(), timeout_ms) < 0) return;
   const std::size_t n = peers_.size();  // peers accepted below join in the next round
   for (std::size_t i = 0; i < n; ++i) {
     const short re = fds[i + 1].revents;
-    if (re & POLLOUT) flush(*peers_[i]);
+    if ((re & POLLOUT) && !peers_[i]->write_dead) flush(*peers_[i]);
     if (re & (POLLIN | POLLHUP | POLLERR)) readPeer(i);
   }
   if (fds[0].revents & POLLIN) acceptPeers();

@@ -152,6 +152,90 @@ TEST(CanHub, InjectsErrorFramesIgnoresMalformedAndForgetsClosedPeers) {
   EXPECT_TRUE(e.bus_off);
 }
 
+// Issue 18 item 5: a sender that closes with frames still queued towards the hub, while the hub also has frames
+// for it that it never read. Linux then sets ECONNRESET on the hub's end (unix_release_sock: the closing peer
+// left unread data): the next recv or send on it returns ECONNRESET once, and the sender's frames are still in
+// the queue behind it. A hub that takes ECONNRESET for end of file loses them. Stepped by hand (no thread):
+// every frame is in the kernel before the hub looks, so the test does not depend on timing.
+TEST(CanHub, ASenderThatClosesWithFramesQueuedHasEveryFrameDelivered) {
+  const std::string path = socketPath("reset");
+  CanHub hub(path, 4096);
+  CanTransport noisy = CanTransport::open("unix:" + path);
+  CanTransport receiver = CanTransport::open("unix:" + path);
+  CanTransport sender = CanTransport::open("unix:" + path);
+  for (int i = 0; i < 100 && hub.peerCount() != 3; ++i) hub.runOnce(10);
+  ASSERT_EQ(hub.peerCount(), 3u);
+  // The bus is busy: the hub gives the sender frames it never reads.
+  for (int i = 0; i < 50; ++i) ASSERT_EQ(noisy.trySend(makeFrame(0x080, {std::uint8_t(i)})), SendResult::kSent);
+  for (int i = 0; i < 10; ++i) hub.runOnce(0);
+  // The sender writes its burst and closes before the hub has read any of it.
+  int sent = 0;
+  while (sent < 200 && sender.trySend(makeFrame(0x181, {std::uint8_t(sent), std::uint8_t(sent >> 8)})) ==
+                           SendResult::kSent) {
+    ++sent;
+  }
+  ASSERT_GE(sent, 100);
+  sender.close();
+  // Still under load: more noise while the hub drains.
+  int got = 0, noise = 0;
+  CanFrame f;
+  for (int round = 0; round < 400; ++round) {
+    if (round < 100) (void)noisy.trySend(makeFrame(0x080, {0xEE}));
+    hub.runOnce(0);
+    while (receiver.receive(f) == ReceiveResult::kFrame) {
+      if (f.can_id == 0x181u) {
+        ASSERT_EQ(f.data[0] | (f.data[1] << 8), got);
+        ++got;
+      } else {
+        ++noise;
+      }
+    }
+    CanFrame drop;
+    while (noisy.receive(drop) == ReceiveResult::kFrame) {
+    }
+  }
+  EXPECT_EQ(got, sent) << "frames of the closed sender lost";
+  EXPECT_GT(noise, 50);
+  EXPECT_EQ(hub.peerCount(), 2u);  // the sender is forgotten once read out
+  EXPECT_EQ(hub.counters().peers_closed, 1u);
+}
+
+// The same with the hub in its own thread: 20 short-lived senders, each 50 frames and gone, while a chatty
+// peer loads the bus; the receiver gets every frame of every sender.
+TEST(CanHub, ShortLivedSendersUnderLoadLoseNothing) {
+  const std::string path = socketPath("shortlived");
+  RunningHub h(path, 4096);
+  CanTransport noisy = CanTransport::open("unix:" + path);
+  CanTransport receiver = CanTransport::open("unix:" + path);
+  h.waitPeers(2);
+  int expected = 0, got = 0;
+  CanFrame f;
+  auto drain = [&] {
+    while (receiver.receive(f) == ReceiveResult::kFrame) {
+      if (f.can_id == 0x181u) ++got;
+    }
+    while (noisy.receive(f) == ReceiveResult::kFrame) {
+    }
+  };
+  for (int s = 0; s < 20; ++s) {
+    CanTransport sender = CanTransport::open("unix:" + path);
+    h.waitPeers(3);
+    for (int i = 0; i < 20; ++i) (void)noisy.trySend(makeFrame(0x080, {0xEE}));
+    for (int i = 0; i < 50; ++i) {
+      sendAll(sender, makeFrame(0x181, {std::uint8_t(i)}));
+      ++expected;
+    }
+    sender.close();
+    h.waitPeers(2);
+    drain();
+  }
+  for (int i = 0; i < 2000 && got < expected; ++i) {
+    receiver.waitReadable(1);
+    drain();
+  }
+  EXPECT_EQ(got, expected);
+}
+
 TEST(CanHub, RejectsBadPaths) {
   EXPECT_THROW(CanHub(""), std::invalid_argument);
   EXPECT_THROW(CanHub("/nonexistent_dir/x.sock"), std::runtime_error);

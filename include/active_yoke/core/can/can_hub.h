@@ -1,7 +1,9 @@
 // A virtual CAN bus for the unix:<path> transport: a listening AF_UNIX SOCK_SEQPACKET socket; every frame a
 // peer sends is delivered to every other connected peer, in order, never back to the sender, as on a real
 // bus. A peer that stops reading must not stall the others: frames its socket does not take are kept in its
-// own bounded queue, and when that is full they are dropped for that peer alone and counted. Single-threaded
+// own bounded queue, and when that is full they are dropped for that peer alone and counted. A peer that goes
+// is read out to end of file before it is forgotten (ECONNRESET is not end of file: see can_hub.cpp), so a
+// sender that closes with frames still queued has all of them delivered. Single-threaded
 // poll loop; run() until stop() (stop() is async-signal-safe).
 #pragma once
 
