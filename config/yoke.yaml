@@ -79,6 +79,14 @@ safety:
     growth_ratio: 1.5        # block energy / previous block counted as growth [-]; 0 = off, else > 1
     growth_min_level: 0.05   # growth counts for blocks at or above this fraction of the trip energy [-]
     growth_blocks: 3         # consecutive growing blocks to trip [-]
+  plausibility:              # theta_y, theta_m and C_mes against each other (C_mes = plant.k (theta_y - theta_m) + offsets): a frozen or stuck channel trips SENSOR_FAULT
+    enabled: true            # [-]
+    torque_tolerance: 2.0    # |C_mes - k (theta_y - theta_m)| may leave its start-up value by this (2.5 mrad of sensor twist) [N.m]
+    relative_tolerance: 0.2  # ... plus this fraction of |C_mes| (the error of plant.k) [-]
+    sample_skew: 0.001       # ... plus k |omega_y| times this: the drive and the sensor module sample up to a cycle apart [s]
+    time: 0.02               # the disagreement must last this long (20 cycles) to trip [s]
+    frozen_time: 0.05        # theta_y bit-identical for this long ... [s]
+    frozen_travel: 0.02      # ... while theta_m travels more than this trips (16 N.m of sensor twist unaccounted for) [rad]
 
 # Pilot envelope of the safe-impedance check (include/active_yoke/core/robust/safe_impedance.h): a live or
 # start-up (Ja, Da, Ka) is accepted only if Ja >= margin_factor * Ja_min(Da, Ka), Ja_min being the smallest Ja

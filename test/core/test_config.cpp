@@ -133,7 +133,8 @@ TEST(ConfigYoke, SectionMustBeAMapping) {
   EXPECT_EQ(yokeError(kYoke + "safety: 3\n"),
             "y.yaml: safety = 3: must be a mapping with keys: peak_current, peak_tolerance_time, "
             "continuous_current, i2t_time_constant, torque_sensor_max, theta_max, omega_max, state_timeout, "
-            "deadline_miss_cycles, watchdog_cycles, hard_torque_clamp, sensor_fault_time, verdict_timeout, oscillation");
+            "deadline_miss_cycles, watchdog_cycles, hard_torque_clamp, sensor_fault_time, verdict_timeout, oscillation, "
+            "plausibility");
 }
 
 TEST(ConfigYoke, UnknownTopLevelKeyIsNamedWithTheAllowedOnes) {

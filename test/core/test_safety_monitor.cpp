@@ -32,6 +32,9 @@ SafetyMonitorConfig config() {
   c.omega_max = 10.0;
   c.state_timeout = 0.02;
   c.deadline_miss_cycles = 10;
+  // The samples here are synthetic: C_mes and the angles are set independently, not by one spring
+  // (test_safety_plausibility judges them against each other).
+  c.plausibility.enabled = false;
   return c;
 }
 

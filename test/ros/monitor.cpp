@@ -57,7 +57,7 @@ class Monitor : public ::testing::Test {
  protected:
   static void SetUpTestCase() {
     nh_ = new ros::NodeHandle;
-    for (const char* ns : {"spike", "spike_hold", "i2t", "peak_ok", "stale", "theta_m", "nan_burst", "held"}) yokes_[ns] = new Yoke(*nh_, ns);
+    for (const char* ns : {"spike", "spike_hold", "i2t", "peak_ok", "stale", "theta_m", "nan_burst", "held", "stuck"}) yokes_[ns] = new Yoke(*nh_, ns);
     gate_ = new LockstepGate(*nh_, [] {
       for (const auto& y : yokes_) if (!y.second->connected()) return false;
       return true;
@@ -198,6 +198,30 @@ TEST_F(Monitor, ThetaMDropoutTripsAfterTheSensorFaultTime) {
   // The dropout ended at 1.5 s: the trip can be reset (a sensor fault still present would refuse it).
   std::string msg;
   EXPECT_TRUE(callTrigger("/theta_m/safety/reset", msg)) << msg;
+}
+
+// Issue 18 item 4: a stuck potentiometer (finite, in range, not flagged) is caught by the plausibility check
+// of theta_y against theta_m and C_mes, while the push moves the motor. Seen failing before the check existed
+// (no trip at all: the yoke ran on a frozen theta_y).
+TEST_F(Monitor, AStuckThetaYTripsThePlausibilityCheck) {
+  auto trip = y("stuck").firstTrip();
+  ASSERT_TRUE(trip) << "no trip with theta_y stuck from 0.9 s";
+  EXPECT_EQ(trip->reason, SafetyState::REASON_SENSOR_FAULT) << trip->detail;
+  EXPECT_NE(trip->detail.find("implausible sensors"), std::string::npos) << trip->detail;
+  const auto hw = byCycle(y("stuck").hw.snapshot());
+  for (std::uint64_t k = 901; k <= trip->cycle; ++k) ASSERT_EQ(hw.at(k)->theta_y, hw.at(900)->theta_y) << k;
+  EXPECT_EQ(hw.at(900)->fault_bits & YokeState::FAULT_SENSOR, 0u);
+  // The push moves the motor some mrad within tens of cycles; then `time` (20 cycles).
+  EXPECT_GT(trip->cycle, 900u + 20u);
+  EXPECT_LT(trip->cycle, 900u + 150u);
+  for (std::uint64_t k = trip->cycle + 2; k <= kEnd; ++k) {
+    ASSERT_EQ(hw.at(k)->torque_applied, 0.0) << k;
+    ASSERT_NE(hw.at(k)->drive_state, YokeState::DRIVE_ENABLED) << k;
+  }
+  // Still stuck: the reset is refused naming the check.
+  std::string msg;
+  EXPECT_FALSE(callTrigger("/stuck/safety/reset", msg)) << msg;
+  EXPECT_NE(msg.find("sensor_fault"), std::string::npos) << msg;
 }
 
 TEST_F(Monitor, NanBurstShorterThanTheSensorFaultTimeResumesWithoutAKick) {

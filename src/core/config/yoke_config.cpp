@@ -86,7 +86,8 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   const Section s = top.child("safety", {"peak_current", "peak_tolerance_time", "continuous_current",
                                          "i2t_time_constant", "torque_sensor_max", "theta_max", "omega_max",
                                          "state_timeout", "deadline_miss_cycles", "watchdog_cycles",
-                                         "hard_torque_clamp", "sensor_fault_time", "verdict_timeout", "oscillation"});
+                                         "hard_torque_clamp", "sensor_fault_time", "verdict_timeout", "oscillation",
+                                         "plausibility"});
   SafetyLimits& S = c.safety;
   S.peak_current = s.number("peak_current", positive(), "A", S.peak_current);
   S.peak_tolerance_time = s.number("peak_tolerance_time", nonNegative(), "s", S.peak_tolerance_time);
@@ -110,6 +111,20 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   readOscillationDetector(s.child("oscillation", {"band_low_hz", "band_high_hz", "window", "rms_threshold",
                                                   "growth_ratio", "growth_min_level", "growth_blocks"}),
                           c.rate_hz, S.oscillation);
+  {
+    const Section p = s.child("plausibility", {"enabled", "torque_tolerance", "relative_tolerance", "sample_skew",
+                                               "time", "frozen_time", "frozen_travel"});
+    SensorPlausibilityConfig& P = S.plausibility;
+    P.stiffness = c.plant.k;  // the torque sensor is the plant's spring
+    P.sample_time = 1.0 / c.rate_hz;
+    P.enabled = p.boolean("enabled", P.enabled);
+    P.torque_tolerance = p.number("torque_tolerance", Bound{0.0, 40.0, true, false}, "N.m", P.torque_tolerance);
+    P.relative_tolerance = p.number("relative_tolerance", closed(0.0, 1.0), "-", P.relative_tolerance);
+    P.sample_skew = p.number("sample_skew", closed(0.0, 0.01), "s", P.sample_skew);
+    P.time = p.number("time", Bound{0.0, 0.1, true, false}, "s", P.time);
+    P.frozen_time = p.number("frozen_time", Bound{0.0, 0.5, true, false}, "s", P.frozen_time);
+    P.frozen_travel = p.number("frozen_travel", Bound{0.0, 0.2, true, false}, "rad", P.frozen_travel);
+  }
   // The controller's own clamp must act before the hardware's last-resort one.
   requireAtMost(top, "torque_limit", c.torque_limit, s.keyPath("hard_torque_clamp"), S.hard_torque_clamp, "N.m");
 

@@ -23,6 +23,8 @@ SafetyMonitorConfig makeSafetyMonitorConfig(const SafetyLimits& limits, double s
   c.current.i2t_time_constant = limits.i2t_time_constant;
   c.oscillation = limits.oscillation;
   c.oscillation.sample_time = sample_time;
+  c.plausibility = limits.plausibility;
+  c.plausibility.sample_time = sample_time;
   c.torque_sensor_max = limits.torque_sensor_max;
   c.theta_max = limits.theta_max;
   c.omega_max = limits.omega_max;

@@ -25,6 +25,7 @@ SafetyMonitorConfig withSampleTime(SafetyMonitorConfig c) {
   requirePositive("sample_time", c.sample_time, "s");
   c.current.sample_time = c.sample_time;
   c.oscillation.sample_time = c.sample_time;
+  c.plausibility.sample_time = c.sample_time;
   return c;
 }
 
@@ -63,7 +64,10 @@ const char* tripReasonName(TripReason reason) {
 }
 
 SafetyMonitor::SafetyMonitor(const SafetyMonitorConfig& config)
-    : config_(withSampleTime(config)), current_(config_.current), oscillation_(config_.oscillation) {
+    : config_(withSampleTime(config)),
+      current_(config_.current),
+      oscillation_(config_.oscillation),
+      plausibility_(config_.plausibility) {
   requirePositive("torque_sensor_max", config_.torque_sensor_max, "N.m");
   requirePositive("theta_max", config_.theta_max, "rad");
   requirePositive("omega_max", config_.omega_max, "rad/s");
@@ -95,6 +99,31 @@ TripReason SafetyMonitor::activeCondition(const YokeSample& s, bool for_reset, c
       std::snprintf(text, n, "the hardware %sflags a sensor fault (for %.3f s, limit %.3f s)", still,
                     s.t - sensor_fault_since_, config_.sensor_fault_time);
     return TripReason::kSensorFault;
+  }
+  {
+    const SensorPlausibility& p = plausibility_;
+    const SensorPlausibilityConfig& pc = p.config();
+    const bool frozen = for_reset ? (p.frozenTime() >= pc.frozen_time - 1e-9 && p.frozenMotorTravel() > pc.frozen_travel)
+                                  : plausibility_verdict_ == SensorPlausibility::Verdict::kFrozenThetaY;
+    const bool inconsistent =
+        for_reset ? !p.consistentNow() : plausibility_verdict_ == SensorPlausibility::Verdict::kInconsistent;
+    if (frozen) {
+      if (text)
+        std::snprintf(text, n,
+                      "implausible sensors: theta_y %sfrozen at %.5f rad for %.3f s while theta_m moved %.4f rad "
+                      "(limits %.3f s, %.4f rad)",
+                      still, s.theta_y, p.frozenTime(), p.frozenMotorTravel(), pc.frozen_time, pc.frozen_travel);
+      return TripReason::kSensorFault;
+    }
+    if (inconsistent) {
+      if (text)
+        std::snprintf(text, n,
+                      "implausible sensors: C_mes %.2f N.m %sdisagrees with k (theta_y - theta_m) = %.2f N.m by %.2f "
+                      "N.m beyond its start-up offset (allowed %.2f N.m, for %.3f s, limit %.3f s)",
+                      s.torque_measured, still, pc.stiffness * (s.theta_y - s.theta_m), p.deviation(), p.allowance(),
+                      p.outOfToleranceTime(), pc.time);
+      return TripReason::kSensorFault;
+    }
   }
   const CurrentMonitorConfig& cc = config_.current;
   if (for_reset ? current_.aboveLimit() : current_.peakExceeded()) {
@@ -177,6 +206,9 @@ bool SafetyMonitor::update(const YokeSample& s) {
   sensor_fault_active_ = s.sensor_fault;
   current_.update(s.motor_current, periods);
   oscillation_.update(s.omega_y);
+  plausibility_verdict_ = s.sensor_fault ? SensorPlausibility::Verdict::kPlausible
+                                         : plausibility_.update(s.theta_y, s.theta_m, s.torque_measured, s.omega_y,
+                                                                static_cast<unsigned long>(periods));
   last_ = s;
   if (!tripped()) {
     const TripReason r = activeCondition(s, false, detail_, kTextSize);

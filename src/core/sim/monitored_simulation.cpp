@@ -23,6 +23,7 @@ YokeSample monitorSampleOf(const SimSample& s) {
   y.t = s.t;
   y.cycle = s.cycle;
   y.theta_y = s.theta_y;
+  y.theta_m = s.theta_m;
   y.omega_y = s.omega_y;
   y.torque_measured = s.torque_measured;
   y.motor_current = s.motor_current;

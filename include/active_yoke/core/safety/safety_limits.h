@@ -2,6 +2,7 @@
 #pragma once
 
 #include "active_yoke/core/safety/oscillation_detector.h"
+#include "active_yoke/core/safety/sensor_plausibility.h"
 
 namespace active_yoke {
 
@@ -26,6 +27,9 @@ struct SafetyLimits {
   // sample_time is the loop period (set by makeSafetyMonitorConfig). The band must cover the modes the
   // analysis finds unstable (yoke_analysis modes, test_detector_band).
   OscillationDetectorConfig oscillation;
+  // safety.plausibility: theta_y, theta_m, C_mes against each other; its stiffness is plant.k (set by the
+  // config reader), its sample_time the loop period.
+  SensorPlausibilityConfig plausibility;
 };
 
 // SafetyLimits -> the monitor's config at `sample_time` [s] (throws std::invalid_argument on a bad period).

@@ -10,6 +10,7 @@
 
 #include "active_yoke/core/safety/current_monitor.h"
 #include "active_yoke/core/safety/oscillation_detector.h"
+#include "active_yoke/core/safety/sensor_plausibility.h"
 
 namespace active_yoke {
 
@@ -50,6 +51,9 @@ struct SafetyMonitorConfig {
   CurrentMonitorConfig current;       // its sample_time is overwritten with sample_time
   OscillationDetectorConfig oscillation;  // its sample_time is overwritten with sample_time; fed omega_y
   bool instability_enabled = true;    // trip on the oscillation detector
+  // theta_y, theta_m and C_mes judged against each other (sensor_plausibility.h); its sample_time is
+  // overwritten with sample_time. An implausible set trips SENSOR_FAULT.
+  SensorPlausibilityConfig plausibility;
   double torque_sensor_max = 40.0;    // |C_mes| limit [N.m], > 0
   double theta_max = 1.0;             // |theta_y| limit [rad], > 0
   double omega_max = 10.0;            // |omega_y| limit [rad/s], > 0
@@ -69,7 +73,7 @@ class SafetyMonitor {
 
   // One cycle. Returns tripped() (latched). Sub-monitors keep running after a trip (the I2t model keeps
   // cooling) so that reset() can judge whether the cause has cleared. Checks in order of precedence when
-  // several fire in the same cycle: non-finite, drive fault, sensor fault, peak current, I2t, torque overload,
+  // several fire in the same cycle: non-finite, drive fault, sensor fault (flagged, then implausible), peak current, I2t, torque overload,
   // position, velocity, deadline miss, instability. Time is counted in cycles, not in samples received: the
   // current of a sample that follows missing cycles counts for each of them (I2t, peak tolerance). A sample
   // older than or equal to the last one is ignored (it was judged already).
@@ -102,6 +106,7 @@ class SafetyMonitor {
   const YokeSample& lastSample() const { return last_; }
   const CurrentMonitor& currentMonitor() const { return current_; }
   const OscillationDetector& oscillationDetector() const { return oscillation_; }
+  const SensorPlausibility& plausibility() const { return plausibility_; }
   const SafetyMonitorConfig& config() const { return config_; }
 
  private:
@@ -112,6 +117,8 @@ class SafetyMonitor {
   SafetyMonitorConfig config_;
   CurrentMonitor current_;
   OscillationDetector oscillation_;
+  SensorPlausibility plausibility_;
+  SensorPlausibility::Verdict plausibility_verdict_ = SensorPlausibility::Verdict::kPlausible;
   YokeSample last_{};
   bool has_sample_ = false;
   bool clock_started_ = false;
