@@ -27,7 +27,7 @@
   <arg name="bench_config_file" default="$(find active_yoke)/config/bench.yaml" doc="the CAN side (node IDs, PDO mapping)"/>
   <arg name="pilot_bench_args" default="" doc="extra virtual_can_bench options for the pilot yoke (fault injection, e.g. --emcy-at 2)"/>
   <arg name="copilot_bench_args" default="" doc="extra virtual_can_bench options for the copilot yoke"/>
-  <arg name="auto_enable" default="true" doc="the drives start enabled (the virtual bench; on the real bench: false)"/>
+  <arg name="auto_enable" default="false" doc="the drives start enabled; off by default with hardware:=can, as on the real bench (call hw/enable true); the rostests of the virtual bench set it"/>
   <arg name="bag" default="/tmp/active_yoke_sim_can.bag" doc="bag file path for record:=true"/>
   <arg name="use_nodelets" default="true" doc="true: nodelets (see shared_manager); false: plain nodes, each its own process"/>
   <arg name="shared_manager" default="true"

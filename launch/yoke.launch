@@ -38,7 +38,7 @@
        doc="the only monitor whose safety/verdict the hardware and the controller accept: its nodelet or node name, relative to the yoke's namespace (so it holds inside an outer group ns too)"/>
   <arg name="coupling_publisher" default="coupling"
        doc="the only node whose coupling/torque the controller accepts: the coupling node; a relative name is resolved in the namespace holding the yoke's group (/coupling, or /PAIR/coupling inside an outer group); empty = any publisher"/>
-  <arg name="auto_enable" default="true" doc="the drive starts enabled (otherwise call hw/enable true)"/>
+  <arg name="auto_enable" default="$(eval arg('hardware') != 'can')" doc="the drive starts enabled (otherwise call hw/enable true); default true on the simulated yoke, false with hardware:=can (a real drive is enabled explicitly); never while the yoke is held (enable_torque_max)"/>
   <arg name="faults_file" default=""
        doc="optional YAML with fault-injection groups (current_spike, sensor_dropout, stuck_sensor, stale_publishing), loaded into hardware/faults"/>
   <arg name="wait_for_subscriber" default=""

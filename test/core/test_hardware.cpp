@@ -97,6 +97,31 @@ TEST(DriveSupervisor, AutoEnableWaitsWhileTripped) {
   EXPECT_FALSE(s.update(input(false)).enabled());  // auto enable is a start-up request, not a standing one
 }
 
+// Issue 18 item 9: the start-up enable of a held yoke would tare the pilot's push (the controller starts on the
+// first enabled state). Written first, seen failing (the auto-enable armed the drive with the yoke held).
+TEST(DriveSupervisor, AutoEnableOfAHeldYokeIsRefusedAndNotRetriedOnRelease) {
+  DriveSupervisor s(true);
+  DriveCycleInput held = input(false);
+  held.torque_held = true;
+  const DriveDecision d = s.update(held);
+  EXPECT_FALSE(d.enabled());
+  EXPECT_TRUE(d.enable_refused_held);
+  // Released: the start-up request is gone, torque needs an explicit hw/enable (no surprise on release).
+  EXPECT_FALSE(s.update(input(false)).enabled());
+  EXPECT_TRUE(s.update(input(false, EnableRequest::kEnable)).enabled());
+}
+
+TEST(DriveSupervisor, AnEnableRequestOfAHeldYokeIsRefusedInTheCycleToo) {
+  // hw/enable checks |C_mes| when it is called; the cycle that takes the request checks it again.
+  DriveSupervisor s(false);
+  DriveCycleInput in = input(false, EnableRequest::kEnable);
+  in.torque_held = true;
+  const DriveDecision d = s.update(in);
+  EXPECT_FALSE(d.enabled());
+  EXPECT_TRUE(d.enable_refused_held);
+  EXPECT_FALSE(s.update(input(false)).enabled());
+}
+
 TEST(DriveSupervisor, TripDisablesInTheSameCycleAndNeverComesBackAlone) {
   DriveSupervisor s(false);
   EXPECT_FALSE(s.update(input(false)).enabled());

@@ -30,7 +30,8 @@ DriveDecision DriveSupervisor::update(const DriveCycleInput& in) {
   if (request == EnableRequest::kDisable) {
     if (state_ != DriveState::kFault || !in.drive_fault) state_ = DriveState::kDisabled;
   } else if (request == EnableRequest::kEnable && !in.tripped && !in.drive_fault && in.verdict_fresh) {
-    state_ = DriveState::kEnabled;
+    if (state_ != DriveState::kEnabled && in.torque_held) d.enable_refused_held = true;  // no tare of a held yoke
+    else state_ = DriveState::kEnabled;
   }
   d.state = state_;
   d.armed_now = state_ == DriveState::kEnabled && before != DriveState::kEnabled;

@@ -17,19 +17,24 @@ struct DriveCycleInput {
   EnableRequest request = EnableRequest::kNone;
   bool drive_fault = false;  // the backend reports a fault this cycle (FAULT_DRIVE)
   bool verdict_fresh = true;  // the monitor's newest verdict judged a real sample and is recent enough
+  // |C_mes| above enable_torque_max (or not finite) this cycle: someone holds the yoke. Only an enable is refused
+  // (the controller would tare the push); a running drive is not disturbed by it.
+  bool torque_held = false;
 };
 
 struct DriveDecision {
   DriveState state = DriveState::kDisabled;
   bool enabled() const { return state == DriveState::kEnabled; }
   bool armed_now = false;        // the drive was enabled this cycle: the command watchdog starts afresh
+  bool enable_refused_held = false;  // an enable (the start-up one included) was refused: the yoke is held
   std::uint32_t fault_bits = 0;  // fault::kSafetyTrip, fault::kDrive, fault::kVerdictStale
 };
 
 // Rules: a trip disables the drive in the cycle it is seen, and so does a drive fault (state kFault, held until an
 // explicit enable after the fault is gone) and a missing or stale monitor verdict (no torque without a live
 // monitor). Torque never comes back by itself: only an enable request, refused while tripped, faulted or without
-// a fresh verdict. The start-up auto-enable waits for the first fresh verdict. A disable request always wins.
+// a fresh verdict or while the yoke is held. The start-up auto-enable waits for the first fresh verdict; if the
+// yoke is held then, it is refused and dropped (an explicit enable is needed). A disable request always wins.
 class DriveSupervisor {
  public:
   explicit DriveSupervisor(bool auto_enable = false) : auto_enable_pending_(auto_enable) {}
