@@ -35,6 +35,7 @@ active_yoke_add_rostest_gtest(safety_chain)     # 11. monitor killed + a fake ve
 # 11b, 11c: the same test binary on other stacks (the .test files choose the test by --gtest_filter)
 add_rostest(test/ros/safety_chain_unload.test DEPENDENCIES rostest_safety_chain)  # unloaded + a second monitor nodelet
 add_rostest(test/ros/safety_chain_stop.test DEPENDENCIES rostest_safety_chain)    # SIGSTOP, then SIGCONT
+add_rostest(test/ros/safety_chain_reload.test DEPENDENCIES rostest_safety_chain)  # reloaded after a trip (issue 18 item 11)
 active_yoke_add_rostest_gtest(coupling_safety)  # 12. live Kc change without a step, unsafe Kc refused with the largest safe, fake coupling torque ignored, tripped copilot in rigid -> fade to independent
 active_yoke_add_rostest_gtest(can_free_step)    # issue 10: free step over CAN = over the sim backend
 active_yoke_add_rostest_gtest(can_faults)       # issue 10: EMCY, heartbeat loss, malformed frames over CAN

@@ -8,3 +8,7 @@ bool tripped             # latched trip in force
 uint8 reason             # SafetyState.REASON_*
 uint64 trip_cycle        # the cycle of the sample that violated the limit (when tripped)
 uint32 sender            # senderId() of the publishing monitor's resolved name: only ~monitor_publisher's count
+uint32 run_id            # YokeState.run_id of the state judged: a verdict on another run of the hardware is no heartbeat
+uint32 monitor_run       # random per start of the monitor, never 0
+uint32 resets            # successful safety/reset calls since this monitor started: the hardware keeps a trip
+                         # latched until a verdict shows a reset (a reloaded monitor's "not tripped" does not clear it)

@@ -2,6 +2,7 @@
 # header.stamp is the sampling instant of the sensors.
 std_msgs/Header header
 uint64 cycle             # sample counter k, strictly increasing by 1 while the drive runs
+uint32 run_id            # random per start of the hardware node, never 0: its cycles count from 0 again after a restart
 
 float64 theta_y          # yoke angle from the potentiometer [rad]
 float64 theta_m          # motor angle seen at the gear output (resolver / n) [rad]

@@ -227,8 +227,17 @@ void ControllerNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& 
   }
   const SafetyVerdict& v = *event.getConstMessage();
   tripped_ = v.tripped;
-  if (v.samples_judged > 0 && static_cast<std::int64_t>(v.cycle) > verdict_cycle_)
+  // The hardware's rule (core/safety/verdict_heartbeat.h): only a verdict on a state of the run this controller
+  // sees counts, for a cycle at most the heartbeat window ahead of the newest state here (the monitor may have
+  // judged states still queued for this controller); a verdict on a new run starts the count again.
+  if (!have_state_cycle_ || v.samples_judged == 0) return;
+  if (takeVerdict(v.samples_judged, v.run_id, v.cycle, state_run_, last_state_cycle_ + verdict_max_age_) !=
+      VerdictTake::kHeartbeat)
+    return;
+  if (v.run_id != verdict_run_ || static_cast<std::int64_t>(v.cycle) > verdict_cycle_) {
+    verdict_run_ = v.run_id;
     verdict_cycle_ = static_cast<std::int64_t>(v.cycle);
+  }
 }
 
 void ControllerNodelet::onCoupling(const ros::MessageEvent<const CouplingTorque>& event) {
@@ -294,8 +303,9 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   if (have_state_cycle_ && s.cycle > last_state_cycle_ + 1) state_gaps_.fetch_add(1, std::memory_order_relaxed);
   have_state_cycle_ = true;
   last_state_cycle_ = s.cycle;
-  // The hardware's rule, applied here too: no command without a fresh verdict of the monitor.
-  const bool verdict_fresh = verdict_cycle_ >= 0 && s.cycle <= static_cast<std::uint64_t>(verdict_cycle_) + verdict_max_age_;
+  state_run_ = s.run_id;
+  // The hardware's rule, applied here too: no command without a fresh verdict of the monitor on this run.
+  const bool verdict_fresh = verdict_run_ == s.run_id && verdictFresh(verdict_cycle_, s.cycle, verdict_max_age_);
   if (!verdict_fresh) stale_verdict_cycles_.fetch_add(1, std::memory_order_relaxed);
   const bool enabled = s.drive_state == YokeState::DRIVE_ENABLED && !tripped_ && verdict_fresh &&
                        (s.fault_bits & (YokeState::FAULT_SAFETY_TRIP | YokeState::FAULT_VERDICT_STALE)) == 0;

@@ -154,7 +154,6 @@ void HardwareNodelet::setup() {
   config_ = params::loadYokeConfigParam(pnh, &source);
   lockstep_ = params::lockstepMode(nh);
   lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 1.5, 1e-3, 60.0, "s");
-  const bool auto_enable = params::getBool(pnh, "auto_enable", true);
   const bool publish_joint_states = params::getBool(pnh, "publish_joint_states", true);
   // /joint_states feeds robot_state_publisher and RViz, for which 100 Hz is plenty; hw/state has every cycle.
   joint_state_divider_ = params::getInt(pnh, "joint_state_divider", 10, 1, 1000, "cycles");
@@ -196,7 +195,10 @@ void HardwareNodelet::setup() {
   if (guard_->open()) NODELET_WARN("~authorized_publisher is empty: hw/command is accepted from ANY publisher");
   if (monitor_->open())
     NODELET_WARN("~monitor_publisher is empty: safety/verdict is accepted from ANY publisher");
+  // A real drive is enabled explicitly by default (issue 18 item 9); the simulated yoke starts enabled.
+  const bool auto_enable = params::getBool(pnh, "auto_enable", backend_kind_ != "can");
   supervisor_ = DriveSupervisor(auto_enable);
+  run_id_ = makeRunId();
 
   if (lockstep_) {
     bool sim_time = false;
@@ -282,8 +284,12 @@ DriveDecision HardwareNodelet::decideDrive() {
   }
   in.drive_fault = drive_fault_shared_.load(std::memory_order_relaxed);
   const std::int64_t judged = verdict_cycle_.load(std::memory_order_acquire);
-  in.verdict_fresh = judged >= 0 && cycle_ <= static_cast<std::uint64_t>(judged) + verdict_max_age_;
+  in.verdict_fresh = verdictFresh(judged, cycle_, verdict_max_age_);
+  // The enable rule of hw/enable applies to the start-up enable and to the cycle that takes a request: no tare of
+  // a held yoke (NaN counts as held).
+  in.torque_held = !(std::abs(torque_measured_shared_.load(std::memory_order_relaxed)) <= config_.enable_torque_max);
   const DriveDecision d = supervisor_.update(in);
+  if (d.enable_refused_held) held_enable_refusals_.fetch_add(1, std::memory_order_relaxed);  // warned off the loop
   // Trip latency: from the sample that violated a limit to the cycle whose torque is zero because of it. The
   // decision taken now, after sample cycle_, sets the torque applied up to sample cycle_ + 1, which is the first
   // state to show the trip and zero torque.
@@ -327,6 +333,7 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   const YokeState::Ptr msg = state_pool_.acquire();
   msg->header.stamp = stamp;
   msg->cycle = s.cycle;
+  msg->run_id = run_id_;
   msg->theta_y = s.theta_y;
   msg->theta_m = s.theta_m;
   msg->omega_y = omega_y;
@@ -343,7 +350,8 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   last_state_ = msg;
   drive_fault_shared_.store((s.fault_bits & fault::kDrive) != 0, std::memory_order_release);
   torque_measured_shared_.store(s.torque_measured, std::memory_order_relaxed);
-  last_cycle_shared_.store(s.cycle, std::memory_order_relaxed);
+  last_cycle_shared_.store(s.cycle, std::memory_order_release);
+  guard_->setProduced(s.cycle);  // before the state goes out: its answer may come at once
   if (!published_current_) return;
   if (!lockstep_) {
     // The command's arrival is its receipt time (roscpp stamps it when it reaches this node's queue), on the
@@ -484,7 +492,12 @@ void HardwareNodelet::onLockstepTimer(const ros::WallTimerEvent&) {
 
 void HardwareNodelet::warnRefusedInputs() {
   const std::uint64_t unauthorized = guard_->unauthorizedCount(), nonfinite = guard_->nonfiniteCount(),
-                      verdicts = refused_verdicts_.load(std::memory_order_relaxed);
+                      verdicts = refused_verdicts_.load(std::memory_order_relaxed),
+                      held = held_enable_refusals_.load(std::memory_order_relaxed);
+  if (held > warned_held_)
+    NODELET_WARN("drive enable refused: the yoke is held (|C_mes| above enable_torque_max = %.2f N.m; the start-up "
+                 "enable is dropped too): release it, then call hw/enable true", config_.enable_torque_max);
+  warned_held_ = held;
   if (unauthorized > warned_unauthorized_)
     NODELET_WARN("ignored %llu hw/command(s) not from the authorized controller '%s' (%llu so far; `rostopic info "
                  "hw/command` lists who publishes)", static_cast<unsigned long long>(unauthorized - warned_unauthorized_),
@@ -530,14 +543,21 @@ void HardwareNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& ev
     return;
   }
   const SafetyVerdict& v = *event.getConstMessage();
+  // A trip counts from any verdict of the monitor; it stays latched here until a verdict shows a reset, so a
+  // reloaded monitor's "not tripped" does not re-arm the drive (core/safety/trip_latch.h).
   if (v.tripped) {
     verdict_trip_cycle_.store(v.trip_cycle, std::memory_order_relaxed);
     trip_seen_.store(true, std::memory_order_release);
   }
-  tripped_.store(v.tripped, std::memory_order_release);
-  if (v.samples_judged > 0) {
+  tripped_.store(trip_latch_.onVerdict(v.tripped, v.monitor_run, v.resets), std::memory_order_release);
+  // Only a verdict on a state of this run that exists keeps the heartbeat fresh (core/safety/verdict_heartbeat.h).
+  const VerdictTake take =
+      takeVerdict(v.samples_judged, v.run_id, v.cycle, run_id_, last_cycle_shared_.load(std::memory_order_acquire));
+  if (take == VerdictTake::kHeartbeat) {
     const auto judged = static_cast<std::int64_t>(v.cycle);
     if (judged > verdict_cycle_.load(std::memory_order_relaxed)) verdict_cycle_.store(judged, std::memory_order_release);
+  } else if (take != VerdictTake::kNoSample) {
+    unusable_verdicts_.fetch_add(1, std::memory_order_relaxed);
   }
   if (lockstep_ && have_pending_) tryProcessPending(false);
 }
@@ -546,8 +566,7 @@ bool HardwareNodelet::onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBoo
   const bool drive_fault = drive_fault_shared_.load(std::memory_order_acquire);
   const bool held = !(std::abs(torque_measured_shared_.load(std::memory_order_relaxed)) <= config_.enable_torque_max);
   const std::int64_t judged = verdict_cycle_.load(std::memory_order_acquire);
-  const bool fresh = judged >= 0 && static_cast<std::uint64_t>(judged) + verdict_max_age_ >=
-                                        last_cycle_shared_.load(std::memory_order_relaxed);
+  const bool fresh = verdictFresh(judged, last_cycle_shared_.load(std::memory_order_relaxed), verdict_max_age_);
   const char* refusal = supervisor_.enableRefusal(tripped_.load(std::memory_order_acquire), drive_fault, held, fresh);
   if (req.data && refusal[0] != '\0') {
     res.success = false;
@@ -606,6 +625,9 @@ void HardwareNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("newest verdict judged cycle", verdict_cycle_.load());
   status.add("verdict timeout [cycles]", verdict_max_age_);
   status.add("refused verdicts (not the monitor)", refused_verdicts_.load());
+  status.add("enables refused (yoke held)", held_enable_refusals_.load());
+  status.add("verdicts on another run or a cycle not produced (no heartbeat)", unusable_verdicts_.load());
+  status.add("commands for a cycle not produced (refused)", guard_->futureCount());
   status.add("last trip latency [cycles] (violating sample -> zero torque)", last_trip_latency_.load());
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,12 +16,14 @@
 #include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
 #include "active_yoke/ros/sender_param.h"
+#include "active_yoke/core/safety/verdict_heartbeat.h"
 #include "active_yoke/ros/topic_queues.h"
 
 namespace active_yoke {
 
 namespace {
 constexpr double kHeartbeatPeriod = 0.1;  // [s], ~10 Hz
+constexpr double kThermalPersistPeriod = 1.0;  // [s] between writes of ~thermal_state
 }
 
 MonitorNodelet::~MonitorNodelet() {
@@ -32,6 +35,7 @@ MonitorNodelet::~MonitorNodelet() {
   heartbeat_timer_.stop();
   stale_steady_timer_.stop();
   diagnostics_timer_.stop();
+  thermal_timer_.stop();
 }
 
 void MonitorNodelet::onInit() {
@@ -43,6 +47,18 @@ void MonitorNodelet::onInit() {
   try {
     yoke_ = params::loadYokeConfigParam(pnh);
     monitor_ = std::make_unique<SafetyMonitor>(makeSafetyMonitorConfig(yoke_.safety, yoke_.samplePeriod()));
+    double energy = 0.0, stamp = 0.0;
+    if (pnh.getParam("thermal_state/energy", energy) && pnh.getParam("thermal_state/wall_time", stamp)) {
+      // Written once a second: the last second before the old monitor went may have heated the motor at up to
+      // the peak current, unrecorded; it cooled only after. A wall-clock step backwards gives a negative age: no
+      // cooling then (restoreThermalState).
+      const double ip = yoke_.safety.peak_current, ic = yoke_.safety.continuous_current;
+      monitor_->restoreThermalState(energy + (ip * ip - ic * ic) * kThermalPersistPeriod,
+                                    ros::WallTime::now().toSec() - stamp - kThermalPersistPeriod);
+      thermal_restored_ = true;
+      NODELET_WARN_STREAM(getName() << ": I2t state of an earlier monitor restored: " << 100.0 * monitor_->i2tFraction()
+                                    << " % of the trip level");
+    }
     startup_grace_ = params::getDouble(pnh, "startup_grace", 2.0, 0.0, 3600.0, "s");
     const bool lockstep = params::getBool(ros::NodeHandle(), "/active_yoke/lockstep", false);
     const auto command_slack = static_cast<std::uint64_t>(params::getInt(
@@ -54,6 +70,8 @@ void MonitorNodelet::onInit() {
     controller_ = std::make_unique<SenderIdentity>(
         params::senderIdentityParam(pnh, nh.getNamespace(), "controller_publisher"));
     verdict_msg_.sender = senderId(getName());
+    verdict_msg_.monitor_run = makeRunId();
+    verdict_msg_.resets = 0;
     realtime_priority = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
     cpu = params::realtimeCpu(pnh, realtime_priority, lockstep);
     // Real time: a verdict that did not change is a heartbeat, and the hardware only needs one within
@@ -105,6 +123,8 @@ void MonitorNodelet::onInit() {
   updater_->add("safety monitor", this, &MonitorNodelet::diagnose);
   diagnostics_timer_ =
       nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->force_update(); });
+  // Once a second (one XML-RPC call to the master, a millisecond, well inside verdict_timeout).
+  thermal_timer_ = nh.createWallTimer(ros::WallDuration(kThermalPersistPeriod), [this](const ros::WallTimerEvent&) { persistThermalState(); });
 
   // One below the loop and the controller: the monitor must keep up, but never delay a command.
   const int priority = lockstep_ ? 0 : std::max(0, realtime_priority - 1);
@@ -141,11 +161,29 @@ void MonitorNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& even
 
 void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   if (!lockstep_) command_queue_.callAvailable();  // the commands that came since the last state
+  if (state->run_id != hw_run_) {
+    // A restarted hardware counts its cycles from 0 again: judge its states (the trip latch, the I2t model and
+    // the detector carry over), and say which run each verdict is about, so that a verdict on the old run does
+    // not count for the new one (core/safety/verdict_heartbeat.h).
+    if (samples_judged_ > 0) {
+      monitor_->beginRun();
+      deadline_->restart();
+      ++hw_restarts_;
+    }
+    hw_run_ = state->run_id;
+  }
   const double t = lockstep_ ? state->header.stamp.toSec() : now();
   const DeadlineJudge::Verdict verdict = deadline_->onState(state->cycle, t);
   if (verdict == DeadlineJudge::Verdict::kRepeated) {  // a re-sent state (lockstep t_0): answered, not re-judged
     publishVerdict();
     return;
+  }
+  if (samples_judged_ == 0 && !thermal_restored_ && state->verdict_cycle > 0) {
+    // Another monitor judged this run before us (a reload) and left no thermal state: assume the worst, a motor
+    // just below its I2t trip level, never a cold one.
+    monitor_->restoreThermalState(std::numeric_limits<double>::quiet_NaN(), 0.0);
+    NODELET_WARN_STREAM(getName() << ": started on a running hardware without a persisted I2t state: assuming "
+                                     "the worst case (the trip level); it cools at the continuous current");
   }
   YokeSample s;
   s.t = t;
@@ -204,6 +242,7 @@ void MonitorNodelet::publishVerdict() {
   verdict_msg_.header.stamp = ros::Time::now();
   verdict_msg_.cycle = monitor_->hasSample() ? monitor_->lastSample().cycle : 0;
   verdict_msg_.samples_judged = samples_judged_;
+  verdict_msg_.run_id = hw_run_;
   verdict_msg_.tripped = monitor_->tripped();
   verdict_msg_.reason = static_cast<std::uint8_t>(monitor_->reason());
   verdict_msg_.trip_cycle = monitor_->tripped() ? monitor_->tripCycle() : 0;
@@ -243,12 +282,17 @@ bool MonitorNodelet::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Res
   if (!monitor_->tripped()) {
     res.success = true;
     res.message = "not tripped: nothing to re-arm";
+    // Still counted: a reloaded monitor is untripped while the hardware keeps the old trip latched until it sees
+    // a reset (core/safety/trip_latch.h); this call is that operator's reset.
+    ++verdict_msg_.resets;
+    publishVerdict();
     return true;
   }
   const std::string reason = tripReasonName(monitor_->reason());
   if (monitor_->reset(now())) {
     res.success = true;
     res.message = "re-armed after " + reason + "; re-enable the drive with hw/enable";
+    ++verdict_msg_.resets;
     NODELET_WARN_STREAM(getName() << ": " << res.message);
   } else {
     res.success = false;
@@ -270,6 +314,7 @@ void MonitorNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& statu
   status.add("trip reason", tripReasonName(monitor_->reason()));
   status.add("trip detail", monitor_->detail());
   status.add("trip cycle", monitor_->tripCycle());
+  status.add("hardware restarts seen", hw_restarts_);
   status.add("trip latency [cycles] (violating sample -> zero torque, from the hardware)", latency_cycles_);
   status.add("current RMS [A]", monitor_->currentRms());
   status.add("continuous current limit [A]", lim.continuous_current);
@@ -283,6 +328,14 @@ void MonitorNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& statu
   status.add("clock", lockstep_ ? "sim time (/clock)" : "CLOCK_MONOTONIC");
 }
 
+}  // namespace active_yoke
+
+namespace active_yoke {
+void MonitorNodelet::persistThermalState() {
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  pnh.setParam("thermal_state/energy", monitor_->i2tEnergy());
+  pnh.setParam("thermal_state/wall_time", ros::WallTime::now().toSec());
+}
 }  // namespace active_yoke
 
 PLUGINLIB_EXPORT_CLASS(active_yoke::MonitorNodelet, nodelet::Nodelet)

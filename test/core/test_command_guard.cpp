@@ -125,11 +125,23 @@ namespace active_yoke {
 namespace {
 
 TEST(CommandGuardOrder, TheNewestCycleWinsAndALateOlderCommandIsDropped) {
-  EXPECT_TRUE(CommandGuard::supersedes(0, -1));   // the first command
-  EXPECT_TRUE(CommandGuard::supersedes(7, 7));    // the same cycle again (lockstep re-sends a state's answer)
-  EXPECT_TRUE(CommandGuard::supersedes(8, 7));
-  EXPECT_FALSE(CommandGuard::supersedes(6, 7));   // delivered after cycle 7's: dropped
-  EXPECT_FALSE(CommandGuard::supersedes(0, 1000000));
+  EXPECT_TRUE(CommandGuard::supersedes(0, -1, 0));   // the first command
+  EXPECT_TRUE(CommandGuard::supersedes(7, 7, 7));    // the same cycle again (lockstep re-sends a state's answer)
+  EXPECT_TRUE(CommandGuard::supersedes(8, 7, 8));
+  EXPECT_FALSE(CommandGuard::supersedes(6, 7, 8));   // delivered after cycle 7's: dropped
+  EXPECT_FALSE(CommandGuard::supersedes(0, 1000000, 1000000));
+}
+
+// Issue 18 (minor): one command for a cycle not yet produced (a controller of an earlier run, a corrupted
+// cycle) was taken as the newest and silenced every later, real command. Seen failing (the two-argument rule
+// took it). Now it is refused and the real ones keep coming in.
+TEST(CommandGuardOrder, ACommandForACycleNotYetProducedIsRefusedAndSilencesNothing) {
+  std::int64_t newest = 10;
+  EXPECT_FALSE(CommandGuard::supersedes(1000000, newest, 11));
+  EXPECT_TRUE(CommandGuard::supersedes(11, newest, 11));  // the real answer to state 11 is still taken
+  newest = 11;
+  EXPECT_FALSE(CommandGuard::supersedes(12, newest, 11));  // one cycle ahead of the hardware: not yet asked for
+  EXPECT_TRUE(CommandGuard::supersedes(12, newest, 12));
 }
 
 }  // namespace

@@ -7,9 +7,11 @@
 #include <signal.h>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <nodelet/NodeletLoad.h>
 #include <nodelet/NodeletUnload.h>
 #include <std_srvs/SetBool.h>
 
+#include "active_yoke/SafetyState.h"
 #include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/safety/sender_identity.h"
@@ -190,3 +192,49 @@ TEST(SafetyChain, MonitorStoppedThenContinuedMeansZeroTorqueThatStaysOff) {
 }
 
 ACTIVE_YOKE_ROSTEST_MAIN("safety_chain_test")
+
+// Issue 18 item 11. Seen failing before the fix: the reloaded monitor's "not tripped" re-armed the hardware (hw/enable
+// accepted at once) and it started cold (no I2T trip).
+TEST(SafetyChain, MonitorReloadedAfterATripKeepsTheLatchAndTheHeat) {
+  ros::NodeHandle nh;
+  Recorder<YokeState> hw(nh, "/pilot/hw/state");
+  Recorder<SafetyState> safety(nh, "/pilot/safety/state");
+  LockstepGate gate(nh, [&] { return hw.connected() && safety.connected(); });
+  ASSERT_TRUE(waitUntil([&] { return hw.last() && (hw.last()->fault_bits & YokeState::FAULT_SAFETY_TRIP); }, 120.0))
+      << "the spike did not trip the monitor";
+  // The old monitor's thermal state is on the parameter server (written once a second, wall clock).
+  double energy = 0.0;
+  ASSERT_TRUE(waitUntil([&] { return nh.getParam("/pilot/monitor/thermal_state/energy", energy) && energy > 10.0; },
+                        30.0))
+      << "no persisted I2t state (energy " << energy << ")";
+
+  nodelet::NodeletUnload unload;
+  unload.request.name = "/pilot/monitor";
+  ASSERT_TRUE(ros::service::call("/pilot/manager/unload_nodelet", unload));
+  ASSERT_TRUE(unload.response.success);
+  const std::uint64_t unloaded_at = hw.last()->cycle;
+  nodelet::NodeletLoad load;
+  load.request.name = "/pilot/monitor";
+  load.request.type = "active_yoke/Monitor";
+  ASSERT_TRUE(ros::service::call("/pilot/manager/load_nodelet", load));
+  ASSERT_TRUE(load.response.success);
+
+  // The new monitor judges the run: the hardware's verdict in force moves on again.
+  ASSERT_TRUE(waitUntil([&] { return hw.last()->verdict_cycle > unloaded_at + 100; }, 120.0))
+      << "the reloaded monitor does not keep the hardware's heartbeat";
+  const auto states = byCycle(hw.snapshot());
+  for (const auto& [k, s] : states) {
+    if (k <= unloaded_at) continue;
+    ASSERT_NE(s->drive_state, YokeState::DRIVE_ENABLED) << k;
+    ASSERT_TRUE(s->fault_bits & YokeState::FAULT_SAFETY_TRIP) << "the latch was lost at " << k;
+  }
+  std_srvs::SetBool enable;
+  enable.request.data = true;
+  ASSERT_TRUE(ros::service::call("/pilot/hw/enable", enable));
+  EXPECT_FALSE(enable.response.success) << enable.response.message;
+  EXPECT_NE(enable.response.message.find("tripped"), std::string::npos) << enable.response.message;
+  // The new monitor resumed the heat: far beyond the I2t level, it trips I2T itself.
+  ASSERT_TRUE(waitUntil([&] { return safety.last() && safety.last()->tripped; }, 30.0));
+  EXPECT_EQ(safety.last()->reason, SafetyState::REASON_I2T) << safety.last()->detail;
+}
+

@@ -21,6 +21,7 @@
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyVerdict.h"
+#include "active_yoke/core/safety/verdict_heartbeat.h"
 #include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/config/controller_config.h"
@@ -86,6 +87,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   MotorCommand::ConstPtr last_command_;  // re-sent for a repeated state
   bool tripped_ = false;               // the newest verdict (control thread)
   std::int64_t verdict_cycle_ = -1;    // cycle judged by the newest verdict; -1 none that judged a sample
+  std::uint32_t verdict_run_ = 0;      // YokeState.run_id that verdict judged
+  std::uint32_t state_run_ = 0;        // YokeState.run_id of the newest state
   std::uint64_t verdict_max_age_ = 20;  // [cycles] safety.verdict_timeout / T
   std::unique_ptr<SenderIdentity> monitor_;  // the only monitor whose verdicts count (open = any)
   std::uint32_t sender_id_ = 0;               // senderId(getName()), stamped on every hw/command

@@ -36,6 +36,9 @@ class HardwareGuard {
   // from sample `cycle`, and the fault bits of this cycle.
   GuardOutput step(std::uint64_t cycle, bool drive_enabled);
   void arm(std::uint64_t cycle) { guard_.arm(cycle); }
+  // The newest cycle the hardware has published (any thread): commands for later cycles are refused.
+  void setProduced(std::uint64_t cycle) { produced_.store(cycle, std::memory_order_release); }
+  std::uint64_t futureCount() const { return future_.load(std::memory_order_relaxed); }
 
   // Any thread.
   std::int64_t latestCommandCycle() const { return latest_cycle_.load(std::memory_order_acquire); }
@@ -55,6 +58,8 @@ class HardwareGuard {
   std::atomic<std::uint32_t> pending_faults_{0};
   std::atomic<std::int64_t> latest_cycle_{-1};
   std::atomic<std::uint64_t> older_{0};  // commands dropped for answering an older cycle than one taken
+  std::atomic<std::uint64_t> produced_{0};
+  std::atomic<std::uint64_t> future_{0};  // commands refused for a cycle not yet produced
   std::atomic<std::uint64_t> unauthorized_{0};
   std::atomic<std::uint64_t> nonfinite_{0};
   std::atomic<std::uint64_t> timeout_cycles_{0};  // mirrors of the core counters, readable from any thread

@@ -34,6 +34,8 @@
 #include "active_yoke/core/can_hardware/can_drive_backend.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/hardware/drive_supervisor.h"
+#include "active_yoke/core/safety/trip_latch.h"
+#include "active_yoke/core/safety/verdict_heartbeat.h"
 #include "active_yoke/core/hardware/hardware_backend.h"
 #include "active_yoke/core/hardware/latency_histogram.h"
 #include "active_yoke/core/hardware/rate_estimator.h"
@@ -115,6 +117,10 @@ class HardwareNodelet : public nodelet::Nodelet {
   std::atomic<bool> tripped_{false};     // the newest verdict
   std::atomic<std::int64_t> verdict_cycle_{-1};  // cycle judged by the newest verdict (-1: none that judged a sample)
   std::atomic<std::uint64_t> verdict_trip_cycle_{0}, refused_verdicts_{0};
+  std::atomic<std::uint64_t> held_enable_refusals_{0};
+  std::atomic<std::uint64_t> unusable_verdicts_{0};  // the monitor's, but on another run or a cycle not produced
+  std::uint32_t run_id_ = 0;  // YokeState.run_id of this start (core/safety/verdict_heartbeat.h)
+  TripLatch trip_latch_;      // control queue thread: a trip kept until a verdict shows a reset  // enables (the start-up one included) refused: yoke held
   std::uint64_t verdict_max_age_ = 20;   // [cycles] safety.verdict_timeout / T
   std::unique_ptr<SenderIdentity> monitor_;  // the only monitor whose safety/verdict counts (open = any, warned)
   bool trip_applied_ = false;            // cycle owner: the trip was already applied (latency measured once)
@@ -159,7 +165,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   ros::Subscriber command_sub_, verdict_sub_, clock_sub_;
   ros::ServiceServer enable_srv_;
   ros::WallTimer lockstep_timer_, diagnostics_timer_;
-  std::uint64_t warned_unauthorized_ = 0, warned_nonfinite_ = 0, warned_verdicts_ = 0;  // diagnostics timer only
+  std::uint64_t warned_unauthorized_ = 0, warned_nonfinite_ = 0, warned_verdicts_ = 0, warned_held_ = 0;  // diagnostics timer only
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   std::uint64_t diag_last_cycles_ = 0;
   std::chrono::steady_clock::time_point diag_last_time_;

@@ -61,6 +61,8 @@ class MonitorNodelet : public nodelet::Nodelet {
   // Room for what the hardware, controller and recorder queues may hold.
   MessagePool<SafetyVerdict> verdict_pool_{2100};
   std::uint64_t samples_judged_ = 0;
+  std::uint32_t hw_run_ = 0;       // YokeState.run_id of the states judged: a new one is a restarted hardware
+  std::uint64_t hw_restarts_ = 0;  // run changes seen (diagnostics)
   double startup_grace_ = 2.0;  // [s] before a never-seen hardware counts as stale
   double start_time_ = 0.0;  // [s] now() at start-up
   bool grace_over_ = false;
@@ -92,6 +94,11 @@ class MonitorNodelet : public nodelet::Nodelet {
   ros::SteadyTimer stale_steady_timer_;  // real time: the stale check on CLOCK_MONOTONIC
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::WallTimer diagnostics_timer_;
+  // The I2t state on the parameter server (~thermal_state/energy [A^2.s], ~thermal_state/wall_time [s since the
+  // epoch]), written once a second, so a reloaded monitor resumes it cooled over the time between (issue 18 item 11).
+  ros::WallTimer thermal_timer_;
+  bool thermal_restored_ = false;  // from a persisted state; else worst case if the run was judged before
+  void persistThermalState();
 };
 
 }  // namespace active_yoke

@@ -89,4 +89,15 @@ double CurrentMonitor::rms() const {
   return m > 0.0 ? std::sqrt(m) : 0.0;
 }
 
+void CurrentMonitor::restoreI2tEnergy(double energy, double elapsed) {
+  const double worst = trip_energy_ * (1.0 - 1e-9);
+  if (!std::isfinite(energy) || energy < 0.0) {
+    energy_ = worst;
+    return;
+  }
+  const double ic = config_.continuous_current;
+  const double cooled = energy - ic * ic * (std::isfinite(elapsed) && elapsed > 0.0 ? elapsed : 0.0);
+  energy_ = cooled > 0.0 ? cooled : 0.0;
+}
+
 }  // namespace active_yoke

@@ -22,6 +22,16 @@ DeadlineJudge::DeadlineJudge(std::uint64_t command_slack, double startup_grace)
   state_seen_.fill(kNoCycle);
 }
 
+void DeadlineJudge::restart() {
+  command_seen_.fill(kNoCycle);
+  state_seen_.fill(kNoCycle);
+  have_command_ = false;
+  first_command_cycle_ = 0;
+  have_state_ = false;
+  last_state_cycle_ = 0;
+  first_state_stamp_ = 0.0;
+}
+
 void DeadlineJudge::onCommand(std::uint64_t cycle) {
   if (!have_command_) first_command_cycle_ = cycle;
   have_command_ = true;

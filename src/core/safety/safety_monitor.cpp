@@ -194,9 +194,11 @@ void SafetyMonitor::latch(TripReason reason, std::uint64_t cycle, double t) {
 }
 
 bool SafetyMonitor::update(const YokeSample& s) {
-  if (has_sample_ && s.cycle <= last_.cycle) return tripped();
+  if (has_sample_ && !new_run_ && s.cycle <= last_.cycle) return tripped();
   // Periods since the previous sample: a gap's cycles heat the motor too.
-  const std::uint64_t periods = has_sample_ ? std::min<std::uint64_t>(s.cycle - last_.cycle, 1000000) : 1;
+  const std::uint64_t periods =
+      has_sample_ && !new_run_ ? std::min<std::uint64_t>(s.cycle - last_.cycle, 1000000) : 1;
+  new_run_ = false;
   has_sample_ = true;
   clock_started_ = true;
   if (std::isfinite(s.t)) last_t_ = s.t;

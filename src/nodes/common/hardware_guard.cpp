@@ -24,7 +24,12 @@ bool HardwareGuard::onCommand(const ros::MessageEvent<const MotorCommand>& event
     return false;
   }
   const MotorCommand& msg = *event.getConstMessage();
-  if (!CommandGuard::supersedes(msg.cycle, latest_cycle_.load(std::memory_order_acquire))) {
+  const std::uint64_t produced = produced_.load(std::memory_order_acquire);
+  if (msg.cycle > produced) {
+    future_.fetch_add(1, std::memory_order_relaxed);  // never the newest: it would silence the real ones
+    return true;
+  }
+  if (!CommandGuard::supersedes(msg.cycle, latest_cycle_.load(std::memory_order_acquire), produced)) {
     older_.fetch_add(1, std::memory_order_relaxed);
     return true;  // the controller's own, only late: not an intruder
   }

@@ -55,7 +55,10 @@ class CommandGuard {
 
   // The newest cycle wins: a command for a cycle older than one already taken (a late duplicate, a delivery out
   // of order) is dropped, so the guard never goes back to an older answer. `newest_taken` < 0: none taken yet.
-  static bool supersedes(std::uint64_t cycle, std::int64_t newest_taken) {
+  // A command for a cycle the hardware has not produced yet (`produced`: its newest published cycle) is refused
+  // too: taken, it would become the newest and silence every later, real one (issue 18, minor).
+  static bool supersedes(std::uint64_t cycle, std::int64_t newest_taken, std::uint64_t produced) {
+    if (cycle > produced) return false;
     return newest_taken < 0 || cycle >= static_cast<std::uint64_t>(newest_taken);
   }
 

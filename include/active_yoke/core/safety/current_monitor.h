@@ -41,6 +41,10 @@ class CurrentMonitor {
 
   // Back to a cold motor (E = 0, empty window). Not for re-arming a trip: the thermal state is physical.
   void clear();
+  // A thermal state carried over from an earlier monitor (issue 18 item 11): E = energy [A^2.s] cooled at
+  // I_c^2 per second over `elapsed` [s] (never heated back, never below 0). Non-finite or negative: the worst
+  // case, just below the trip level. Allocation-free.
+  void restoreI2tEnergy(double energy, double elapsed);
 
   CurrentCondition condition() const { return condition_; }
   bool peakExceeded() const { return over_peak_samples_ > tolerance_samples_; }

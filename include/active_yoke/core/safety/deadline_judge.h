@@ -29,6 +29,8 @@ class DeadlineJudge {
   DeadlineJudge(std::uint64_t command_slack, double startup_grace);
 
   void onCommand(std::uint64_t cycle);
+  // A restarted hardware: forget every cycle seen (its count starts again); the totals stay.
+  void restart();
   // A state of `cycle` stamped `stamp` [s] (its header stamp).
   Verdict onState(std::uint64_t cycle, double stamp);
 

@@ -89,6 +89,15 @@ class SafetyMonitor {
   // no older than state_timeout at `now` [s]. Returns false and sets resetRefusal() otherwise (not RT-critical
   // but allocation-free).
   bool reset(double now);
+
+  // The hardware restarted: its cycle count starts again, so the next sample is judged whatever its cycle (once),
+  // with one period of heating. The latch, the I2t model, the detector and the plausibility baseline carry over.
+  void beginRun() { new_run_ = true; }
+
+  // The I2t state of an earlier monitor of this yoke (a reload): see CurrentMonitor::restoreI2tEnergy; a
+  // non-finite energy is the worst case (just below the trip level). For start-up, before the first update().
+  void restoreThermalState(double energy, double elapsed) { current_.restoreI2tEnergy(energy, elapsed); }
+  double i2tEnergy() const { return current_.i2tEnergy(); }  // [A^2.s], what a successor restores
   const char* resetRefusal() const { return refusal_; }
 
   bool tripped() const { return reason_ != TripReason::kNone; }
@@ -121,6 +130,7 @@ class SafetyMonitor {
   SensorPlausibility::Verdict plausibility_verdict_ = SensorPlausibility::Verdict::kPlausible;
   YokeSample last_{};
   bool has_sample_ = false;
+  bool new_run_ = false;
   bool clock_started_ = false;
   double last_t_ = 0.0;
   int missed_commands_ = 0;
