@@ -138,6 +138,10 @@ void CouplingNodelet::onInit() {
     readDouble(pnh, "engage_time", cfg.engage_time);
     readDouble(pnh, "release_time", cfg.release_time);
     readDouble(pnh, "gain_smoothing_time", cfg.gain_smoothing_time);
+    // The coupling torque's own bound: at most the controllers' torque_limit unless set lower (CouplingLaw checks
+    // (0, 40] N.m and names the key).
+    cfg.torque_max = yoke.torque_limit;
+    readDouble(pnh, "torque_max", cfg.torque_max);
     if (auto why = checkCouplingGains(g)) throw std::runtime_error("coupling gains: " + *why);
     law_ = std::make_unique<CouplingLaw>(cfg);  // throws naming the bad field (and the takeover rule)
     requested_.mode = readMode(pnh);
@@ -248,13 +252,12 @@ void CouplingNodelet::onState(int yoke, const YokeState::ConstPtr& s) {
   input.torque_measured = s->torque_measured;
   // A tripped, disabled or faulted yoke is no partner: the healthy one must not be driven by its limp twin.
   // The law treats it as a lost link (the same fade and alert); diagnostics report it (no logging here).
-  PartnerHealth health = PartnerHealth::kHealthy;
-  if (s->drive_state == YokeState::DRIVE_FAULT || (s->fault_bits & YokeState::FAULT_DRIVE))
-    health = PartnerHealth::kFaulted;
-  else if (s->fault_bits & (YokeState::FAULT_SAFETY_TRIP | YokeState::FAULT_VERDICT_STALE))
-    health = PartnerHealth::kTripped;
-  else if (s->drive_state != YokeState::DRIVE_ENABLED)
-    health = PartnerHealth::kDisabled;
+  // Any fault bit (FAULT_SENSOR included) makes it no partner (core/coupling/coupling_law.h partnerHealthOf).
+  PartnerStatus status;
+  status.drive_enabled = s->drive_state == YokeState::DRIVE_ENABLED;
+  status.drive_fault = s->drive_state == YokeState::DRIVE_FAULT;
+  status.fault_bits = s->fault_bits;
+  const PartnerHealth health = partnerHealthOf(status);
   partner_health_[yoke] = health;
   partner_health_seen_[yoke].store(static_cast<std::uint8_t>(health), std::memory_order_relaxed);
   act(pairing_->onState(yoke, s->cycle, s->header.stamp.toSec(), input, ros::Time::now().toSec(), steadySeconds()),

@@ -371,7 +371,9 @@ TEST(CouplingLaw, ALiveGainChangeIsFilteredTowardItsTargetNotStepped) {
   c.gains.Dc = 0.0;
   CouplingLaw law(c);
   law.setMode(CouplingMode::kSpring);
-  const auto p = yoke(0.0, 0, 0), cp = yoke(0.5, 0, 0);  // the issue's case: the yokes 0.5 rad apart
+  // The yokes 0.1 rad apart, so that Kc = 200 stays within the coupling torque bound (torque_max, 20 N.m): the
+  // filter is what is looked at here.
+  const auto p = yoke(0.0, 0, 0), cp = yoke(0.1, 0, 0);
   for (int k = 0; k < 10; ++k) law.update(p, cp);
   CouplingGains g = law.gains();
   g.Kc = 200.0;
@@ -379,17 +381,17 @@ TEST(CouplingLaw, ALiveGainChangeIsFilteredTowardItsTargetNotStepped) {
   EXPECT_EQ(law.gains().Kc, 200.0);          // the target at once
   EXPECT_EQ(law.gainsInForce().Kc, 20.0);    // the gain in force not yet
   const double alpha = 1.0 - std::exp(-kDt / 0.2);
-  double previous = 10.0, kc = 20.0, worst_step = 0.0;
+  double previous = 2.0, kc = 20.0, worst_step = 0.0;
   for (int k = 0; k < 2000; ++k) {
     const double t = law.update(p, cp).torque_pilot;
     kc += alpha * (200.0 - kc);
-    ASSERT_NEAR(t, kc * 0.5, 1e-9) << k;
+    ASSERT_NEAR(t, kc * 0.1, 1e-9) << k;
     worst_step = std::max(worst_step, std::fabs(t - previous));
     previous = t;
   }
-  // 90 N.m in one cycle without the filter; with it at most alpha * 90 N.m (0.45 N.m).
-  EXPECT_LE(worst_step, alpha * 90.0 + 1e-9);
-  EXPECT_GT(worst_step, 0.9 * alpha * 90.0);
+  // 18 N.m in one cycle without the filter; with it at most alpha * 18 N.m (0.09 N.m).
+  EXPECT_LE(worst_step, alpha * 18.0 + 1e-9);
+  EXPECT_GT(worst_step, 0.9 * alpha * 18.0);
   EXPECT_NEAR(law.gainsInForce().Kc, 200.0, 180.0 * std::exp(-2.0 / 0.2) + 1e-9);
 }
 
@@ -464,3 +466,75 @@ TEST(CouplingLaw, ReleaseAndGainSmoothingTimesOutsideTheirRangeAreRefused) {
     }
   }
 }
+
+// Issue 18 item 12. Written first, seen failing: a partner whose hw/state carried FAULT_SENSOR (or a rejected
+// command, a command timeout) was a healthy partner, and the coupling torque had no bound of its own (rigid
+// mode passed a 35 N.m reading of the other yoke straight on).
+TEST(CouplingLaw, AnyFaultBitMakesAPartnerUnhealthy) {
+  using active_yoke::partnerHealthOf;
+  using active_yoke::PartnerStatus;
+  PartnerStatus ok;
+  ok.drive_enabled = true;
+  EXPECT_EQ(partnerHealthOf(ok), PartnerHealth::kHealthy);
+  PartnerStatus s = ok;
+  s.fault_bits = 32;  // YokeState.FAULT_SENSOR
+  EXPECT_EQ(partnerHealthOf(s), PartnerHealth::kSensorFault);
+  for (std::uint32_t bit : {1u, 2u, 4u, 8u, 256u}) {  // command timeout, non-finite, unauthorized, clamped, unknown
+    s.fault_bits = bit;
+    EXPECT_EQ(partnerHealthOf(s), PartnerHealth::kFaulted) << bit;
+  }
+  s.fault_bits = 16;  // FAULT_SAFETY_TRIP
+  EXPECT_EQ(partnerHealthOf(s), PartnerHealth::kTripped);
+  s.fault_bits = 128;  // FAULT_VERDICT_STALE
+  EXPECT_EQ(partnerHealthOf(s), PartnerHealth::kTripped);
+  s.fault_bits = 64 | 32;  // FAULT_DRIVE wins
+  EXPECT_EQ(partnerHealthOf(s), PartnerHealth::kFaulted);
+  s = ok;
+  s.drive_fault = true;
+  EXPECT_EQ(partnerHealthOf(s), PartnerHealth::kFaulted);
+  s = ok;
+  s.drive_enabled = false;
+  EXPECT_EQ(partnerHealthOf(s), PartnerHealth::kDisabled);
+  EXPECT_STREQ(active_yoke::partnerHealthName(PartnerHealth::kSensorFault), "sensor fault");
+}
+
+TEST(CouplingLaw, TheCouplingTorqueIsBoundedAndTheFadeStartsFromTheBoundedTorque) {
+  auto c = config();
+  c.release_time = 0.05;  // 50 samples
+  c.torque_max = 12.0;
+  CouplingLaw law(c);
+  law.setMode(CouplingMode::kRigid);
+  const auto p = yoke(0.0, 0, 3.0);
+  for (int k = 0; k < 10; ++k) law.update(p, yoke(0.0, 0, 4.0));
+  // The copilot's sensor reads 35 N.m (a fault not flagged yet): the pilot's coupling torque stays at the bound.
+  const auto spike = law.update(p, yoke(0.0, 0, 35.0));
+  EXPECT_DOUBLE_EQ(spike.torque_pilot, 12.0);
+  EXPECT_DOUBLE_EQ(spike.torque_copilot, 3.0);
+  // Then flagged: the fade-out starts from the bounded torque, never above it, and not from the faulted reading.
+  CouplingYokeInput flagged = yoke(0.0, 0, 35.0);
+  flagged.health = PartnerHealth::kSensorFault;
+  double previous = 12.0;
+  for (int k = 0; k < 60; ++k) {
+    const auto o = law.update(p, flagged);
+    ASSERT_LE(std::fabs(o.torque_pilot), 12.0) << k;
+    ASSERT_LE(o.torque_pilot, previous + 1e-12) << k;
+    previous = o.torque_pilot;
+    ASSERT_EQ(alert(o), "link lost: copilot yoke sensor fault");
+  }
+  EXPECT_EQ(previous, 0.0);
+}
+
+TEST(CouplingLaw, TheTorqueBoundIsValidated) {
+  for (double bad : {0.0, -1.0, 41.0, std::nan("")}) {
+    auto c = config();
+    c.torque_max = bad;
+    try {
+      CouplingLaw law(c);
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("torque_max"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("(0, 40]"), std::string::npos) << e.what();
+    }
+  }
+}
+

@@ -74,8 +74,19 @@ const char* partnerHealthName(PartnerHealth h) {
     case PartnerHealth::kTripped: return "tripped";
     case PartnerHealth::kDisabled: return "disabled";
     case PartnerHealth::kFaulted: return "faulted";
+    case PartnerHealth::kSensorFault: return "sensor fault";
   }
   return "unknown";
+}
+
+PartnerHealth partnerHealthOf(const PartnerStatus& s) {
+  constexpr std::uint32_t kSafetyTrip = 16, kSensor = 32, kDrive = 64, kVerdictStale = 128;  // YokeState.FAULT_*
+  if (s.drive_fault || (s.fault_bits & kDrive)) return PartnerHealth::kFaulted;
+  if (s.fault_bits & (kSafetyTrip | kVerdictStale)) return PartnerHealth::kTripped;
+  if (s.fault_bits & kSensor) return PartnerHealth::kSensorFault;
+  if (s.fault_bits != 0) return PartnerHealth::kFaulted;
+  if (!s.drive_enabled) return PartnerHealth::kDisabled;
+  return PartnerHealth::kHealthy;
 }
 
 // Upper bounds: what a person's hands can be asked to fight, and below what is known to go wrong. 50 N.m/rad of
@@ -137,6 +148,8 @@ CouplingLaw::CouplingLaw(const CouplingLawConfig& c) : config_(c) {
   if (!std::isfinite(c.gain_smoothing_time) || c.gain_smoothing_time < 0.01 || c.gain_smoothing_time > 10.0)
     refuse("gain_smoothing_time", c.gain_smoothing_time, "in [0.01, 10] [s]");
   if (c.takeover_threshold > 30.0) refuse("takeover_threshold", c.takeover_threshold, "in (0, 30] [N.m]");
+  if (!std::isfinite(c.torque_max) || c.torque_max <= 0.0 || c.torque_max > 40.0)
+    refuse("torque_max", c.torque_max, "in (0, 40] [N.m]");
   if (auto why = checkCouplingRules(c.gains, c.takeover_threshold))
     throw std::invalid_argument("CouplingLawConfig: " + *why);
   in_force_gains_ = c.gains;
@@ -191,6 +204,12 @@ void CouplingLaw::fade(double& t1, double& t2) {
   ++fade_count_;
 }
 
+void CouplingLaw::bound(double& t1, double& t2) const {
+  const double m = config_.torque_max;
+  t1 = std::clamp(t1, -m, m);
+  t2 = std::clamp(t2, -m, m);
+}
+
 void CouplingLaw::setPriority(Priority p) {
   priority_ = p;
   takeover_pilot_ = takeover_copilot_ = 0;
@@ -240,8 +259,11 @@ CouplingOutput CouplingLaw::update(const CouplingYokeInput& pilot, const Couplin
     out.priority = priority_;
     // What is lost: a stale state, or a yoke that is no partner (tripped, disabled, faulted).
     const auto why = [](bool fresh, const CouplingYokeInput& y) {
-      return !fresh ? "state stale" : y.health == PartnerHealth::kTripped ? "yoke tripped"
-                                    : y.health == PartnerHealth::kDisabled ? "yoke disabled" : "yoke faulted";
+      return !fresh                                    ? "state stale"
+             : y.health == PartnerHealth::kTripped     ? "yoke tripped"
+             : y.health == PartnerHealth::kDisabled    ? "yoke disabled"
+             : y.health == PartnerHealth::kSensorFault ? "yoke sensor fault"
+                                                       : "yoke faulted";
     };
     if (!pilot_ok && !copilot_ok)
       std::snprintf(out.alert.data(), out.alert.size(), "link lost: pilot %s, copilot %s", why(pilot_fresh, pilot),
@@ -250,9 +272,11 @@ CouplingOutput CouplingLaw::update(const CouplingYokeInput& pilot, const Couplin
       std::snprintf(out.alert.data(), out.alert.size(), "link lost: pilot %s", why(pilot_fresh, pilot));
     else
       std::snprintf(out.alert.data(), out.alert.size(), "link lost: copilot %s", why(copilot_fresh, copilot));
-    // The torque in force fades out (release_time) rather than dropping within one cycle.
+    // The torque in force fades out (release_time) rather than dropping within one cycle. It starts from the
+    // torque of the last cycle with both yokes healthy (this cycle's readings are not used), which was bounded.
     double t1 = 0.0, t2 = 0.0;
     fade(t1, t2);
+    bound(t1, t2);
     out.torque_pilot = last_pilot_ = t1;
     out.torque_copilot = last_copilot_ = t2;
     return out;
@@ -266,6 +290,7 @@ CouplingOutput CouplingLaw::update(const CouplingYokeInput& pilot, const Couplin
     setAlert(out, "link recovering: waiting for both yoke states to stay fresh");
     double t1 = 0.0, t2 = 0.0;
     fade(t1, t2);  // a release still in progress goes on
+    bound(t1, t2);
     out.torque_pilot = last_pilot_ = t1;
     out.torque_copilot = last_copilot_ = t2;
     return out;
@@ -305,6 +330,7 @@ CouplingOutput CouplingLaw::update(const CouplingYokeInput& pilot, const Couplin
   // Cross-fade after a change of the mode in force, so a mode switch or link recovery with the yokes apart
   // gives no torque step.
   fade(t1, t2);
+  bound(t1, t2);
 
   out.torque_pilot = last_pilot_ = t1;
   out.torque_copilot = last_copilot_ = t2;

@@ -71,11 +71,26 @@ struct CouplingLawConfig {
   // Live gain changes: the gains in force move toward the requested ones with alpha = 1 - exp(-T / tau), as
   // the controller moves Ja/Da/Ka (setGains() never steps a gain) [s], in [0.01, 10].
   double gain_smoothing_time = 0.2;
+  // Bound on each yoke's coupling torque [N.m], in (0, 40]: whatever the law, the mode and the gains, no
+  // reading of the other yoke (a sensor gone wrong before it is flagged) passes more than this (issue 18 item 12).
+  double torque_max = 20.0;
 };
 
 // Why a yoke is no coupling partner (the coupling node reads it from the yoke's hw/state).
-enum class PartnerHealth : std::uint8_t { kHealthy = 0, kTripped, kDisabled, kFaulted };
-const char* partnerHealthName(PartnerHealth h);  // "healthy", "tripped", "disabled", "faulted"
+enum class PartnerHealth : std::uint8_t { kHealthy = 0, kTripped, kDisabled, kFaulted, kSensorFault };
+// "healthy", "tripped", "disabled", "faulted", "sensor fault"
+const char* partnerHealthName(PartnerHealth h);
+
+// What the coupling node reads of a yoke's hw/state.
+struct PartnerStatus {
+  bool drive_enabled = false;   // drive_state == DRIVE_ENABLED
+  bool drive_fault = false;     // drive_state == DRIVE_FAULT
+  std::uint32_t fault_bits = 0;  // YokeState.fault_bits (values of YokeState.FAULT_*)
+};
+// Any fault bit makes a yoke no partner (issue 18 item 12): the drive's (64) or a drive fault first, then a
+// trip or a stale verdict (16, 128), a sensor fault (32), then any other bit (a command timeout, a rejected or
+// clamped command, a bit this code does not know); without one, a drive not enabled is disabled.
+PartnerHealth partnerHealthOf(const PartnerStatus& s);
 
 struct CouplingYokeInput {
   double theta_y = 0.0;          // [rad]
@@ -138,6 +153,7 @@ class CouplingLaw {
   void smoothGains();
   void beginTransition(CouplingMode to);
   void fade(double& t1, double& t2);
+  void bound(double& t1, double& t2) const;  // clamps both to +-torque_max
 
   CouplingLawConfig config_;
   // Durations converted to sample counts once (>= 1 where a count must be reached).
