@@ -3,6 +3,8 @@
      <yoke>_base (fixed) -> revolute <yoke>_yoke_joint (pitch, about +y) -> <yoke>_handle.
      Joint limits mirror config/yoke.yaml: limit = safety.theta_max (1.6 rad), effort = safety.hard_torque_clamp
      (25 N.m), velocity = safety.omega_max (10 rad/s). test_urdf_limits checks them against the config.
+     No <safety_controller> soft limits: nothing on the bench enforces them (the monitor's theta_max trip and
+     the hardware clamp are the limits), and a soft limit that only looks enforced is worse than none.
      Plain URDF on purpose (xacro is not installed on the bench PC). -->
 <robot name="active_yoke_bench">
   <material name="grey"><color rgba="0.5 0.5 0.5 1.0"/></material>
@@ -37,7 +39,6 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-1.6" upper="1.6" effort="25.0" velocity="10.0"/>
-    <safety_controller soft_lower_limit="-1.5" soft_upper_limit="1.5" k_position="20.0" k_velocity="5.0"/>
   </joint>
   <link name="pilot_handle">
     <visual>
@@ -71,7 +72,6 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-1.6" upper="1.6" effort="25.0" velocity="10.0"/>
-    <safety_controller soft_lower_limit="-1.5" soft_upper_limit="1.5" k_position="20.0" k_velocity="5.0"/>
   </joint>
   <link name="copilot_handle">
     <visual>

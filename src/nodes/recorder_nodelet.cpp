@@ -65,15 +65,28 @@ std::string lastTwoNames(const std::string& topic) {
 
 template <class M>
 void RecorderNodelet::write(const std::string& topic, const ros::MessageEvent<M const>& e) {
+  if (write_failed_.load(std::memory_order_relaxed)) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   // A bag cannot hold time zero (a latched message before the first /clock tick).
   const ros::Time t = std::max(e.getReceiptTime(), ros::TIME_MIN);
-  if (std::is_same<M, topic_tools::ShapeShifter>::value) {
-    bag_.write(topic, t, *e.getConstMessage(), e.getConnectionHeaderPtr());  // keeps callerid and latching
-  } else {
-    // rosbag looks a connection header up by comparing it whole (message definition included) for every
-    // message: for the per-cycle topics that cost more than the rest of the write, so they go without one (the
-    // bag's connection then carries type, md5sum and definition, not the publisher's callerid).
-    bag_.write(topic, t, *e.getConstMessage());
+  // A failed write (disk full, the file removed) must not escape: out of the writer thread it would end the
+  // shared manager, and the yokes' loops with it. Recording stops, loudly; the loops go on (issue 18, minor).
+  try {
+    if (std::is_same<M, topic_tools::ShapeShifter>::value) {
+      bag_.write(topic, t, *e.getConstMessage(), e.getConnectionHeaderPtr());  // keeps callerid and latching
+    } else {
+      // rosbag looks a connection header up by comparing it whole (message definition included) for every
+      // message: for the per-cycle topics that cost more than the rest of the write, so they go without one (the
+      // bag's connection then carries type, md5sum and definition, not the publisher's callerid).
+      bag_.write(topic, t, *e.getConstMessage());
+    }
+  } catch (const std::exception& ex) {
+    write_failed_.store(true, std::memory_order_relaxed);
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    NODELET_ERROR("%s: writing the bag failed (%s): recording stopped, the yokes run on", getName().c_str(), ex.what());
+    return;
   }
   written_.fetch_add(1, std::memory_order_relaxed);
 }
@@ -84,8 +97,12 @@ RecorderNodelet::~RecorderNodelet() {
   for (auto& s : subs_) s.shutdown();
   subs_.clear();
   if (open_) {
-    queue_.callAvailable();  // what came before the subscriptions closed
-    bag_.close();
+    try {
+      queue_.callAvailable();  // what came before the subscriptions closed
+      bag_.close();
+    } catch (const std::exception& e) {
+      NODELET_ERROR("%s: closing the bag failed: %s", getName().c_str(), e.what());
+    }
   }
 }
 

@@ -125,6 +125,16 @@ TEST(ConfigYoke, DuplicateKeyIsRefused) {
             "y.yaml: key 'safety.theta_max' appears twice");
 }
 
+// Issue 18 (minor): the limits have upper bounds, and a start-up smoothing_time is held to the live floor.
+TEST(ConfigYoke, SafetyLimitsHaveUpperBoundsAndSmoothingTimeItsLiveFloor) {
+  EXPECT_EQ(yokeError(kYoke + "safety: {peak_tolerance_time: 5}\n"),
+            "y.yaml: safety.peak_tolerance_time = 5: must be a finite number in [0, 0.1] [s]");
+  EXPECT_EQ(yokeError(kYoke + "safety: {i2t_time_constant: 3600}\n"),
+            "y.yaml: safety.i2t_time_constant = 3600: must be a finite number in (0, 60] [s]");
+  EXPECT_EQ(yokeError(kYoke + "smoothing_time: 0\n"),
+            "y.yaml: smoothing_time = 0: must be a finite number in [0.05, 10] [s]");
+}
+
 TEST(ConfigYoke, BooleanKeyRefusesOtherWords) {
   EXPECT_EQ(yokeError(kYoke + "tare_on_start: maybe\n"), "y.yaml: tare_on_start = maybe: must be true or false");
 }

@@ -48,10 +48,8 @@ TEST(UrdfLimits, EveryYokeJointMirrorsTheShippedSafetyLimits) {
     EXPECT_DOUBLE_EQ(attribute(limit, "lower"), -c.safety.theta_max) << yoke;
     EXPECT_DOUBLE_EQ(attribute(limit, "effort"), c.safety.hard_torque_clamp) << yoke;
     EXPECT_DOUBLE_EQ(attribute(limit, "velocity"), c.safety.omega_max) << yoke;
-    ASSERT_TRUE(std::regex_search(body, m, std::regex("<safety_controller [^>]*/>"))) << yoke;
-    const std::string soft = m[0];
-    EXPECT_LT(attribute(soft, "soft_upper_limit"), c.safety.theta_max) << yoke;
-    EXPECT_GT(attribute(soft, "soft_lower_limit"), -c.safety.theta_max) << yoke;
+    // Soft limits would claim an enforcement nothing on the bench does (issue 18, minor): none.
+    EXPECT_FALSE(std::regex_search(body, m, std::regex("<safety_controller"))) << yoke;
   }
   EXPECT_TRUE(seen["pilot"] && seen["copilot"]) << "both yoke joints expected in urdf/yokes.urdf";
 }

@@ -55,6 +55,8 @@ class RecorderNodelet : public nodelet::Nodelet {
   std::atomic<bool> running_{false};
   std::thread writer_;
   std::atomic<std::uint64_t> written_{0};
+  std::atomic<bool> write_failed_{false};   // a bag write threw (disk full): recording stopped
+  std::atomic<std::uint64_t> dropped_{0};   // messages not recorded since
 };
 
 }  // namespace active_yoke

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "active_yoke/core/control/impedance_request.h"
 #include "config_reader.h"
 
 namespace active_yoke {
@@ -51,7 +52,8 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   c.command_delay = static_cast<int>(top.integer("command_delay", 0, 1000, "samples", c.command_delay));
   c.motor_kt = top.requiredNumber("motor_kt", positive(), "N.m/A");
   c.torque_limit = top.number("torque_limit", positive(), "N.m", c.torque_limit);
-  c.smoothing_time = top.number("smoothing_time", nonNegative(), "s", c.smoothing_time);
+  // The same floor as a live request (impedance_request.h): a start-up 0 would make the first live change a step.
+  c.smoothing_time = top.number("smoothing_time", closed(kMinLiveSmoothingTime, 10.0), "s", c.smoothing_time);
   c.fade_in_time = top.number("fade_in_time", nonNegative(), "s", c.fade_in_time);
   c.tare_on_start = top.boolean("tare_on_start", c.tare_on_start);
   c.enable_torque_max = top.number("enable_torque_max", positive(), "N.m", c.enable_torque_max);
@@ -89,13 +91,17 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
                                          "hard_torque_clamp", "sensor_fault_time", "verdict_timeout", "oscillation",
                                          "plausibility"});
   SafetyLimits& S = c.safety;
-  S.peak_current = s.number("peak_current", positive(), "A", S.peak_current);
-  S.peak_tolerance_time = s.number("peak_tolerance_time", nonNegative(), "s", S.peak_tolerance_time);
-  S.continuous_current = s.number("continuous_current", positive(), "A", S.continuous_current);
-  S.i2t_time_constant = s.number("i2t_time_constant", positive(), "s", S.i2t_time_constant);
-  S.torque_sensor_max = s.number("torque_sensor_max", positive(), "N.m", S.torque_sensor_max);
-  S.theta_max = s.number("theta_max", positive(), "rad", S.theta_max);
-  S.omega_max = s.number("omega_max", positive(), "rad/s", S.omega_max);
+  // Upper bounds too (issue 18, minor): a limit set absurdly high is no limit. A peak current may last at most
+  // 0.1 s; the I2t time constant of a motor winding is seconds to a minute; the angle stays within half a turn.
+  const Bound above_zero_to = {0.0, 0.0, true, false};
+  auto upTo = [&](double hi) { Bound b = above_zero_to; b.hi = hi; return b; };
+  S.peak_current = s.number("peak_current", upTo(100.0), "A", S.peak_current);
+  S.peak_tolerance_time = s.number("peak_tolerance_time", closed(0.0, 0.1), "s", S.peak_tolerance_time);
+  S.continuous_current = s.number("continuous_current", upTo(100.0), "A", S.continuous_current);
+  S.i2t_time_constant = s.number("i2t_time_constant", upTo(60.0), "s", S.i2t_time_constant);
+  S.torque_sensor_max = s.number("torque_sensor_max", upTo(500.0), "N.m", S.torque_sensor_max);
+  S.theta_max = s.number("theta_max", upTo(3.2), "rad", S.theta_max);
+  S.omega_max = s.number("omega_max", upTo(50.0), "rad/s", S.omega_max);
   // A stale state must be judged within a few cycles, and never before two periods have passed.
   S.state_timeout = s.number("state_timeout", closed(2.0 / c.rate_hz, 0.1), "s", S.state_timeout);
   // Both bound how long torque may be held without a fresh command: at most 100 ms / 50 ms at any rate.
@@ -106,7 +112,7 @@ YokeConfig parseYokeConfig(const YAML::Node& node, const std::string& source) {
   S.sensor_fault_time = s.number("sensor_fault_time", closed(0.0, 0.1), "s", S.sensor_fault_time);
   // A few cycles, never seconds: torque must not outlive its monitor by more than this.
   S.verdict_timeout = s.number("verdict_timeout", closed(2.0 / c.rate_hz, 0.1), "s", S.verdict_timeout);
-  S.hard_torque_clamp = s.number("hard_torque_clamp", positive(), "N.m", S.hard_torque_clamp);
+  S.hard_torque_clamp = s.number("hard_torque_clamp", upTo(100.0), "N.m", S.hard_torque_clamp);
   requireAtMost(s, "continuous_current", S.continuous_current, s.keyPath("peak_current"), S.peak_current, "A");
   readOscillationDetector(s.child("oscillation", {"band_low_hz", "band_high_hz", "window", "rms_threshold",
                                                   "growth_ratio", "growth_min_level", "growth_blocks"}),
