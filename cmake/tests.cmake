@@ -60,14 +60,8 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_spsc_ring active_yoke_util)
   ay_core_gtest(test_message_pool active_yoke_util)
 
-  # The nodes' real-time helpers (include/active_yoke/ros/realtime_priority.h: pthread and /dev only, no master).
-  catkin_add_gtest(test_realtime_priority test/ros/test_realtime_priority.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  target_include_directories(test_realtime_priority PRIVATE ${PROJECT_SOURCE_DIR}/include)
-  if(TARGET GTest::gtest_main)
-    target_link_libraries(test_realtime_priority GTest::gtest_main pthread)
-  else()
-    target_link_libraries(test_realtime_priority gtest_main pthread)
-  endif()
+  # The real-time helpers (core/util/realtime_priority.h, header only: pthread and /dev, no master).
+  ay_core_gtest(test_realtime_priority active_yoke_util pthread)
 
   include(${PROJECT_SOURCE_DIR}/cmake/rostests.cmake)
 endif()

@@ -22,7 +22,7 @@
 #include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/fault_injection_params.h"
 #include "active_yoke/ros/param_helpers.h"
-#include "active_yoke/ros/realtime_priority.h"
+#include "active_yoke/core/util/realtime_priority.h"
 #include "active_yoke/ros/scenario_params.h"
 #include "active_yoke/ros/sender_param.h"
 #include "active_yoke/ros/topic_queues.h"

@@ -21,7 +21,7 @@
 #include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/ros/param_helpers.h"
-#include "active_yoke/ros/realtime_priority.h"
+#include "active_yoke/core/util/realtime_priority.h"
 #include "active_yoke/ros/telemetry_publisher.h"
 
 namespace active_yoke {

@@ -10,7 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "active_yoke/core/can/can_hub.h"
-#include "active_yoke/ros/realtime_priority.h"  // ROS-free: pthread only
+#include "active_yoke/core/util/realtime_priority.h"  // ROS-free: pthread only
 
 namespace {
 active_yoke::can::CanHub* g_hub = nullptr;

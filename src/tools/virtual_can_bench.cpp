@@ -32,7 +32,7 @@
 #include "active_yoke/core/config/scenario_config.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/sim/yoke_plant_sim.h"
-#include "active_yoke/ros/realtime_priority.h"  // ROS-free: pthread only
+#include "active_yoke/core/util/realtime_priority.h"  // ROS-free: pthread only
 
 using namespace active_yoke;
 using namespace active_yoke::can;

@@ -43,7 +43,7 @@
 
 #include "active_yoke/ros/hardware_guard.h"
 #include "active_yoke/core/util/message_pool.h"
-#include "active_yoke/ros/realtime_priority.h"
+#include "active_yoke/core/util/realtime_priority.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
 #include "active_yoke/ros/telemetry_publisher.h"
 

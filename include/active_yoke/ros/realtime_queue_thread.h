@@ -12,7 +12,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
-#include "active_yoke/ros/realtime_priority.h"
+#include "active_yoke/core/util/realtime_priority.h"
 
 namespace active_yoke {
 

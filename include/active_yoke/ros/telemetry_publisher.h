@@ -24,7 +24,7 @@
 
 #include "active_yoke/core/util/message_pool.h"
 #include "active_yoke/core/util/spsc_ring.h"
-#include "active_yoke/ros/realtime_priority.h"
+#include "active_yoke/core/util/realtime_priority.h"
 
 namespace active_yoke {
 

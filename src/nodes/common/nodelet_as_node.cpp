@@ -10,7 +10,7 @@
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
-#include "active_yoke/ros/realtime_priority.h"
+#include "active_yoke/core/util/realtime_priority.h"
 
 namespace active_yoke {
 namespace {

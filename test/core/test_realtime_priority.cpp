@@ -1,7 +1,7 @@
 // The real-time helpers of the nodes (realtime_priority.h) against what the kernel reports back: the affinity a
 // pinned thread ends with, the CPU it then runs on, and the value /dev/cpu_dma_latency reads while a request is
 // held. No ROS master.
-#include "active_yoke/ros/realtime_priority.h"
+#include "active_yoke/core/util/realtime_priority.h"
 
 #include <sched.h>
 #include <unistd.h>
