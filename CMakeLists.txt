@@ -1,5 +1,8 @@
-cmake_minimum_required(VERSION 3.10)
+cmake_minimum_required(VERSION 3.16)
 project(active_yoke)
+# Every program and library is installed by cmake/install.cmake's sweep, which catkin_lint cannot evaluate (it would
+# call each target uninstalled); scripts/lib/install_check.sh checks the install space against the devel space instead.
+#catkin_lint: ignore uninstalled_target
 
 # Builds unchanged standalone on Debian 12 (Debian's ROS 1 packages) and in a catkin workspace on
 # Ubuntu 20.04 + ROS Noetic. Keep to CMake 3.16 / Eigen 3.3 features.
@@ -24,6 +27,8 @@ if(NOT NLopt_FOUND AND NOT NLOPT_LIBRARIES)
   find_library(NLOPT_LIBRARIES NAMES nlopt_cxx nlopt REQUIRED)
   find_path(NLOPT_INCLUDE_DIRS nlopt.hpp REQUIRED)
 endif()
+# Google Benchmark: the bench_* programs (cmake/benchmarks.cmake, cmake/can.cmake), built and installed when found.
+find_package(benchmark QUIET)
 if(NOT YAML_CPP_LIBRARIES)
   set(YAML_CPP_LIBRARIES yaml-cpp)
 endif()
@@ -33,7 +38,9 @@ add_message_files(FILES
   SafetyVerdict.msg)
 add_service_files(FILES SetPriority.srv)
 generate_messages(DEPENDENCIES std_msgs)
-generate_dynamic_reconfigure_options(cfg/Controller.cfg cfg/Coupling.cfg)
+# A .cfg file is named after the class it generates (ControllerReconfigureConfig.h): dynamic_reconfigure installs
+# the header by the file's name.
+generate_dynamic_reconfigure_options(cfg/ControllerReconfigure.cfg cfg/Coupling.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -42,7 +49,7 @@ catkin_package(
             active_yoke_config active_yoke_scenario active_yoke_robust
             active_yoke_nodelets
   CATKIN_DEPENDS roscpp roslib std_msgs std_srvs sensor_msgs rosgraph_msgs geometry_msgs diagnostic_msgs
-                 diagnostic_updater dynamic_reconfigure nodelet tf2_ros message_runtime
+                 diagnostic_updater dynamic_reconfigure nodelet tf2_ros rosbag_storage topic_tools message_runtime
   DEPENDS EIGEN3 YAML_CPP NLOPT)
 
 # Each part of the build lives in its own file; the core ones never see a ROS include directory.
@@ -53,6 +60,5 @@ include(cmake/nodes.cmake)      # nodes and nodelets (roscpp)
 include(cmake/tests.cmake)      # gtest unit tests, rostests, launch-file checks
 include(cmake/benchmarks.cmake) # Google Benchmark programs (not run by the tests)
 
-install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+include(cmake/install.cmake)    # make install: every built program and library, headers, launch, config, scripts
+include(cmake/pch.cmake)        # precompiled roscpp headers for the ROS-heavy targets (build time, docs/performance.md)

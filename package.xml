@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<package format="2">
+<package format="3">
   <name>active_yoke</name>
   <version>0.1.0</version>
   <description>
@@ -11,14 +11,18 @@
   <maintainer email="active-yoke@example.org">active_yoke developers</maintainer>
   <license>BSD-3-Clause</license>
 
+  <!-- rosdep keys as rosdistro's rosdep/base.yaml and python.yaml spell them (Noetic, Debian):
+       rosdep install (README, Noetic route) installs every one. -->
   <buildtool_depend>catkin</buildtool_depend>
 
+  <!-- roscpp nodes and nodelets: headers to build, libraries to run -->
   <depend>roscpp</depend>
   <depend>roslib</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>geometry_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
@@ -26,16 +30,23 @@
   <depend>tf2_ros</depend>
   <depend>rosbag_storage</depend>
   <depend>topic_tools</depend>
-  <depend>geometry_msgs</depend>
-  <depend>eigen</depend>
-  <depend>yaml-cpp</depend>
-  <depend>nlohmann-json-dev</depend>
-  <depend>libnlopt-cxx-dev</depend>
-  <build_depend>cli11</build_depend>
   <build_depend>message_generation</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
 
+  <!-- the ROS-free core and the tools (exported: the core's headers include Eigen; yaml-cpp and NLopt are linked) -->
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+  <depend>libnlopt-cxx-dev</depend>
+  <build_depend>nlohmann-json-dev</build_depend>
+  <build_depend>cli11</build_depend>
+  <!-- Google Benchmark: the bench_* programs, built and installed when it is found (static library) -->
+  <build_depend>benchmark</build_depend>
+
+  <!-- what the launch files and scripts start -->
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
@@ -46,8 +57,6 @@
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>google-mock</test_depend>
-  <test_depend>roslaunch</test_depend>
-  <test_depend>benchmark</test_depend>
   <test_depend>python3-can</test_depend>
 
   <export>

@@ -1,6 +1,6 @@
 # Google Benchmark programs: built with the package, run by hand or by scripts/run_benchmarks.sh
 # (see docs/performance.md).
-find_package(benchmark QUIET)
+# (find_package(benchmark QUIET) is in CMakeLists.txt, once.)
 if(benchmark_FOUND)
   foreach(bench_name bench_analysis bench_safe_impedance)
     add_executable(${bench_name} ${PROJECT_SOURCE_DIR}/test/benchmark/${bench_name}.cpp)

@@ -93,8 +93,7 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # The per-cycle benchmark (docs/can.md), when Google Benchmark is installed.
-find_package(benchmark QUIET)
-if(benchmark_FOUND AND NOT TARGET bench_can_cycle)
+if(benchmark_FOUND AND NOT TARGET bench_can_cycle)  # find_package(benchmark) in CMakeLists.txt
   add_executable(bench_can_cycle test/benchmark/bench_can_cycle.cpp)
   target_link_libraries(bench_can_cycle active_yoke_can benchmark::benchmark)
 endif()

@@ -89,6 +89,6 @@ ay_core_library(active_yoke_robust
           ${AY_CORE_SRC}/robust/synth_io.cpp ${AY_CORE_SRC}/robust/synth_plant.cpp ${AY_CORE_SRC}/robust/yoke_loop.cpp
           ${AY_CORE_SRC}/robust/coupled_pair_stability.cpp ${AY_CORE_SRC}/robust/instability_modes.cpp
   LINK active_yoke_config active_yoke_model active_yoke_control ${NLOPT_LIBRARIES} ${YAML_CPP_LIBRARIES})
-target_include_directories(active_yoke_robust PUBLIC ${NLOPT_INCLUDE_DIRS} PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_include_directories(active_yoke_robust PRIVATE ${NLOPT_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})  # no header includes nlopt.hpp
 
 include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)

@@ -8,7 +8,9 @@ add_library(active_yoke_nodelets
   src/nodes/common/hardware_guard.cpp src/nodes/common/nodelet_as_node.cpp
   src/nodes/common/config_params.cpp
   src/benchmark/loop_baseline_nodelets.cpp)
-target_include_directories(active_yoke_nodelets PUBLIC ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
+# ROS include directories PRIVATE: a target using the nodelets adds ${catkin_INCLUDE_DIRS} itself (as ay_node does).
+target_include_directories(active_yoke_nodelets PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                           PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(active_yoke_nodelets active_yoke_robust active_yoke_scenario active_yoke_coupling
   active_yoke_can_hardware
   ${catkin_LIBRARIES})
@@ -37,7 +39,3 @@ ay_node(lockstep_recorder)
 ay_node(yoke_manager)  # the nodelet manager of a yoke (SCHED_FIFO with ~realtime_priority)
 ay_node(baseline_ping)  # scripts/loop_benchmark's naive two-process baseline
 ay_node(baseline_echo)
-
-catkin_install_python(PROGRAMS
-  scripts/plot_csv.py scripts/session_report.py scripts/plot_analysis.py
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION} OPTIONAL)

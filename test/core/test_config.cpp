@@ -5,6 +5,8 @@
 #include <functional>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -495,6 +497,23 @@ TEST(ConfigShipped, PackageRootFoundFromAScenarioFile) {
   ASSERT_TRUE(root.has_value());
   EXPECT_TRUE(std::filesystem::equivalent(*root, kRoot));
   EXPECT_FALSE(ay::findPackageRoot("/").has_value());
+}
+
+// An install space (make install): the programs in <prefix>/lib/active_yoke, the configs in
+// <prefix>/share/active_yoke/config. Seen from a program there, the package root is the share directory.
+TEST(ConfigShipped, PackageRootFoundFromAnInstalledProgram) {
+  namespace fs = std::filesystem;
+  const fs::path prefix = fs::temp_directory_path() / ("ay_install_root_" + std::to_string(::getpid()));
+  fs::create_directories(prefix / "share" / "active_yoke" / "config");
+  fs::create_directories(prefix / "lib" / "active_yoke");
+  fs::copy_file(kRoot + "/config/yoke.yaml", prefix / "share" / "active_yoke" / "config" / "yoke.yaml");
+  const auto root = ay::findPackageRoot((prefix / "lib" / "active_yoke" / "yoke_sim").string());
+  const auto from_share = ay::findPackageRoot((prefix / "share" / "active_yoke" / "config").string());
+  fs::remove_all(prefix);
+  ASSERT_TRUE(root.has_value());
+  EXPECT_EQ(fs::path(*root), (prefix / "share" / "active_yoke").lexically_normal());
+  ASSERT_TRUE(from_share.has_value());
+  EXPECT_EQ(fs::path(*from_share), (prefix / "share" / "active_yoke").lexically_normal());
 }
 
 // ---------------------------------------------------------------- factories

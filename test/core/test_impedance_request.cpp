@@ -24,10 +24,10 @@ struct CfgParam {
   double def, min, max;
 };
 
-// The double parameters of cfg/Controller.cfg as dynamic_reconfigure will see them (default, min, max).
+// The double parameters of cfg/ControllerReconfigure.cfg as dynamic_reconfigure will see them (default, min, max).
 std::map<std::string, CfgParam> readControllerCfg() {
-  std::ifstream in(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/cfg/Controller.cfg");
-  if (!in) throw std::runtime_error("cannot open cfg/Controller.cfg");
+  std::ifstream in(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/cfg/ControllerReconfigure.cfg");
+  if (!in) throw std::runtime_error("cannot open cfg/ControllerReconfigure.cfg");
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();

@@ -14,6 +14,9 @@ std::optional<std::string> findPackageRoot(const std::string& start) {
   if (!fs::is_directory(p, ec)) p = p.parent_path();
   for (;;) {
     if (fs::is_regular_file(p / "config" / "yoke.yaml", ec)) return p.lexically_normal().string();
+    // An install space: <prefix>/lib/active_yoke/<program> finds <prefix>/share/active_yoke.
+    const fs::path share = p / "share" / "active_yoke";
+    if (fs::is_regular_file(share / "config" / "yoke.yaml", ec)) return share.lexically_normal().string();
     if (p == p.parent_path() || p.empty()) return std::nullopt;
     p = p.parent_path();
   }
