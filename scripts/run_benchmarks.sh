@@ -8,6 +8,7 @@
 # --repetitions  --benchmark_repetitions (default 10); the median is reported
 # --filter       --benchmark_filter (default: all)
 # --write-doc    write docs/performance.md from this run
+# Installed (rosrun active_yoke run_benchmarks.sh): runs the bench_analysis installed beside it; no --write-doc.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,8 +27,15 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 
-make -C "$BUILD" bench_analysis >/dev/null
-BENCH="$(find "$BUILD" -type f -name bench_analysis -perm -u+x | head -n 1)"
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+if [[ -x "$HERE/bench_analysis" && ! -f "$ROOT/CMakeLists.txt" ]]; then  # the install space
+  [[ $WRITE_DOC -eq 0 ]] || { echo "run_benchmarks.sh: --write-doc needs the source tree" >&2; exit 1; }
+  BENCH="$HERE/bench_analysis"
+  BUILD="$(mktemp -d)"
+else
+  make -C "$BUILD" bench_analysis >/dev/null
+  BENCH="$(find "$BUILD" -type f -name bench_analysis -perm -u+x | head -n 1)"
+fi
 [[ -x "$BENCH" ]] || { echo "run_benchmarks.sh: bench_analysis not found under $BUILD" >&2; exit 1; }
 
 OUT="$BUILD/bench_analysis.json"

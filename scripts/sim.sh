@@ -5,23 +5,44 @@
 #      same pilot session on the pilot yoke, recorded to a bag, then a session report (PNG figures + text).
 # Usage: scripts/sim.sh [SCENARIO] [roslaunch args...]     e.g. scripts/sim.sh fig7_clench_pd controller:=pd Ja:=0.1
 # Output goes to ./output (or $AY_OUTPUT).
+# Installed (`rosrun active_yoke sim.sh`, from an install space): nothing is built; the package is found on the
+# package path, the programs beside this script, and the output goes to ./output of the current directory.
 set -eo pipefail
-source "$(dirname "$0")/lib/common.sh"
+here="$(cd "$(dirname "$0")" && pwd)"
+if [ -f "$here/lib/common.sh" ]; then
+  source "$here/lib/common.sh"
+  installed=0
+else
+  ay_log() { printf '\033[1m[active_yoke]\033[0m %s\n' "$*"; }
+  ay_die() { printf '[active_yoke] ERROR: %s\n' "$*" >&2; exit 1; }
+  AY_ROOT="$(rospack find active_yoke)" || ay_die "active_yoke not on the package path: source <prefix>/setup.bash"
+  installed=1
+fi
 
 scenario="${1:-fig15_pilot_session}"
 [ $# -gt 0 ] && shift
-out="${AY_OUTPUT:-$AY_ROOT/output}"
 scenario_file="$AY_ROOT/config/scenarios/$scenario.yaml"
 [ -f "$scenario_file" ] || ay_die "no scenario $scenario_file (see config/scenarios/)"
 
-ay_install_deps
-ay_build
-ay_devel_env
+if [ "$installed" = 1 ]; then
+  out="${AY_OUTPUT:-$PWD/output}"
+  yoke_sim="$here/yoke_sim"
+  plot_csv="$here/plot_csv.py"
+  session_report="$here/session_report.py"
+else
+  out="${AY_OUTPUT:-$AY_ROOT/output}"
+  ay_install_deps
+  ay_build
+  ay_devel_env
+  yoke_sim="$AY_BUILD/devel/lib/active_yoke/yoke_sim"
+  plot_csv="$AY_ROOT/scripts/plot_csv.py"
+  session_report="$AY_ROOT/scripts/session_report.py"
+fi
 mkdir -p "$out"
 
 ay_log "1/2 core simulation of $scenario (yoke_sim)"
-"$AY_BUILD/devel/lib/active_yoke/yoke_sim" "$scenario_file" --csv "$out/$scenario.csv" | tee "$out/$scenario.summary.txt"
-python3 "$AY_ROOT/scripts/plot_csv.py" "$out/$scenario.csv" -o "$out/$scenario.png" --title "$scenario (yoke_sim)"
+"$yoke_sim" "$scenario_file" --csv "$out/$scenario.csv" | tee "$out/$scenario.summary.txt"
+python3 "$plot_csv" "$out/$scenario.csv" -o "$out/$scenario.png" --title "$scenario (yoke_sim)"
 ay_log "wrote $out/$scenario.csv, $out/$scenario.png, $out/$scenario.summary.txt"
 
 if [ "${AY_SKIP_ROS:-0}" = "1" ]; then exit 0; fi
@@ -51,5 +72,5 @@ if ! roslaunch active_yoke sim.launch scenario:="$scenario.yaml" controller:="$c
 fi
 for _ in $(seq 50); do [ -f "$bag" ] && break; sleep 0.2; done
 [ -f "$bag" ] || ay_die "no bag was written (log: $out/${scenario}_roslaunch.log)"
-python3 "$AY_ROOT/scripts/session_report.py" "$bag" -o "$out/${scenario}_report"
+python3 "$session_report" "$bag" -o "$out/${scenario}_report"
 ay_log "session report: $out/${scenario}_report/"

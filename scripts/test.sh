@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, builds, runs every test (gtest unit tests of the core,
-# rostests against the mock hardware, launch-file checks) and exits non-zero when any test fails.
+# rostests against the mock hardware, launch-file checks), then the install space (make install into a temporary
+# prefix, sim.launch from there at 1 kHz on both yokes, a downstream package on the core) and catkin_lint
+# (test/install/install_check.py), and exits non-zero when any test fails.
 set -eo pipefail
 source "$(dirname "$0")/lib/common.sh"
 
@@ -14,6 +16,9 @@ make -C "$AY_BUILD" -j1 --no-print-directory run_tests >"$AY_BUILD/run_tests.log
   tail -50 "$AY_BUILD/run_tests.log" >&2; ay_die "run_tests could not run (log: $AY_BUILD/run_tests.log)"; }
 grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[ROSTEST\]|^(SUMMARY|RESULT|FAILURE|ERROR)' "$AY_BUILD/run_tests.log" \
   | grep -vE '^\[ *(RUN|OK) *\]' || true
+ay_log "checking the install space and catkin_lint (logs in $AY_BUILD/install_check)"
+# Its verdicts are test cases of test_results/active_yoke/install_check.xml, counted below with the others.
+python3 "$AY_ROOT/test/install/install_check.py" --build "$AY_BUILD" --results "$AY_BUILD/test_results" || true
 catkin_test_results --verbose "$AY_BUILD/test_results" | tail -n 30 && status=0 || status=$?
 # One closing line in the plain "N passed, N failed" form that CI reads.
 python3 "$AY_ROOT/scripts/lib/count_results.py" "$AY_BUILD/test_results"

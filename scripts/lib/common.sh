@@ -24,6 +24,7 @@ ay_packages() {
         python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-catkin-pkg \
         libeigen3-dev libgtest-dev libgmock-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
         libbenchmark-dev python3-matplotlib python3-numpy python3-yaml python3-can cmake g++ make
+      echo catkin-lint  # scripts/test.sh's catkin_lint check
       ;;
     ubuntu:focal)
       echo ros-noetic-ros-base ros-noetic-dynamic-reconfigure ros-noetic-nodelet ros-noetic-diagnostic-updater \
@@ -32,6 +33,7 @@ ay_packages() {
         ros-noetic-std-srvs ros-noetic-sensor-msgs ros-noetic-diagnostic-msgs \
         libeigen3-dev libgtest-dev libgmock-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
         libbenchmark-dev python3-matplotlib python3-numpy python3-yaml python3-can cmake g++ make
+      echo python3-catkin-lint  # scripts/test.sh's catkin_lint check (ROS apt repository)
       ;;
     *) ay_die "unsupported platform $(ay_os): use Debian 12 or Ubuntu 20.04 + ROS Noetic (see README)";;
   esac
@@ -70,7 +72,11 @@ ay_build() {
     ay_log "removing $AY_BUILD (configured with another python)"; rm -rf "$AY_BUILD"
   fi
   ay_log "configuring and building in $AY_BUILD"
-  cmake -S "$AY_ROOT" -B "$AY_BUILD" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  # ccache when it is there (a machine that builds often); CI on a new machine builds cold either way.
+  local launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  cmake -S "$AY_ROOT" -B "$AY_BUILD" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "${launcher[@]}" >/dev/null
   local log="$AY_BUILD/build.log"
   if ! make -C "$AY_BUILD" -j"$(nproc)" --no-print-directory all tests >"$log" 2>&1; then
     grep -E 'error|Error' "$log" | head -40 >&2
