@@ -8,7 +8,10 @@
 # files keep seeing only what they include. Without a valid PCH GCC reads the headers themselves: a target whose flags
 # differ still builds, only slower. -DAY_PCH=OFF switches it off (CMake < 3.16: off).
 # ccache caches files compiled with a PCH only with sloppiness pch_defines,time_macros: set here for a ccache launcher.
-option(AY_PCH "precompile the roscpp headers of the nodelets, nodes and rostests" ON)
+option(AY_PCH "precompile the roscpp headers of the ROS libraries (active_yoke_nodelets)" ON)
+# Programs (nodes, rostests) off: measured on this 2-core VM under load, a rostest file took 16.0 s of CPU with the
+# 380 MB PCH against 12.7 s without, a nodelet file 10.6 s against 14.3 s (docs/performance.md, "Build time").
+option(AY_PCH_PROGRAMS "also precompile them for the node executables and the rostest binaries" OFF)
 if(NOT AY_PCH OR CMAKE_VERSION VERSION_LESS 3.16)
   return()
 endif()
@@ -40,11 +43,14 @@ target_include_directories(ay_pch_ros_lib PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(ay_pch_ros_lib PRIVATE Eigen3::Eigen)
 target_precompile_headers(ay_pch_ros_lib PRIVATE ${AY_PCH_ROS_HEADERS})
 
-add_executable(ay_pch_ros_exe EXCLUDE_FROM_ALL ${ay_pch_dir}/exe_host.cpp)
-target_include_directories(ay_pch_ros_exe PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
-target_link_libraries(ay_pch_ros_exe PRIVATE Eigen3::Eigen)
-target_precompile_headers(ay_pch_ros_exe PRIVATE ${AY_PCH_ROS_EXE_HEADERS})
-set_target_properties(ay_pch_ros_lib ay_pch_ros_exe PROPERTIES AY_NO_INSTALL TRUE)
+set_target_properties(ay_pch_ros_lib PROPERTIES AY_NO_INSTALL TRUE)
+if(AY_PCH_PROGRAMS)
+  add_executable(ay_pch_ros_exe EXCLUDE_FROM_ALL ${ay_pch_dir}/exe_host.cpp)
+  target_include_directories(ay_pch_ros_exe PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
+  target_link_libraries(ay_pch_ros_exe PRIVATE Eigen3::Eigen)
+  target_precompile_headers(ay_pch_ros_exe PRIVATE ${AY_PCH_ROS_EXE_HEADERS})
+  set_target_properties(ay_pch_ros_exe PROPERTIES AY_NO_INSTALL TRUE)
+endif()
 
 function(ay_apply_ros_pch)
   get_property(targets DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY BUILDSYSTEM_TARGETS)
@@ -74,8 +80,10 @@ function(ay_apply_ros_pch)
     if(NOT ros OR NOT cxx)
       continue()
     endif()
-    if(type STREQUAL "EXECUTABLE")
+    if(type STREQUAL "EXECUTABLE" AND AY_PCH_PROGRAMS)
       target_precompile_headers(${t} REUSE_FROM ay_pch_ros_exe)
+    elseif(type STREQUAL "EXECUTABLE")
+      continue()
     elseif(type MATCHES "^(SHARED|STATIC|MODULE|OBJECT)_LIBRARY$")
       target_precompile_headers(${t} REUSE_FROM ay_pch_ros_lib)
     endif()
