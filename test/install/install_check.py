@@ -29,11 +29,20 @@ import subprocess
 import sys
 import tempfile
 import time
+import re
 import xml.etree.ElementTree as ET
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 PKG = 'active_yoke'
 LAUNCH_DURATION = 5.0  # sim seconds of the lockstep launch
+
+
+# XML 1.0 has no place for control characters (roslaunch's colour escapes): drop them from logs put in the report.
+_NOT_XML = re.compile('[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]')
+
+
+def xml_text(text):
+    return _NOT_XML.sub('', text)
 
 
 class Checks:
@@ -55,8 +64,8 @@ class Checks:
             case = ET.SubElement(suite, 'testcase', classname='active_yoke.install_check', name=name,
                                  time='%.3f' % seconds)
             if failure is not None:
-                ET.SubElement(case, 'failure', message=failure).text = output[-20000:]
-            ET.SubElement(case, 'system-out').text = output[-5000:]
+                ET.SubElement(case, 'failure', message=xml_text(failure)).text = xml_text(output[-20000:])
+            ET.SubElement(case, 'system-out').text = xml_text(output[-5000:])
         path.parent.mkdir(parents=True, exist_ok=True)
         ET.ElementTree(suite).write(path, encoding='utf-8', xml_declaration=True)
 
