@@ -151,7 +151,9 @@ TEST(Bridge, TheBenchThroughTheFoxgloveProtocol) {
   uint64_t last_cycle = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const YokeState m = decode<YokeState>(p[i], 13);
-    if (i > 0) EXPECT_GE(m.cycle, last_cycle);  // the lockstep start-up re-sends state 0
+    if (i > 0) {
+      EXPECT_GE(m.cycle, last_cycle);  // the lockstep start-up re-sends state 0
+    }
     last_cycle = m.cycle;
     EXPECT_TRUE(std::isfinite(m.theta_y));
   }
@@ -193,7 +195,9 @@ TEST(Bridge, TheBenchThroughTheFoxgloveProtocol) {
   EXPECT_NE(text.find("/pilot/controller/Ja = 0.01 refused, 0.5 stays"), std::string::npos) << text;
   EXPECT_NE(text.find("old values kept"), std::string::npos) << text;  // the controller's ROS_ERROR
   for (const json& v : values["parameters"]) {
-    if (v["name"] == "/pilot/controller/Ja") EXPECT_EQ(v["value"], 0.5);
+    if (v["name"] == "/pilot/controller/Ja") {
+      EXPECT_EQ(v["value"], 0.5);
+    }
   }
   {
     std::lock_guard<std::mutex> l(config_mutex);
