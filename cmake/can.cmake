@@ -1,7 +1,6 @@
 # The ROS-free CAN layer (include/active_yoke/core/can/, src/core/can/): SocketCAN / hub transport, candump
 # log format, CANopen master pieces (CiA 301), PDO mapping, CiA 402 drive and CiA 401 sensor logic.
 # Explicit source lists; links only the C++ runtime and pthread, nothing from ROS or yaml-cpp.
-find_package(Threads REQUIRED)
 
 set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/error_frame.cpp

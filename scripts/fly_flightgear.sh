@@ -8,15 +8,26 @@
 # Needs: apt-get install flightgear xvfb xauth libgl1-mesa-dri imagemagick; the package built (scripts/test.sh or
 # the README's build).
 set -eo pipefail
-source "$(dirname "$0")/lib/common.sh"
-OUT="${1:-$AY_ROOT/output/flight}"
+here="$(cd "$(dirname "$0")" && pwd)"
+if [ -f "$here/lib/common.sh" ]; then
+  source "$here/lib/common.sh"
+  ay_devel_env
+  plot="$AY_ROOT/scripts/plot_flight.py"
+  default_out="$AY_ROOT/output/flight"
+else  # installed (rosrun active_yoke fly_flightgear.sh): the package on the package path
+  ay_log() { printf '\033[1m[active_yoke]\033[0m %s\n' "$*"; }
+  ay_die() { printf '[active_yoke] ERROR: %s\n' "$*" >&2; exit 1; }
+  AY_ROOT="$(rospack find active_yoke)" || ay_die "active_yoke not on the package path: source <prefix>/setup.bash"
+  plot="$here/plot_flight.py"
+  default_out="$PWD/output/flight"
+fi
+OUT="${1:-$default_out}"
 FG_ROOT="${FG_ROOT:-/usr/share/games/flightgear}"
 export PATH="$PATH:/usr/games"   # Debian installs fgfs there
 DURATION=100
 mkdir -p "$OUT"
 command -v fgfs >/dev/null || ay_die "fgfs not found: apt-get install flightgear xvfb xauth libgl1-mesa-dri"
 command -v xvfb-run >/dev/null || ay_die "xvfb-run not found: apt-get install xvfb xauth"
-ay_devel_env
 
 # FlightGear reads protocol files only from $FG_ROOT/Protocol.
 for f in "$AY_ROOT"/flightgear/Protocol/*.xml; do
@@ -59,5 +70,5 @@ kill "$fg_pid" 2>/dev/null || true
 pkill -x fgfs 2>/dev/null || true
 wait "$fg_pid" 2>/dev/null || true
 
-/usr/bin/python3 "$AY_ROOT/scripts/plot_flight.py" "$OUT/flight.bag" -o "$OUT/flight.png"
+/usr/bin/python3 "$plot" "$OUT/flight.bag" -o "$OUT/flight.png"
 ay_log "done: $OUT/flight.png, FlightGear's window $OUT/fgfs-*.png, $OUT/flight.bag, logs in $OUT"

@@ -88,6 +88,19 @@ def cache_value(build, key):
     return None
 
 
+def configure_env(build):
+    """os.environ without the devel space of `build` (scripts/test.sh has sourced it): catkin writes the
+    workspaces of CMAKE_PREFIX_PATH at configure time into the install space's setup files as its parents, and
+    the devel space's would put the source tree on the installed package's path."""
+    env = dict(os.environ)
+    devel = str(pathlib.Path(build).resolve() / "devel")
+    for key in ('CMAKE_PREFIX_PATH', 'ROS_PACKAGE_PATH', 'LD_LIBRARY_PATH', 'PKG_CONFIG_PATH', 'PYTHONPATH'):
+        if key in env:
+            kept = [p for p in env[key].split(':') if p and not p.startswith(devel) and p != str(ROOT)]
+            env[key] = ':'.join(kept)
+    return env
+
+
 def clean_env(prefix):
     """The environment of a shell that sourced only <prefix>/setup.bash (and /opt/ros/noetic on Ubuntu)."""
     script = 'source %s/setup.bash && env -0' % prefix
@@ -116,15 +129,15 @@ def check_install(checks, build, prefix):
     old_prefix = cache_value(build, 'CMAKE_INSTALL_PREFIX') or '/usr/local'
     out = ''
     try:
-        code, o = run(['cmake', '-DCMAKE_INSTALL_PREFIX=%s' % prefix, str(build)], 600)
+        code, o = run(['cmake', '-DCMAKE_INSTALL_PREFIX=%s' % prefix, str(build)], 600, env=configure_env(build))
         out += o
         if code != 0:
             return checks.record('install', started, 'cmake -DCMAKE_INSTALL_PREFIX=%s failed' % prefix, out)
-        code, o = run(['make', '-C', str(build), '--no-print-directory', 'install'], 1800)
+        code, o = run(['make', '-C', str(build), '--no-print-directory', 'install'], 1800, env=configure_env(build))
         out += o
         failure = None if code == 0 else 'make install failed (exit %d)' % code
     finally:
-        code, o = run(['cmake', '-DCMAKE_INSTALL_PREFIX=%s' % old_prefix, str(build)], 600)
+        code, o = run(['cmake', '-DCMAKE_INSTALL_PREFIX=%s' % old_prefix, str(build)], 600, env=configure_env(build))
         out += '\n(install prefix set back to %s)\n' % old_prefix + o[-2000:]
     checks.record('install', started, failure, out)
     return failure is None

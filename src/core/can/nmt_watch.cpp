@@ -36,7 +36,11 @@ bool NmtWatch::onFrame(const CanFrame& f) {
 
 bool NmtWatch::update(const HeartbeatConsumer& hb, bool may_restart, double now_s, FrameSink& sink) {
   const NmtState st = hb.lastState();
-  const bool hb_out = hb.received() > armed_count_ &&
+  const bool fresh = hb.received() > armed_count_;
+  if (fresh && st == NmtState::kOperational) confirmed_ = true;
+  // Pre-operational right after the start is a heartbeat that crossed the master's NMT start on the bus.
+  const bool starting = !confirmed_ && st == NmtState::kPreOperational && now_s < confirm_deadline_s_;
+  const bool hb_out = fresh && !starting &&
                       (st == NmtState::kStopped || st == NmtState::kPreOperational || st == NmtState::kBootUp);
   if (!lost_ && (pending_cmd_ != 0 || hb_out)) {
     lost_ = true;
@@ -46,6 +50,9 @@ bool NmtWatch::update(const HeartbeatConsumer& hb, bool may_restart, double now_
     if (pending_cmd_ != 0)
       std::snprintf(text_, sizeof text_, "node %u: NMT %s (0x%02X) from another master on the bus%s", node_id_,
                     commandName(pending_cmd_), pending_cmd_, done);
+    else if (!confirmed_ && st == NmtState::kPreOperational)
+      std::snprintf(text_, sizeof text_, "node %u did not report NMT operational after the master's start: its "
+                    "heartbeat says %s%s", node_id_, nmtStateName(st), done);
     else
       std::snprintf(text_, sizeof text_, "node %u left NMT operational: its heartbeat says %s%s", node_id_,
                     nmtStateName(st), done);

@@ -330,8 +330,9 @@ void CanDriveBackend::startUp() {
   // 3. Operational; the first SYNCs give sample 0 and confirm the mode (0x6061 in the TPDO).
   port_.send(nmtFrame(NmtCommand::kStart, d.node_id));
   port_.send(nmtFrame(NmtCommand::kStart, s.node_id));
-  drive_nmt_.arm(drive_hb_);
-  sensor_nmt_.arm(sensor_hb_);
+  // Three heartbeat periods for a heartbeat that crossed the start on the bus to be followed by an operational one.
+  drive_nmt_.arm(drive_hb_, monotonicS(), 3e-3 * d.heartbeat_ms + 0.05);
+  sensor_nmt_.arm(sensor_hb_, monotonicS(), 3e-3 * s.heartbeat_ms + 0.05);
   bool ok = false;
   for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
     sendCommand(controlword::kDisableVoltage.apply(0), 0.0);

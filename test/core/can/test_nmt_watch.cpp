@@ -63,6 +63,36 @@ TEST(NmtWatch, TheHeartbeatStateIsReadEachCycleAndTheSensorIsNotTakenDown) {
   EXPECT_TRUE(bus.failures().empty()) << bus.report();
 }
 
+// The backend's start-up test lost 6 runs of 8 to this: the module's last pre-operational heartbeat, sent while
+// the master's NMT start was on the bus, arrived after arm() and was taken for a node that left operational.
+TEST(NmtWatch, APreOperationalHeartbeatThatCrossedTheStartIsNotAFault) {
+  ScriptedBus bus({});
+  HeartbeatConsumer hb(17, 0.1);
+  NmtWatch w(17, false, 0.2);
+  w.arm(hb, 0.0, 0.35);
+  hb.onFrame(frame("711#7F"), 0.01);  // sent before the node took the start
+  EXPECT_FALSE(w.update(hb, false, 0.01, bus));
+  hb.onFrame(frame("711#05"), 0.1);
+  EXPECT_FALSE(w.update(hb, false, 0.1, bus));
+  hb.onFrame(frame("711#7F"), 0.2);  // operational once: pre-operational now is a node that left
+  EXPECT_TRUE(w.update(hb, false, 0.2, bus));
+  EXPECT_NE(std::string(w.text()).find("left NMT operational"), std::string::npos) << w.text();
+}
+
+TEST(NmtWatch, ANodeThatStaysPreOperationalAfterTheStartIsLostAtTheDeadline) {
+  ScriptedBus bus({});
+  HeartbeatConsumer hb(17, 0.1);
+  NmtWatch w(17, false, 0.2);
+  w.arm(hb, 0.0, 0.35);
+  hb.onFrame(frame("711#7F"), 0.1);
+  EXPECT_FALSE(w.update(hb, false, 0.1, bus));
+  hb.onFrame(frame("711#7F"), 0.2);
+  EXPECT_FALSE(w.update(hb, false, 0.34, bus));
+  EXPECT_TRUE(w.update(hb, false, 0.35, bus));
+  EXPECT_NE(std::string(w.text()).find("did not report NMT operational after the master's start"),
+            std::string::npos) << w.text();
+}
+
 TEST(NmtWatch, CommandsForOtherNodesAndStartsAreNotFaults) {
   ScriptedBus bus({"> 000#8001", "> 601#2B40600000000000"});
   HeartbeatConsumer hb(1, 0.1);

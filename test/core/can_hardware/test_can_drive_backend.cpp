@@ -494,7 +494,8 @@ TEST(CanDriveBackend, AModuleWithoutHeartbeatIsFoundBySdoAndGetsItsHeartbeatTime
   CanDriveBackend b(configFor(bus.iface()));
   EXPECT_LT(now() - t0, 1.5) << "start-up waited for a heartbeat that never comes";
   EXPECT_EQ(bus.sensor_1017.load(), 100) << "bench.yaml's sensor.heartbeat_ms written";
-  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0)
+      << b.measure().fault_text;
 }
 
 // Issue 18 item 7: the device type 0x1000 of each node is checked (a CiA 401 module with analogue inputs).

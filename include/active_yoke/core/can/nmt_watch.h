@@ -27,8 +27,14 @@ class NmtWatch {
   NmtWatch(std::uint8_t node_id, bool take_down, double restart_interval_s = 0.2);
 
   // After the master's own NMT start: only heartbeats received from now on count (the node's last one may still
-  // say pre-operational from before the start).
-  void arm(const HeartbeatConsumer& hb) { armed_count_ = hb.received(); }
+  // say pre-operational from before the start). A heartbeat the node sent while the start was on its way still
+  // says pre-operational and can arrive after this call: pre-operational is taken until the node's first
+  // operational heartbeat, for at most confirm_s after now_s (then "did not report operational" makes it lost).
+  void arm(const HeartbeatConsumer& hb, double now_s = 0.0, double confirm_s = 0.0) {
+    armed_count_ = hb.received();
+    confirmed_ = false;
+    confirm_deadline_s_ = now_s + confirm_s;
+  }
   // Any frame the master received; true if it was an NMT command (COB-ID 0, DLC 2). One addressed to this node
   // (or to all) that leaves operational (stop, pre-operational, reset) makes it lost at the next update().
   bool onFrame(const CanFrame& frame);
@@ -47,6 +53,8 @@ class NmtWatch {
   bool take_down_;
   double restart_interval_s_;
   std::uint64_t armed_count_ = 0;
+  bool confirmed_ = false;          // an operational heartbeat came after arm()
+  double confirm_deadline_s_ = 0.0;
   std::uint8_t pending_cmd_ = 0;  // a foreign NMT command seen since the last update (0: none)
   bool lost_ = false;
   bool restart_sent_ = false;
@@ -54,7 +62,7 @@ class NmtWatch {
   double next_restart_s_ = 0.0;
   std::uint64_t events_ = 0;
   std::uint64_t foreign_ = 0;
-  char text_[150] = "";
+  char text_[200] = "";
 };
 
 }  // namespace can
