@@ -7,12 +7,13 @@ add_library(active_yoke_nodelets
   src/nodes/recorder_nodelet.cpp src/nodes/flightgear_bridge_nodelet.cpp
   src/nodes/common/hardware_guard.cpp src/nodes/common/nodelet_as_node.cpp
   src/nodes/common/config_params.cpp
+  src/nodes/controller_feel.cpp
   src/benchmark/loop_baseline_nodelets.cpp)
 # ROS include directories PRIVATE: a target using the nodelets adds ${catkin_INCLUDE_DIRS} itself (as ay_node does).
 target_include_directories(active_yoke_nodelets PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                            PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(active_yoke_nodelets active_yoke_robust active_yoke_scenario active_yoke_coupling
-  active_yoke_can_hardware active_yoke_flightgear_config
+  active_yoke_can_hardware active_yoke_flightgear_config active_yoke_feel_config active_yoke_feel_check
   ${catkin_LIBRARIES})
 add_dependencies(active_yoke_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 install(TARGETS active_yoke_nodelets

@@ -80,6 +80,7 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_feel_force_law active_yoke_feel)
   ay_core_gtest(test_feel_admittance active_yoke_feel active_yoke_control)
   ay_core_gtest(test_feel_system active_yoke_feel)
+  ay_core_gtest(test_feel_runtime active_yoke_feel Threads::Threads)  # issue 20: the hand-offs to the loop
   ay_core_gtest(test_feel_profile active_yoke_feel_config active_yoke_feel_check)
   ay_core_gtest(test_feel_test yoke_feel_test_bench nlohmann_json::nlohmann_json)
   ay_core_gtest(test_feel_cue_safety active_yoke_feel active_yoke_scenario)

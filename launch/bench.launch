@@ -9,6 +9,8 @@
   <arg name="Ja" default="" doc="start-up apparent inertia [kg.m^2]; empty = config_file value"/>
   <arg name="Da" default="" doc="start-up apparent damping [N.m.s/rad]; empty = config_file value"/>
   <arg name="Ka" default="" doc="start-up apparent stiffness [N.m/rad]; empty = config_file value"/>
+  <arg name="profile" default="" doc="force-feel profile of both controllers: a name under config/profiles or a YAML path (docs/force_feel.md); empty = the linear admittance of config_file (the paper's feel, as before)"/>
+  <arg name="safe_profile" default="" doc="with profile: the profile a stale simulator link blends to; empty = the profile at its schedule.q_default, cues off"/>
   <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
   <arg name="record" default="false" doc="record every suite topic with rosbag (record.launch)"/>
   <arg name="bag" default="/tmp/active_yoke_bench.bag" doc="bag file path for record:=true"/>
@@ -50,6 +52,8 @@
     <arg name="Ja" value="$(arg Ja)"/>
     <arg name="Da" value="$(arg Da)"/>
     <arg name="Ka" value="$(arg Ka)"/>
+    <arg name="profile" value="$(arg profile)"/>
+    <arg name="safe_profile" value="$(arg safe_profile)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="manager" value="$(arg _manager)"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
@@ -65,6 +69,8 @@
     <arg name="Ja" value="$(arg Ja)"/>
     <arg name="Da" value="$(arg Da)"/>
     <arg name="Ka" value="$(arg Ka)"/>
+    <arg name="profile" value="$(arg profile)"/>
+    <arg name="safe_profile" value="$(arg safe_profile)"/>
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="manager" value="$(arg _manager)"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>

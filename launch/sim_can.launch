@@ -15,6 +15,8 @@
   <arg name="Ja" default="" doc="start-up apparent inertia of both yokes [kg.m^2]; empty = config_file value"/>
   <arg name="Da" default="" doc="start-up apparent damping of both yokes [N.m.s/rad]; empty = config_file value"/>
   <arg name="Ka" default="" doc="start-up apparent stiffness of both yokes [N.m/rad]; empty = config_file value"/>
+  <arg name="profile" default="" doc="force-feel profile of both controllers: a name under config/profiles or a YAML path (docs/force_feel.md); empty = the linear admittance of config_file (the paper's feel, as before)"/>
+  <arg name="safe_profile" default="" doc="with profile: the profile a stale simulator link blends to; empty = the profile at its schedule.q_default, cues off"/>
   <arg name="safe_impedance" default="true" doc="check start-up and live (Ja, Da, Ka) against the pilot envelope (unsafe start-up fatal); false: only the monitor guards, e.g. a scenario beyond the safe limit on purpose"/>
   <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
   <arg name="scenario" default="" doc="pilot scenario for the pilot yoke: file name under config/scenarios (e.g. fig7_clench_pd.yaml), empty = free yoke"/>
@@ -100,6 +102,8 @@
     <arg name="Ja" value="$(arg Ja)"/>
     <arg name="Da" value="$(arg Da)"/>
     <arg name="Ka" value="$(arg Ka)"/>
+    <arg name="profile" value="$(arg profile)"/>
+    <arg name="safe_profile" value="$(arg safe_profile)"/>
     <arg name="scenario_file" value="$(arg _pilot_scenario_file)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
@@ -123,6 +127,8 @@
     <arg name="Ja" value="$(arg Ja)"/>
     <arg name="Da" value="$(arg Da)"/>
     <arg name="Ka" value="$(arg Ka)"/>
+    <arg name="profile" value="$(arg profile)"/>
+    <arg name="safe_profile" value="$(arg safe_profile)"/>
     <arg name="scenario_file" value="$(arg _copilot_scenario_file)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>

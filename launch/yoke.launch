@@ -15,6 +15,10 @@
   <arg name="Ka" default="" doc="start-up apparent stiffness [N.m/rad]; empty = admittance.Ka of config_file"/>
   <arg name="compensate_yoke" default=""
        doc="overrides admittance.compensate_yoke of config_file: true = every Ja is the felt inertia (yoke inertia and friction compensated), false = Ja is the admittance model's (the paper's setting, e.g. Fig. 7); empty = config_file value"/>
+  <arg name="profile" default=""
+       doc="force-feel profile of the controller: a name under config/profiles (paper_linear, light_aircraft_pitch, transport_pitch) or a YAML path (docs/force_feel.md); empty = the linear admittance of config_file (the paper's feel, as before)"/>
+  <arg name="safe_profile" default=""
+       doc="with profile: the profile a stale simulator link (feel/flight_state) blends to; empty = stay on the profile at its schedule.q_default with every cue off"/>
   <arg name="scenario_file" default=""
        doc="scenario YAML whose pilot model (and sensor noise) drives the mock yoke; empty = free yoke, no pilot"/>
   <arg name="lockstep" default="false"
@@ -103,6 +107,8 @@
       <param name="safe_impedance_check" value="$(arg safe_impedance)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
       <param name="cpu" value="$(arg cpu)"/>
+      <param name="profile" value="$(arg profile)"/>
+      <param name="safe_profile" value="$(arg safe_profile)"/>
     </node>
 
     <!-- monitor -->

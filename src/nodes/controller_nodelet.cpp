@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -47,6 +48,7 @@ void writeSettings(const ImpedanceSettings& s, ControllerReconfigureConfig& c) {
 ControllerNodelet::~ControllerNodelet() {
   // The control thread must be gone before the members it uses.
   control_thread_.stop();
+  if (feel_) feel_->stop();
   state_telemetry_.stop();
   deferral_timer_.stop();
   diagnostics_timer_.stop();
@@ -68,7 +70,6 @@ void ControllerNodelet::loadConfiguration() {
   yoke_ = params::loadYokeConfigParam(pnh, &yoke_source);
   const ControllerConfig controller = params::loadControllerConfigParam(pnh, &controller_source);
   controller_name_ = controller.name;
-  const AdmittanceParams start = yoke_.admittance;
 
   const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
   wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
@@ -96,9 +97,16 @@ void ControllerNodelet::loadConfiguration() {
   // an unsafe start-up is fatal. ~safe_impedance_check false switches the check off (e.g. to reproduce Fig. 7
   // on purpose); the monitor still trips an unstable loop.
   safe_impedance_check_enabled_ = params::getBool(pnh, "safe_impedance_check", true);
-  if (safe_impedance_check_enabled_) {
-    auto safe = std::make_shared<const SafeImpedanceCheck>(yoke_, controller);
-    if (auto why = safe->check(start)) {
+  std::shared_ptr<const SafeImpedanceCheck> safe;
+  if (safe_impedance_check_enabled_) safe = std::make_shared<const SafeImpedanceCheck>(yoke_, controller);
+  // ~profile: the force feel (issue 20). Its profile is validated and (with the check on) safety-checked over the
+  // whole force law at load (a bad or unsafe one is fatal here); its Ja is the start-up Ja.
+  feel_ = ControllerFeel::load(pnh, yoke_, safe);
+  AdmittanceParams start = yoke_.admittance;
+  if (feel_) start.Ja = feel_->startProfile().inertia;
+  if (safe) {
+    const std::optional<std::string> why = feel_ ? std::nullopt : safe->check(start);
+    if (why) {
       throw std::runtime_error("unsafe start-up impedance: " + *why +
                                " (choose a safe Ja, or set ~safe_impedance_check false / safe_impedance:=false to "
                                "run it anyway under the monitor's protection)");
@@ -110,6 +118,7 @@ void ControllerNodelet::loadConfiguration() {
   law_config.smoothing_time = smoothing;
   try {
     law_ = std::make_unique<YokeControlLaw>(makeController(controller, law_config.sample_time), start, law_config);
+    if (feel_) law_->setForceLaw(&feel_->runtime().system());
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("controller '") + controller.name + "': " + e.what());
   }
@@ -121,6 +130,7 @@ void ControllerNodelet::loadConfiguration() {
                        : "(the admittance model's: yoke compensation off, the pilot feels about Ja + plant.Jy)")
       << ", Da = " << start.Da
       << " N.m.s/rad, Ka = " << start.Ka << " N.m/rad, smoothing_time = " << smoothing << " s\n"
+      << "# " << (feel_ ? feel_->describe() : std::string("no feel profile: the linear admittance above")) << "\n"
       << "# position controller: " << controller_source.where << "\n"
       << controller_source.yaml_text << "\n";
   configuration_text_ = doc.str();
@@ -197,6 +207,12 @@ void ControllerNodelet::onInit() {
   safety_sub_ = side_nh.subscribe("safety/verdict", kCycleTopicQueue, &ControllerNodelet::onVerdict, this, hints);
   coupling_sub_ = side_nh.subscribe("coupling/torque", 4, &ControllerNodelet::onCoupling, this, hints);
   state_sub_ = control_nh.subscribe("hw/state", 4, &ControllerNodelet::onState, this, hints);
+  // The feel's inputs: in lockstep on the control queue (arrival order, deterministic); in real time on the
+  // nodelet's own queue (the hand-off to the loop is the FeelRuntime's triple buffers).
+  if (feel_) {
+    feel_->start(nh, pnh, params::lockstepMode(nh) ? &control_queue_ : nullptr, params::lockstepMode(nh), cpu_,
+                 telemetryPriority(realtime_priority_), threadName(getName(), "t_feel"));
+  }
   if (wait_for_coupling_) {
     deferral_timer_ = control_nh.createWallTimer(ros::WallDuration(kDeferralCheckPeriod),
                                                  &ControllerNodelet::onDeferralTimer, this);
@@ -211,7 +227,8 @@ void ControllerNodelet::onInit() {
                                 << " N.m.s/rad, Ka = " << start.Ka << " N.m/rad, smoothing_time = "
                                 << requested_.smoothing_time << " s, wait_for_coupling = "
                                 << (wait_for_coupling_ ? "true" : "false") << ", safe_impedance_check = "
-                                << (safe_impedance_check_enabled_ ? "true" : "false"));
+                                << (safe_impedance_check_enabled_ ? "true" : "false")
+                                << (feel_ ? ", " + feel_->describe() : std::string()));
   if (!safe_impedance_check_enabled_) {
     NODELET_WARN_STREAM(getName() << ": ~safe_impedance_check is false: impedance requests are NOT checked against "
                                      "the pilot envelope; only the monitor guards against an unstable loop");
@@ -299,6 +316,20 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
     law_->setSmoothingTime(target.smoothing_time);
   }
 
+  if (feel_) {
+    // The feel before the law's step (the step evaluates it): the newest inputs, a requested profile, the blend;
+    // the law follows the blended Ja (it smooths it further with smoothing_time).
+    FeelRuntime& feel = feel_->runtime();
+    feel.update(s.header.stamp.toSec(), law_->admittance().theta(),
+                law_->active() ? s.torque_measured - law_->tare() : 0.0);
+    const double ja = feel.inertia();
+    if (ja != feel_Ja_) {
+      AdmittanceParams t = law_->target();
+      t.Ja = ja;
+      if (law_->setTarget(t)) feel_Ja_ = ja;
+    }
+  }
+
   // A dropped state is a cycle the law never saw: counted (diagnostics).
   if (have_state_cycle_ && s.cycle > last_state_cycle_ + 1) state_gaps_.fetch_add(1, std::memory_order_relaxed);
   have_state_cycle_ = true;
@@ -348,6 +379,7 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   state_msg_.Ka = p.Ka;
   state_msg_.Ja_internal = law_->internalInForce().Ja;
   state_telemetry_.publish(state_msg_);
+  if (feel_) feel_->publishState(s.header.stamp, s.cycle);
 
   cycles_.fetch_add(1, std::memory_order_relaxed);
   late_couplings_.store(coupling_input_->lateAnswers(), std::memory_order_relaxed);
@@ -365,6 +397,19 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
 void ControllerNodelet::onReconfigure(ControllerReconfigureConfig& config, uint32_t /*level*/) {
   // Called with reconfigure_mutex_ held; `config` was already clamped to the .cfg bounds (+-1000), which are
   // wider than admittance_limits, so a clamped value is refused here rather than silently accepted.
+  if (feel_) {
+    // With a feel profile, Ja is the profile's and its force law replaces Da, Ka: a change is a profile switch.
+    const ImpedanceSettings asked = settingsFrom(config);
+    if (asked.impedance.Ja != requested_.impedance.Ja || asked.impedance.Da != requested_.impedance.Da ||
+        asked.impedance.Ka != requested_.impedance.Ka || asked.smoothing_time != requested_.smoothing_time) {
+      rejected_requests_.fetch_add(1, std::memory_order_relaxed);
+      NODELET_ERROR_STREAM(getName() << ": reconfigure request refused, old values kept: a feel profile is in "
+                                        "force (~profile): Ja is the profile's and its force law replaces Da, Ka; "
+                                        "switch profiles with controller/set_feel_profile");
+    }
+    writeSettings(requested_, config);
+    return;
+  }
   AdditionalImpedanceCheck check;
   {
     std::lock_guard<std::mutex> lock(check_mutex_);
@@ -440,6 +485,7 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   status.add("gaps in the received states", state_gaps_.load());
   status.add("cycles without a fresh monitor verdict", stale_verdict_cycles_.load());
   status.add("refused verdicts (not the monitor)", refused_verdicts_.load());
+  if (feel_) feel_->diagnose(status);
 }
 
 }  // namespace active_yoke

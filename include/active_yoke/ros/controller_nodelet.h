@@ -32,6 +32,7 @@
 #include "active_yoke/core/control/impedance_request.h"
 #include "active_yoke/core/util/triple_buffer.h"
 #include "active_yoke/core/util/message_pool.h"
+#include "active_yoke/ros/controller_feel.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
 #include "active_yoke/ros/telemetry_publisher.h"
 
@@ -66,9 +67,13 @@ class ControllerNodelet : public nodelet::Nodelet {
   YokeConfig yoke_;
   std::string configuration_text_;  // what ran, for controller/configuration (latched)
   std::string controller_name_;
-  std::unique_ptr<YokeControlLaw> law_;
   bool wait_for_coupling_ = false;
   bool safe_impedance_check_enabled_ = true;  // ~safe_impedance_check: the hook is a SafeImpedanceCheck
+  // ~profile set: the force feel (its FeelRuntime is the control law's force law); null: the linear admittance.
+  // Declared before law_, so it outlives the law that points at it.
+  std::unique_ptr<ControllerFeel> feel_;
+  double feel_Ja_ = -1.0;  // the Ja last handed to the law from the feel (control thread)
+  std::unique_ptr<YokeControlLaw> law_;
 
   // Control-thread state (only ever touched from the control queue's single thread).
   ros::CallbackQueue control_queue_;

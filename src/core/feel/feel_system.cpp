@@ -101,7 +101,10 @@ void FeelSystem::update(double t, const FeelInputs& in, double theta, double pil
 
   trim_.update(dt, trim_fresh_ ? in.trim : TrimInput{}, theta);
   autopilot_.update(dt, autopilot_fresh_ && in.autopilot_engaged, in.autopilot_position, pilot_force, theta);
-  schedule_.update(dt, flight_fresh_ ? in.dynamic_pressure : std::nan(""));
+  // A stale link (or a non-finite q) filters back to the profile's default point: bumpless, and no gradient stays
+  // scheduled on the last q of a simulator that is gone.
+  const double q_default = entries_[to_].profile.schedule.q_default;
+  schedule_.update(dt, flight_fresh_ && std::isfinite(in.dynamic_pressure) ? in.dynamic_pressure : q_default);
 
   const double cue_to = cues(entries_[to_], dt, flight_fresh_, in);
   const double cue_from = from_ != to_ ? cues(entries_[from_], dt, flight_fresh_, in) : 0.0;
@@ -117,6 +120,13 @@ AdmittanceForceValue FeelSystem::evaluate(double theta, double omega) const {
   const double s = blend_.weight();
   return {a.force + s * (b.force - a.force), a.stiffness + s * (b.stiffness - a.stiffness),
           a.damping + s * (b.damping - a.damping)};
+}
+
+double FeelSystem::blendedInertia() const {
+  const double to = entries_[to_].profile.inertia;
+  if (from_ == to_) return to;
+  const double from = entries_[from_].profile.inertia;
+  return from + blend_.weight() * (to - from);
 }
 
 FeelStatus FeelSystem::status() const {

@@ -3,7 +3,8 @@
 // Per cycle: update() with the simulator inputs, then the control law's step() evaluates the force.
 //   - A profile switch is blended (ProfileBlend), never a force step.
 //   - Every input group (flight state, autopilot, trim) is watched for staleness: a stale flight link blends to
-//     the safe profile and closes every cue gate (cues fade to exactly 0); a stale autopilot input counts as not
+//     the safe profile and closes every cue gate (cues fade to exactly 0), and the filtered q returns to the
+//     profile's schedule.q_default (bumpless); a stale autopilot input counts as not
 //     engaged (the neutral returns to the trim); stale trim commands stop (the neutral holds).
 // update() and evaluate() are allocation-free; so is select() (a profile is plain data).
 #pragma once
@@ -80,6 +81,9 @@ class FeelSystem : public AdmittanceForce {
 
   // The inertia the admittance should have now: the target profile's Ja [kg.m^2] (the control law smooths it).
   double inertia() const { return entries_[to_].profile.inertia; }
+  // The inertia blended like the force over a switch, (1 - s) Ja_old + s Ja_new [kg.m^2]: what the controller
+  // hands the control law each cycle, so Ja does not step either.
+  double blendedInertia() const;
   const FeelProfile& selected() const { return entries_[selected_].profile; }
   const FeelProfile& inForce() const { return entries_[to_].profile; }
   FeelStatus status() const;
