@@ -68,3 +68,7 @@ foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch 
 endforeach()
 # issue 21: the console's launch file (its node is not in the runtime list above).
 roslaunch_add_file_check(launch/console.launch DEPENDENCIES bridge)
+# issue 20: the force feel on the running suite (profile at start-up, inputs and staleness, FeelState, live switch)
+active_yoke_add_rostest_gtest(feel_inputs)      # transport_pitch: q schedule, shaker, NaN and stale link, autopilot back-drive and override, trim
+active_yoke_add_rostest_gtest(feel_switch)      # live switch by name and path, blended (FeelState.blend, Ja), unsafe / malformed / unknown refused
+add_rostest(test/ros/feel_startup.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})  # a malformed / unsafe / unknown profile stops the controller, named

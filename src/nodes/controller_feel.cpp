@@ -84,6 +84,7 @@ double ControllerFeel::stampOf(const std_msgs::Header& h) const {
 
 void ControllerFeel::start(ros::NodeHandle& nh, ros::NodeHandle& pnh, ros::CallbackQueue* input_queue,
                            bool lockstep, int cpu, int telemetry_priority, const std::string& thread_name) {
+  name_ = pnh.getNamespace();  // the nodelet's name (/<yoke>/controller), for the log
   ros::NodeHandle in_nh(nh);
   if (input_queue) in_nh.setCallbackQueue(input_queue);
   flight_sub_ = in_nh.subscribe<FeelFlightState>("feel/flight_state", 10, [this](const FeelFlightState::ConstPtr& m) {
@@ -96,7 +97,7 @@ void ControllerFeel::start(ros::NodeHandle& nh, ros::NodeHandle& pnh, ros::Callb
     s.ground_roll = m->ground_roll;
     if (const char* why = runtime_->offerFlightState(s))
       ROS_WARN_THROTTLE(1.0, "%s: feel/flight_state refused (%s), the previous one stays and ages",
-                        ros::this_node::getName().c_str(), why);
+                        name_.c_str(), why);
   });
   autopilot_sub_ = in_nh.subscribe<FeelAutopilot>("feel/autopilot", 10, [this](const FeelAutopilot::ConstPtr& m) {
     AutopilotSample s;
@@ -105,7 +106,7 @@ void ControllerFeel::start(ros::NodeHandle& nh, ros::NodeHandle& pnh, ros::Callb
     s.position = m->position;
     if (const char* why = runtime_->offerAutopilot(s))
       ROS_WARN_THROTTLE(1.0, "%s: feel/autopilot refused (%s), the previous one stays and ages",
-                        ros::this_node::getName().c_str(), why);
+                        name_.c_str(), why);
   });
   trim_sub_ = in_nh.subscribe<FeelTrim>("feel/trim", 10, [this](const FeelTrim::ConstPtr& m) {
     TrimSample s;
@@ -116,7 +117,7 @@ void ControllerFeel::start(ros::NodeHandle& nh, ros::NodeHandle& pnh, ros::Callb
     s.trim.release = m->release;
     if (const char* why = runtime_->offerTrim(s))
       ROS_WARN_THROTTLE(1.0, "%s: feel/trim refused (%s), the previous one stays and ages",
-                        ros::this_node::getName().c_str(), why);
+                        name_.c_str(), why);
   });
   service_ = pnh.advertiseService("set_feel_profile", &ControllerFeel::onSetProfile, this);
   state_pub_ = nh.advertise<FeelState>("controller/feel_state", 10);
@@ -171,12 +172,12 @@ bool ControllerFeel::onSetProfile(SetFeelProfile::Request& req, SetFeelProfile::
     os << "switching to '" << profileName(p) << "' (" << req.profile << "), blended over " << p.blend_time << " s";
     res.ok = true;
     res.message = os.str();
-    ROS_INFO("%s: %s", ros::this_node::getName().c_str(), res.message.c_str());
+    ROS_INFO("%s: %s", name_.c_str(), res.message.c_str());
   } catch (const std::exception& e) {
     ++refused_switches_;
     res.ok = false;
     res.message = "profile '" + req.profile + "' refused, the old one kept: " + e.what();
-    ROS_ERROR("%s: %s", ros::this_node::getName().c_str(), res.message.c_str());
+    ROS_ERROR("%s: %s", name_.c_str(), res.message.c_str());
   }
   return true;  // the answer is in ok/message
 }

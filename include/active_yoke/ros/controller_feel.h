@@ -62,6 +62,7 @@ class ControllerFeel {
   std::shared_ptr<const SafeImpedanceCheck> safety_;
   std::string package_root_;
   std::string start_name_, safe_name_;
+  std::string name_;  // for the log
   FeelProfile start_;
   std::unique_ptr<FeelRuntime> runtime_;
   std::uint64_t decimation_ = 20;  // cycles between two FeelState
