@@ -73,3 +73,4 @@ active_yoke_add_rostest_gtest(feel_inputs)      # transport_pitch: q schedule, s
 active_yoke_add_rostest_gtest(feel_switch)      # live switch by name and path, blended (FeelState.blend, Ja), unsafe / malformed / unknown refused
 add_rostest(test/ros/feel_startup.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})  # a malformed / unsafe / unknown profile stops the controller, named
 active_yoke_add_rostest_gtest(feel_shaker)      # Fig. 7 with a 1 N.m 14 Hz shaker on: no trip under the relaxed grip, the detector before the current limit
+add_rostest(test/ros/feel_scenarios.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)  # sim.sh's feel_autopilot on both yokes with feel_player.py

@@ -60,13 +60,33 @@ PY
 )
 compensate_arg=()
 [ "$compensate" = "default" ] || compensate_arg=(compensate_yoke:="$compensate")
+# A force-feel scenario (issue 20) has its simulator inputs in config/scenarios/feel/<scenario>.yaml: both yokes
+# fly it with the profile named there, and scripts/feel_player.py plays the inputs (the core simulation of step 1
+# runs the same pilot without the feel).
+feel_file="$AY_ROOT/config/scenarios/feel/$scenario.yaml"
+feel_args=()
+if [ -f "$feel_file" ]; then
+  profile="$(python3 -c 'import sys, yaml; print(yaml.safe_load(open(sys.argv[1]))["profile"])' "$feel_file")"
+  feel_args=(profile:="$profile" copilot_scenario:="$scenario.yaml")
+  feel_player="$here/feel_player.py"
+  ay_log "force feel: profile $profile on both yokes, inputs from $feel_file"
+fi
 bag="$out/${scenario}_session.bag"
 ay_log "2/2 simulated two-yoke bench: roslaunch active_yoke sim.launch scenario:=$scenario ($duration s, recording $bag)"
 rm -f "$bag" "$bag.active"
 # roslaunch starts its own master when none runs; the launch ends by itself after `duration` (a required node).
-if ! roslaunch active_yoke sim.launch scenario:="$scenario.yaml" controller:="$controller" \
-    Ja:="$Ja" Da:="$Da" Ka:="$Ka" "${compensate_arg[@]}" record:=true bag:="$bag" duration:="$duration" "$@" \
-    >"$out/${scenario}_roslaunch.log" 2>&1; then
+player_pid=""
+if [ ${#feel_args[@]} -gt 0 ]; then
+  # It waits for the master roslaunch starts; stopped (by its pid) when the launch ends.
+  python3 "$feel_player" "$feel_file" >"$out/${scenario}_feel_player.log" 2>&1 &
+  player_pid=$!
+fi
+launch_ok=1
+roslaunch active_yoke sim.launch scenario:="$scenario.yaml" controller:="$controller" \
+    Ja:="$Ja" Da:="$Da" Ka:="$Ka" "${compensate_arg[@]}" "${feel_args[@]}" record:=true bag:="$bag" \
+    duration:="$duration" "$@" >"$out/${scenario}_roslaunch.log" 2>&1 || launch_ok=0
+[ -n "$player_pid" ] && { kill "$player_pid" 2>/dev/null || true; wait "$player_pid" 2>/dev/null || true; }
+if [ "$launch_ok" = 0 ]; then
   tail -30 "$out/${scenario}_roslaunch.log" >&2
   ay_die "sim.launch failed (log: $out/${scenario}_roslaunch.log)"
 fi
