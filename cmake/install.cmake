@@ -16,9 +16,9 @@ catkin_install_python(PROGRAMS
   scripts/plot_csv.py scripts/session_report.py scripts/plot_analysis.py scripts/plot_sessions.py
   scripts/plot_tradeoff.py scripts/loop_benchmark scripts/trip_latency_benchmark
   scripts/plot_identify.py scripts/plot_feel_test.py scripts/plot_flight.py
+  scripts/feel_player.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(PROGRAMS scripts/sim.sh scripts/run_benchmarks.sh scripts/feel_report.sh scripts/fly_flightgear.sh
-        scripts/feel_player.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/sim.sh scripts/run_benchmarks.sh scripts/feel_report.sh scripts/fly_flightgear.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Every program and library this package builds, found after all cmake/*.cmake files have run, so that a target a
 # new file adds (ay_core_library, add_executable, add_library) is installed without an install() line of its own.

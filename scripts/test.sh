@@ -16,6 +16,10 @@ make -C "$AY_BUILD" -j1 --no-print-directory run_tests >"$AY_BUILD/run_tests.log
   tail -50 "$AY_BUILD/run_tests.log" >&2; ay_die "run_tests could not run (log: $AY_BUILD/run_tests.log)"; }
 grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[ROSTEST\]|^(SUMMARY|RESULT|FAILURE|ERROR)' "$AY_BUILD/run_tests.log" \
   | grep -vE '^\[ *(RUN|OK) *\]' || true
+ay_log "the control-feel report of every shipped profile (issue 20; $AY_BUILD/feel_report)"
+# A test case per profile in test_results/active_yoke/feel_report.xml, counted below with the others.
+FEEL_REPORT_JUNIT="$AY_BUILD/test_results/active_yoke/feel_report.xml" \
+  "$AY_ROOT/scripts/feel_report.sh" "$AY_BUILD/feel_report" || true
 ay_log "checking the install space and catkin_lint (logs in $AY_BUILD/install_check)"
 # Its verdicts are test cases of test_results/active_yoke/install_check.xml, counted below with the others.
 python3 "$AY_ROOT/test/install/install_check.py" --build "$AY_BUILD" --results "$AY_BUILD/test_results" || true
