@@ -1,0 +1,22 @@
+// Bundles the console (src/console.js with uPlot and the Foxglove WebSocket client and ros1 decoder from npm) into
+// dist/ for the bridge to serve; run by `npm ci` (the "prepare" script) and `npm run build`. No CDN: the page loads
+// only what the bridge serves from this directory.
+import { build } from "esbuild";
+import { copyFileSync, mkdirSync } from "node:fs";
+import { dirname, join } from "node:path";
+import { fileURLToPath } from "node:url";
+
+const here = dirname(fileURLToPath(import.meta.url));
+mkdirSync(join(here, "dist"), { recursive: true });
+await build({
+  entryPoints: [join(here, "src", "console.js")],
+  bundle: true,
+  format: "iife",
+  target: ["chrome90", "firefox90"],
+  outfile: join(here, "dist", "console.js"),
+  minify: false,
+  sourcemap: false,
+  legalComments: "eof",
+  logLevel: "warning",
+});
+copyFileSync(join(here, "node_modules", "uplot", "dist", "uPlot.min.css"), join(here, "dist", "uPlot.min.css"));

@@ -1,0 +1,447 @@
+// The operator console (docs/console.md): a thin client of the bridge's Foxglove WebSocket protocol.
+// Everything it shows comes from the suite's topics, decoded against the definitions the bridge advertises; every
+// control is a parameter set or a service call that the bridge passes to the suite's own checks, and the refusal
+// text the suite answers is shown beside the input that asked. Nothing is computed here that the suite computes.
+import { FoxgloveClient } from "@foxglove/ws-protocol";
+import { parse as parseDefinition } from "@foxglove/rosmsg";
+import { MessageReader, MessageWriter } from "@foxglove/rosmsg-serialization";
+import uPlot from "uplot";
+import yaml from "js-yaml";
+
+const WINDOW_S = 10; // scrolling window of the plots [s] (the ROS clock: sim time in lockstep)
+const DRAW_PERIOD_MS = 33; // plots redrawn at 30 Hz; the bridge sends each topic at up to 60 Hz
+const DRIVE_STATES = ["DISABLED", "ENABLED", "FAULT"];
+const FAULT_BITS = [
+  [1, "command timeout"], [2, "non-finite command"], [4, "unauthorized command"], [8, "torque clamped"],
+  [16, "safety trip"], [32, "sensor"], [64, "drive fault"], [128, "verdict stale"],
+];
+const REASONS = ["none", "peak current", "I2t", "torque overload", "position limit", "velocity limit",
+  "stale state", "deadline miss", "instability", "non-finite state", "drive fault", "sensor fault"];
+const COUPLING_MODES = ["independent", "rigid", "spring", "priority"];
+const IMPEDANCE = [["Ja", "kg·m²"], ["Da", "N·m·s/rad"], ["Ka", "N·m/rad"], ["smoothing_time", "s"]];
+const COUPLING_GAINS = [["sync_stiffness", "N·m/rad"], ["sync_damping", "N·m·s/rad"], ["Kc", "N·m/rad"],
+  ["Dc", "N·m·s/rad"], ["follow_stiffness", "N·m/rad"], ["follow_torque_max", "N·m"],
+  ["dual_input_threshold", "N·m"]];
+
+const $ = (id) => document.getElementById(id);
+const el = (tag, attrs = {}, ...children) => {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === "class") e.className = v;
+    else if (k.startsWith("data-")) e.setAttribute(k, v);
+    else e[k] = v;
+  }
+  for (const c of children) e.append(c);
+  return e;
+};
+const fmt = (v, digits = 3) => (typeof v === "number" && Number.isFinite(v) ? v.toFixed(digits) : "–");
+const seconds = (stamp) => stamp.sec + stamp.nsec * 1e-9;
+
+// State shared with the tests (test/web/console_browser.mjs reads it; nothing in it is a control).
+const ay = {
+  connected: false, control: null, channels: new Map(), services: new Map(), yokes: new Map(),
+  parameters: new Map(), refusals: new Map(), received: {}, log: [], recording: null, time: 0,
+};
+window.ayConsole = ay;
+
+function logLine(text, level = "info") {
+  ay.log.push(text);
+  const li = el("li", { class: level }, `${new Date().toLocaleTimeString()}  ${text}`);
+  $("log").prepend(li);
+  while ($("log").children.length > 50) $("log").lastChild.remove();
+}
+
+// ------------------------------------------------------------------------------------------ connection
+
+const params = new URLSearchParams(location.search);
+const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/${location.search}`;
+const client = new FoxgloveClient({ ws: new WebSocket(wsUrl, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+const readers = new Map(); // subscription id -> { topic, reader, onMessage }
+let nextCallId = 1;
+const pendingCalls = new Map(); // call id -> { service, reader, done }
+let nextRequest = 1;
+const pendingSets = new Map(); // request id -> { names, refused: Set }
+
+client.on("open", () => {
+  ay.connected = true;
+  $("connection").textContent = "connected";
+  $("connection").className = "badge ok";
+});
+client.on("close", () => {
+  ay.connected = false;
+  $("connection").textContent = "disconnected (reload to reconnect)";
+  $("connection").className = "badge bad";
+});
+client.on("error", () => logLine("WebSocket error", "error"));
+client.on("serverInfo", (info) => {
+  ay.control = info.metadata?.control !== "false";
+  $("access").textContent = ay.control ? "controls enabled" : "read-only (no token): controls are refused";
+  $("access").className = ay.control ? "badge ok" : "badge warn";
+  document.title = `${info.name} console`;
+});
+client.on("status", (s) => {
+  const text = s.message;
+  logLine(text, s.level >= 2 ? "error" : s.level === 1 ? "warn" : "info");
+  // A refusal names the parameter ("/pilot/controller/Ja = 0.01 refused, 0.5 stays: ...", or "refused: set
+  // /pilot/controller/Ja: read-only client (no token)"): show it beside that input.
+  for (const name of ay.parameters.keys()) {
+    if (text.includes(`${name} `) || text.includes(`${name}:`)) {
+      ay.refusals.set(name, text);
+      showRefusal(name, text);
+      for (const p of pendingSets.values()) if (p.names.includes(name)) p.refused.add(name);
+    }
+  }
+});
+client.on("advertise", (channels) => {
+  for (const c of channels) ay.channels.set(c.topic, c);
+  layout();
+});
+client.on("advertiseServices", (services) => {
+  for (const s of services) ay.services.set(s.name, s);
+  layout();
+});
+client.on("message", ({ subscriptionId, data }) => {
+  const r = readers.get(subscriptionId);
+  if (!r) return;
+  let msg;
+  try {
+    msg = r.reader.readMessage(data);
+  } catch (e) {
+    logLine(`${r.topic}: does not decode against its definition: ${e}`, "error");
+    return;
+  }
+  ay.received[r.topic] = (ay.received[r.topic] ?? 0) + 1;
+  r.onMessage(msg);
+});
+client.on("parameterValues", ({ parameters, id }) => {
+  for (const p of parameters) {
+    ay.parameters.set(p.name, p.value);
+    for (const e of document.querySelectorAll(`[data-requested="${CSS.escape(p.name)}"]`)) {
+      e.textContent = typeof p.value === "number" ? String(p.value) : String(p.value);
+    }
+    if (p.name === "/coupling/mode" && $("coupling-mode-select")) $("coupling-mode-select").value = String(p.value);
+  }
+  const pending = id && pendingSets.get(id);
+  if (pending) {
+    pendingSets.delete(id);
+    for (const n of pending.names) {
+      if (!pending.refused.has(n)) {
+        ay.refusals.delete(n);
+        showRefusal(n, "");
+        logLine(`${n} = ${ay.parameters.get(n)} accepted`);
+      }
+    }
+  }
+  layoutParams();
+});
+client.on("serviceCallResponse", ({ callId, data }) => {
+  const c = pendingCalls.get(callId);
+  if (!c) return;
+  pendingCalls.delete(callId);
+  let text;
+  try {
+    const r = c.reader.readMessage(data);
+    text = `${c.service.name}: ${r.success ? "done" : "refused"}${r.message ? `: ${r.message}` : ""}`;
+  } catch (e) {
+    text = `${c.service.name}: answer does not decode: ${e}`;
+  }
+  c.done(text);
+});
+client.on("serviceCallFailure", ({ callId, message }) => {
+  const c = pendingCalls.get(callId);
+  if (!c) return;
+  pendingCalls.delete(callId);
+  c.done(`${c.service.name}: failed: ${message}`);
+});
+
+function subscribe(topic, onMessage) {
+  const c = ay.channels.get(topic);
+  if (!c || c.subscribed) return false;
+  c.subscribed = true;
+  const reader = new MessageReader(parseDefinition(c.schema, { ros2: false }));
+  const id = client.subscribe(c.id);
+  readers.set(id, { topic, reader, onMessage });
+  return true;
+}
+
+function callService(name, request, done) {
+  const s = ay.services.get(name);
+  if (!s) {
+    done(`${name}: not offered by the bridge`);
+    return;
+  }
+  const writer = new MessageWriter(parseDefinition(s.requestSchema, { ros2: false }));
+  const reader = new MessageReader(parseDefinition(s.responseSchema, { ros2: false }));
+  const callId = nextCallId++;
+  pendingCalls.set(callId, { service: s, reader, done });
+  client.sendServiceCallRequest({ serviceId: s.id, callId, encoding: "ros1", data: writer.writeMessage(request) });
+}
+
+function setParameter(name, value) {
+  const id = `set-${nextRequest++}`;
+  pendingSets.set(id, { names: [name], refused: new Set() });
+  logLine(`set ${name} = ${value}`);
+  client.setParameters([{ name, value }], id);
+}
+
+// A control that changes what the motor does asks first (reset, enable, recording).
+function confirmThen(text, action) {
+  const dialog = $("confirm");
+  $("confirm-text").textContent = text;
+  dialog.onclose = () => {
+    if (dialog.returnValue === "ok") action();
+  };
+  dialog.returnValue = "";
+  dialog.showModal();
+}
+
+function showRefusal(name, text) {
+  for (const e of document.querySelectorAll(`[data-refusal="${CSS.escape(name)}"]`)) e.textContent = text;
+}
+
+// ------------------------------------------------------------------------------------------ plots
+
+class Scope {
+  // One uPlot over a scrolling window; `series` are [label, colour]; limits are drawn as constant series.
+  constructor(parent, title, unit, series, limitLabels = []) {
+    this.columns = [[], ...series.map(() => []), ...limitLabels.map(() => [])];
+    this.limits = limitLabels.map(() => null);
+    this.dirty = false;
+    const opts = {
+      title, width: 400, height: 170,
+      // uPlot spans 0..100 for a constant series: keep a small span around a yoke at rest instead.
+      scales: { x: { time: false }, y: { range: (u, min, max) => (max - min < 1e-3 ? [min - 0.05, max + 0.05] : [min, max]) } },
+      axes: [{ label: "t [s]" }, { label: unit }],
+      legend: { live: false },
+      series: [
+        {},
+        ...series.map(([label, stroke]) => ({ label, stroke, width: 1.5 })),
+        ...limitLabels.map((label) => ({ label, stroke: "#c0392b", dash: [6, 4], width: 1 })),
+      ],
+    };
+    this.plot = new uPlot(opts, this.columns, parent);
+  }
+  push(t, ...values) {
+    const x = this.columns[0];
+    if (x.length && t < x[x.length - 1]) this.columns.forEach((c) => (c.length = 0)); // the clock restarted
+    x.push(t);
+    values.forEach((v, i) => this.columns[i + 1].push(v));
+    const off = 1 + values.length;
+    this.limits.forEach((v, i) => this.columns[off + i].push(v));
+    let drop = 0;
+    while (drop < x.length && x[drop] < t - WINDOW_S) drop++;
+    if (drop) this.columns.forEach((c) => c.splice(0, drop));
+    this.dirty = true;
+  }
+  setLimits(values) {
+    this.limits = values;
+    const off = this.columns.length - values.length;
+    values.forEach((v, i) => this.columns[off + i].fill(v));
+  }
+  draw() {
+    if (!this.dirty) return;
+    this.dirty = false;
+    this.plot.setData(this.columns);
+  }
+}
+
+// ------------------------------------------------------------------------------------------ a yoke
+
+function yokeNames() {
+  const names = [];
+  for (const topic of ay.channels.keys()) {
+    const m = /^\/([^/]+)\/hw\/state$/.exec(topic);
+    if (m) names.push(m[1]);
+  }
+  return names;
+}
+
+function makeYoke(name) {
+  const ns = `/${name}`;
+  const panel = el("section", { class: "panel yoke", id: `yoke-${name}` });
+  panel.append(el("h2", {}, name));
+  const plots = el("div", { class: "plots" });
+  panel.append(plots);
+  const y = {
+    name,
+    position: new Scope(plots, "θref and θy", "rad", [["θref", "#2471a3"], ["θy", "#e67e22"]]),
+    torque: new Scope(plots, "torque", "N·m", [["applied", "#2471a3"], ["measured C_mes", "#27ae60"]],
+      ["+clamp", "−clamp"]),
+    current: new Scope(plots, "motor current", "A", [["i", "#8e44ad"], ["rms", "#7f8c8d"]],
+      ["+peak", "−peak", "+continuous", "−continuous"]),
+    limits: null, safety: null, current_rms: null,
+  };
+  const status = el("div", { class: "row" });
+  const field = (label, key) => {
+    const b = el("b", { "data-field": `${ns}/${key}` }, "–");
+    status.append(el("span", {}, `${label}: `, b));
+    return b;
+  };
+  y.drive = field("drive", "drive");
+  y.faults = field("fault bits", "faults");
+  y.monitor = field("monitor", "monitor");
+  y.cycle = field("cycle", "cycle");
+  panel.append(status);
+  y.trip = el("div", { class: "refusal", "data-field": `${ns}/trip` });
+  panel.append(y.trip);
+
+  const actions = el("div", { class: "row" });
+  const result = el("span", { class: "muted", "data-field": `${ns}/action` });
+  const action = (label, text, fn) => {
+    const b = el("button", { "data-action": `${ns}/${label}` }, label);
+    b.onclick = () => confirmThen(text, fn);
+    actions.append(b);
+  };
+  const answered = (t) => {
+    result.textContent = t;
+    logLine(t, t.includes("refused") || t.includes("failed") ? "warn" : "info");
+  };
+  action("reset trip", `Reset the latched trip of ${name}? The drive stays disabled until enabled.`,
+    () => callService(`${ns}/safety/reset`, {}, answered));
+  action("enable", `Enable the drive of ${name}? The yoke will move under the admittance.`,
+    () => callService(`${ns}/hw/enable`, { data: true }, answered));
+  action("disable", `Disable the drive of ${name} (zero torque)?`,
+    () => callService(`${ns}/hw/enable`, { data: false }, answered));
+  actions.append(result);
+  panel.append(actions);
+
+  const imp = el("div", { class: "params" });
+  imp.append(el("h3", {}, "impedance (in force after smoothing / requested)"));
+  for (const [p, unit] of IMPEDANCE) imp.append(paramInput(`${ns}/controller/${p}`, p, unit, p !== "smoothing_time"));
+  panel.append(imp);
+  y.feel = el("div", { class: "row muted", "data-field": `${ns}/feel` }, "force feel: no profile (feel_state not published)");
+  panel.append(y.feel);
+  $("yokes").append(panel);
+
+  subscribe(`${ns}/hw/state`, (m) => {
+    const t = seconds(m.header.stamp);
+    ay.time = t;
+    y.torque.push(t, m.torque_applied, m.torque_measured);
+    y.current.push(t, m.motor_current, y.current_rms);
+    y.drive.textContent = DRIVE_STATES[m.drive_state] ?? String(m.drive_state);
+    y.drive.className = m.drive_state === 1 ? "ok" : m.drive_state === 2 ? "bad" : "warn";
+    const bits = FAULT_BITS.filter(([b]) => m.fault_bits & b).map(([, n]) => n);
+    y.faults.textContent = bits.length ? bits.join(", ") : "none";
+    y.cycle.textContent = String(m.cycle);
+  });
+  subscribe(`${ns}/controller/state`, (m) => {
+    const t = seconds(m.header.stamp);
+    y.position.push(t, m.theta_ref, m.theta_ref - m.tracking_error); // θy = θref − (θref − θy), same sample
+    for (const [p, v] of [["Ja", m.Ja], ["Da", m.Da], ["Ka", m.Ka]]) {
+      for (const e of document.querySelectorAll(`[data-inforce="${CSS.escape(`${ns}/controller/${p}`)}"]`)) {
+        e.textContent = fmt(v, 4);
+      }
+    }
+  });
+  subscribe(`${ns}/safety/state`, (m) => {
+    y.safety = m;
+    y.current_rms = m.current_rms;
+    y.monitor.textContent = m.tripped ? "TRIPPED" : "ok";
+    y.monitor.className = m.tripped ? "bad" : "ok";
+    y.trip.textContent = m.tripped
+      ? `trip: ${REASONS[m.reason] ?? m.reason} at t = ${fmt(seconds(m.header.stamp), 3)} s (cycle ${m.cycle}), ` +
+        `latency ${m.latency_cycles} cycles: ${m.detail}`
+      : "";
+  });
+  subscribe(`${ns}/hw/configuration`, (m) => {
+    try {
+      const c = yaml.load(m.data);
+      y.limits = {
+        clamp: c.torque_limit, peak: c.safety?.peak_current, continuous: c.safety?.continuous_current,
+      };
+      y.torque.setLimits([y.limits.clamp, -y.limits.clamp]);
+      y.current.setLimits([y.limits.peak, -y.limits.peak, y.limits.continuous, -y.limits.continuous]);
+    } catch (e) {
+      logLine(`${ns}/hw/configuration: not YAML: ${e}`, "error");
+    }
+  });
+  subscribe(`${ns}/controller/feel_state`, (m) => {
+    y.feel.className = "row";
+    y.feel.textContent = `force feel: profile ${m.profile}${m.on_safe_profile ? " (safe profile: flight link stale)" : ""}` +
+      `, blend ${fmt(m.blend, 2)}, autopilot ${m.autopilot} (${fmt(m.autopilot_weight, 2)}), trim ${fmt(m.trim_neutral, 3)} rad, ` +
+      `q ${fmt(m.dynamic_pressure, 0)} Pa, gradient ×${fmt(m.gradient_scale, 2)}, damping ×${fmt(m.damping_scale, 2)}`;
+  });
+  return y;
+}
+
+// One parameter: its value in force (from the state topic, when there is one), the value requested (the node's
+// parameter), an input, and the refusal text of the last request.
+function paramInput(name, label, unit, hasInForce) {
+  const row = el("div", { class: "param" });
+  row.append(el("label", {}, `${label} [${unit}]`));
+  row.append(hasInForce ? el("b", { "data-inforce": name, title: "in force" }, "–") : el("span"));
+  row.append(el("span", { class: "muted", "data-requested": name, title: "requested" }, "–"));
+  const input = el("input", { type: "number", step: "any", "data-param": name });
+  const button = el("button", { "data-set": name }, "set");
+  button.onclick = () => {
+    const v = Number(input.value);
+    if (input.value.trim() === "" || !Number.isFinite(v)) {
+      showRefusal(name, `${input.value}: not a number`);
+      return;
+    }
+    setParameter(name, v);
+  };
+  input.onkeydown = (e) => {
+    if (e.key === "Enter") button.click();
+  };
+  row.append(input, button, el("span", { class: "refusal", "data-refusal": name }));
+  return row;
+}
+
+function layoutParams() {
+  const box = $("coupling-params");
+  if (box.childElementCount || !ay.parameters.has("/coupling/mode")) return;
+  const select = el("select", { id: "coupling-mode-select", "data-param": "/coupling/mode" },
+    ...COUPLING_MODES.map((m, i) => el("option", { value: String(i) }, m)));
+  select.value = String(ay.parameters.get("/coupling/mode"));
+  const set = el("button", { "data-set": "/coupling/mode" }, "set mode");
+  set.onclick = () => setParameter("/coupling/mode", Number(select.value));
+  box.append(el("div", { class: "param" }, el("label", {}, "mode"), select, set,
+    el("span", { class: "refusal", "data-refusal": "/coupling/mode" })));
+  for (const [p, unit] of COUPLING_GAINS) box.append(paramInput(`/coupling/${p}`, p, unit, false));
+  for (const [name, value] of ay.parameters) {
+    for (const e of document.querySelectorAll(`[data-requested="${CSS.escape(name)}"]`)) e.textContent = String(value);
+  }
+}
+
+let subscribedCommon = false;
+function layout() {
+  for (const name of yokeNames()) if (!ay.yokes.has(name)) ay.yokes.set(name, makeYoke(name));
+  if (!subscribedCommon && ay.channels.has("/coupling/state")) {
+    subscribedCommon = true;
+    subscribe("/coupling/state", (m) => {
+      $("coupling-mode").textContent = COUPLING_MODES[m.mode] ?? String(m.mode);
+      $("coupling-requested").textContent = COUPLING_MODES[m.requested_mode] ?? String(m.requested_mode);
+      $("coupling-link").textContent = m.link_healthy ? "healthy" : "LOST";
+      $("coupling-dual").textContent = m.dual_input ? "YES" : "no";
+      $("coupling-priority").textContent = m.priority || "none";
+      $("coupling-alert").textContent = m.alert;
+    });
+    client.getParameters([], "initial");
+    client.subscribeParameterUpdates([...ay.yokes.keys()].flatMap((y) =>
+      IMPEDANCE.map(([p]) => `/${y}/controller/${p}`)).concat(["/coupling/mode", ...COUPLING_GAINS.map(([p]) => `/coupling/${p}`)]));
+  }
+  if (ay.channels.has("/bridge/recording")) {
+    subscribe("/bridge/recording", (m) => {
+      ay.recording = m.data;
+      $("recording-state").textContent = m.data ? `recording: ${m.data}` : "recording: off";
+    });
+  }
+  const recordable = ay.services.has("/bridge/record");
+  $("record-start").disabled = !recordable;
+  $("record-stop").disabled = !recordable;
+}
+
+for (const [id, on] of [["record-start", true], ["record-stop", false]]) {
+  const b = $(id);
+  b.onclick = () => confirmThen(b.dataset.confirm, () => callService("/bridge/record", { data: on }, (t) => logLine(t)));
+}
+
+setInterval(() => {
+  for (const y of ay.yokes.values()) {
+    y.position.draw();
+    y.torque.draw();
+    y.current.draw();
+  }
+  $("clock").textContent = `t = ${fmt(ay.time, 2)} s${params.has("token") ? "" : ""}`;
+}, DRAW_PERIOD_MS);
