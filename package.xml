@@ -65,6 +65,10 @@
   <test_depend>gtest</test_depend>
   <test_depend>google-mock</test_depend>
   <test_depend>python3-can</test_depend>
+  <!-- the console (web/, issue 21): its bundle is built with npm; its browser tests drive the system's chromium -->
+  <build_depend>nodejs</build_depend>
+  <build_depend>npm</build_depend>
+  <test_depend>chromium</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -105,6 +105,7 @@ ay_core_library(active_yoke_bridge
   SOURCES ${AY_CORE_SRC}/bridge/protocol.cpp ${AY_CORE_SRC}/bridge/client_queue.cpp
           ${AY_CORE_SRC}/bridge/access_policy.cpp ${AY_CORE_SRC}/bridge/static_files.cpp
           ${AY_CORE_SRC}/bridge/bridge.cpp ${AY_CORE_SRC}/bridge/websocket_server.cpp
+          ${AY_CORE_SRC}/bridge/session_recording.cpp
   LINK nlohmann_json::nlohmann_json Threads::Threads)
 # websocketpp and asio stay private (websocket_server.h hides them): whatever links the bridge, e.g. the nodelet
 # library, compiles with its flags unchanged. The tests that speak WebSocket themselves add them (tests.cmake).

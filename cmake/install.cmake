@@ -8,7 +8,11 @@
 # Included last by CMakeLists.txt. scripts/lib/install_check.sh installs into a temporary prefix and runs from it.
 
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config urdf flightgear web DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config urdf flightgear web DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+  PATTERN node_modules EXCLUDE REGEX "/web/src$" EXCLUDE)  # web/: the page and its bundle web/dist, not npm's tree
+if(NOT EXISTS ${PROJECT_SOURCE_DIR}/web/dist/console.js)
+  message(STATUS "active_yoke: web/dist/console.js missing: the console page needs `npm ci` in web/ (docs/console.md)")
+endif()
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # The scripts a user runs (rosrun active_yoke <name>); each finds the package through the package path.

@@ -66,5 +66,9 @@ foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch 
                     test/ros/yoke_check.launch)
   roslaunch_add_file_check(${launch_file} DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 endforeach()
+# issue 21: the console in Debian's chromium headless and the @foxglove/ws-protocol client (test/web/; node >= 18 and
+# `npm ci` in web/, which scripts/test.sh runs; skipped with the reason where node is older).
+add_rostest(test/web/console_browser.test
+  DEPENDENCIES bridge ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py ${PROJECT_NAME}_gencfg)
 # issue 21: the console's launch file (its node is not in the runtime list above).
 roslaunch_add_file_check(launch/console.launch DEPENDENCIES bridge)

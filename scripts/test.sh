@@ -7,6 +7,7 @@ set -eo pipefail
 source "$(dirname "$0")/lib/common.sh"
 
 ay_install_deps
+ay_web_deps  # before the build: the install space takes web/dist
 ay_build
 ay_devel_env
 rm -rf "$AY_BUILD/test_results"

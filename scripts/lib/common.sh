@@ -26,6 +26,7 @@ ay_packages() {
         libceres-dev libfftw3-dev \
         libbenchmark-dev python3-matplotlib python3-numpy python3-yaml python3-can cmake g++ make \
         libwebsocketpp-dev libasio-dev libtinyxml2-dev
+      echo nodejs chromium  # the console's bundle and its browser tests (web/, test/web/; npm: ay_install_deps)
       echo catkin-lint  # scripts/test.sh's catkin_lint check
       ;;
     ubuntu:focal)
@@ -37,6 +38,9 @@ ay_packages() {
         libceres-dev libfftw3-dev \
         libbenchmark-dev python3-matplotlib python3-numpy python3-yaml python3-can cmake g++ make \
         libwebsocketpp-dev libasio-dev libtinyxml2-dev
+      # focal's nodejs is 10 (the console's npm packages need 18: its tests are skipped there, ay_web_deps) and its
+      # chromium-browser a snap stub that does not install in a container: no chromium here.
+      echo nodejs npm
       echo python3-catkin-lint  # scripts/test.sh's catkin_lint check (ROS apt repository)
       ;;
     *) ay_die "unsupported platform $(ay_os): use Debian 12 or Ubuntu 20.04 + ROS Noetic (see README)";;
@@ -49,6 +53,8 @@ ay_install_deps() {
   for p in $(ay_packages); do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
   done
+  # Debian's nodejs comes without npm (the package npm), NodeSource's bundles it: ask for the command, not a package.
+  command -v npm >/dev/null || [[ " ${missing[*]} " == *" npm "* ]] || missing+=(npm)
   if [ ${#missing[@]} -eq 0 ]; then ay_log "all system packages present"; return 0; fi
   if [ "$(ay_os)" = "ubuntu:focal" ] && ! ls /etc/apt/sources.list.d/ 2>/dev/null | grep -qi ros; then
     ay_die "ROS Noetic apt repository not configured: follow http://wiki.ros.org/noetic/Installation/Ubuntu step 1.2-1.3, then rerun"
@@ -92,4 +98,22 @@ ay_build() {
 ay_devel_env() {
   # shellcheck disable=SC1091
   set +u; source "$AY_BUILD/devel/setup.bash"; set -u 2>/dev/null || true
+}
+
+# The console's npm packages (web/package-lock.json) and its bundle web/dist (npm ci runs web/build.mjs), for the
+# page and test/web/. Skipped (the browser tests then skip themselves) where node is older than 18 (Ubuntu focal).
+# No browser download: the tests drive the system's chromium.
+ay_web_deps() {
+  local major
+  major="$(node --version 2>/dev/null | sed 's/^v\([0-9]*\).*/\1/')"
+  if [ -z "$major" ] || [ "$major" -lt 18 ]; then
+    ay_log "node ${major:-missing} (< 18): no npm packages for the console, its browser tests will be skipped"; return 0
+  fi
+  local web="$AY_ROOT/web"
+  if [ -f "$web/dist/console.js" ] && [ "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
+    ay_log "console npm packages up to date (web/node_modules)"; return 0
+  fi
+  ay_log "npm ci in web/ (the console's packages, pinned by web/package-lock.json)"
+  (cd "$web" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund >/dev/null) \
+    || ay_die "npm ci in $web failed"
 }

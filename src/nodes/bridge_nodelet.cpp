@@ -1,7 +1,9 @@
 // The Foxglove WebSocket bridge node: see include/active_yoke/ros/bridge_nodelet.h and docs/console.md.
 #include "active_yoke/ros/bridge_nodelet.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <random>
 #include <sstream>
@@ -18,6 +20,7 @@
 #include <topic_tools/shape_shifter.h>
 
 #include "active_yoke/ControllerState.h"
+#include "active_yoke/FeelState.h"
 #include "active_yoke/CouplingState.h"
 #include "active_yoke/CouplingTorque.h"
 #include "active_yoke/MotorCommand.h"
@@ -47,6 +50,28 @@ bridge::Channel channelFor(uint32_t id, const std::string& topic) {
   return bridge::Channel{id, topic, "ros1", ros::message_traits::datatype<M>(), ros::message_traits::definition<M>()};
 }
 
+// record.launch's topics: what a recorded session holds (scripts/session_report.py reads it).
+std::vector<std::string> defaultRecordTopics(const std::vector<std::string>& yokes) {
+  std::vector<std::string> topics;
+  for (const std::string& y : yokes) {
+    for (const char* t : {"hw/state", "hw/command", "controller/state", "coupling/torque", "safety/state",
+                          "hw/configuration", "controller/configuration"}) {
+      topics.push_back("/" + y + "/" + t);
+    }
+  }
+  for (const char* t : {"/coupling/state", "/joint_states", "/tf", "/tf_static", "/diagnostics", "/rosout"}) {
+    topics.push_back(t);
+  }
+  return topics;
+}
+
+std::string defaultRecordDirectory() {
+  const char* ros_home = std::getenv("ROS_HOME");
+  const char* home = std::getenv("HOME");
+  const std::string base = ros_home && *ros_home ? ros_home : std::string(home && *home ? home : "/tmp") + "/.ros";
+  return base + "/console_recordings";
+}
+
 std::string randomToken() {
   std::random_device rd;
   std::ostringstream s;
@@ -68,6 +93,8 @@ bool sameValue(double a, double b) { return a == b || std::fabs(a - b) <= 1e-12 
 
 BridgeNodelet::~BridgeNodelet() {
   if (server_) server_->stop();
+  recording_timer_.stop();
+  if (recording_ && recording_->running()) recording_->stop();  // SIGINT: rosbag closes the bag
   if (control_spinner_) control_spinner_->stop();
 }
 
@@ -91,6 +118,17 @@ void BridgeNodelet::onInit() {
     options.queue.max_frames =
         static_cast<std::size_t>(params::getInt(pnh, "queue_frames", 512, 1, 100000, "messages per client"));
     if (pnh.hasParam("yokes")) pnh.getParam("yokes", yokes);
+    bridge::SessionRecordingOptions rec;
+    rec.directory = params::getString(pnh, "record_dir", defaultRecordDirectory());
+    rec.topics = params::getStringList(pnh, "record_topics", defaultRecordTopics(yokes));
+    std::string record_name = getName() + "_record";  // "/open/bridge" -> "open_bridge_record" (a node's own name)
+    if (!record_name.empty() && record_name[0] == '/') record_name.erase(0, 1);
+    std::replace(record_name.begin(), record_name.end(), '/', '_');
+    rec.trailing_args = {"__name:=" + record_name};
+    recording_ = std::make_unique<bridge::SessionRecording>(rec);
+  } catch (const std::invalid_argument& e) {
+    NODELET_FATAL("%s: %s", getName().c_str(), e.what());
+    throw;
   } catch (const params::ParamError& e) {
     NODELET_FATAL("%s", e.what());
     throw;
@@ -108,6 +146,8 @@ void BridgeNodelet::onInit() {
   }
   targets.push_back("/coupling");
   options.policy.settable_parameters.push_back("/coupling/*");
+  const std::string record_service = pnh.resolveName("record");
+  options.policy.callable_services.push_back(record_service);
   const std::string name = getName();
   options.name = "active_yoke " + name;
   options.log = [name](int level, const std::string& text) {
@@ -145,6 +185,9 @@ void BridgeNodelet::onInit() {
   add(channelFor<sensor_msgs::JointState>(id++, "/joint_states"));
   add(channelFor<diagnostic_msgs::DiagnosticArray>(id++, "/diagnostics"));
   add(channelFor<rosgraph_msgs::Log>(id++, "/rosout_agg"));
+  // Added later, after the others so that their ids stay: the recording state, the force feel (issue 20).
+  add(channelFor<std_msgs::String>(id++, pnh.resolveName("recording")));
+  for (const std::string& y : yokes) add(channelFor<FeelState>(id++, "/" + y + "/controller/feel_state"));
   std::vector<bridge::Service> services;
   uint32_t sid = 1;
   for (const std::string& y : yokes) {
@@ -155,6 +198,9 @@ void BridgeNodelet::onInit() {
                         ros::message_traits::definition<std_srvs::SetBoolRequest>(),
                         ros::message_traits::definition<std_srvs::SetBoolResponse>()});
   }
+  services.push_back({sid++, record_service, "std_srvs/SetBool",
+                      ros::message_traits::definition<std_srvs::SetBoolRequest>(),
+                      ros::message_traits::definition<std_srvs::SetBoolResponse>()});
   server_->post([channels, services](bridge::Bridge& b) {
     for (const bridge::Channel& c : channels) b.addChannel(c);
     for (const bridge::Service& s : services) b.addService(s);
@@ -168,6 +214,18 @@ void BridgeNodelet::onInit() {
   }
   // /rosout itself, not /rosout_agg: no rosout node is needed (rostest), and only errors are kept.
   log_sub_ = nh_.subscribe("/rosout", 100, &BridgeNodelet::onLog, this);
+
+  // The recording control: a ROS service of this node (rosservice call works too), which the bridge's clients call
+  // through the allow-list like the suite's services; the state on a latched topic.
+  recording_pub_ = pnh.advertise<std_msgs::String>("recording", 1, /*latch=*/true);
+  publishRecording();
+  record_srv_ = pnh.advertiseService("record", &BridgeNodelet::onRecord, this);
+  recording_timer_ = nh_.createWallTimer(ros::WallDuration(0.2), [this](const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(recording_mutex_);
+    if (!recording_->poll()) return;
+    NODELET_INFO("%s: recording ended: %s", getName().c_str(), recording_->bag().c_str());
+    publishRecording();
+  });
 
   control_spinner_.reset(new ros::AsyncSpinner(1, &control_queue_));
   control_spinner_->start();
@@ -443,6 +501,31 @@ void BridgeNodelet::setParameters(bridge::ClientId client, const std::string& or
       b.sendParameterValues(client, values, request_id);
     });
   });
+}
+
+// ------------------------------------------------------------------------------------------------ recording
+
+void BridgeNodelet::publishRecording() {
+  std_msgs::String m;
+  m.data = recording_->running() ? recording_->bag() : "";
+  recording_pub_.publish(m);
+}
+
+bool BridgeNodelet::onRecord(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  std::lock_guard<std::mutex> lock(recording_mutex_);
+  const std::string why = req.data ? recording_->start(static_cast<long long>(ros::WallTime::now().sec))
+                                   : recording_->stop();
+  res.success = why.empty();
+  if (!res.success) res.message = why;
+  else if (req.data) res.message = "recording to " + recording_->bag();
+  else res.message = "stopping the recording of " + recording_->bag();
+  if (res.success) {
+    NODELET_INFO("%s: %s", getName().c_str(), res.message.c_str());
+    publishRecording();
+  } else {
+    NODELET_WARN("%s: record(%s) refused: %s", getName().c_str(), req.data ? "true" : "false", why.c_str());
+  }
+  return true;
 }
 
 // ------------------------------------------------------------------------------------------------ services

@@ -5,7 +5,7 @@
 //   node console_browser.mjs --url http://127.0.0.1:PORT/ --open-url http://127.0.0.1:PORT2/ \
 //        --results out.json [--screenshot console.png] [--chromium /usr/bin/chromium]
 import { createRequire } from "node:module";
-import { writeFileSync } from "node:fs";
+import { existsSync, writeFileSync } from "node:fs";
 
 const require = createRequire(new URL("../../web/package.json", import.meta.url));
 const { chromium } = require("playwright-core");
@@ -44,7 +44,11 @@ const waitText = (page, selector, predicate, what) =>
   });
 
 async function confirm(page, action) {
-  await page.locator(`[data-action="${action}"]`).click();
+  await confirmClick(page, `[data-action="${action}"]`);
+}
+
+async function confirmClick(page, selector) {
+  await page.locator(selector).click();
   await page.locator("#confirm[open]").waitFor({ timeout: STEP_TIMEOUT_MS });
   await page.locator("#confirm-ok").click();
 }
@@ -150,14 +154,35 @@ try {
     });
   }
 
+  await step("a recorded session starts and stops, each confirmed", async () => {
+    await confirmClick(page, "#record-start");
+    await waitText(page, "#recording-state", (t) => t.startsWith("recording: /"), "recording state");
+    const bag = (await text(page, "#recording-state")).replace("recording: ", "");
+    // rosbag opens <bag>.active with its first message: stopped before, it writes no bag (the machine is loaded).
+    const until = Date.now() + STEP_TIMEOUT_MS;
+    while (!existsSync(`${bag}.active`) && Date.now() < until) await new Promise((r) => setTimeout(r, 100));
+    if (!existsSync(`${bag}.active`)) throw new Error(`rosbag did not open ${bag}.active`);
+    const t0 = await page.evaluate(() => window.ayConsole.time);
+    await page.waitForFunction((t) => window.ayConsole.time > t + 1.0, t0, { timeout: STEP_TIMEOUT_MS });
+    await confirmClick(page, "#record-stop");
+    await waitText(page, "#recording-state", (t) => t === "recording: off", "recording state after the stop");
+    return bag;
+  });
+  await page.close();  // the read-only page below runs alone: the machine is shared
+
   await step("without the token, on a non-loopback bridge, a control is refused", async () => {
     const open = await browser.newPage({ viewport: { width: 1300, height: 900 } });
+    const t0 = Date.now();
+    const lap = (what) => console.log(`read-only page: ${what} after ${(Date.now() - t0) / 1000} s`);
     await open.goto(args["open-url"]);
     await waitText(open, "#access", (t) => t.startsWith("read-only"), "access badge");
+    lap("read-only badge");
     await open.waitForFunction(() => window.ayConsole.parameters.has("/pilot/controller/Ja"), null, { timeout: STEP_TIMEOUT_MS });
+    lap("parameters");
     await setParam(open, "/pilot/controller/Ja", 0.7);
     await waitText(open, '[data-refusal="/pilot/controller/Ja"]', (t) => t.includes("read-only client (no token)"), "refusal");
-    await confirm(open, "/pilot/hw/enable".replace("/hw/enable", "/disable"));
+    lap("Ja refused");
+    await confirm(open, "/pilot/disable");
     await waitText(open, '[data-field="/pilot/action"]', (t) => t.includes("read-only client (no token)"), "disable refused");
     const refusal = await text(open, '[data-refusal="/pilot/controller/Ja"]');
     await open.close();

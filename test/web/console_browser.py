@@ -46,14 +46,21 @@ def bound_port(node):
     raise AssertionError(node + '/bound_port was not set within 60 s (did the bridge start?)')
 
 
-def missing_tools():
-    """What the browser tests need and is not there, named with its remedy (empty when all is there)."""
+def too_old_node():
+    """Ubuntu focal's node 10 cannot run the npm packages (they need 18): the tests are skipped there, saying so."""
     node = shutil.which('node')
     if not node:
-        return 'node not found (apt: nodejs; scripts/lib/common.sh installs it)'
+        return ''
     version = subprocess.run([node, '--version'], capture_output=True, text=True).stdout.strip()
     if int(version.lstrip('v').split('.')[0]) < 18:
-        return 'node %s is older than 18 (playwright-core needs 18)' % version
+        return 'node %s is older than 18 (playwright-core and @foxglove/ws-protocol need 18)' % version
+    return ''
+
+
+def missing_tools():
+    """What the browser tests need and is not there, named with its remedy (empty when all is there)."""
+    if not shutil.which('node'):
+        return 'node not found (apt: nodejs; scripts/lib/common.sh installs it)'
     for package in ['playwright-core', '@foxglove/ws-protocol', 'ws']:
         if not os.path.isdir(os.path.join(WEB, 'node_modules', package)):
             return '%s missing in %s/node_modules: run `npm ci` in %s' % (package, WEB, WEB)
@@ -87,8 +94,9 @@ class ConsoleBrowser(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node('console_browser_test', anonymous=True)
-        cls.missing = missing_tools()
-        if cls.missing:
+        cls.skip = too_old_node()
+        cls.missing = '' if cls.skip else missing_tools()
+        if cls.skip or cls.missing:
             return
         cls.port = bound_port('/bridge')
         cls.open_port = bound_port('/open/bridge')
@@ -110,6 +118,8 @@ class ConsoleBrowser(unittest.TestCase):
                          (cls.browser_seconds, p.returncode, screenshot, cls.run_log[-3000:]))
 
     def setUp(self):
+        if self.skip:
+            self.skipTest(self.skip)
         if self.missing:
             self.fail('the browser tests cannot run: ' + self.missing)
 
@@ -153,7 +163,22 @@ class ConsoleBrowser(unittest.TestCase):
         self.assertIsNotNone(state, 'no /pilot/controller/state')
         self.assertAlmostEqual(state.Ja, 0.5, delta=1e-4)
 
-    def test_1e_read_only_without_token(self):
+    def test_1e_recorded_session(self):
+        c = self.check('a recorded session starts and stops, each confirmed')
+        bag = c['detail']
+        self.assertTrue(bag.endswith('.bag'), bag)
+        deadline = time.time() + 20.0  # rosbag renames <bag>.active once it closed the bag
+        while time.time() < deadline and not os.path.isfile(bag):
+            time.sleep(0.1)
+        self.assertTrue(os.path.isfile(bag), 'no %s after the stop' % bag)
+        import rosbag
+        with rosbag.Bag(bag) as b:
+            counts = {t: i.message_count for t, i in b.get_type_and_topic_info().topics.items()}
+        os.remove(bag)
+        for topic in ['/pilot/hw/state', '/copilot/hw/state', '/pilot/controller/state', '/rosout']:
+            self.assertGreater(counts.get(topic, 0), 0, '%s not in the bag: %s' % (topic, counts))
+
+    def test_1f_read_only_without_token(self):
         c = self.check('without the token, on a non-loopback bridge, a control is refused')
         self.assertIn('read-only client (no token)', c['detail'])
         config = latest('/pilot/controller/parameter_updates', Config)

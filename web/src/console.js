@@ -34,6 +34,10 @@ const el = (tag, attrs = {}, ...children) => {
   for (const c of children) e.append(c);
   return e;
 };
+// Text set only when it changes: the state topics arrive at up to 60 Hz each.
+const setText = (e, t) => {
+  if (e && e.textContent !== t) e.textContent = t;
+};
 const fmt = (v, digits = 3) => (typeof v === "number" && Number.isFinite(v) ? v.toFixed(digits) : "–");
 const seconds = (stamp) => stamp.sec + stamp.nsec * 1e-9;
 
@@ -117,7 +121,7 @@ client.on("parameterValues", ({ parameters, id }) => {
   for (const p of parameters) {
     ay.parameters.set(p.name, p.value);
     for (const e of document.querySelectorAll(`[data-requested="${CSS.escape(p.name)}"]`)) {
-      e.textContent = typeof p.value === "number" ? String(p.value) : String(p.value);
+      e.textContent = String(p.value);
     }
     if (p.name === "/coupling/mode" && $("coupling-mode-select")) $("coupling-mode-select").value = String(p.value);
   }
@@ -318,30 +322,27 @@ function makeYoke(name) {
     ay.time = t;
     y.torque.push(t, m.torque_applied, m.torque_measured);
     y.current.push(t, m.motor_current, y.current_rms);
-    y.drive.textContent = DRIVE_STATES[m.drive_state] ?? String(m.drive_state);
+    setText(y.drive, DRIVE_STATES[m.drive_state] ?? String(m.drive_state));
     y.drive.className = m.drive_state === 1 ? "ok" : m.drive_state === 2 ? "bad" : "warn";
     const bits = FAULT_BITS.filter(([b]) => m.fault_bits & b).map(([, n]) => n);
-    y.faults.textContent = bits.length ? bits.join(", ") : "none";
-    y.cycle.textContent = String(m.cycle);
+    setText(y.faults, bits.length ? bits.join(", ") : "none");
+    setText(y.cycle, String(m.cycle));
   });
+  const inForce = ["Ja", "Da", "Ka"].map((p) => panel.querySelector(`[data-inforce="${CSS.escape(`${ns}/controller/${p}`)}"]`));
   subscribe(`${ns}/controller/state`, (m) => {
     const t = seconds(m.header.stamp);
     y.position.push(t, m.theta_ref, m.theta_ref - m.tracking_error); // θy = θref − (θref − θy), same sample
-    for (const [p, v] of [["Ja", m.Ja], ["Da", m.Da], ["Ka", m.Ka]]) {
-      for (const e of document.querySelectorAll(`[data-inforce="${CSS.escape(`${ns}/controller/${p}`)}"]`)) {
-        e.textContent = fmt(v, 4);
-      }
-    }
+    [m.Ja, m.Da, m.Ka].forEach((v, i) => setText(inForce[i], fmt(v, 4)));
   });
   subscribe(`${ns}/safety/state`, (m) => {
     y.safety = m;
     y.current_rms = m.current_rms;
-    y.monitor.textContent = m.tripped ? "TRIPPED" : "ok";
+    setText(y.monitor, m.tripped ? "TRIPPED" : "ok");
     y.monitor.className = m.tripped ? "bad" : "ok";
-    y.trip.textContent = m.tripped
+    setText(y.trip, m.tripped
       ? `trip: ${REASONS[m.reason] ?? m.reason} at t = ${fmt(seconds(m.header.stamp), 3)} s (cycle ${m.cycle}), ` +
         `latency ${m.latency_cycles} cycles: ${m.detail}`
-      : "";
+      : "");
   });
   subscribe(`${ns}/hw/configuration`, (m) => {
     try {
@@ -357,9 +358,9 @@ function makeYoke(name) {
   });
   subscribe(`${ns}/controller/feel_state`, (m) => {
     y.feel.className = "row";
-    y.feel.textContent = `force feel: profile ${m.profile}${m.on_safe_profile ? " (safe profile: flight link stale)" : ""}` +
+    setText(y.feel, `force feel: profile ${m.profile}${m.on_safe_profile ? " (safe profile: flight link stale)" : ""}` +
       `, blend ${fmt(m.blend, 2)}, autopilot ${m.autopilot} (${fmt(m.autopilot_weight, 2)}), trim ${fmt(m.trim_neutral, 3)} rad, ` +
-      `q ${fmt(m.dynamic_pressure, 0)} Pa, gradient ×${fmt(m.gradient_scale, 2)}, damping ×${fmt(m.damping_scale, 2)}`;
+      `q ${fmt(m.dynamic_pressure, 0)} Pa, gradient ×${fmt(m.gradient_scale, 2)}, damping ×${fmt(m.damping_scale, 2)}`);
   });
   return y;
 }
@@ -410,31 +411,36 @@ function layout() {
   if (!subscribedCommon && ay.channels.has("/coupling/state")) {
     subscribedCommon = true;
     subscribe("/coupling/state", (m) => {
-      $("coupling-mode").textContent = COUPLING_MODES[m.mode] ?? String(m.mode);
-      $("coupling-requested").textContent = COUPLING_MODES[m.requested_mode] ?? String(m.requested_mode);
-      $("coupling-link").textContent = m.link_healthy ? "healthy" : "LOST";
-      $("coupling-dual").textContent = m.dual_input ? "YES" : "no";
-      $("coupling-priority").textContent = m.priority || "none";
-      $("coupling-alert").textContent = m.alert;
+      setText($("coupling-mode"), COUPLING_MODES[m.mode] ?? String(m.mode));
+      setText($("coupling-requested"), COUPLING_MODES[m.requested_mode] ?? String(m.requested_mode));
+      setText($("coupling-link"), m.link_healthy ? "healthy" : "LOST");
+      setText($("coupling-dual"), m.dual_input ? "YES" : "no");
+      setText($("coupling-priority"), m.priority || "none");
+      setText($("coupling-alert"), m.alert);
     });
     client.getParameters([], "initial");
     client.subscribeParameterUpdates([...ay.yokes.keys()].flatMap((y) =>
       IMPEDANCE.map(([p]) => `/${y}/controller/${p}`)).concat(["/coupling/mode", ...COUPLING_GAINS.map(([p]) => `/coupling/${p}`)]));
   }
-  if (ay.channels.has("/bridge/recording")) {
-    subscribe("/bridge/recording", (m) => {
+  // The bridge's own recording control: its ~recording topic and ~record service (`/bridge/...` by default).
+  const recordingTopic = [...ay.channels.values()].find((c) => /\/recording$/.test(c.topic) && c.schemaName === "std_msgs/String");
+  if (recordingTopic) {
+    subscribe(recordingTopic.topic, (m) => {
       ay.recording = m.data;
       $("recording-state").textContent = m.data ? `recording: ${m.data}` : "recording: off";
     });
   }
-  const recordable = ay.services.has("/bridge/record");
-  $("record-start").disabled = !recordable;
-  $("record-stop").disabled = !recordable;
+  ay.recordService = [...ay.services.keys()].find((n) => /\/record$/.test(n)) ?? null;
+  $("record-start").disabled = !ay.recordService;
+  $("record-stop").disabled = !ay.recordService;
 }
 
 for (const [id, on] of [["record-start", true], ["record-stop", false]]) {
   const b = $(id);
-  b.onclick = () => confirmThen(b.dataset.confirm, () => callService("/bridge/record", { data: on }, (t) => logLine(t)));
+  b.onclick = () => confirmThen(b.dataset.confirm, () => callService(ay.recordService, { data: on }, (t) => {
+    $("recording-answer").textContent = t;
+    logLine(t, t.includes("refused") || t.includes("failed") ? "warn" : "info");
+  }));
 }
 
 setInterval(() => {
@@ -443,5 +449,5 @@ setInterval(() => {
     y.torque.draw();
     y.current.draw();
   }
-  $("clock").textContent = `t = ${fmt(ay.time, 2)} s${params.has("token") ? "" : ""}`;
+  setText($("clock"), `t = ${fmt(ay.time, 2)} s`);
 }, DRAW_PERIOD_MS);

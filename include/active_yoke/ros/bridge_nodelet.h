@@ -8,7 +8,9 @@
 //    /coupling): a set is a `<target>/set_parameters` call with only the named fields, the very request
 //    `dynparam set` makes, so every check of the node applies; a value the node sent back unchanged is a refusal,
 //    and its text (the node's ROS_ERROR, read from /rosout) goes to the client as an error status.
-//  - services: each yoke's safety/reset (std_srvs/Trigger) and hw/enable (std_srvs/SetBool).
+//  - services: each yoke's safety/reset (std_srvs/Trigger) and hw/enable (std_srvs/SetBool), and the bridge's own
+//    ~record (std_srvs/SetBool: start / stop a recorded session, `rosbag record` of record.launch's topics into
+//    ~record_dir; its state on ~recording).
 // Every control action is logged with the client it came from. Calls to ROS (subscribe, services) run on a
 // callback queue of their own, never on the bridge's I/O thread.
 #pragma once
@@ -27,6 +29,9 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
+#include <std_srvs/SetBool.h>
+
+#include "active_yoke/core/bridge/session_recording.h"
 
 #include "active_yoke/core/bridge/websocket_server.h"
 
@@ -66,6 +71,8 @@ class BridgeNodelet : public nodelet::Nodelet, public bridge::BridgeHandler {
   std::vector<bridge::Parameter> parametersOf(const std::string& target, const dynamic_reconfigure::Config& c) const;
   std::vector<bridge::Parameter> currentParameters(const std::vector<std::string>& names);
   std::string refusalText(const std::string& target, const ros::WallTime& since);
+  bool onRecord(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  void publishRecording();  // under recording_mutex_
   void serviceCall(bridge::ClientId client, const std::string& origin, const bridge::Service& service,
                    uint32_t call_id, const std::vector<uint8_t>& payload);
 
@@ -82,6 +89,13 @@ class BridgeNodelet : public nodelet::Nodelet, public bridge::BridgeHandler {
   std::atomic<uint64_t> type_mismatches_{0};
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::WallTimer diagnostics_timer_;
+  // ~record (std_srvs/SetBool) starts / stops one recorded session (core/bridge/session_recording.h); ~recording
+  // (latched std_msgs/String) says the bag being written, "" when none.
+  std::mutex recording_mutex_;  // the service (nodelet queue) against the reaping timer
+  std::unique_ptr<bridge::SessionRecording> recording_;
+  ros::ServiceServer record_srv_;
+  ros::Publisher recording_pub_;
+  ros::WallTimer recording_timer_;
 };
 
 }  // namespace active_yoke
