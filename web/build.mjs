@@ -2,7 +2,7 @@
 // dist/ for the bridge to serve; run by `npm ci` (the "prepare" script) and `npm run build`. No CDN: the page loads
 // only what the bridge serves from this directory.
 import { build } from "esbuild";
-import { copyFileSync, mkdirSync } from "node:fs";
+import { copyFileSync, mkdirSync, writeFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -20,3 +20,5 @@ await build({
   logLevel: "warning",
 });
 copyFileSync(join(here, "node_modules", "uplot", "dist", "uPlot.min.css"), join(here, "dist", "uPlot.min.css"));
+// npm's tree is no part of the catkin package: catkin_lint (scripts/test.sh's check) would report its executables.
+writeFileSync(join(here, "node_modules", "CATKIN_IGNORE"), "");

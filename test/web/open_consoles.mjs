@@ -13,6 +13,8 @@ const n = Number(args.pages ?? 1);
 const browser = await chromium.launch({
   executablePath: args.chromium ?? "/usr/bin/chromium",
   args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+  // SIGTERM is this script's cue to report: playwright must not close the browser on it first.
+  handleSIGINT: false, handleSIGTERM: false, handleSIGHUP: false,
 });
 const pages = [];
 for (let i = 0; i < n; i++) {
