@@ -44,6 +44,13 @@ void FlightGearBridgeNodelet::onInit() {
     throw std::runtime_error("flightgear_bridge: ~yoke_state_timeout out of range");
   }
 
+  // Everything the callbacks use exists before the first subscriber or timer: the loader's worker threads serve
+  // this nodelet's queue while onInit still runs (the publish timer once called diagnostics_->update() on a null
+  // pointer when the Updater's parameter reads took longer than a timer period, at the start of a loaded flight).
+  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  diagnostics_->setHardwareID("flightgear " + config_.bridge.flightgear_host);
+  diagnostics_->add("flightgear link", this, &FlightGearBridgeNodelet::diagnose);
+
   io_.resize(yokes_.size());
   for (std::size_t i = 0; i < yokes_.size(); ++i) {
     const std::string ns = "/" + yokes_[i];
@@ -60,9 +67,6 @@ void FlightGearBridgeNodelet::onInit() {
                                   this);
   send_timer_ = nh.createTimer(ros::Duration(1.0 / config_.send_rate), &FlightGearBridgeNodelet::onSendTimer, this);
 
-  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-  diagnostics_->setHardwareID("flightgear " + config_.bridge.flightgear_host);
-  diagnostics_->add("flightgear link", this, &FlightGearBridgeNodelet::diagnose);
   NODELET_INFO("flightgear_bridge: listening on udp %s:%d (%s), sending the elevator of %s to %s:%d, the autopilot "
                "release to %s:%d; inputs to %zu yoke(s)",
                config_.bridge.listen_host.c_str(), bridge_->listenPort(), config_.bridge.output_protocol.c_str(),
