@@ -5,12 +5,15 @@
 // latched (so a command acts one cycle after it is sent: command_delay 1). Time for the pilot and for the fault
 // schedule is the SYNC count times the period, so a lockstep master makes the whole bench load-independent.
 // Fault injection from options. Runs until SIGINT/SIGTERM; prints what the drive did on exit.
+// --torque-log FILE: the drive's applied torque as the drive has it in effect (not what the master commanded,
+// not through the hardware node), for the fault campaign (issue 18): one line per SYNC and one per change.
 #include <linux/can/error.h>
 #include <poll.h>
 #include <unistd.h>
 #include <time.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -76,6 +79,51 @@ struct Faults {
   double sensor_out_of_range_at = -1.0;
 };
 
+// The applied-torque readout (--torque-log): one line per SYNC received and one per change of the applied torque,
+// the CiA 402 state or the NMT state between SYNCs, each line written out at once (line-buffered):
+//   <CLOCK_MONOTONIC [s]> <SYNCs received> <applied torque [per mille of 0x6076]> <at the yoke [N.m]>
+//   <CiA 402 state> <NMT state> <sync|change>
+// State names without spaces (switch_on_disabled). The monotonic time is the system's, so a test compares it with
+// its own injection time; the SYNC count includes every SYNC on the bus (a foreign one too).
+class TorqueLog {
+ public:
+  TorqueLog(const std::string& path, double yoke_nm_per_mille) : per_mille_nm_(yoke_nm_per_mille) {
+    if (path.empty()) return;
+    file_ = std::fopen(path.c_str(), "w");
+    if (!file_) throw std::runtime_error("--torque-log " + path + ": " + std::strerror(errno));
+    std::setvbuf(file_, nullptr, _IOLBF, 0);
+  }
+  ~TorqueLog() {
+    if (file_) std::fclose(file_);
+  }
+  // `sync`: a SYNC was just processed; otherwise writes only when something changed.
+  void note(double now, std::uint64_t syncs, std::int16_t applied, DriveState ds, NmtState ns, bool sync) {
+    if (!file_) return;
+    const bool changed = applied != applied_ || ds != ds_ || ns != ns_;
+    if (!sync && !changed) return;
+    applied_ = applied;
+    ds_ = ds;
+    ns_ = ns;
+    char a[40], b[24];
+    name(driveStateName(ds), a, sizeof a);
+    name(nmtStateName(ns), b, sizeof b);
+    std::fprintf(file_, "%.6f %llu %d %.4f %s %s %s\n", now, static_cast<unsigned long long>(syncs), applied,
+                 applied * per_mille_nm_, a, b, sync ? "sync" : "change");
+  }
+
+ private:
+  static void name(const char* in, char* out, std::size_t n) {
+    std::size_t i = 0;
+    for (; in[i] && i + 1 < n; ++i) out[i] = in[i] == ' ' ? '_' : in[i];
+    out[i] = 0;
+  }
+  std::FILE* file_ = nullptr;
+  double per_mille_nm_;
+  std::int16_t applied_ = -32768;
+  DriveState ds_ = DriveState::kNotReadyToSwitchOn;
+  NmtState ns_ = NmtState::kBootUp;
+};
+
 // Counts frames the bench sends (for the exit report) and lets an injected bus-off go out as an error frame.
 class CountingSink : public FrameSink {
  public:
@@ -118,6 +166,11 @@ int main(int argc, char** argv) {
                  "the drive stops hearing the master's heartbeat from this wall time after start-up [s]");
   app.add_option("--sensor-out-of-range-at", f.sensor_out_of_range_at,
                  "the torque-sensor converter sits at its end stop from this time [s]");
+  std::string torque_log;
+  app.add_option("--torque-log", torque_log,
+                 "write the drive's applied torque (what it has in effect, at each SYNC and each change) to this "
+                 "file, one line each: monotonic time [s], SYNC count, per mille, N.m at the yoke, CiA 402 state, "
+                 "NMT state, sync|change");
   int priority = 0;
   app.add_option("--realtime-priority", priority,
                  "SCHED_FIFO priority (1-99; 0 = normal scheduling). In real time the virtual drive stands for "
@@ -212,6 +265,11 @@ int main(int argc, char** argv) {
 
     const double rad_to_counts = d.scaling.counts_per_rev * yc.plant.gear_ratio / (2.0 * M_PI);
     const double torque_per_mille = 1.0 / (d.scaling.rated_torque * yc.plant.gear_ratio / 1000.0);  // [1/N.m]
+    TorqueLog tlog(torque_log, 1.0 / torque_per_mille);
+    std::uint64_t bus_syncs = 0;
+    auto effective = [&drive] {
+      return drive.state() == DriveState::kOperationEnabled ? drive.appliedTorque() : std::int16_t{0};
+    };
     std::uint64_t syncs = 0;
     bool emcy_done = false, bus_off_done = false, bus_restart_done = false, master_lost_reported = false;
     int malformed_left = 0, drop_left = 0;
@@ -282,6 +340,9 @@ int main(int argc, char** argv) {
         }
         drive.onFrame(fr, now, sink);
         sensor.onFrame(fr, now, sink);
+        const bool is_sync = id == kSyncCobId && !isErrorFrame(fr);
+        if (is_sync) ++bus_syncs;
+        tlog.note(now, bus_syncs, effective(), drive.state(), drive.nmtState(), is_sync);
         if (id == kSyncCobId && malformed_left > 0) {
           --malformed_left;
           // A TPDO1 of the drive with 3 bytes instead of 8, and a frame on a COB-ID nobody uses.
@@ -292,6 +353,7 @@ int main(int argc, char** argv) {
       const double now = monotonicS();
       drive.poll(now, sink);
       sensor.poll(now, sink);
+      tlog.note(now, bus_syncs, effective(), drive.state(), drive.nmtState(), false);
       if (drive.masterHeartbeatLosses() > 0 && !master_lost_reported) {
         master_lost_reported = true;
         std::fprintf(stderr, "virtual_can_bench: the master's heartbeat was lost: drive reaction (0x6007 = %u), "
