@@ -91,3 +91,19 @@ if(CATKIN_ENABLE_TESTING)
 
   include(${PROJECT_SOURCE_DIR}/cmake/rostests.cmake)
 endif()
+
+if(CATKIN_ENABLE_TESTING)
+  # Issue 18, the fault campaign of the CAN devices (layer "core"): CanDriveBackend against the virtual drive and
+  # sensor module on a hub, cycles to zero torque measured at the drive; rows to $AY_FAULT_CAMPAIGN_DIR.
+  catkin_add_gtest(test_fault_campaign_can test/core/can_hardware/test_fault_campaign_can.cpp
+                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(TARGET test_fault_campaign_can)
+    target_link_libraries(test_fault_campaign_can active_yoke_can_hardware active_yoke_config)
+    if(TARGET GTest::gtest_main)
+      target_link_libraries(test_fault_campaign_can GTest::gtest_main)
+    else()
+      target_link_libraries(test_fault_campaign_can gtest_main)
+    endif()
+    target_compile_definitions(test_fault_campaign_can PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endif()
