@@ -68,3 +68,10 @@ foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch 
 endforeach()
 # issue 21: the console's launch file (its node is not in the runtime list above).
 roslaunch_add_file_check(launch/console.launch DEPENDENCIES bridge)
+
+# Issue 18, the fault campaign of the CAN devices on the virtual CAN bench (sim_can.launch, lockstep): faults from
+# another tool on the pilot's bus, cycles to zero torque at the drive, recovery; one-process and per-yoke layouts.
+active_yoke_add_rostest_gtest(campaign_can)
+target_link_libraries(rostest_campaign_can active_yoke_can)
+add_dependencies(rostest_campaign_can yoke_manager)  # sim_can.launch's one-process layout
+add_rostest(test/ros/campaign_can_per_yoke.test DEPENDENCIES rostest_campaign_can)

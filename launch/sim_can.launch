@@ -29,6 +29,7 @@
   <arg name="copilot_bench_args" default="" doc="extra virtual_can_bench options for the copilot yoke"/>
   <arg name="auto_enable" default="false" doc="the drives start enabled; off by default with hardware:=can, as on the real bench (call hw/enable true); the rostests of the virtual bench set it"/>
   <arg name="bag" default="/tmp/active_yoke_sim_can.bag" doc="bag file path for record:=true"/>
+  <arg name="bus_prefix" default="/tmp/active_yoke" doc="the virtual buses are the hubs unix:BUS_PREFIX_pilot.can and unix:BUS_PREFIX_copilot.can (a test picks its own, so two launches on one machine do not share a bus)"/>
   <arg name="use_nodelets" default="true" doc="true: nodelets (see shared_manager); false: plain nodes, each its own process"/>
   <arg name="shared_manager" default="true"
        doc="with use_nodelets: true = one nodelet manager /yokes_manager hosts both yokes' stacks, the coupling nodelet and, in real time, the recorder (no TCP on the 1 kHz path: the fastest layout, docs/performance.md; a crash stops both yokes, whose drives then quick-stop on the lost master heartbeat); false = a manager per yoke, the coupling node and rosbag record each a process of its own"/>
@@ -74,12 +75,12 @@
        that always answers, so in real time they run at the hardware node's SCHED_FIFO priority: at normal
        priority behind the real-time master, a busy machine stalls them for over 10 cycles and the master
        rightly raises "no TPDO from drive node 1 for 10 cycles" (FAULT_DRIVE, a monitor trip). -->
-  <node pkg="active_yoke" type="can_hub" name="can_hub_pilot" args="unix:/tmp/active_yoke_pilot.can --realtime-priority $(arg realtime_priority)" required="true" output="$(arg output)"/>
-  <node pkg="active_yoke" type="can_hub" name="can_hub_copilot" args="unix:/tmp/active_yoke_copilot.can --realtime-priority $(arg realtime_priority)" required="true" output="$(arg output)"/>
+  <node pkg="active_yoke" type="can_hub" name="can_hub_pilot" args="unix:$(arg bus_prefix)_pilot.can --realtime-priority $(arg realtime_priority)" required="true" output="$(arg output)"/>
+  <node pkg="active_yoke" type="can_hub" name="can_hub_copilot" args="unix:$(arg bus_prefix)_copilot.can --realtime-priority $(arg realtime_priority)" required="true" output="$(arg output)"/>
   <node pkg="active_yoke" type="virtual_can_bench" name="virtual_can_bench_pilot" required="true" output="$(arg output)"
-        args="unix:/tmp/active_yoke_pilot.can --realtime-priority $(arg realtime_priority) --yoke pilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _pilot_bench_scenario) $(arg pilot_bench_args)"/>
+        args="unix:$(arg bus_prefix)_pilot.can --realtime-priority $(arg realtime_priority) --yoke pilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _pilot_bench_scenario) $(arg pilot_bench_args)"/>
   <node pkg="active_yoke" type="virtual_can_bench" name="virtual_can_bench_copilot" required="true" output="$(arg output)"
-        args="unix:/tmp/active_yoke_copilot.can --realtime-priority $(arg realtime_priority) --yoke copilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _copilot_bench_scenario) $(arg copilot_bench_args)"/>
+        args="unix:$(arg bus_prefix)_copilot.can --realtime-priority $(arg realtime_priority) --yoke copilot --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) $(arg _copilot_bench_scenario) $(arg copilot_bench_args)"/>
 
   <!-- The one-process layout: both yokes, the coupling nodelet and the real-time recorder in one manager. -->
   <node if="$(arg _shared)" pkg="active_yoke" type="yoke_manager" name="yokes_manager" required="true"
@@ -92,7 +93,7 @@
     <arg name="yoke" value="pilot"/>
     <arg name="hardware" value="can"/>
     <arg name="bench_config_file" value="$(arg bench_config_file)"/>
-    <arg name="can_interface" value="unix:/tmp/active_yoke_pilot.can"/>
+    <arg name="can_interface" value="unix:$(arg bus_prefix)_pilot.can"/>
     <arg name="eds_file" value="$(find active_yoke)/config/eds/virtual_cia402_drive.eds"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="config_file" value="$(arg config_file)"/>
@@ -115,7 +116,7 @@
     <arg name="yoke" value="copilot"/>
     <arg name="hardware" value="can"/>
     <arg name="bench_config_file" value="$(arg bench_config_file)"/>
-    <arg name="can_interface" value="unix:/tmp/active_yoke_copilot.can"/>
+    <arg name="can_interface" value="unix:$(arg bus_prefix)_copilot.can"/>
     <arg name="eds_file" value="$(find active_yoke)/config/eds/virtual_cia402_drive.eds"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="config_file" value="$(arg config_file)"/>
