@@ -147,6 +147,14 @@ TEST(CampaignCan, FaultsFromAnotherToolOnTheBusTakeTheTorqueOffAtTheDriveAndTheD
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
+  // Reads the torque log, and what the hub delivers to the test's own peer (not needed: read so the hub does not
+  // queue and drop frames for a peer that never reads).
+  auto poll = [&] {
+    log.poll();
+    can::CanFrame f;
+    while (port.receive(f) == can::ReceiveResult::kFrame) {
+    }
+  };
   auto send = [&](const char* candump) {
     can::CanFrame f;
     ASSERT_TRUE(can::parseCandumpFrame(candump, f)) << candump;
@@ -168,7 +176,7 @@ TEST(CampaignCan, FaultsFromAnotherToolOnTheBusTakeTheTorqueOffAtTheDriveAndTheD
   };
 
   // The pilot pushes 0.5 N.m (the scenario): the drive holds the yoke against it with a nonzero torque.
-  ASSERT_TRUE(waitUntil([&] { log.poll(); return log.pushingFor(200); }, 120.0))
+  ASSERT_TRUE(waitUntil([&] { poll(); return log.pushingFor(200); }, 120.0))
       << "the drive never pushed steadily (" << log.lines().size() << " lines in " << torque_log << ")";
 
   const std::vector<Fault> faults = {
@@ -192,12 +200,12 @@ TEST(CampaignCan, FaultsFromAnotherToolOnTheBusTakeTheTorqueOffAtTheDriveAndTheD
   };
   for (const Fault& f : faults) {
     SCOPED_TRACE(f.id);
-    ASSERT_TRUE(waitUntil([&] { log.poll(); return log.pushingFor(100); }, 60.0)) << "not pushing before " << f.id;
+    ASSERT_TRUE(waitUntil([&] { poll(); return log.pushingFor(100); }, 60.0)) << "not pushing before " << f.id;
     const std::size_t hw_before = hw.size();
     const double t_inj = monotonicNow();
     send(f.frame.c_str());
     // At the drive: its applied torque reaches 0.
-    ASSERT_TRUE(waitUntil([&] { log.poll(); return log.firstZeroAfter(t_inj).has_value(); }, 30.0))
+    ASSERT_TRUE(waitUntil([&] { poll(); return log.firstZeroAfter(t_inj).has_value(); }, 30.0))
         << f.id << ": the drive still pushes";
     const long long s0 = log.syncsAt(t_inj);
     const TorqueLine zero = *log.firstZeroAfter(t_inj);
@@ -211,7 +219,7 @@ TEST(CampaignCan, FaultsFromAnotherToolOnTheBusTakeTheTorqueOffAtTheDriveAndTheD
     }, 30.0)) << f.id << ": no fault bit " << f.bit << " on hw/state";
     ASSERT_TRUE(waitUntil([&] { const auto s = safety.last(); return s && s->tripped; }, 30.0)) << f.id << ": no trip";
     // Latched: no torque at the drive for 300 SYNCs (0.3 s of the bench) without an operator.
-    ASSERT_TRUE(waitUntil([&] { log.poll(); return log.syncLinesAfter(zero.t) >= 300; }, 60.0));
+    ASSERT_TRUE(waitUntil([&] { poll(); return log.syncLinesAfter(zero.t) >= 300; }, 60.0));
     const bool latched = !log.nonzeroAfter(zero.t);
     EXPECT_TRUE(latched) << f.id << ": the torque came back at the drive without safety/reset and hw/enable";
     // Recovery, the documented sequence: safety/reset (once the cause is gone and the fault cleared), hw/enable true.
@@ -221,7 +229,7 @@ TEST(CampaignCan, FaultsFromAnotherToolOnTheBusTakeTheTorqueOffAtTheDriveAndTheD
     ASSERT_TRUE(waitUntil([&] { return call("/pilot/hw/enable", true, message); }, 30.0))
         << f.id << ": hw/enable refused: " << message;
     const double t_enable = monotonicNow();
-    ASSERT_TRUE(waitUntil([&] { log.poll(); return log.nonzeroAfter(t_enable); }, 30.0))
+    ASSERT_TRUE(waitUntil([&] { poll(); return log.nonzeroAfter(t_enable); }, 30.0))
         << f.id << ": the drive does not push again after safety/reset and hw/enable true";
     EXPECT_LE(cycles, f.bound) << f.id << ": " << cycles << " SYNCs to zero torque at the drive";
     EXPECT_GE(cycles, 0);

@@ -540,10 +540,13 @@ void CanDriveBackend::decodeSample() {
   } else if (enable_wish_ && !cia402_.enableRequested() && !starting_) {
     // Issue 18 item 13: any other way the enable was dropped here (a mode change, a fault already cleared):
     // the node must never show DRIVE_ENABLED for a limp drive, and one new enable must bring it back.
+    // Only when no cause is present: every fault drops the enable request, and this text written over the
+    // cause's ("enable again" while the bus is still off) misled the operator (FaultCampaignCan.TheCausesText...).
+    if (bits == 0)
+      std::snprintf(text, sizeof text, "drive node %u is disabled by the CAN backend (%s, 0x6061 %s) although the "
+                    "node asks for torque: enable again", c_.bus.drive.node_id, driveStateName(cia402_.state()),
+                    cia402_.modeConfirmed() ? "confirmed" : "not the target mode");
     bits |= fault::kDrive;
-    std::snprintf(text, sizeof text, "drive node %u is disabled by the CAN backend (%s, 0x6061 %s) although the "
-                  "node asks for torque: enable again", c_.bus.drive.node_id, driveStateName(cia402_.state()),
-                  cia402_.modeConfirmed() ? "confirmed" : "not the target mode");
   }
   const std::uint64_t hb_failures = hb_send_failures_.load(std::memory_order_relaxed);
   if (hb_bus_failed_.load(std::memory_order_acquire) || hb_failures != hb_send_failures_seen_) {

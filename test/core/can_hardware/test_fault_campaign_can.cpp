@@ -588,6 +588,36 @@ TEST(FaultCampaignCan, ModuleEmcy) {
                     "the EMCY frame of node 17: FAULT_SENSOR", {}, 2, true, true, kRecovery});
 }
 
+// Issue 18 item 8 (texts), found while measuring: the cause's own text must stay on hw/state while the cause lasts.
+// It was replaced one cycle after the fault by the generic "drive node 1 is disabled by the CAN backend ...
+// although the node asks for torque: enable again" (the backend drops the enable request at every fault, and that
+// branch wrote its text last), so an operator read "enable again" while the bus was still off or the drive's
+// heartbeat still missing.
+TEST(FaultCampaignCan, TheCausesTextStaysWhileTheCauseLasts) {
+  {
+    CampaignBus bus;
+    bus.start();
+    CanDriveBackend b(configFor(bus.iface()));
+    enableAndPush(b, bus);
+    injectAndMeasure(b, bus, Fault::kBusOff, fault::kDrive, "bus-off");
+    for (int i = 0; i < 20; ++i) {
+      const BackendSample s = cycle(b, 1.0, true);
+      EXPECT_NE(std::strstr(s.fault_text, "bus-off"), nullptr) << "cycle " << i << " after the fault: " << s.fault_text;
+    }
+  }
+  CampaignBus bus;
+  bus.start();
+  CanDriveBackend b(configFor(bus.iface()));
+  enableAndPush(b, bus);
+  bus.inject(Fault::kDriveHeartbeatLost);
+  const double t0 = now();
+  while (!(b.measure().fault_bits & fault::kDrive) && now() - t0 < 2.0) cycle(b, 1.0, true);
+  for (int i = 0; i < 20; ++i) {
+    const BackendSample s = cycle(b, 1.0, true);
+    EXPECT_NE(std::strstr(s.fault_text, "drive node 1 heartbeat lost"), nullptr) << "cycle " << i << ": " << s.fault_text;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // Faults with no torque effect: counted and ignored, the drive keeps applying the command, no fault bit.
 
