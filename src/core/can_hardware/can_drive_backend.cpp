@@ -524,13 +524,14 @@ void CanDriveBackend::decodeSample() {
   // NMT: a node out of operational takes no PDO; the watch takes the drive's torque off by NMT + SDO, and restarts
   // the node once the node dropped its enable wish (never after a reboot: it lost its configuration).
   const bool may_restart = !enable_wish_ && !rebooted_;
+  // A rebooted node is pre-operational too; its reboot text (a restart is needed) is the one the operator must read.
   if (drive_nmt_.update(drive_hb_, may_restart, now, port_)) {
     bits |= fault::kDrive;
-    std::snprintf(text, sizeof text, "drive %.150s", drive_nmt_.text());
+    if (!rebooted_) std::snprintf(text, sizeof text, "drive %.150s", drive_nmt_.text());
   }
   if (sensor_nmt_.update(sensor_hb_, may_restart, now, port_)) {
     bits |= fault::kSensor;
-    std::snprintf(text, sizeof text, "sensor module %.140s", sensor_nmt_.text());
+    if (!rebooted_) std::snprintf(text, sizeof text, "sensor module %.140s", sensor_nmt_.text());
   }
   // The drive left operation enabled by itself: a fault while the node still wishes it enabled (the old wish is
   // never taken again; a new enable walks the normal path).

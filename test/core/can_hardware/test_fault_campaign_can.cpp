@@ -66,7 +66,8 @@ constexpr std::int16_t kTorquePm = 31;    // 1 N.m at the yoke = round(1000 / 32
 // One row of the campaign table (docs/safety.md "Fault campaign"; format shared with campaign_ros).
 struct Row {
   std::string id, fault, injected, detected_by;
-  std::optional<int> cycles, bound;  // nullopt: null (the fault never had torque on, or has no torque effect)
+  std::optional<int> cycles;  // nullopt: null (the fault never had torque on, or has no torque effect)
+  std::optional<int> bound;   // always set (0 for a null row)
   bool deterministic = true;
   bool latched = true;
   std::string recovery;
@@ -136,6 +137,9 @@ enum class Fault {
   kDuplicateTpdo,         // an identical copy of the drive's TPDO1 after the real one, 20 cycles
   kMalformed,             // a short TPDO1 and an unknown COB-ID, 20 cycles
   kMasterFramesLost,      // the master's SYNC and RPDO no longer reach the drive (its TX queue full) until cleared
+  kRebootDrive,           // the drive resets (power glitch): boot-up message, pre-operational, its configuration lost
+  kRebootModule,          // the same for the sensor module
+  kSensorOutOfRange,      // the torque sensor's converter at its end stop 0x7FFF (until cleared)
 };
 
 // A hub and, in their own thread, the virtual drive and sensor module with fixed feedback; the measurement at
@@ -301,6 +305,7 @@ class CampaignBus {
         drive.setHeartbeatStopped(false);
         sensor.setTpdosSuppressed(false);
         sensor.setHeartbeatStopped(false);
+        sensor.setInputs(80, 1600);
         clear_ = false;
       }
       drive.poll(now(), tap);
@@ -344,6 +349,9 @@ class CampaignBus {
       case Fault::kSpoofedTpdo: per_sync_left = 5; break;
       case Fault::kDuplicateTpdo: per_sync_left = 20; break;
       case Fault::kMalformed: per_sync_left = 20; break;
+      case Fault::kRebootDrive: drive.powerOn(now(), tap); break;
+      case Fault::kRebootModule: sensor.powerOn(now(), tap); break;
+      case Fault::kSensorOutOfRange: sensor.setInputs(32767, 1600); break;
       case Fault::kMasterFramesLost:
       case Fault::kMark:
       case Fault::kNone: break;
@@ -588,6 +596,48 @@ TEST(FaultCampaignCan, ModuleEmcy) {
                     "the EMCY frame of node 17: FAULT_SENSOR", {}, 2, true, true, kRecovery});
 }
 
+// A sensor value out of range (CiA 401 end stop 0x7FFF): FAULT_SENSOR.
+TEST(FaultCampaignCan, SensorOutOfRange) {
+  deterministicRow(Fault::kSensorOutOfRange, fault::kSensor, "torque sensor out of range",
+                   {"sensor_out_of_range", "the torque sensor's converter at its end stop (0x7FFF: over-range)",
+                    "the module (its analogue input)", "AnalogInput (CiA 401 range and end stops): FAULT_SENSOR", {}, 2,
+                    true, true, kRecovery},
+                   0.2, true);
+}
+
+// Issue 18 item 8: a reboot names the node, and only a restart of the hardware node brings it back (the node lost
+// its configuration: PDO mapping, 0x6007, 0x1016, limits).
+void rebootRow(Fault f, const char* text, Row row) {
+  CampaignBus bus;
+  bus.start();
+  auto b = std::make_unique<CanDriveBackend>(configFor(bus.iface(), 0.02));
+  enableAndPush(*b, bus);
+  row.cycles = injectAndMeasure(*b, bus, f, fault::kDrive, text);
+  row.latched = latchedWhileTheOldWishLasts(*b, bus, 5);
+  EXPECT_TRUE(row.latched);
+  // Dropping the wish is not enough: the fault stays (never cleared without a restart).
+  EXPECT_EQ(until(*b, 0.0, false, 30, [](const BackendSample& s) { return s.fault_bits == 0; }), -1)
+      << "a rebooted node's fault cleared without a restart of the hardware node";
+  b.reset();  // the hardware node restarted: configures the node again
+  b = std::make_unique<CanDriveBackend>(configFor(bus.iface()));
+  enableAndPush(*b, bus);
+  record(row);
+}
+
+TEST(FaultCampaignCan, DriveReboot) {
+  rebootRow(Fault::kRebootDrive, "drive node 1 on",
+            {"reboot_drive", "the drive resets by itself (a power glitch): boot-up, pre-operational, configuration lost",
+             "the drive", "HeartbeatConsumer (a boot-up message after start-up): FAULT_DRIVE naming the node", {}, 2,
+             true, true, "restart the hardware node (it configures the node again), then hw/enable true"});
+}
+
+TEST(FaultCampaignCan, ModuleReboot) {
+  rebootRow(Fault::kRebootModule, "sensor module node 17 on",
+            {"reboot_module", "the sensor module resets by itself: boot-up, pre-operational (its TPDOs stop)",
+             "the module", "HeartbeatConsumer (a boot-up message after start-up): FAULT_DRIVE naming the module", {}, 2,
+             true, true, "restart the hardware node (it configures the module again), then hw/enable true"});
+}
+
 // Issue 18 item 8 (texts), found while measuring: the cause's own text must stay on hw/state while the cause lasts.
 // It was replaced one cycle after the fault by the generic "drive node 1 is disabled by the CAN backend ...
 // although the node asks for torque: enable again" (the backend drops the enable request at every fault, and that
@@ -641,8 +691,8 @@ void noEffectRow(Fault f, Row row, const std::function<void(const CanDiagnostics
   EXPECT_EQ(bus.faultResetEdges(), edges) << "the master pulsed fault reset at a healthy drive";
   cycle(b, 1.0, true);
   check(before, b.diagnostics());
-  row.cycles.reset();
-  row.bound.reset();
+  row.cycles.reset();  // null: no zero-torque reaction to measure (none needed, or never on)
+  row.bound = 0;
   row.latched = false;
   record(row);
 }
@@ -703,8 +753,8 @@ void startupRow(const std::function<void(VirtualCanDrive&)>& fault, const char* 
   healthy.start();
   CanDriveBackend b(configFor(healthy.iface()));
   enableAndPush(b, healthy);
-  row.cycles.reset();
-  row.bound.reset();
+  row.cycles.reset();  // null: no zero-torque reaction to measure (none needed, or never on)
+  row.bound = 0;
   row.latched = true;
   record(row);
 }
