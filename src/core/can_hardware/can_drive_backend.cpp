@@ -524,13 +524,14 @@ void CanDriveBackend::decodeSample() {
   // NMT: a node out of operational takes no PDO; the watch takes the drive's torque off by NMT + SDO, and restarts
   // the node once the node dropped its enable wish (never after a reboot: it lost its configuration).
   const bool may_restart = !enable_wish_ && !rebooted_;
+  // A rebooted node is pre-operational too; its reboot text (a restart is needed) is the one the operator must read.
   if (drive_nmt_.update(drive_hb_, may_restart, now, port_)) {
     bits |= fault::kDrive;
-    std::snprintf(text, sizeof text, "drive %.150s", drive_nmt_.text());
+    if (!rebooted_) std::snprintf(text, sizeof text, "drive %.150s", drive_nmt_.text());
   }
   if (sensor_nmt_.update(sensor_hb_, may_restart, now, port_)) {
     bits |= fault::kSensor;
-    std::snprintf(text, sizeof text, "sensor module %.140s", sensor_nmt_.text());
+    if (!rebooted_) std::snprintf(text, sizeof text, "sensor module %.140s", sensor_nmt_.text());
   }
   // The drive left operation enabled by itself: a fault while the node still wishes it enabled (the old wish is
   // never taken again; a new enable walks the normal path).
@@ -540,10 +541,13 @@ void CanDriveBackend::decodeSample() {
   } else if (enable_wish_ && !cia402_.enableRequested() && !starting_) {
     // Issue 18 item 13: any other way the enable was dropped here (a mode change, a fault already cleared):
     // the node must never show DRIVE_ENABLED for a limp drive, and one new enable must bring it back.
+    // Only when no cause is present: every fault drops the enable request, and this text written over the
+    // cause's ("enable again" while the bus is still off) misled the operator (FaultCampaignCan.TheCausesText...).
+    if (bits == 0)
+      std::snprintf(text, sizeof text, "drive node %u is disabled by the CAN backend (%s, 0x6061 %s) although the "
+                    "node asks for torque: enable again", c_.bus.drive.node_id, driveStateName(cia402_.state()),
+                    cia402_.modeConfirmed() ? "confirmed" : "not the target mode");
     bits |= fault::kDrive;
-    std::snprintf(text, sizeof text, "drive node %u is disabled by the CAN backend (%s, 0x6061 %s) although the "
-                  "node asks for torque: enable again", c_.bus.drive.node_id, driveStateName(cia402_.state()),
-                  cia402_.modeConfirmed() ? "confirmed" : "not the target mode");
   }
   const std::uint64_t hb_failures = hb_send_failures_.load(std::memory_order_relaxed);
   if (hb_bus_failed_.load(std::memory_order_acquire) || hb_failures != hb_send_failures_seen_) {
