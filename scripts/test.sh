@@ -10,6 +10,8 @@ ay_install_deps
 ay_build
 ay_devel_env
 rm -rf "$AY_BUILD/test_results"
+# The fault campaign's rows (docs/safety.md, "Fault campaign"): each campaign test writes its rows here.
+export AY_FAULT_CAMPAIGN_DIR="$AY_BUILD/test_results/fault_campaign"
 ay_log "running the tests (results in $AY_BUILD/test_results)"
 # run_tests never fails by itself on a failing test; catkin_test_results gives the verdict.
 make -C "$AY_BUILD" -j1 --no-print-directory run_tests >"$AY_BUILD/run_tests.log" 2>&1 || {
@@ -20,6 +22,8 @@ ay_log "checking the install space and catkin_lint (logs in $AY_BUILD/install_ch
 # Its verdicts are test cases of test_results/active_yoke/install_check.xml, counted below with the others.
 python3 "$AY_ROOT/test/install/install_check.py" --build "$AY_BUILD" --results "$AY_BUILD/test_results" || true
 catkin_test_results --verbose "$AY_BUILD/test_results" | tail -n 30 && status=0 || status=$?
+# Every campaign row within its bound, the deterministic ones as in the committed table.
+python3 "$AY_ROOT/scripts/fault_campaign.py" check --dir "$AY_FAULT_CAMPAIGN_DIR" || status=1
 # One closing line in the plain "N passed, N failed" form that CI reads.
 python3 "$AY_ROOT/scripts/lib/count_results.py" "$AY_BUILD/test_results"
 exit $status
