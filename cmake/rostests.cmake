@@ -68,3 +68,17 @@ foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch 
 endforeach()
 # issue 21: the console's launch file (its node is not in the runtime list above).
 roslaunch_add_file_check(launch/console.launch DEPENDENCIES bridge)
+
+# issue 18: the fault campaign of the ROS chain (docs/safety.md section 4): one test binary, four stacks (sim / CAN
+# backend x one-process / per-yoke layout), each running the faults one after the other and writing its rows.
+add_rostest_gtest(rostest_campaign_chain test/ros/campaign_sim_one_process.test test/ros/campaign_chain.cpp)
+target_include_directories(rostest_campaign_chain PRIVATE ${PROJECT_SOURCE_DIR}/include ${CATKIN_DEVEL_PREFIX}/include
+                           ${catkin_INCLUDE_DIRS})
+target_link_libraries(rostest_campaign_chain active_yoke_can ${catkin_LIBRARIES})
+target_compile_definitions(rostest_campaign_chain PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ACTIVE_YOKE_PYTHON="${PYTHON_EXECUTABLE}")  # runs test/ros/campaign_voice.py
+add_dependencies(rostest_campaign_chain ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_generate_messages_py
+                 ${ACTIVE_YOKE_ROSTEST_RUNTIME})
+foreach(t campaign_sim_per_yoke campaign_can_one_process campaign_can_per_yoke)
+  add_rostest(test/ros/${t}.test DEPENDENCIES rostest_campaign_chain)
+endforeach()
