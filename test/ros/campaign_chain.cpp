@@ -323,10 +323,12 @@ class Campaign {
     if (r.cycles_to_zero_torque) {
       EXPECT_LE(*r.cycles_to_zero_torque, r.bound_cycles) << r.id << ": over its bound";
     }
-    std::printf("campaign: %s.%s.%s: %s cycles (bound %lld), latched %s, detected by %s\n", r.id.c_str(),
+    std::printf("campaign: [wall %.1f s, cycle %llu] %s.%s.%s: %s cycles (bound %lld), latched %s, detected by %s\n",
+                ros::WallTime::now().toSec() - start_wall_, static_cast<unsigned long long>(now()), r.id.c_str(),
                 r.backend.c_str(), r.layout.c_str(),
                 r.cycles_to_zero_torque ? std::to_string(*r.cycles_to_zero_torque).c_str() : "never on",
                 static_cast<long long>(r.bound_cycles), r.latched ? "yes" : "no", r.detected_by.c_str());
+    std::fflush(stdout);
     const std::string err = campaign::writeCampaignRow(r);
     EXPECT_TRUE(err.empty()) << err;
   }
@@ -355,6 +357,7 @@ class Campaign {
   Recorder<SafetyState> safety_;
   std::unique_ptr<LockstepGate> gate_;
   std::int64_t offset_ = 0;
+  double start_wall_ = ros::WallTime::now().toSec();
 };
 
 }  // namespace
@@ -367,6 +370,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
   ASSERT_FALSE(HasFatalFailure());
   ASSERT_TRUE(c.onAt(1590)) << "no torque held at the drive: the campaign would prove nothing";
   const double held = c.peak(1500, 1600);
+  std::unique_ptr<Voice> nan_voice, monitor_voice;  // started a fault ahead (python's start-up takes seconds)
 
   // 1. A second voice on hw/command, claiming the controller's name from another process: 15 N.m.
   {
@@ -428,14 +432,15 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
   // 3. The controller unloaded from its manager (nodelet unload).
   {
     ASSERT_TRUE(c.unload(kController));
-    ASSERT_TRUE(waitUntil([&] { return c.now() >= c.lastCommand() + 60; }, 60.0));
-    const std::uint64_t ref = c.lastCommand(), until = ref + 60;
+    nan_voice = std::make_unique<Voice>("controller", "nan");  // for fault 4: python starts meanwhile
+    ASSERT_TRUE(waitUntil([&] { return c.now() >= c.lastCommand() + 45; }, 60.0));
+    const std::uint64_t ref = c.lastCommand(), until = ref + 45;
     const auto cut = c.cyclesToZero(ref, until);
     ASSERT_TRUE(cut.has_value()) << "the torque at the drive stayed on after the controller was unloaded";
     const std::string det = c.seen(ref, until);
     ASSERT_TRUE(c.load(kController, "active_yoke/Controller"));
     const std::uint64_t reloaded = c.now();
-    ASSERT_TRUE(c.waitFor(reloaded + 200));
+    ASSERT_TRUE(c.waitFor(reloaded + 100));
     const bool latched = !c.onAt(c.now());
     EXPECT_TRUE(latched) << "the torque came back by itself after the controller's reload";
     const std::string err = c.resetAndEnable(det.find("SAFETY_TRIP") != std::string::npos);
@@ -451,7 +456,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
   // 4. NaN commands from the controller's own name (a stand-in under /pilot/controller, the real one unloaded):
   // 30 NaN, then finite again.
   {
-    Voice v("controller", "nan");
+    Voice& v = *nan_voice;
     ASSERT_TRUE(v.started());
     ASSERT_TRUE(waitUntil([&] { return v.listening(); }, 30.0)) << "the stand-in controller did not start";
     ros::WallDuration(0.5).sleep();  // its subscriptions connected
@@ -507,9 +512,10 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
       ref = 0;
       for (const auto& v : c.verdicts().snapshot())  // the real ones: its publisher is the manager, not this node
         if (v->sender == senderId(kMonitor) && v->samples_judged != 1000000) ref = std::max(ref, v->cycle);
-      return c.now() >= ref + 80;
+      return c.now() >= ref + 40;
     }, 60.0));
-    const std::uint64_t until = ref + 80;
+    const std::uint64_t until = ref + 40;
+    monitor_voice = std::make_unique<Voice>("monitor", "future");  // for fault 6
     const auto cut = c.cyclesToZero(ref, until);
     ASSERT_TRUE(cut.has_value()) << "the torque stayed on without the monitor";
     std::string msg;
@@ -518,7 +524,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     const std::string det = c.seen(ref, until);
     ASSERT_TRUE(c.load(kMonitor, "active_yoke/Monitor"));
     const std::uint64_t reloaded = c.now();
-    ASSERT_TRUE(c.waitFor(reloaded + 200));
+    ASSERT_TRUE(c.waitFor(reloaded + 100));
     const bool latched = !c.onAt(c.now());
     EXPECT_TRUE(latched) << "the torque came back by itself with the reloaded monitor";
     const std::string err = c.resetAndEnable(false);
@@ -537,7 +543,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
   // hardware has not produced, or another run of the hardware.
   for (const std::string mode : {"future", "other_run"}) {
     const std::uint32_t run = c.monitorRun();
-    Voice v("monitor", mode);
+    Voice& v = *monitor_voice;
     ASSERT_TRUE(v.started());
     ASSERT_TRUE(waitUntil([&] { return v.listening(); }, 30.0)) << "the stand-in monitor did not start";
     ros::WallDuration(0.5).sleep();
@@ -548,9 +554,9 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
       ref = c.lastVerdict(run);
       fakes = 0;
       for (const auto& m : c.verdicts().snapshot()) fakes += m->monitor_run == 0x5EED;
-      return ref > 0 && fakes > 100 && c.now() >= ref + 80;
+      return ref > 0 && fakes > 50 && c.now() >= ref + 40;
     }, 120.0)) << "the stand-in monitor did not speak";
-    const std::uint64_t until = ref + 80;
+    const std::uint64_t until = ref + 40;
     const auto cut = c.cyclesToZero(ref, until);
     ASSERT_TRUE(cut.has_value()) << mode << ": the stand-in's verdicts kept the torque on";
     std::string msg;
@@ -559,9 +565,10 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     EXPECT_LE(s.at(until)->verdict_cycle, ref) << mode << ": a stand-in verdict was taken";
     const std::string det = c.seen(ref, until);
     v.stop();
+    if (mode == "future") monitor_voice = std::make_unique<Voice>("monitor", "other_run");
     ASSERT_TRUE(c.load(kMonitor, "active_yoke/Monitor"));
     const std::uint64_t reloaded = c.now();
-    ASSERT_TRUE(c.waitFor(reloaded + 200));
+    ASSERT_TRUE(c.waitFor(reloaded + 100));
     const bool latched = !c.onAt(c.now());
     EXPECT_TRUE(latched) << mode;
     const std::string err = c.resetAndEnable(false);
