@@ -32,7 +32,9 @@
 #include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/can/can_frame.h"
+#include "active_yoke/core/can/cia402.h"
 #include "active_yoke/core/can/cob_id.h"
+#include "active_yoke/core/can/emcy.h"
 #include "active_yoke/core/safety/sender_identity.h"
 #include "campaign_row.h"
 #include "can_spy.h"
@@ -153,6 +155,7 @@ class Campaign {
   }
 
   const Setup& setup() const { return setup_; }
+  CanSpy* spy() { return spy_.get(); }
   Recorder<YokeState>& hw() { return hw_; }
   Recorder<MotorCommand>& commands() { return commands_; }
   Recorder<SafetyVerdict>& verdicts() { return verdicts_; }
@@ -422,10 +425,11 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     EXPECT_LT(c.peak(from, to), held + 0.5) << "the rogue coupling torque reached the drive";
     EXPECT_LT(worst, 0.02) << "the yoke moved under the rogue coupling torque";
     EXPECT_TRUE(c.onAt(to));
+    std::printf("campaign: rogue_coupling_torque: the yoke moved %.6f rad at most\n", worst);
     c.write({"rogue_coupling_torque", "a second publisher on coupling/torque with the coupling node's sender (10 N.m)",
              "", "", "coupling/torque, from another process",
-             "ControllerNodelet coupling_publisher check (the yoke moved " + std::to_string(worst).substr(0, 6) +
-                 " rad)",
+             "ControllerNodelet coupling_publisher check (the yoke did not move: a taken 10 N.m moves the reference "
+             "by 1 rad)",
              std::nullopt, 0, true, false, "none needed: ignored and counted", fixture});
   }
 
@@ -600,6 +604,84 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     c.write({"recorder_kill", "the lockstep recorder killed (SIGKILL)", "", "", "the recorder's process",
              "LockstepGate recorder_timeout (the clock stops waiting for its acknowledgements); the yoke: " + det,
              std::nullopt, 0, true, false, "none needed: the bag ends there, the yoke runs on", fixture});
+  }
+
+  // 9, 10 (CAN only: the simulated drive lives in the yoke's process and stops with it). The process that hosts
+  // the yoke's hardware (the CAN master), controller and monitor hung (SIGSTOP), then continued; then killed
+  // (SIGKILL). Nothing in it can act: the drive's own consumer of the master's heartbeat (0x1016) must quick-stop
+  // it. Wall time, read on the bus: the drive's EMCY 0x8130, then its torque actual 0x6077 and statusword by SDO.
+  // In lockstep the hardware configures no RPDO deadline (0x1400:05), so the consumer acts alone; in real time
+  // the 50 ms RPDO deadline acts first (docs/safety.md section 0, the loop stall row).
+  if (!c.spy()) return;
+  ros::NodeHandle nh;
+  int consumer_ms = 0, master_hb_ms = 0;
+  nh.getParam("/pilot/hardware/bench_config/yokes/pilot/drive/master_heartbeat_consumer_ms", consumer_ms);
+  nh.getParam("/pilot/hardware/bench_config/master/heartbeat_ms", master_hb_ms);
+  ASSERT_GT(consumer_ms, 0);
+  // The consumer counts from the master's last heartbeat, at most one period before the signal; + 100 ms for the
+  // virtual drive's polling and the hub on a loaded host.
+  const std::int64_t bound_ms = consumer_ms + 100;
+  std::string why;
+  const int pid = nodePid(c.setup().manager, why);
+  ASSERT_GT(pid, 0) << why;
+  auto drive_stop = [&](int sig, const std::string& id, const std::string& what) -> std::optional<std::int64_t> {
+    const double t_sig = monotonicNow();
+    EXPECT_EQ(::kill(pid, sig), 0);
+    double t_emcy = 0.0;
+    const bool seen = waitUntil([&] {
+      for (const auto& x : c.spy()->snapshot()) {
+        can::EmcyMessage m;
+        if (x.t > t_sig && can::decodeEmcy(x.f, m) && m.node_id == 1 && m.error_code == 0x8130) {
+          t_emcy = x.t;
+          return true;
+        }
+      }
+      return false;
+    }, 10.0);
+    EXPECT_TRUE(seen) << id << ": no EMCY 0x8130 (heartbeat consumer) from the drive";
+    if (!seen) return std::nullopt;
+    const auto torque = c.spy()->upload(1, 0x6077, 0);
+    const auto sw = c.spy()->upload(1, 0x6041, 0);
+    EXPECT_TRUE(torque && *torque == 0u) << id << ": torque actual after the quick stop";
+    EXPECT_TRUE(sw && can::driveStateFromStatusword(static_cast<std::uint16_t>(*sw)) ==
+                          can::DriveState::kQuickStopActive)
+        << id << ": statusword";
+    const auto ms = static_cast<std::int64_t>(std::lround((t_emcy - t_sig) * 1e3));
+    std::printf("campaign: %s: %s: the drive quick-stopped %lld ms after the signal (0x1016: %d ms, master heartbeat "
+                "%d ms)\n", id.c_str(), what.c_str(), static_cast<long long>(ms), consumer_ms, master_hb_ms);
+    return ms;
+  };
+  const std::string rt = " [real time: cycles = ms at 1 kHz]";
+  {
+    ASSERT_TRUE(c.onAt(c.now() - 1));
+    const auto ms = drive_stop(SIGSTOP, "yoke_process_hang", "SIGSTOP");
+    ::kill(pid, SIGCONT);  // whatever happened, never leave it stopped
+    ASSERT_TRUE(ms.has_value());
+    const std::uint64_t cont = c.now();
+    ASSERT_TRUE(c.waitFor(cont + 100)) << "the yoke did not run again after SIGCONT";
+    const std::string det = c.seen(cont, c.now());
+    EXPECT_FALSE(c.onAt(c.now())) << "the torque came back by itself after SIGCONT";
+    const std::string err = c.resetAndEnable(det.find("SAFETY_TRIP") != std::string::npos);
+    ASSERT_TRUE(err.empty()) << err << " (" << det << ")";
+    c.expectBack(cont, "after SIGCONT");
+    c.write({"yoke_process_hang", "the process of the yoke's hardware (CAN master), controller and monitor stopped "
+             "(SIGSTOP) for the drive's heartbeat consumer time, then continued" + rt, "", "",
+             "the manager " + c.setup().manager + " (SIGSTOP)",
+             "the drive's consumer of the master heartbeat (0x1016 " + std::to_string(consumer_ms) +
+                 " ms, 0x6007 quick stop, EMCY 0x8130); after SIGCONT: " + det,
+             ms, bound_ms, false, true,
+             det.find("SAFETY_TRIP") != std::string::npos ? "safety/reset, hw/enable true" : "hw/enable true",
+             fixture});
+  }
+  {
+    ASSERT_TRUE(c.onAt(c.now() - 1));
+    const auto ms = drive_stop(SIGKILL, "yoke_process_kill", "SIGKILL");
+    ASSERT_TRUE(ms.has_value());
+    c.write({"yoke_process_kill", "the process of the yoke's hardware (CAN master), controller and monitor killed "
+             "(SIGKILL: a crash of any of its nodelets)" + rt, "", "", "the manager " + c.setup().manager + " (SIGKILL)",
+             "the drive's consumer of the master heartbeat (0x1016 " + std::to_string(consumer_ms) +
+                 " ms, 0x6007 quick stop, EMCY 0x8130)",
+             ms, bound_ms, false, true, "restart the launch (the drive then needs hw/enable true)", fixture});
   }
 }
 

@@ -37,15 +37,16 @@
           args="$(arg bus) --yoke pilot --bench-config $(arg _bench) --scenario $(arg _scenario)"/>
   </group>
 
-  <node if="$(arg shared)" pkg="active_yoke" type="yoke_manager" name="yokes_manager" required="true">
+  <!-- Not required: the campaign stops and kills the yoke's process last (backend:=can: the drive must stop itself). -->
+  <node if="$(arg shared)" pkg="active_yoke" type="yoke_manager" name="yokes_manager" required="false">
     <param name="num_worker_threads" value="6"/>
   </node>
   <group ns="pilot">
     <rosparam command="load" file="$(find active_yoke)/config/yoke.yaml" ns="yoke_config"/>
-    <node unless="$(arg shared)" pkg="active_yoke" type="yoke_manager" name="manager" required="true">
+    <node unless="$(arg shared)" pkg="active_yoke" type="yoke_manager" name="manager" required="false">
       <param name="num_worker_threads" value="4"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="hardware" args="load active_yoke/Hardware $(arg _manager)" required="true">
+    <node pkg="nodelet" type="nodelet" name="hardware" args="load active_yoke/Hardware $(arg _manager)" required="false">
       <param name="backend" value="$(arg backend)"/>
       <param name="yoke" value="pilot"/>
       <param unless="$(arg _can)" name="scenario_file" value="$(arg _scenario)"/>
