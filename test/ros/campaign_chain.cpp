@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <nodelet/NodeletLoad.h>
 #include <nodelet/NodeletUnload.h>
 #include <std_srvs/SetBool.h>
@@ -91,10 +92,22 @@ const char* reasonText(std::uint8_t r) {
   return r < sizeof(names) / sizeof(names[0]) ? names[r] : "?";
 }
 
+// The nodes the master lists as subscribers of `topic`.
+int subscriberNodes(const std::string& topic) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", args, result, payload, false)) return -1;
+  const auto& subs = payload[1];
+  for (int i = 0; i < subs.size(); ++i)
+    if (std::string(subs[i][0]) == topic) return subs[i][1].size();
+  return 0;
+}
+
 // A stand-in controller or monitor (test/ros/campaign_voice.py) under the real node's name; silent until speak().
 class Voice {
  public:
   Voice(const std::string& role, const std::string& mode) : role_(role) {
+    ros::NodeHandle().deleteParam(param());  // an earlier stand-in's
     const std::string script = std::string(ACTIVE_YOKE_SOURCE_DIR) + "/test/ros/campaign_voice.py";
     pid_ = ::fork();
     if (pid_ == 0) {
@@ -119,6 +132,14 @@ class Voice {
     }
     return false;
   }
+  // Every subscriber of its topic is connected to it (the stand-in reports its connections as a parameter).
+  bool connected(const std::string& topic) const {
+    int n = -1;
+    ros::NodeHandle nh;
+    if (!nh.getParam(param(), n)) return false;
+    const int want = subscriberNodes(topic);
+    return want > 0 && n >= want;
+  }
   void speak() const { ::kill(pid_, SIGUSR1); }
   void stop() {
     if (pid_ <= 0) return;
@@ -126,6 +147,7 @@ class Voice {
     for (int i = 0; i < 100; ++i) {
       if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
         pid_ = -1;
+        ros::NodeHandle().deleteParam(param());
         return;
       }
       ::usleep(50000);
@@ -134,10 +156,80 @@ class Voice {
     ::waitpid(pid_, nullptr, 0);
     pid_ = -1;
   }
+  std::string param() const { return "/pilot/" + role_ + "/campaign_connections"; }
 
  private:
   std::string role_;
   pid_t pid_ = -1;
+};
+
+// The test node as a participant of the lockstep clock (like suite_fixture.h's LockstepGate), which can also
+// withhold its answer from a cycle on: the clock then waits (up to its timeout) with every message of that cycle
+// delivered and nothing of the next produced, the moment to unload a nodelet that is idle.
+class HoldGate {
+ public:
+  HoldGate(ros::NodeHandle& nh, std::function<bool()> ready) : ready_(std::move(ready)) {
+    pub_ = nh.advertise<MotorCommand>("/rostest_gate/hw/command", 16);
+    sub_ = nh.subscribe<rosgraph_msgs::Clock>("/clock", 16, [this](const rosgraph_msgs::Clock::ConstPtr& c) {
+      const long long k = std::llround(c->clock.toSec() / 1e-3);
+      std::lock_guard<std::mutex> l(m_);
+      if (k < 0 || (!open_ && !(open_ = ready_()))) return;
+      if (static_cast<std::uint64_t>(k) >= hold_at_) {
+        withheld_ = static_cast<std::uint64_t>(k);
+        return;
+      }
+      answer(static_cast<std::uint64_t>(k));
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  }
+  void holdAt(std::uint64_t k) {
+    std::lock_guard<std::mutex> l(m_);
+    hold_at_ = k;
+    withheld_ = 0;
+  }
+  std::uint64_t withheld() const {
+    std::lock_guard<std::mutex> l(m_);
+    return withheld_;
+  }
+  void release() {
+    std::lock_guard<std::mutex> l(m_);
+    hold_at_ = ~std::uint64_t{0};
+    if (withheld_) answer(withheld_);
+    withheld_ = 0;
+  }
+
+ private:
+  void answer(std::uint64_t k) {
+    MotorCommand m;
+    m.cycle = k;
+    pub_.publish(m);
+  }
+  std::function<bool()> ready_;
+  mutable std::mutex m_;
+  bool open_ = false;
+  std::uint64_t hold_at_ = ~std::uint64_t{0}, withheld_ = 0;
+  ros::Publisher pub_;
+  ros::Subscriber sub_;
+};
+
+// A diagnostics value of a node (its status name, "pilot/controller: ...", contains `node`), -1 until seen. The
+// nodes publish diagnostics once a second.
+class DiagnosticsValue {
+ public:
+  DiagnosticsValue(ros::NodeHandle& nh, std::string node, std::string key) : node_(std::move(node)), key_(std::move(key)) {
+    sub_ = nh.subscribe<diagnostic_msgs::DiagnosticArray>("/diagnostics", 100, [this](const auto& m) {
+      for (const auto& st : m->status) {
+        if (st.name.find(node_) == std::string::npos) continue;
+        for (const auto& kv : st.values)
+          if (kv.key == key_) value_ = std::atof(kv.value.c_str());
+      }
+    });
+  }
+  double value() const { return value_; }
+
+ private:
+  std::string node_, key_;
+  std::atomic<double> value_{-1.0};
+  ros::Subscriber sub_;
 };
 
 class Campaign {
@@ -149,7 +241,7 @@ class Campaign {
         verdicts_(nh_, "/pilot/safety/verdict"),
         safety_(nh_, "/pilot/safety/state") {
     if (setup_.backend == "can") spy_ = std::make_unique<CanSpy>(setup_.bus);
-    gate_ = std::make_unique<LockstepGate>(nh_, [this] {
+    gate_ = std::make_unique<HoldGate>(nh_, [this] {
       return hw_.connected() && commands_.connected() && verdicts_.connected() && safety_.connected();
     });
   }
@@ -197,10 +289,40 @@ class Campaign {
     std::printf("campaign: hardware cycle k is SYNC number k + %lld on the bus\n", static_cast<long long>(offset_));
   }
 
+  // CAN: the drive's torques with the offset re-checked over [from, to]: the bus must agree with hw/state on
+  // every cycle there at the start-up offset or one within 3 SYNCs of it (a TPDO the hardware took late shifts
+  // hw/state by a cycle), else the test fails: hw/state would not say what the drive did.
+  std::map<std::uint64_t, double> driveAt(std::uint64_t from, std::uint64_t to) const {
+    if (!spy_) return drive();
+    waitUntil([&] { return busTorques().count(static_cast<std::uint64_t>(static_cast<std::int64_t>(to) + offset_)) > 0; },
+              5.0);
+    const auto hw = byCycle(hw_.snapshot());
+    const auto bus = busTorques();
+    for (const std::int64_t delta : {0, -1, 1, -2, 2, -3, 3}) {
+      const std::int64_t d = offset_ + delta;
+      bool all = true;
+      for (std::uint64_t k = from; k <= to && all; ++k) {
+        const auto b = bus.find(static_cast<std::uint64_t>(static_cast<std::int64_t>(k) + d));
+        all = hw.count(k) && b != bus.end() && std::lround(hw.at(k)->torque_applied / setup_.per_mille) == b->second;
+      }
+      if (!all) continue;
+      if (delta != 0)
+        std::printf("campaign: cycles %llu-%llu: the bus agrees with hw/state at offset %lld (start-up: %lld)\n",
+                    static_cast<unsigned long long>(from), static_cast<unsigned long long>(to),
+                    static_cast<long long>(d), static_cast<long long>(offset_));
+      std::map<std::uint64_t, double> t;
+      for (const auto& [i, raw] : bus)
+        if (static_cast<std::int64_t>(i) - d >= 0) t[i - d] = raw * setup_.per_mille;
+      return t;
+    }
+    ADD_FAILURE() << "cycles " << from << "-" << to << ": the drive's torque on the bus does not agree with hw/state";
+    return drive();
+  }
+
   // Cycles from `ref` (the last good cycle of what failed) until the drive's torque is zero for good (up to
   // `until`); nothing if it is not zero at `until`. The torque must have been on at `ref`.
   std::optional<std::int64_t> cyclesToZero(std::uint64_t ref, std::uint64_t until) const {
-    const auto t = drive();
+    const auto t = driveAt(ref > 30 ? ref - 30 : 0, until);
     EXPECT_TRUE(t.count(ref) && std::fabs(t.at(ref)) > kOn) << "no torque on at cycle " << ref << ": nothing to cut";
     std::uint64_t last_on = ref;
     for (std::uint64_t k = ref; k <= until; ++k) {
@@ -221,8 +343,13 @@ class Campaign {
       if (k >= from && k <= to) m = std::max(m, std::fabs(v));
     return m;
   }
+  // (Waits until the drive's torque of cycle k is known: on the bus it may come after hw/state.)
   bool onAt(std::uint64_t k) const {
-    const auto t = drive();
+    std::map<std::uint64_t, double> t;
+    waitUntil([&] {
+      t = drive();
+      return t.count(k) > 0;
+    }, 5.0);
     return t.count(k) && std::fabs(t.at(k)) > kOn;
   }
 
@@ -259,6 +386,40 @@ class Campaign {
     return 0;
   }
 
+  // Unloads `name` while the clock waits for this test at a cycle K that `answered(K)` says was fully answered:
+  // its last message is then K, delivered everywhere. Returns K; nothing if the clock went on past K meanwhile
+  // (its timeout: a slow unload), when the caller falls back on what it recorded.
+  std::optional<std::uint64_t> unloadHeld(const std::string& name, const std::function<bool(std::uint64_t)>& answered) {
+    const std::uint64_t k = now() + 3;
+    gate_->holdAt(k);
+    const bool held = waitUntil([&] { return gate_->withheld() == k && now() == k && answered(k); }, 10.0);
+    const bool ok = unload(name);
+    const bool clean = held && now() == k;
+    gate_->release();
+    EXPECT_TRUE(ok) << "unload " << name;
+    if (!clean) std::printf("campaign: the clock went on while %s was unloaded (slow unload)\n", name.c_str());
+    return clean ? std::optional<std::uint64_t>(k) : std::nullopt;
+  }
+  // The hardware's newest verdict in force (hw/state verdict_cycle), once it has not moved for `quiet` cycles: the
+  // last verdict the hardware took, whatever this test's subscription received; 0 if it keeps moving.
+  std::uint64_t frozenVerdict(std::uint64_t quiet) const {
+    std::uint64_t v = 0;
+    waitUntil([&] {
+      const auto l = hw_.last();
+      v = l->verdict_cycle;
+      return l->cycle >= v + quiet;
+    }, 60.0);
+    const auto l = hw_.last();
+    return l->cycle >= l->verdict_cycle + quiet ? l->verdict_cycle : 0;
+  }
+  // hw/state verdict_cycle == ref over (ref, until]: nothing else was taken for a heartbeat.
+  void expectVerdictFrozen(std::uint64_t ref, std::uint64_t until, const std::string& what) const {
+    const auto st = byCycle(hw_.snapshot());
+    for (std::uint64_t k = ref + 1; k <= until; ++k) {
+      ASSERT_TRUE(st.count(k)) << "hw/state " << k << " missing";
+      ASSERT_EQ(st.at(k)->verdict_cycle, ref) << what << ": another verdict was taken at cycle " << k;
+    }
+  }
   bool unload(const std::string& name) {
     nodelet::NodeletUnload u;
     u.request.name = name;
@@ -300,7 +461,8 @@ class Campaign {
   // came back (the offset still holds).
   void expectBack(std::uint64_t from, const std::string& what) {
     ASSERT_TRUE(waitFor(now() + kSettle)) << what << ": the yoke stopped advancing";
-    const auto t = drive();
+    const std::uint64_t end = now() - 10;
+    const auto t = driveAt(from, end);
     std::uint64_t back = 0;
     for (const auto& [k, v] : t)
       if (k > from && v != 0.0) {
@@ -308,7 +470,7 @@ class Campaign {
         break;
       }
     ASSERT_GT(back, 0u) << what << ": the torque did not come back at the drive";
-    EXPECT_TRUE(onAt(now() - 10)) << what << ": no torque at the drive " << kSettle << " cycles after the recovery";
+    EXPECT_TRUE(onAt(end)) << what << ": no torque at the drive " << kSettle << " cycles after the recovery";
     const auto s = byCycle(hw_.snapshot());
     ASSERT_TRUE(s.count(back));
     EXPECT_NE(s.at(back)->torque_applied, 0.0) << what << ": hw/state and the drive disagree on the cycle " << back
@@ -316,7 +478,8 @@ class Campaign {
     if (s.count(back - 1)) {
       EXPECT_EQ(s.at(back - 1)->torque_applied, 0.0) << what << " at " << back - 1;
     }
-    EXPECT_EQ(s.at(now() - 10)->drive_state, YokeState::DRIVE_ENABLED) << what;
+    ASSERT_TRUE(s.count(end));
+    EXPECT_EQ(s.at(end)->drive_state, YokeState::DRIVE_ENABLED) << what;
   }
 
   void write(campaign::Row r) {
@@ -358,7 +521,7 @@ class Campaign {
   Recorder<MotorCommand> commands_;
   Recorder<SafetyVerdict> verdicts_;
   Recorder<SafetyState> safety_;
-  std::unique_ptr<LockstepGate> gate_;
+  std::unique_ptr<HoldGate> gate_;
   std::int64_t offset_ = 0;
   double start_wall_ = ros::WallTime::now().toSec();
 };
@@ -380,6 +543,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     ros::Publisher rogue = c.nh().advertise<MotorCommand>("/pilot/hw/command", 16);
     ASSERT_TRUE(waitUntil([&] { return rogue.getNumSubscribers() > 0; }, 10.0));
     const std::uint64_t from = c.now();
+    std::uint64_t flagged = 0;  // the first cycle the hardware saw the rogue: from then on it speaks for sure
     ASSERT_TRUE(waitUntil([&] {
       MotorCommand m;
       m.cycle = 0;  // an old cycle: the lockstep clock does not take it for the yoke's answer
@@ -387,8 +551,9 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
       m.sender = senderId(kController);
       rogue.publish(m);
       ros::WallDuration(0.002).sleep();
-      return c.now() >= from + 150;
-    }, simBudget(0.15)));
+      if (!flagged && (c.hw().last()->fault_bits & YokeState::FAULT_UNAUTHORIZED_COMMAND)) flagged = c.now();
+      return flagged && c.now() >= flagged + 150;
+    }, 60.0)) << "the hardware never saw the rogue's commands";
     const std::uint64_t to = c.now();
     const double p = c.peak(from, to);
     EXPECT_LT(p, held + 0.5) << "the rogue's 15 N.m reached the drive";
@@ -410,6 +575,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     const std::uint64_t from = c.now();
     const double theta = c.hw().last()->theta_y;
     double worst = 0.0;
+    DiagnosticsValue refused(c.nh(), "pilot/controller", "refused coupling torques (not the coupling node, non-finite)");
     ASSERT_TRUE(waitUntil([&] {
       CouplingTorque t;
       t.cycle = c.now();
@@ -419,8 +585,8 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
       rogue.publish(t);
       worst = std::max(worst, std::fabs(c.hw().last()->theta_y - theta));
       ros::WallDuration(0.002).sleep();
-      return c.now() >= from + 150;
-    }, simBudget(0.15)));
+      return refused.value() > 0 && c.now() >= from + 150;
+    }, 60.0)) << "the controller never counted the rogue's torques (diagnostics)";
     const std::uint64_t to = c.now();
     EXPECT_LT(c.peak(from, to), held + 0.5) << "the rogue coupling torque reached the drive";
     EXPECT_LT(worst, 0.02) << "the yoke moved under the rogue coupling torque";
@@ -435,10 +601,11 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
 
   // 3. The controller unloaded from its manager (nodelet unload).
   {
-    ASSERT_TRUE(c.unload(kController));
+    const auto held_at = c.unloadHeld(kController, [&](std::uint64_t k) { return c.lastCommand() >= k; });
     nan_voice = std::make_unique<Voice>("controller", "nan");  // for fault 4: python starts meanwhile
     ASSERT_TRUE(waitUntil([&] { return c.now() >= c.lastCommand() + 45; }, 60.0));
-    const std::uint64_t ref = c.lastCommand(), until = ref + 45;
+    const std::uint64_t ref = held_at ? *held_at : c.lastCommand(), until = ref + 45;
+    EXPECT_EQ(c.lastCommand(), ref) << "a command after the unload";
     const auto cut = c.cyclesToZero(ref, until);
     ASSERT_TRUE(cut.has_value()) << "the torque at the drive stayed on after the controller was unloaded";
     const std::string det = c.seen(ref, until);
@@ -447,7 +614,31 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     ASSERT_TRUE(c.waitFor(reloaded + 100));
     const bool latched = !c.onAt(c.now());
     EXPECT_TRUE(latched) << "the torque came back by itself after the controller's reload";
-    const std::string err = c.resetAndEnable(det.find("SAFETY_TRIP") != std::string::npos);
+    ASSERT_NE(det.find("SAFETY_TRIP"), std::string::npos) << "no trip to keep through the monitor's reload: " << det;
+
+    // 3b. The monitor reloaded while tripped (issue 18 item 11): the new monitor's "not tripped" must not re-arm
+    // the drive; the hardware keeps the trip latched until a reset on the new monitor.
+    ASSERT_TRUE(c.unload(kMonitor));
+    ASSERT_TRUE(c.load(kMonitor, "active_yoke/Monitor"));
+    const std::uint64_t mreloaded = c.now();
+    ASSERT_TRUE(c.waitFor(mreloaded + 100));
+    {
+      const std::uint64_t end = c.now() - 5;
+      const auto t = c.driveAt(until, end);
+      for (std::uint64_t k = until; k <= end; ++k)
+        ASSERT_TRUE(t.count(k) && t.at(k) == 0.0) << "torque at the drive at cycle " << k << " after the reload";
+      std::string msg;
+      EXPECT_TRUE(c.enableRefused(msg)) << "hw/enable accepted after the tripped monitor's reload";
+      EXPECT_NE(msg.find("tripped"), std::string::npos) << msg;
+      const auto s = byCycle(c.hw().snapshot());
+      EXPECT_TRUE(s.at(end)->fault_bits & YokeState::FAULT_SAFETY_TRIP) << "the latch was lost";
+      c.write({"monitor_reload_tripped", "the monitor reloaded (unload, load) while tripped", "", "",
+               "the monitor, in the yoke's manager " + c.setup().manager,
+               "TripLatch in the hardware (the new monitor's \"not tripped\" is no reset: hw/state keeps "
+               "SAFETY_TRIP, hw/enable is refused naming the trip)",
+               std::nullopt, 0, true, true, "safety/reset on the new monitor, hw/enable true", fixture});
+    }
+    const std::string err = c.resetAndEnable(true);
     ASSERT_TRUE(err.empty()) << err;
     c.expectBack(reloaded, "controller reload");
     c.write({"controller_unload", "the controller nodelet unloaded (nodelet unload)", "", "",
@@ -462,8 +653,8 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
   {
     Voice& v = *nan_voice;
     ASSERT_TRUE(v.started());
-    ASSERT_TRUE(waitUntil([&] { return v.listening(); }, 30.0)) << "the stand-in controller did not start";
-    ros::WallDuration(0.5).sleep();  // its subscriptions connected
+    ASSERT_TRUE(waitUntil([&] { return v.listening() && v.connected("/pilot/hw/command"); }, 30.0))
+        << "the stand-in controller did not start, or not every hw/command subscriber connected to it";
     ASSERT_TRUE(c.unload(kController));
     v.speak();
     std::uint64_t first_nan = 0, first_finite = 0;
@@ -510,16 +701,13 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
       v.sender = senderId(kMonitor);
       fake.publish(v);
     });
+    ASSERT_TRUE(waitUntil([&] { return static_cast<int>(fake.getNumSubscribers()) >= subscriberNodes("/pilot/safety/verdict"); }, 30.0))
+        << "not every safety/verdict subscriber connected to the stray publisher";
     ASSERT_TRUE(c.unload(kMonitor));
-    std::uint64_t ref = 0;
-    ASSERT_TRUE(waitUntil([&] {
-      ref = 0;
-      for (const auto& v : c.verdicts().snapshot())  // the real ones: its publisher is the manager, not this node
-        if (v->sender == senderId(kMonitor) && v->samples_judged != 1000000) ref = std::max(ref, v->cycle);
-      return c.now() >= ref + 40;
-    }, 60.0));
-    const std::uint64_t until = ref + 40;
-    monitor_voice = std::make_unique<Voice>("monitor", "future");  // for fault 6
+    monitor_voice = std::make_unique<Voice>("monitor", "future");  // for fault 6: python starts meanwhile
+    const std::uint64_t ref = c.frozenVerdict(40), until = ref + 40;
+    ASSERT_GT(ref, 0u) << "the hardware's verdict in force kept moving without the monitor";
+    c.expectVerdictFrozen(ref, until, "stray verdicts");
     const auto cut = c.cyclesToZero(ref, until);
     ASSERT_TRUE(cut.has_value()) << "the torque stayed on without the monitor";
     std::string msg;
@@ -549,24 +737,24 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     const std::uint32_t run = c.monitorRun();
     Voice& v = *monitor_voice;
     ASSERT_TRUE(v.started());
-    ASSERT_TRUE(waitUntil([&] { return v.listening(); }, 30.0)) << "the stand-in monitor did not start";
-    ros::WallDuration(0.5).sleep();
+    ASSERT_TRUE(waitUntil([&] { return v.listening() && v.connected("/pilot/safety/verdict"); }, 30.0))
+        << "the stand-in monitor did not start, or not every safety/verdict subscriber connected to it";
     ASSERT_TRUE(c.unload(kMonitor));
     v.speak();
-    std::uint64_t ref = 0, fakes = 0;
+    const std::uint64_t ref = c.frozenVerdict(40), until = ref + 40;
+    ASSERT_GT(ref, 0u) << mode << ": the stand-in's verdicts kept the hardware's verdict in force moving";
+    EXPECT_LE(ref, c.lastVerdict(run) + 1) << "the last verdict the hardware took is not the monitor's";
+    std::uint64_t fakes = 0;
     ASSERT_TRUE(waitUntil([&] {
-      ref = c.lastVerdict(run);
       fakes = 0;
       for (const auto& m : c.verdicts().snapshot()) fakes += m->monitor_run == 0x5EED;
-      return ref > 0 && fakes > 50 && c.now() >= ref + 40;
-    }, 120.0)) << "the stand-in monitor did not speak";
-    const std::uint64_t until = ref + 40;
+      return fakes > 30;
+    }, 120.0)) << mode << ": the stand-in monitor did not speak";
+    c.expectVerdictFrozen(ref, until, mode);
     const auto cut = c.cyclesToZero(ref, until);
     ASSERT_TRUE(cut.has_value()) << mode << ": the stand-in's verdicts kept the torque on";
     std::string msg;
     EXPECT_TRUE(c.enableRefused(msg)) << mode << ": hw/enable accepted on the stand-in's verdicts";
-    const auto s = byCycle(c.hw().snapshot());
-    EXPECT_LE(s.at(until)->verdict_cycle, ref) << mode << ": a stand-in verdict was taken";
     const std::string det = c.seen(ref, until);
     v.stop();
     if (mode == "future") monitor_voice = std::make_unique<Voice>("monitor", "other_run");
@@ -597,7 +785,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     const std::uint64_t from = c.now();
     ASSERT_TRUE(c.waitFor(from + 300)) << "the yoke stopped with the recorder";
     const std::uint64_t to = c.now();
-    const auto t = c.drive();
+    const auto t = c.driveAt(from, to);
     for (std::uint64_t k = from; k <= to; ++k) ASSERT_TRUE(t.count(k) && std::fabs(t.at(k)) > kOn) << k;
     const std::string det = c.seen(from, to);
     EXPECT_EQ(det, "hw/state none") << det;

@@ -15,6 +15,8 @@ import argparse
 import math
 import signal
 import sys
+import threading
+import time
 
 import rospy
 from active_yoke.msg import MotorCommand, SafetyVerdict, YokeState
@@ -73,6 +75,13 @@ def main():
             pub.publish(v)
 
     rospy.Subscriber("hw/state", YokeState, on_state, queue_size=16, tcp_nodelay=True)
+
+    def report_connections():  # the test waits until every subscriber of its topic is connected
+        while not rospy.is_shutdown():
+            rospy.set_param("~campaign_connections", pub.get_num_connections())
+            time.sleep(0.1)
+
+    threading.Thread(target=report_connections, daemon=True).start()
     rospy.loginfo("%s: stand-in %s (%s), sender 0x%08x", me, args.role, args.mode, sender)
     rospy.spin()
     return 0
