@@ -459,6 +459,7 @@ class Campaign {
 
   // After a recovery: the torque is back at the drive and steady; on CAN the bus and hw/state agree where it
   // came back (the offset still holds).
+  // (`from`: a cycle at or after which the torque was off, before the recovery.)
   void expectBack(std::uint64_t from, const std::string& what) {
     ASSERT_TRUE(waitFor(now() + kSettle)) << what << ": the yoke stopped advancing";
     const std::uint64_t end = now() - 10;
@@ -638,9 +639,10 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
                "SAFETY_TRIP, hw/enable is refused naming the trip)",
                std::nullopt, 0, true, true, "safety/reset on the new monitor, hw/enable true", fixture});
     }
+    const std::uint64_t enabling = c.now();  // the torque is off here
     const std::string err = c.resetAndEnable(true);
     ASSERT_TRUE(err.empty()) << err;
-    c.expectBack(reloaded, "controller reload");
+    c.expectBack(enabling, "controller reload");
     c.write({"controller_unload", "the controller nodelet unloaded (nodelet unload)", "", "",
              "the controller, in the yoke's manager " + c.setup().manager,
              "HardwareGuard command watchdog (safety.watchdog_cycles 5), the monitor's deadline check (" + det + ")",
@@ -675,12 +677,13 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     ASSERT_TRUE(c.load(kController, "active_yoke/Controller"));
     ASSERT_TRUE(c.waitFor(c.now() + 50));
     v.stop();
-    const std::uint64_t back_from = c.now();
+    std::uint64_t enabling = 0;
     if (latched) {
-      const std::string err = c.resetAndEnable(det.find("SAFETY_TRIP") != std::string::npos);
+      enabling = c.now();  // the torque is off here
+    const std::string err = c.resetAndEnable(det.find("SAFETY_TRIP") != std::string::npos);
       ASSERT_TRUE(err.empty()) << err;
     }
-    c.expectBack(latched ? back_from : first_nan, "after the NaN burst");
+    c.expectBack(latched ? enabling : first_nan, "after the NaN burst");
     c.write({"nan_command", "NaN torque commands from the authorized controller (30 cycles)", "", "",
              "hw/command, a stand-in under the controller's name", "CommandGuard non-finite check (" + det + ")",
              cut, 1, true, latched,
@@ -719,9 +722,10 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     ASSERT_TRUE(c.waitFor(reloaded + 100));
     const bool latched = !c.onAt(c.now());
     EXPECT_TRUE(latched) << "the torque came back by itself with the reloaded monitor";
+    const std::uint64_t enabling = c.now();  // the torque is off here
     const std::string err = c.resetAndEnable(false);
     ASSERT_TRUE(err.empty()) << err;
-    c.expectBack(reloaded, "monitor reload");
+    c.expectBack(enabling, "monitor reload");
     c.write({"monitor_unload", "the monitor nodelet unloaded (nodelet unload) while a stray process publishes "
              "\"not tripped\" verdicts with the monitor's sender", "", "",
              "the monitor, in the yoke's manager " + c.setup().manager,
@@ -763,9 +767,10 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     ASSERT_TRUE(c.waitFor(reloaded + 100));
     const bool latched = !c.onAt(c.now());
     EXPECT_TRUE(latched) << mode;
+    const std::uint64_t enabling = c.now();  // the torque is off here
     const std::string err = c.resetAndEnable(false);
     ASSERT_TRUE(err.empty()) << err;
-    c.expectBack(reloaded, mode);
+    c.expectBack(enabling, mode);
     const bool future = mode == "future";
     c.write({future ? "verdict_future_cycle" : "verdict_other_run",
              future ? "\"not tripped\" verdicts for a cycle 1000 ahead of the hardware's, under the monitor's name"
@@ -849,9 +854,10 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
     ASSERT_TRUE(c.waitFor(cont + 100)) << "the yoke did not run again after SIGCONT";
     const std::string det = c.seen(cont, c.now());
     EXPECT_FALSE(c.onAt(c.now())) << "the torque came back by itself after SIGCONT";
+    const std::uint64_t enabling = c.now();  // the torque is off here
     const std::string err = c.resetAndEnable(det.find("SAFETY_TRIP") != std::string::npos);
     ASSERT_TRUE(err.empty()) << err << " (" << det << ")";
-    c.expectBack(cont, "after SIGCONT");
+    c.expectBack(enabling, "after SIGCONT");
     c.write({"yoke_process_hang", "the process of the yoke's hardware (CAN master), controller and monitor stopped "
              "(SIGSTOP) for the drive's heartbeat consumer time, then continued" + rt, "", "",
              "the manager " + c.setup().manager + " (SIGSTOP)",

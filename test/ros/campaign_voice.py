@@ -58,7 +58,10 @@ def main():
                 return
             judged[0] += 1
             torque = float("nan") if judged[0] <= args.nan_cycles else last_finite[0]
-            pub.publish(MotorCommand(header=s.header, cycle=s.cycle, torque=torque, sender=sender))
+            try:
+                pub.publish(MotorCommand(header=s.header, cycle=s.cycle, torque=torque, sender=sender))
+            except rospy.ROSException:  # shutting down
+                pass
     else:
         pub = rospy.Publisher("safety/verdict", SafetyVerdict, queue_size=16, tcp_nodelay=True)
 
@@ -72,7 +75,10 @@ def main():
                 v.cycle = s.cycle + 1000
             else:
                 v.run_id = (s.run_id ^ 0x5A5A5A5A) or 1
-            pub.publish(v)
+            try:
+                pub.publish(v)
+            except rospy.ROSException:  # shutting down
+                pass
 
     rospy.Subscriber("hw/state", YokeState, on_state, queue_size=16, tcp_nodelay=True)
 
