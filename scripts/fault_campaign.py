@@ -155,7 +155,7 @@ def check(rows, doc):
             failures.append(f"{name}: {row['cycles_to_zero_torque']} cycles to zero torque, over its bound "
                             f"{row['bound_cycles']} ({row['test']})")
         if key not in committed:
-            failures.append(f"{name}: not in the table of {doc} (regenerate it: scripts/fault_campaign.py generate)")
+            failures.append(f"{name}: not in the table of {doc} (regenerate it: python3 scripts/fault_campaign.py generate)")
             continue
         if row["deterministic"]:
             if table_line(row) != committed[key]:
