@@ -118,7 +118,7 @@ find_library(FFTW3_LIBRARY NAMES fftw3 REQUIRED)
 ay_core_library(active_yoke_identify
   SOURCES ${AY_CORE_SRC}/identify/excitation.cpp ${AY_CORE_SRC}/identify/frf.cpp ${AY_CORE_SRC}/identify/two_mass_fit.cpp
           ${AY_CORE_SRC}/identify/static_fit.cpp ${AY_CORE_SRC}/identify/validation.cpp
-          ${AY_CORE_SRC}/identify/identification.cpp
+          ${AY_CORE_SRC}/identify/identification.cpp ${AY_CORE_SRC}/identify/experiment.cpp
   LINK active_yoke_lti ${CERES_LIBRARIES} ${FFTW3_LIBRARY})
 target_include_directories(active_yoke_identify PRIVATE ${FFTW3_INCLUDE_DIR} ${CERES_INCLUDE_DIRS})
 ay_core_library(active_yoke_identify_sim

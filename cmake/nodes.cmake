@@ -45,3 +45,15 @@ ay_node(baseline_echo)
 target_sources(active_yoke_nodelets PRIVATE src/nodes/bridge_nodelet.cpp)
 target_link_libraries(active_yoke_nodelets active_yoke_bridge)
 ay_node(bridge)
+
+# Issue 19: an identified plant overlay (~plant_overlay) is loaded by every node's yoke config (config_params).
+target_link_libraries(active_yoke_nodelets active_yoke_plant_overlay)
+# The identification experiment through the suite (docs/identification.md): a plain node over
+# core/identify/experiment.h, not a nodelet (it links Ceres and FFTW, which the nodelet library does not need).
+add_executable(identify src/nodes/identify_node.cpp src/tools/yoke_identify_report.cpp
+               src/tools/yoke_identify_verdict.cpp)
+target_include_directories(identify PRIVATE ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
+target_link_libraries(identify active_yoke_nodelets active_yoke_identify active_yoke_robust active_yoke_scenario
+                      ${catkin_LIBRARIES})
+add_dependencies(identify ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+install(TARGETS identify RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

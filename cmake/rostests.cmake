@@ -68,3 +68,15 @@ foreach(launch_file launch/sim.launch launch/sim_can.launch launch/bench.launch 
 endforeach()
 # issue 21: the console's launch file (its node is not in the runtime list above).
 roslaunch_add_file_check(launch/console.launch DEPENDENCIES bridge)
+
+# Issue 19: identify.launch through the suite (docs/identification.md). One test node (test/ros/identify.cpp)
+# judges several launches: the sim backend with the issue's truth, the virtual CAN bench, the stops (a hand on
+# the yoke at the start, a monitor trip) and a wrong configured plant that the verdict names.
+active_yoke_add_rostest_gtest(identify_sim)  # the sim backend with a true plant that differs: the accuracy
+foreach(t identify_can identify_hand identify_trip identify_wrong_plant)
+  add_rostest(test/ros/${t}.test DEPENDENCIES rostest_identify_sim)
+endforeach()
+add_dependencies(rostest_identify_sim identify)
+target_include_directories(rostest_identify_sim PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(rostest_identify_sim ${YAML_CPP_LIBRARIES})
+roslaunch_add_file_check(launch/identify.launch DEPENDENCIES identify ${ACTIVE_YOKE_ROSTEST_RUNTIME})

@@ -73,6 +73,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_bridge_server PRIVATE ASIO_STANDALONE)
   ay_core_gtest(test_identify active_yoke_identify)
   ay_core_gtest(test_identify_sim active_yoke_identify_sim)
+  ay_core_gtest(test_identify_experiment active_yoke_identify_sim)  # the identify node's state machine on the simulator
   ay_core_gtest(test_identify_verdict active_yoke_identify_sim active_yoke_robust active_yoke_scenario active_yoke_plant_overlay)
   target_sources(test_identify_verdict PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/yoke_identify_verdict.cpp)
   target_include_directories(test_identify_verdict PRIVATE ${YAML_CPP_INCLUDE_DIR})

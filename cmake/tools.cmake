@@ -12,7 +12,7 @@ target_link_libraries(yoke_analysis active_yoke_robust active_yoke_scenario CLI1
 install(TARGETS yoke_analysis RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Plant identification on the simulator and the re-check of the safe envelope (issue 19, docs/identification.md).
-add_executable(yoke_identify src/tools/yoke_identify.cpp src/tools/yoke_identify_verdict.cpp)
+add_executable(yoke_identify src/tools/yoke_identify.cpp src/tools/yoke_identify_verdict.cpp src/tools/yoke_identify_report.cpp)
 target_link_libraries(yoke_identify active_yoke_identify_sim active_yoke_robust active_yoke_scenario CLI11::CLI11)
 install(TARGETS yoke_identify RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # yoke_feel_test (issue 20): the control-feel tests of a feel profile; the bench is a library for its gtest.

@@ -51,6 +51,12 @@
   <arg name="output" default="screen" doc="roslaunch output of the nodes: screen | log"/>
   <arg name="latency_report" default=""
        doc="real time: the hardware writes its loop figures (command latency percentiles, late commands, wake-up lateness) as JSON to this file at shutdown (scripts/loop_benchmark); empty = none"/>
+  <arg name="plant_overlay" default=""
+       doc="an identified plant (plant.yaml of identify.launch or yoke_identify) loaded over config_file's plant by every node of this yoke (controller, monitor, hardware), which say so in their log and the controller's refusals (docs/identification.md); empty = the configured plant"/>
+  <arg name="true_plant_file" default=""
+       doc="sim backend only: a YAML with a plant: section (any subset of k, f, Jm, Jy, coulomb_friction, torque_offset, motor_kt) that the simulated yoke IS, without changing the plant the nodes are configured with (issue 19); empty = the configured plant"/>
+  <arg name="run_controller" default="true"
+       doc="false: no controller node (identify.launch puts its identify node in the controller's place, authorized_publisher:=identify)"/>
 
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
 
@@ -59,6 +65,7 @@
     <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
     <param if="$(eval compensate_yoke != '')" name="yoke_config/admittance/compensate_yoke" type="bool"
            value="$(arg compensate_yoke)"/>
+    <param name="plant_overlay" value="$(arg plant_overlay)"/>
     <!-- The nodelet package's manager, with ~realtime_priority for its own threads (nodelet_as_node.h) -->
     <node if="$(eval use_nodelets and manager == '')" pkg="active_yoke" type="yoke_manager" name="manager"
           required="true" output="$(arg output)">
@@ -82,6 +89,7 @@
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
       <param name="cpu" value="$(arg cpu)"/>
       <param name="latency_report" value="$(arg latency_report)"/>
+      <param name="true_plant_file" value="$(arg true_plant_file)"/>
       <rosparam if="$(eval faults_file != '')" command="load" file="$(arg faults_file)" ns="faults"/>
       <rosparam if="$(eval hardware == 'can')" command="load" file="$(arg bench_config_file)" ns="bench_config"/>
       <param if="$(eval can_interface != '')" name="can_interface" value="$(arg can_interface)"/>
@@ -89,7 +97,7 @@
     </node>
 
     <!-- controller -->
-    <node name="controller" required="true" output="$(arg output)"
+    <node if="$(arg run_controller)" name="controller" required="true" output="$(arg output)"
           pkg="$(eval 'nodelet' if use_nodelets else 'active_yoke')"
           type="$(eval 'nodelet' if use_nodelets else 'controller')"
           args="$(eval 'load active_yoke/Controller ' + _manager if use_nodelets else '')">

@@ -98,12 +98,19 @@ void ControllerNodelet::loadConfiguration() {
   safe_impedance_check_enabled_ = params::getBool(pnh, "safe_impedance_check", true);
   if (safe_impedance_check_enabled_) {
     auto safe = std::make_shared<const SafeImpedanceCheck>(yoke_, controller);
+    // Issue 19: with an identified plant loaded, every refusal says which plant it was judged on.
+    const std::string plant_note =
+        yoke_source.plant_overlay.empty() ? "" : " [judged on the identified plant of " + yoke_source.plant_overlay + "]";
     if (auto why = safe->check(start)) {
-      throw std::runtime_error("unsafe start-up impedance: " + *why +
+      throw std::runtime_error("unsafe start-up impedance: " + *why + plant_note +
                                " (choose a safe Ja, or set ~safe_impedance_check false / safe_impedance:=false to "
                                "run it anyway under the monitor's protection)");
     }
-    setAdditionalImpedanceCheck([safe](const AdmittanceParams& p) { return safe->check(p); });
+    setAdditionalImpedanceCheck([safe, plant_note](const AdmittanceParams& p) {
+      auto why = safe->check(p);
+      if (why) *why += plant_note;
+      return why;
+    });
   }
 
   ControlLawConfig law_config = makeControlLawConfig(yoke_);

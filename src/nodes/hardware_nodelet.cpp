@@ -94,12 +94,24 @@ std::unique_ptr<HardwareBackend> HardwareNodelet::makeBackend(const std::string&
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   if (kind == "sim") {
     const auto scenario = params::loadScenarioConfigParam(pnh);
-    const PlantSimConfig psc = makePlantSimConfig(config_, scenario ? scenario->sensors : SensorModelSpec{});
+    // The simulated physics: the configured plant (never an identified overlay: that is what the nodes believe,
+    // not what the yoke is), with the scenario's sensors, true plant and fixture, and ~true_plant_file over it
+    // (issue 19: a truth the suite is not configured with).
+    PlantSimConfig psc = scenario ? makeScenarioPlantSimConfig(physical_config_, *scenario)
+                                  : makePlantSimConfig(physical_config_, SensorModelSpec{});
+    const std::string true_plant_file = params::getString(pnh, "true_plant_file", "");
+    try {
+      if (!true_plant_file.empty()) applyTruePlant(psc, loadTruePlantFile(params::resolvePackagePath(true_plant_file)));
+    } catch (const std::exception& e) {
+      throw params::ParamError(pnh.resolveName("true_plant_file") + " = '" + true_plant_file + "': " + e.what());
+    }
     try {
       auto backend = std::make_unique<SimulatedDrive>(psc, scenario ? scenario->pilot : PilotModel{},
                                                       readFaultInjection(pnh));
-      NODELET_INFO("%s: simulated yoke, scenario %s", getName().c_str(),
-                   scenario ? scenario->name.c_str() : "(none: free yoke)");
+      sim_backend_ = backend.get();
+      NODELET_INFO("%s: simulated yoke, scenario %s%s%s", getName().c_str(),
+                   scenario ? scenario->name.c_str() : "(none: free yoke)",
+                   true_plant_file.empty() ? "" : ", simulated true plant ", true_plant_file.c_str());
       return backend;
     } catch (const std::invalid_argument& e) {
       throw params::ParamError(pnh.getNamespace() + ": plant simulation: " + e.what());
@@ -164,6 +176,7 @@ void HardwareNodelet::setup() {
   if (yoke_.empty()) throw params::ParamError(pnh.resolveName("yoke") + ": empty (run inside a yoke namespace)");
   params::ConfigSource source;
   config_ = params::loadYokeConfigParam(pnh, &source);
+  physical_config_ = source.without_overlay;
   lockstep_ = params::lockstepMode(nh);
   lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 1.5, 1e-3, 60.0, "s");
   const bool publish_joint_states = params::getBool(pnh, "publish_joint_states", true);
@@ -249,6 +262,16 @@ void HardwareNodelet::setup() {
   verdict_sub_ = control_nh.subscribe("safety/verdict", kCycleTopicQueue, &HardwareNodelet::onVerdict, this, hints);
 
   enable_srv_ = nh.advertiseService("hw/enable", &HardwareNodelet::onEnable, this);
+  if (sim_backend_) {
+    // The simulated bench's identification fixture (issue 19): mounted or removed between two cycles.
+    fixture_srv_ = nh.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
+        "hw/sim/fixture", [this](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+          fixture_request_.store(req.data ? 1 : 0, std::memory_order_release);
+          res.success = true;
+          res.message = req.data ? "fixture mounted from the next cycle" : "fixture removed from the next cycle";
+          return true;
+        });
+  }
 
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   updater_->setHardwareID(yoke_ + "_" + backend_->name() + "_drive");
@@ -326,6 +349,11 @@ void HardwareNodelet::stepAndPublish(const ros::Time& stamp) {
   const GuardOutput out = guard_->step(cycle_, drive_.enabled());
   drive_.fault_bits |= out.fault_bits;
   backend_->apply(out.torque, drive_.enabled());
+  if (sim_backend_) {
+    // Simulation only (hw/sim/fixture): a one-off re-discretization, not part of a real drive's loop.
+    const int fixture = fixture_request_.exchange(-1, std::memory_order_acq_rel);
+    if (fixture >= 0) sim_backend_->setFixture(fixture == 1);
+  }
   backend_->advance();
   ++cycle_;
   cycles_.fetch_add(1, std::memory_order_relaxed);

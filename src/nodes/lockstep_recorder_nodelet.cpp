@@ -2,6 +2,7 @@
 #include "active_yoke/ros/lockstep_recorder_nodelet.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 
 #include <pluginlib/class_list_macros.hpp>
@@ -30,6 +31,11 @@ void LockstepRecorderNodelet::onInit() {
     const std::vector<std::string> yokes = params::getStringList(pnh, "yokes", {"pilot", "copilot"});
     topics = params::getStringList(pnh, "topics", {});
     if (yokes.empty()) throw params::ParamError(pnh.resolveName("yokes") + ": must not be empty");
+    {
+      std::error_code ec;  // a session directory that does not exist yet (identify.launch's OUTPUT/session.bag)
+      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    }
     bag_.open(path, rosbag::bagmode::Write);
     open_ = true;
     // The acknowledged topics are recorded whether listed or not.

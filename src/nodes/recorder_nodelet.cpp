@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -120,6 +121,11 @@ void RecorderNodelet::onInit() {
     poll_period_ = params::getDouble(pnh, "poll_period", 0.02, 0.002, 1.0, "s");
     queue_size = params::getInt(pnh, "queue_size", 2000, 100, 100000, "messages");
     realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = normal");
+    {
+      std::error_code ec;  // a session directory that does not exist yet (identify.launch's OUTPUT/session.bag)
+      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    }
     bag_.open(path, rosbag::bagmode::Write);
     open_ = true;
   } catch (const std::exception& e) {

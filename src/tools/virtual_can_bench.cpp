@@ -101,7 +101,15 @@ int main(int argc, char** argv) {
   app.add_option("--yoke", yoke, "which yoke of bench.yaml (node IDs, scalings)");
   app.add_option("--bench-config", bench_path, "config/bench.yaml (default: the package's)");
   app.add_option("--yoke-config", yoke_path, "config/yoke.yaml (default: the package's)");
-  app.add_option("--scenario", scenario_path, "a scenario YAML (its pilot and sensors); default: free yoke");
+  app.add_option("--scenario", scenario_path,
+                 "a scenario YAML (its pilot, sensors, true_plant and fixture keys); default: free yoke");
+  std::string true_plant_path, fixture_file;
+  app.add_option("--true-plant", true_plant_path,
+                 "a YAML with a plant: section (any subset of k, f, Jm, Jy, coulomb_friction, torque_offset, "
+                 "motor_kt): the plant simulated instead of the yoke config's (issue 19)");
+  app.add_option("--fixture-file", fixture_file,
+                 "the blocked-yoke fixture is mounted (where the yoke is) while this file exists, checked at each "
+                 "SYNC (the identify node creates it: docs/identification.md)");
   app.add_option("--emcy-at", f.emcy_at, "drive fault with its EMCY at this plant time [s]");
   app.add_option("--emcy-code", f.emcy_code, "EMCY error code of --emcy-at (hex), e.g. 0x2310 over-current");
   app.add_option("--heartbeat-stop-at", f.heartbeat_stop_at, "the drive's heartbeat stops at this time [s]");
@@ -151,9 +159,11 @@ int main(int argc, char** argv) {
       scenario = loadScenarioConfig(scenario_path);
       have_scenario = true;
     }
-    PlantSimConfig psc = makePlantSimConfig(yc, have_scenario ? scenario.sensors : SensorModelSpec{});
+    PlantSimConfig psc = have_scenario ? makeScenarioPlantSimConfig(yc, scenario) : makePlantSimConfig(yc, SensorModelSpec{});
+    if (!true_plant_path.empty()) applyTruePlant(psc, loadTruePlantFile(true_plant_path));
     psc.command_delay = 0;  // the drive's SYNC timing is the delay
     YokePlantSim plant(psc, have_scenario ? scenario.pilot : PilotModel{});
+    bool fixture_on = false;
     const double T = plant.samplePeriod();
 
     const BenchDriveConfig& d = by.drive;
@@ -206,9 +216,10 @@ int main(int argc, char** argv) {
     const double t_start = monotonicS();
     drive.powerOn(t_start, sink);
     sensor.powerOn(t_start, sink);
-    std::fprintf(stderr, "virtual_can_bench: yoke %s on %s, drive node %u, sensor node %u, scenario %s\n",
+    std::fprintf(stderr, "virtual_can_bench: yoke %s on %s, drive node %u, sensor node %u, scenario %s%s%s\n",
                  yoke.c_str(), bus.c_str(), d.node_id, by.sensor.node_id,
-                 have_scenario ? scenario.name.c_str() : "(free yoke)");
+                 have_scenario ? scenario.name.c_str() : "(free yoke)",
+                 true_plant_path.empty() ? "" : ", true plant ", true_plant_path.c_str());
 
     const double rad_to_counts = d.scaling.counts_per_rev * yc.plant.gear_ratio / (2.0 * M_PI);
     const double torque_per_mille = 1.0 / (d.scaling.rated_torque * yc.plant.gear_ratio / 1000.0);  // [1/N.m]
@@ -241,6 +252,17 @@ int main(int argc, char** argv) {
             const double applied = drive.state() == DriveState::kOperationEnabled
                                        ? drive.appliedTorque() / torque_per_mille : 0.0;
             plant.command(applied);
+            if (!fixture_file.empty()) {
+              // Checked between two periods: in lockstep the identify node creates it before the command that
+              // lets this SYNC come, so the fixture's cycle is deterministic.
+              const bool want = ::access(fixture_file.c_str(), F_OK) == 0;
+              if (want != fixture_on) {
+                fixture_on = want;
+                plant.setFixture(want ? 1e7 : 0.0, want ? 2.0 * std::sqrt(1e7 * psc.plant.Jy) : 0.0);
+                std::fprintf(stderr, "virtual_can_bench: t = %.3f s: fixture %s\n", static_cast<double>(syncs) * T,
+                             want ? "mounted" : "removed");
+              }
+            }
             plant.advance();
           }
           const double t = static_cast<double>(syncs) * T;

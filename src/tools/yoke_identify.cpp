@@ -20,42 +20,11 @@
 #include "active_yoke/core/config/scenario_config.h"
 #include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/identify/sim_experiment.h"
+#include "yoke_identify_report.h"
 #include "yoke_identify_verdict.h"
 
 namespace ay = active_yoke;
 namespace fs = std::filesystem;
-
-namespace {
-
-void writeFrf(const std::string& path, const ay::SetupResult& sr, const ay::IdentifiedPlant& id, double T, int delay) {
-  std::ofstream o(path);
-  o << "omega,channel,re,im,sigma,noise_sigma,coherence,model_re,model_im\n";
-  static const char* names[] = {"theta_y", "theta_m", "c_mes"};
-  for (std::size_t c = 0; c < sr.outputs.size(); ++c) {
-    const ay::ChannelFrf& ch = sr.frf.channels[c];
-    for (std::size_t l = 0; l < sr.frf.omega.size(); ++l) {
-      const auto m = ay::twoMassResponse(id.dynamic.params, sr.setup, sr.outputs[c], sr.frf.omega[l], T, delay);
-      o << sr.frf.omega[l] << ',' << names[static_cast<int>(sr.outputs[c])] << ',' << ch.G[l].real() << ','
-        << ch.G[l].imag() << ',' << ch.sigma[l] << ',' << ch.noise_sigma[l] << ',' << ch.coherence[l] << ','
-        << m.real() << ',' << m.imag() << '\n';
-    }
-  }
-}
-
-void writeValidation(const std::string& path, const ay::SetupResult& sr, double rate_hz) {
-  std::ofstream o(path);
-  static const char* names[] = {"theta_y", "theta_m", "c_mes"};
-  o << "t,u";
-  for (auto out : sr.outputs) o << ',' << names[static_cast<int>(out)] << ',' << names[static_cast<int>(out)] << "_model";
-  o << '\n';
-  for (std::size_t i = 0; i < sr.validation_u.size(); ++i) {
-    o << i / rate_hz << ',' << sr.validation_u[i];
-    for (std::size_t c = 0; c < sr.outputs.size(); ++c) o << ',' << sr.validation_measured[c][i] << ',' << sr.validation_predicted[c][i];
-    o << '\n';
-  }
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"yoke_identify: identify a yoke's plant on the simulator and re-check the safe envelope (issue 19)"};
@@ -120,81 +89,22 @@ int main(int argc, char** argv) {
 
     ay::RobustnessVerdict verdict;
     if (!no_robustness) {
-      std::vector<std::pair<std::string, ay::ControllerConfig>> controllers;
-      std::vector<fs::path> files;
-      for (const auto& e : fs::directory_iterator(controllers_dir)) {
-        if (e.path().extension() == ".yaml") files.push_back(e.path());
-      }
-      std::sort(files.begin(), files.end());
-      for (const auto& f : files) controllers.emplace_back(f.filename().string(), ay::loadControllerConfig(f.string()));
-      verdict = ay::checkIdentifiedPlant(yoke, id, controllers);
+      verdict = ay::checkIdentifiedPlant(yoke, id, ay::loadControllerDirectory(controllers_dir));
     } else {
       verdict.lines.push_back("robustness re-check skipped (--no-robustness)");
     }
-
-    const double T = 1.0 / yoke.rate_hz;
-    {
-      std::ofstream o(output_dir + "/plant.yaml");
-      o.precision(6);
-      o << "# Identified by yoke_identify (issue 19, docs/identification.md) from config " << config_file << "\n"
-        << "# A plant overlay: the suite loads its plant: keys over config/yoke.yaml's (plant_overlay).\n";
-      o << "plant:\n"
-        << "  k: " << id.k.value << "                # [N.m/rad]\n"
-        << "  f: " << id.f.value << "                # [N.m.s/rad]\n"
-        << "  Jm: " << id.Jm.value << "               # [kg.m^2]\n"
-        << "  Jy: " << id.Jy.value << "               # [kg.m^2]\n"
-        << "  coulomb_friction: " << id.coulomb_friction.value << " # motor side [N.m]\n"
-        << "  torque_offset: " << id.torque_offset.value << "    # torque sensor [N.m]\n"
-        << "  motor_kt: " << id.motor_kt.value << "         # motor side [N.m/A]\n";
-      auto iv = [&](const char* key, const ay::Estimate& e) { o << "  " << key << ": [" << e.low << ", " << e.high << "]\n"; };
-      o << "intervals:           # 95 %\n";
-      iv("k", id.k);
-      iv("f", id.f);
-      iv("Jm", id.Jm);
-      iv("Jy", id.Jy);
-      iv("coulomb_friction", id.coulomb_friction);
-      iv("torque_offset", id.torque_offset);
-      iv("motor_kt", id.motor_kt);
-      o << "verdict: |\n";
-      for (const std::string& l : verdict.lines) o << "  " << l << "\n";
-    }
-    writeFrf(output_dir + "/frf_free.csv", id.setups[0], id, T, yoke.command_delay);
-    writeFrf(output_dir + "/frf_blocked.csv", id.setups[1], id, T, yoke.command_delay);
-    writeValidation(output_dir + "/validation_free.csv", id.setups[0], yoke.rate_hz);
-    writeValidation(output_dir + "/validation_blocked.csv", id.setups[1], yoke.rate_hz);
-    {
-      std::ofstream o(output_dir + "/report.txt");
-      o << "yoke_identify: " << yoke_name << ", seed " << seed << ", identified in " << identify_s << " s\n";
-      o << "fit: " << id.dynamic.report << "\nreduced chi2 " << id.dynamic.reduced_chi2 << "\n";
-      for (const auto& sr : id.setups) {
-        o << (sr.setup == ay::IdentSetup::kFree ? "free" : "blocked") << " validation fit %:";
-        for (double f : sr.fit_percent) o << ' ' << f;
-        o << "  VAF %:";
-        for (double f : sr.vaf) o << ' ' << f;
-        o << '\n';
-      }
-      for (const auto& cv : verdict.controllers) {
-        o << "controller " << cv.file << ": safe Ja (configured plant) " << cv.safe_Ja_configured << ", identified "
-          << cv.safe_Ja_nominal << ", worst over the box " << cv.safe_Ja_worst << " kg.m^2\n";
-      }
-      o << "verdict:\n";
-      for (const auto& l : verdict.lines) o << "  " << l << '\n';
-    }
-    std::printf("identified in %.3f s: k %.1f [%.1f, %.1f]  f %.3f [%.3f, %.3f]  Jm %.4f [%.4f, %.4f]  Jy %.5f [%.5f, %.5f]\n"
-                "  Coulomb %.3f [%.3f, %.3f] N.m  offset %.3f [%.3f, %.3f] N.m  kt %.4f [%.4f, %.4f] N.m/A\n",
-                identify_s, id.k.value, id.k.low, id.k.high, id.f.value, id.f.low, id.f.high, id.Jm.value, id.Jm.low,
-                id.Jm.high, id.Jy.value, id.Jy.low, id.Jy.high, id.coulomb_friction.value, id.coulomb_friction.low,
-                id.coulomb_friction.high, id.torque_offset.value, id.torque_offset.low, id.torque_offset.high,
-                id.motor_kt.value, id.motor_kt.low, id.motor_kt.high);
+    ay::IdentifyReportInfo info;
+    info.producer = "yoke_identify";
+    info.yoke = yoke_name;
+    info.config_file = config_file;
+    info.run_note = "core simulator, seed " + std::to_string(seed) +
+                    (true_plant_file.empty() ? std::string() : ", true plant " + true_plant_file);
+    info.identify_seconds = identify_s;
+    ay::writeIdentifyReport(output_dir, yoke, id, verdict, info);
+    std::printf("identified in %.3f s: %s\n", identify_s, ay::identifiedSummary(id).c_str());
     for (const auto& l : verdict.lines) std::printf("verdict: %s\n", l.c_str());
     std::printf("wrote %s/plant.yaml, report.txt, frf_*.csv, validation_*.csv\n", output_dir.c_str());
-    if (!no_plot) {
-      const std::string script = pkg + "/scripts/plot_identify.py";
-      if (fs::exists(script)) {
-        const std::string cmd = "python3 '" + script + "' '" + output_dir + "'";
-        if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: %s failed (no matplotlib?)\n", cmd.c_str());
-      }
-    }
+    if (!no_plot) ay::plotIdentifyReport(pkg, output_dir);
     return verdict.all_hold ? 0 : 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "yoke_identify: %s\n", e.what());

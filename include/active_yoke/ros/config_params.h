@@ -42,9 +42,16 @@ XmlRpc::XmlRpcValue toXmlRpc(const YAML::Node& node);
 struct ConfigSource {
   std::string where;
   std::string yaml_text;  // the document as loaded, for the latched configuration topic and the session report
+  // An identified plant loaded over the yoke config (issue 19: ~plant_overlay, or `plant_overlay` found by
+  // searchParam upwards; empty = none): its file, the line saying what changed, and the config without it (the
+  // simulated physics of the sim backend is the configured plant, not what an identification believes).
+  std::string plant_overlay;
+  std::string overlay_summary;
+  YokeConfig without_overlay;
 };
 
-// The yoke configuration in force, plus the optional launch overrides ~Ja [kg.m^2], ~Da [N.m.s/rad],
+// The yoke configuration in force (with the identified plant overlay when one is named: applyPlantOverlay,
+// logged once), plus the optional launch overrides ~Ja [kg.m^2], ~Da [N.m.s/rad],
 // ~Ka [N.m/rad] of the start-up impedance (checked against admittance_limits; a negative value is refused).
 // Throws ParamError naming the parameter, the value and the allowed range.
 YokeConfig loadYokeConfigParam(const ros::NodeHandle& pnh, ConfigSource* source = nullptr);

@@ -86,6 +86,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   std::string yoke_;
   std::string backend_kind_;
   YokeConfig config_;
+  YokeConfig physical_config_;  // config_ without a plant overlay: what the sim backend simulates (issue 19)
   bool lockstep_ = false;
   double lockstep_timeout_ = 1.5;  // [s] wall
   double period_ = 1e-3;           // [s]
@@ -98,6 +99,8 @@ class HardwareNodelet : public nodelet::Nodelet {
   // Cycle state (cycle owner only).
   std::unique_ptr<HardwareBackend> backend_;
   CanDriveBackend* can_backend_ = nullptr;  // backend_ when it is the CAN one (diagnostics)
+  class SimulatedDrive* sim_backend_ = nullptr;  // backend_ when it is the simulated one (hw/sim/fixture)
+  std::atomic<int> fixture_request_{-1};         // hw/sim/fixture: -1 none, 0 remove, 1 mount (issue 19)
   std::string can_fault_logged_;          // the last CAN fault cause written to the log (diagnostics thread)
   std::unique_ptr<HardwareGuard> guard_;
   std::unique_ptr<YokeRateEstimator> rate_;
@@ -164,6 +167,7 @@ class HardwareNodelet : public nodelet::Nodelet {
   geometry_msgs::WrenchStamped wrench_msg_;
   ros::Subscriber command_sub_, verdict_sub_, clock_sub_;
   ros::ServiceServer enable_srv_;
+  ros::ServiceServer fixture_srv_;  // sim backend only: the identification fixture (issue 19)
   ros::WallTimer lockstep_timer_, diagnostics_timer_;
   std::uint64_t warned_unauthorized_ = 0, warned_nonfinite_ = 0, warned_verdicts_ = 0, warned_held_ = 0;  // diagnostics timer only
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -18,6 +18,12 @@ SimulatedDrive::SimulatedDrive(const PlantSimConfig& config, const PilotModel& p
       pipeline_(config.command_delay),
       faults_(faults) {}
 
+void SimulatedDrive::setFixture(bool mounted) {
+  constexpr double kStiffness = 1e7;  // the value of applyBlockedFixture (core/config/scenario_config)
+  plant_->setFixture(mounted ? kStiffness : 0.0,
+                     mounted ? 2.0 * std::sqrt(kStiffness * plant_->config().plant.Jy) : 0.0);
+}
+
 BackendSample SimulatedDrive::measure() {
   const PlantMeasurement m = plant_->measure();
   BackendSample s;

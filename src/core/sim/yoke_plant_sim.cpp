@@ -90,7 +90,7 @@ void YokePlantSim::command(double motor_torque) {
 void YokePlantSim::advance() {
   const double t0 = time();
   Eigen::Vector2d u;
-  u(plant_index::kPilotTorque) = pilot_.torque.at(t0);
+  u(plant_index::kPilotTorque) = pilot_.torque.at(t0) + config_.fixture_stiffness * fixture_anchor_;
   u(plant_index::kMotorTorque) = delay_line_[delay_head_];
   if (config_.true_motor_kt > 0.0) u(plant_index::kMotorTorque) *= config_.true_motor_kt / config_.motor_kt;
   if (config_.coulomb_friction > 0.0) {
@@ -128,6 +128,16 @@ void YokePlantSim::setState(const Eigen::Vector4d& x) {
 
 void YokePlantSim::setPilot(const PilotModel& pilot) {
   pilot_ = pilot;
+  cached_imp_ = pilot_.impedance.at(time());
+  discretizeFor(cached_imp_, T_, Ad_, Bd_);
+}
+
+void YokePlantSim::setFixture(double stiffness, double damping) {
+  if (!(std::isfinite(stiffness) && stiffness >= 0.0) || !(std::isfinite(damping) && damping >= 0.0))
+    throw std::invalid_argument("YokePlantSim::setFixture: stiffness and damping must be finite and >= 0");
+  config_.fixture_stiffness = stiffness;
+  config_.fixture_damping = damping;
+  fixture_anchor_ = stiffness > 0.0 ? x_(plant_index::kThetaY) : 0.0;
   cached_imp_ = pilot_.impedance.at(time());
   discretizeFor(cached_imp_, T_, Ad_, Bd_);
 }

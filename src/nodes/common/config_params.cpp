@@ -7,6 +7,7 @@
 #include <ros/package.h>
 #include <yaml-cpp/yaml.h>
 
+#include "active_yoke/core/config/plant_overlay.h"
 #include "active_yoke/ros/param_helpers.h"
 
 namespace active_yoke {
@@ -158,6 +159,22 @@ YokeConfig loadYokeConfigParam(const ros::NodeHandle& pnh, ConfigSource* source)
   } catch (const std::exception& e) {
     throw ParamError(d.file_key.empty() ? std::string(e.what()) : d.file_key + ": " + e.what());
   }
+  const YokeConfig without_overlay = config;
+  // Issue 19: an identified plant (yoke_identify's or the identify node's plant.yaml) over the configured one.
+  std::string overlay, overlay_key = pnh.resolveName("plant_overlay"), summary;
+  if (!pnh.getParam("plant_overlay", overlay)) {
+    std::string found;
+    if (pnh.searchParam("plant_overlay", found) && ros::NodeHandle().getParam(found, overlay)) overlay_key = found;
+  }
+  if (!overlay.empty()) {
+    overlay = resolvePackagePath(overlay);
+    try {
+      config = applyPlantOverlay(config, overlay, &summary);
+    } catch (const std::exception& e) {
+      throw ParamError(overlay_key + " = '" + overlay + "': " + e.what());
+    }
+    ROS_INFO("%s: the IDENTIFIED plant is in force: %s", pnh.getNamespace().c_str(), summary.c_str());
+  }
   AdmittanceParams adm = config.admittance;
   const auto overrideValue = [&pnh](const char* name, double& target) {
     if (pnh.hasParam(name)) target = getDouble(pnh, name, target, 0.0, 1e9, "SI: kg.m^2, N.m.s/rad, N.m/rad");
@@ -170,7 +187,10 @@ YokeConfig loadYokeConfigParam(const ros::NodeHandle& pnh, ConfigSource* source)
                      "): " + *why);
   config.admittance = adm;
   publishToServer(pnh, "yoke_config", d);
-  if (source) *source = ConfigSource{d.where, dump(d.node)};
+  if (source) {
+    *source = ConfigSource{d.where, dump(d.node), overlay, summary, without_overlay};
+    if (!overlay.empty()) source->yaml_text += "\n# " + summary + "\n";
+  }
   return config;
 }
 
@@ -184,7 +204,11 @@ ControllerConfig loadControllerConfigParam(const ros::NodeHandle& pnh, ConfigSou
     throw ParamError(d.file_key.empty() ? std::string(e.what()) : d.file_key + ": " + e.what());
   }
   publishToServer(pnh, "position_controller", d);
-  if (source) *source = ConfigSource{d.where, dump(d.node)};
+  if (source) {
+    *source = ConfigSource();
+    source->where = d.where;
+    source->yaml_text = dump(d.node);
+  }
   return config;
 }
 
@@ -196,7 +220,11 @@ BenchConfig loadBenchConfigParam(const ros::NodeHandle& pnh, ConfigSource* sourc
   } catch (const std::exception& e) {
     throw ParamError(d.file_key.empty() ? std::string(e.what()) : d.file_key + ": " + e.what());
   }
-  if (source) *source = ConfigSource{d.where, dump(d.node)};
+  if (source) {
+    *source = ConfigSource();
+    source->where = d.where;
+    source->yaml_text = dump(d.node);
+  }
   return config;
 }
 

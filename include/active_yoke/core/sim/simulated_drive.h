@@ -30,6 +30,9 @@ class SimulatedDrive : public HardwareBackend {
   // reports FAULT_DRIVE with the reason while the node keeps its old enable wish; only a disable followed by a
   // new enable brings the torque back (never the old wish).
   void cutPowerStage() { power_cut_ = true; }
+  // The blocked-yoke fixture (issue 19): mounted where the yoke is (1e7 N.m/rad, critically damped on Jy:
+  // applyBlockedFixture's values) or removed, from the next period on.
+  void setFixture(bool mounted);
   bool limp() const { return limp_; }
 
  private:

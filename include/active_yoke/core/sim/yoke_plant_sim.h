@@ -79,6 +79,10 @@ class YokePlantSim {
   double motorCurrent(double motor_torque) const;  // C_m / (n kt) [A]
   // Replaces the pilot (e.g. the mock hardware's scenario parameter).
   void setPilot(const PilotModel& pilot);
+  // Mounts (stiffness > 0) or removes (0) the blocked-yoke fixture from the next period on, clamping the yoke
+  // where it is now, as a real fixture does (issue 19: the identify node's blocked set-up after the free one).
+  // Re-discretizes once (allocates: a set-up change, not a loop operation). Throws on a negative or non-finite value.
+  void setFixture(double stiffness, double damping);
 
  private:
   void discretizeFor(const PilotImpedance& imp, double dt, Eigen::Matrix4d& Ad, Eigen::Matrix<double, 4, 2>& Bd) const;
@@ -92,6 +96,7 @@ class YokePlantSim {
   std::vector<double> delay_line_;  // pending commands, size d + 1
   std::size_t delay_head_ = 0;       // slot of the command acting over [k, k + 1)
   double last_command_ = 0.0;        // latest command(), held when a cycle sends none [N.m]
+  double fixture_anchor_ = 0.0;      // the yoke angle the fixture clamps [rad] (0 for a fixture from the config)
   // Cached ZOH for the impedance of the last full period.
   PilotImpedance cached_imp_{-1.0, -1.0, -1.0};
   Eigen::Matrix4d Ad_ = Eigen::Matrix4d::Identity();
