@@ -80,3 +80,4 @@ add_dependencies(rostest_identify_sim identify)
 target_include_directories(rostest_identify_sim PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(rostest_identify_sim ${YAML_CPP_LIBRARIES})
 roslaunch_add_file_check(launch/identify.launch DEPENDENCIES identify ${ACTIVE_YOKE_ROSTEST_RUNTIME})
+active_yoke_add_rostest_gtest(identify_overlay)  # plant_overlay:= in force in the nodes, said in the configuration and the refusals

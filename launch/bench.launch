@@ -6,6 +6,7 @@
 <launch>
   <arg name="controller" default="pd" doc="inner position controller: pd | hinf_paper | hinf (config/controllers/CONTROLLER.yaml)"/>
   <arg name="config_file" default="$(find active_yoke)/config/yoke.yaml" doc="yoke configuration of the bench"/>
+  <arg name="plant_overlay" default="" doc="an identified plant (plant.yaml of identify.launch or yoke_identify) loaded over config_file's plant by every node of both yokes, which say so in their log and the controller's refusals (docs/identification.md); empty = the configured plant"/>
   <arg name="Ja" default="" doc="start-up apparent inertia [kg.m^2]; empty = config_file value"/>
   <arg name="Da" default="" doc="start-up apparent damping [N.m.s/rad]; empty = config_file value"/>
   <arg name="Ka" default="" doc="start-up apparent stiffness [N.m/rad]; empty = config_file value"/>
@@ -30,6 +31,7 @@
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
   <arg name="_shared" value="$(eval use_nodelets and shared_manager)"/>
   <arg name="_manager" value="$(eval '/yokes_manager' if _shared else '')"/>
+  <param name="plant_overlay" value="$(arg plant_overlay)"/>  <!-- for the nodes of both yokes (coupling) -->
   <param name="/use_sim_time" value="false"/>
   <param name="/active_yoke/lockstep" value="false"/>
   <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
@@ -46,6 +48,7 @@
     <arg name="hardware" value="can"/>
     <arg name="bench_config_file" value="$(arg bench_config_file)"/>
     <arg name="config_file" value="$(arg config_file)"/>
+    <arg name="plant_overlay" value="$(arg plant_overlay)"/>
     <arg name="controller_file" value="$(arg _controller_file)"/>
     <arg name="Ja" value="$(arg Ja)"/>
     <arg name="Da" value="$(arg Da)"/>
@@ -61,6 +64,7 @@
     <arg name="hardware" value="can"/>
     <arg name="bench_config_file" value="$(arg bench_config_file)"/>
     <arg name="config_file" value="$(arg config_file)"/>
+    <arg name="plant_overlay" value="$(arg plant_overlay)"/>
     <arg name="controller_file" value="$(arg _controller_file)"/>
     <arg name="Ja" value="$(arg Ja)"/>
     <arg name="Da" value="$(arg Da)"/>

@@ -12,6 +12,7 @@
 <launch>
   <arg name="controller" default="pd" doc="inner position controller: pd | hinf_paper | hinf (config/controllers/CONTROLLER.yaml)"/>
   <arg name="config_file" default="$(find active_yoke)/config/yoke.yaml" doc="yoke configuration shared by both yokes"/>
+  <arg name="plant_overlay" default="" doc="an identified plant (plant.yaml of identify.launch or yoke_identify) loaded over config_file's plant by every node of both yokes, which say so in their log and the controller's refusals (docs/identification.md); empty = the configured plant"/>
   <arg name="Ja" default="" doc="start-up apparent inertia of both yokes [kg.m^2]; empty = config_file value"/>
   <arg name="Da" default="" doc="start-up apparent damping of both yokes [N.m.s/rad]; empty = config_file value"/>
   <arg name="Ka" default="" doc="start-up apparent stiffness of both yokes [N.m/rad]; empty = config_file value"/>
@@ -48,6 +49,7 @@
   <arg name="_pilot_bench_scenario" value="$(eval '' if scenario == '' else '--scenario ' + _pilot_scenario_file)"/>
   <arg name="_copilot_bench_scenario" value="$(eval '' if copilot_scenario == '' else '--scenario ' + _copilot_scenario_file)"/>
   <arg name="_wait_for_coupling" value="$(eval lockstep and coupling != 'independent')"/>
+  <param name="plant_overlay" value="$(arg plant_overlay)"/>  <!-- for the nodes of both yokes (coupling) -->
 
   <param name="/use_sim_time" value="$(arg lockstep)"/>
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
@@ -96,6 +98,7 @@
     <arg name="eds_file" value="$(find active_yoke)/config/eds/virtual_cia402_drive.eds"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="config_file" value="$(arg config_file)"/>
+    <arg name="plant_overlay" value="$(arg plant_overlay)"/>
     <arg name="controller_file" value="$(arg _controller_file)"/>
     <arg name="Ja" value="$(arg Ja)"/>
     <arg name="Da" value="$(arg Da)"/>
@@ -119,6 +122,7 @@
     <arg name="eds_file" value="$(find active_yoke)/config/eds/virtual_cia402_drive.eds"/>
     <arg name="auto_enable" value="$(arg auto_enable)"/>
     <arg name="config_file" value="$(arg config_file)"/>
+    <arg name="plant_overlay" value="$(arg plant_overlay)"/>
     <arg name="controller_file" value="$(arg _controller_file)"/>
     <arg name="Ja" value="$(arg Ja)"/>
     <arg name="Da" value="$(arg Da)"/>

@@ -41,6 +41,8 @@ TEST(IdentifyLaunch, Outcome) {
   pnh.param<std::string>("truth_file", truth_file, "");
   pnh.param<std::string>("reason", reason, "");
   pnh.param<std::string>("verdict_contains", verdict_contains, "");
+  std::string check_keys;  // space-separated: only these keys of the truth are judged ("" = all)
+  pnh.param<std::string>("check_keys", check_keys, "");
   bool check_offset = true;
   pnh.param("check_offset", check_offset, true);
   double max_torque = -1.0, timeout = 300.0;
@@ -55,13 +57,13 @@ TEST(IdentifyLaunch, Outcome) {
     const auto m = status.last();
     if (!m) return false;
     last = m->data;
-    return starts(last, "done") || starts(last, "stopped") || starts(last, "failed");
+    return starts(last, "done:") || starts(last, "stopped:") || starts(last, "failed:");
   }, timeout)) << "identify did not end within " << timeout << " s (wall); last status '" << last << "'";
   std::printf("identify ended after %.1f s (wall): %s\n", (ros::WallTime::now() - t0).toSec(), last.c_str());
   const std::string plant_yaml = output + "/plant.yaml";
 
   if (expect == "stopped") {
-    EXPECT_TRUE(starts(last, "stopped")) << last;
+    EXPECT_TRUE(starts(last, "stopped:")) << last;
     EXPECT_NE(last.find(reason), std::string::npos) << "status '" << last << "' does not name '" << reason << "'";
     ASSERT_TRUE(waitUntil([&] { return fs::exists(output + "/report.txt"); }, 10.0));
     ros::WallDuration(0.2).sleep();
@@ -88,7 +90,7 @@ TEST(IdentifyLaunch, Outcome) {
     return;
   }
 
-  ASSERT_TRUE(starts(last, "done")) << last;
+  ASSERT_TRUE(starts(last, "done:")) << last;
   ASSERT_TRUE(fs::exists(plant_yaml));
   const YAML::Node id = YAML::LoadFile(plant_yaml);
   const YAML::Node truth = YAML::LoadFile(truth_file)["plant"];
@@ -101,6 +103,7 @@ TEST(IdentifyLaunch, Outcome) {
   for (const Key& k : keys) {
     if (!truth[k.name]) continue;
     if (std::string(k.name) == "torque_offset" && !check_offset) continue;
+    if (!check_keys.empty() && (" " + check_keys + " ").find(" " + std::string(k.name) + " ") == std::string::npos) continue;
     const double t = truth[k.name].as<double>(), v = id["plant"][k.name].as<double>();
     const double lo = id["intervals"][k.name][0].as<double>(), hi = id["intervals"][k.name][1].as<double>();
     const double tol = k.relative > 0 ? k.relative * std::fabs(t) : k.absolute;
