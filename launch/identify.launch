@@ -36,6 +36,9 @@
   <arg name="can_interface" default="$(eval 'unix:/tmp/active_yoke_identify_' + yoke + '.can' if virtual_bench else '')" doc="backend:=can: the bus (virtual: a can_hub's unix:PATH)"/>
   <arg name="output_mode" default="screen" doc="roslaunch output of the nodes: screen | log"/>
   <arg name="required" default="true" doc="the launch ends when the identify node ends (false: a rostest judges it)"/>
+  <arg name="realtime_priority" default="$(eval 0 if lockstep else 50)"
+       doc="real time: SCHED_FIFO priority of the hardware loop and the monitor (yoke.launch), and of the identify node's process at one below (chrt: needs the right to it, else set 0); on a busy machine normal scheduling delays the loop's answers past the monitor's deadline (10 cycles) and it trips, which stops the experiment"/>
+  <arg name="cpu" default="0" doc="with realtime_priority &gt; 0: the CPU of the yoke's real-time threads and of the identify node (-1 = any)"/>
 
   <arg name="_can" value="$(eval backend == 'can')"/>
   <arg name="_virtual" value="$(eval backend == 'can' and virtual_bench)"/>
@@ -78,9 +81,12 @@
     <arg name="manager_threads" value="2"/>
     <arg name="output" value="$(arg output_mode)"/>
     <arg name="wait_for_subscriber" value="$(eval '/record' if record and not lockstep else '')"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="cpu" value="$(arg cpu)"/>
   </include>
 
-  <node ns="$(arg yoke)" pkg="active_yoke" type="identify" name="identify" required="$(arg required)" output="$(arg output_mode)">
+  <node ns="$(arg yoke)" pkg="active_yoke" type="identify" name="identify" required="$(arg required)" output="$(arg output_mode)"
+        launch-prefix="$(eval '' if int(realtime_priority) == 0 else 'chrt -f ' + str(int(realtime_priority) - 1))">
     <param name="output" value="$(arg output)"/>
     <param name="plant_overlay" value="$(arg plant_overlay)"/>
     <param name="fixture" value="$(arg fixture)"/>

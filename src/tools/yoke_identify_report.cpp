@@ -1,6 +1,7 @@
 #include "yoke_identify_report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -121,7 +122,12 @@ void writeIdentifyReport(const std::string& dir, const YokeConfig& yoke, const I
   }
   for (const auto& cv : verdict.controllers) {
     o << "controller " << cv.file << ": safe Ja (configured plant) " << cv.safe_Ja_configured << ", identified "
-      << cv.safe_Ja_nominal << ", worst over the box " << cv.safe_Ja_worst << " kg.m^2\n";
+      << cv.safe_Ja_nominal << ", worst over the box " << cv.safe_Ja_worst << " kg.m^2";
+    if (std::isfinite(cv.safe_Ja_configured))
+      o << "; mu margin at the start-up impedance " << cv.mu_margin_configured << " configured, "
+        << cv.mu_margin_identified << " identified; clench modes on the identified plant " << cv.clench_low_hz << "-"
+        << cv.clench_high_hz << " Hz (" << (cv.band_covers ? "inside" : "OUTSIDE") << " the detector band)";
+    o << "\n";
   }
   o << "verdict:\n";
   for (const auto& l : verdict.lines) o << "  " << l << '\n';

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "active_yoke/core/robust/instability_modes.h"
+#include "active_yoke/core/robust/margin.h"
 #include "active_yoke/core/robust/safe_impedance.h"
 
 namespace active_yoke {
@@ -60,6 +62,38 @@ RobustnessVerdict checkIdentifiedPlant(const YokeConfig& configured, const Ident
     for (const YokePlantParams& c : corners) cv.safe_Ja_worst = std::max(cv.safe_Ja_worst, safeJa(c));
     cv.start_up_safe = configured.admittance.Ja >= cv.safe_Ja_worst;
     cv.limit_holds = cv.safe_Ja_worst <= 1.02 * cv.safe_Ja_configured;
+    if (std::isfinite(cv.safe_Ja_configured)) {
+      YokeLoopSpec identified_loop = configured_loop;
+      identified_loop.plant = nominal;
+      auto margin = [](const YokeLoopSpec& s) {
+        const MarginResult m = continuousMargin(s);
+        return m.nominal_stable ? m.margin : 0.0;
+      };
+      cv.mu_margin_configured = margin(configured_loop);
+      cv.mu_margin_identified = margin(identified_loop);
+      // The detector band against the clench modes the identified yoke has (test_detector_band's set: Ja from
+      // Ja_min to 0.2, a clenched arm of 100-400 N.m/rad, the envelope's arm inertia and damping).
+      ClenchEnvelope e;
+      e.Ja_lo = configured.admittance_limits.Ja_min;
+      e.Ja_hi = std::max(0.2, e.Ja_lo);
+      e.Kp_lo = 100.0;
+      e.Kp_hi = 400.0;
+      e.Jp_hi = configured.pilot_envelope.Jp_max;
+      e.Dp_lo = configured.pilot_envelope.Dp_min;
+      e.Dp_hi = configured.pilot_envelope.Dp_max;
+      e.points = 3;
+      try {
+        const ClenchModes m = clenchModes(identified_loop, e);
+        if (m.any_oscillatory) {
+          cv.clench_low_hz = m.lowest.hz;
+          cv.clench_high_hz = m.highest.hz;
+          cv.band_covers = m.lowest.hz >= configured.safety.oscillation.band_low_hz &&
+                           m.highest.hz <= configured.safety.oscillation.band_high_hz;
+        }
+        if (m.non_oscillatory > 0) cv.band_covers = false;
+      } catch (const std::invalid_argument&) {
+      }
+    }
     v.controllers.push_back(cv);
   }
 
@@ -114,6 +148,15 @@ RobustnessVerdict checkIdentifiedPlant(const YokeConfig& configured, const Ident
                          (cv.start_up_safe ? "" : std::string("; the start-up admittance.Ja = ") + num(configured.admittance.Ja) +
                                                       " is below it"));
     }
+  }
+  for (const ControllerVerdict& cv : v.controllers) {
+    if (cv.band_covers) continue;
+    const OscillationDetectorConfig& band = configured.safety.oscillation;
+    findings.push_back("controller " + cv.file + ": on the identified plant the clench modes lie at " +
+                       num(cv.clench_low_hz) + "-" + num(cv.clench_high_hz) + " Hz, outside the instability "
+                       "detector's band " + num(band.band_low_hz) + "-" + num(band.band_high_hz) +
+                       " Hz: set safety.oscillation.band_low_hz <= " + num(std::min(band.band_low_hz, 0.9 * cv.clench_low_hz)) +
+                       " and band_high_hz >= " + num(std::max(band.band_high_hz, 1.1 * cv.clench_high_hz)));
   }
   v.all_hold = findings.empty();
   if (v.all_hold) {

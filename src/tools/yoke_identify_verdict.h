@@ -20,6 +20,13 @@ struct ControllerVerdict {
   // The check's refusals still protect this yoke: safe_Ja_worst <= safe_Ja_configured (2 % allowed: the search's
   // own tolerance is 1 %).
   bool limit_holds = false;
+  // The robust stability margin (mu, (dJp, dJa) box, margin.h's continuousMargin) at the start-up impedance, on the
+  // configured and on the identified plant [-] (inf: no destabilizing box; 0: nominally unstable).
+  double mu_margin_configured = 0, mu_margin_identified = 0;
+  // The clench modes on the identified plant (instability_modes.h, the detector-band set of test_detector_band)
+  // against the monitor's band: the lowest and highest unstable frequencies [Hz], 0 when none.
+  double clench_low_hz = 0, clench_high_hz = 0;
+  bool band_covers = true;
 };
 
 struct RobustnessVerdict {

@@ -2,6 +2,7 @@
 // one: the verdict names plant.Jy, the felt-inertia error and the controller whose Ja_min rises), and a correct
 // one passes. The experiment and fit run on the simulator, the re-check with the shipped config and controllers.
 #include <fstream>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,32 @@ TEST(IdentifyVerdict, TheConfiguredPlantItselfPasses) {
   const ay::RobustnessVerdict v = ay::checkIdentifiedPlant(yoke, id, shippedControllers());
   EXPECT_TRUE(v.all_hold) << joined(v);
   EXPECT_NE(joined(v).find("the shipped admittance_limits hold"), std::string::npos);
+}
+
+// Issue 19 item 4: the mu margins and the detector band re-checked on the identified plant. On the configured plant
+// itself the margins agree with the configured ones and the clench modes lie in the shipped band (as
+// test_detector_band finds); a band narrowed above the lowest clench mode is named with the value to set.
+TEST(IdentifyVerdict, TheMuMarginsAndTheDetectorBandAreRecheckedOnTheIdentifiedPlant) {
+  ay::YokeConfig yoke = ay::loadYokeConfig(kRoot + "/config/yoke.yaml");
+  const ay::IdentifiedPlant id = identifyOn(yoke, ay::TruePlant{});
+  const ay::RobustnessVerdict v = ay::checkIdentifiedPlant(yoke, id, shippedControllers());
+  int judged = 0;
+  for (const ay::ControllerVerdict& cv : v.controllers) {
+    if (!std::isfinite(cv.safe_Ja_configured)) continue;
+    ++judged;
+    SCOPED_TRACE(cv.file);
+    EXPECT_GT(cv.mu_margin_configured, 0.0);
+    EXPECT_NEAR(cv.mu_margin_identified, cv.mu_margin_configured, 0.05 * cv.mu_margin_configured);
+    EXPECT_TRUE(cv.band_covers) << cv.clench_low_hz << "-" << cv.clench_high_hz << " Hz";
+    EXPECT_GT(cv.clench_high_hz, cv.clench_low_hz);
+  }
+  EXPECT_GE(judged, 2);
+  yoke.safety.oscillation.band_low_hz = 10.0;
+  const ay::RobustnessVerdict narrow = ay::checkIdentifiedPlant(yoke, id, shippedControllers());
+  EXPECT_FALSE(narrow.all_hold);
+  EXPECT_NE(joined(narrow).find("outside the instability detector's band 10-40 Hz: set safety.oscillation.band_low_hz <= "),
+            std::string::npos)
+      << joined(narrow);
 }
 
 TEST(TruePlantFile, RefusesABadValueNamingTheKey) {
