@@ -99,3 +99,16 @@ add_dependencies(rostest_campaign_chain ${PROJECT_NAME}_generate_messages_cpp ${
 foreach(t campaign_chain_sim_per_yoke campaign_chain_can_one_process campaign_chain_can_per_yoke)
   add_rostest(test/ros/${t}.test DEPENDENCIES rostest_campaign_chain)
 endforeach()
+
+# Issue 19: identify.launch through the suite (docs/identification.md). One test node (test/ros/identify.cpp)
+# judges several launches: the sim backend with the issue's truth, the virtual CAN bench, the stops (a hand on
+# the yoke at the start, a monitor trip) and a wrong configured plant that the verdict names.
+active_yoke_add_rostest_gtest(identify_sim)  # the sim backend with a true plant that differs: the accuracy
+foreach(t identify_can identify_hand identify_trip identify_wrong_plant)
+  add_rostest(test/ros/${t}.test DEPENDENCIES rostest_identify_sim)
+endforeach()
+add_dependencies(rostest_identify_sim identify)
+target_include_directories(rostest_identify_sim PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(rostest_identify_sim ${YAML_CPP_LIBRARIES})
+roslaunch_add_file_check(launch/identify.launch DEPENDENCIES identify ${ACTIVE_YOKE_ROSTEST_RUNTIME})
+active_yoke_add_rostest_gtest(identify_overlay)  # plant_overlay:= in force in the nodes, said in the configuration and the refusals
