@@ -37,6 +37,13 @@ def sweep(report, out):
     ax.plot(ref["x"], ref["y"], color="black", linewidth=1, label="reference (ideal feel)")
     m = c["sweep_measured"]
     ax.plot(m["x"], m["y"], color="tab:red", linewidth=1.2, label="measured (bench, rig force)")
+    # The moderate and rapid sweeps of the same path (dynamics in the force): measured dashed over their references.
+    for tag, color in (("moderate", "tab:blue"), ("rapid", "tab:green")):
+        if f"sweep_{tag}_measured" in c:
+            ax.plot(c[f"sweep_{tag}_reference"]["x"], c[f"sweep_{tag}_reference"]["y"], color=color, linewidth=0.8,
+                    alpha=0.6, label=f"{tag} sweep reference")
+            ax.plot(c[f"sweep_{tag}_measured"]["x"], c[f"sweep_{tag}_measured"]["y"], color=color, linewidth=1,
+                    linestyle="--", label=f"{tag} sweep measured")
     ax.set_xlabel("yoke position [rad]")
     ax.set_ylabel("force (torque) on the yoke [N.m]")
     ax.set_title(f"{report['profile']}: static sweep stop to stop, q = {report['q']:.0f} Pa "

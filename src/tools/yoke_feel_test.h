@@ -26,6 +26,8 @@ struct BenchOptions {
   double rig_stiffness = 8.0;      // Kr [N.m/rad]
   double rig_damping = 1.0;        // Dr [N.m.s/rad]
   double sweep_time = 24.0;        // slow sweep: 0 -> +travel -> -travel -> 0 [s]
+  double moderate_sweep_time = 4.0;  // the same path, moderate [s]
+  double rapid_sweep_time = 2.0;     // and rapid [s]
 };
 
 struct TestItem {

@@ -335,6 +335,33 @@ Report run(const BenchOptions& o) {
     rep.tests.push_back(item(std::string("static.hysteresis_") + tag, hm, hr, breakout_tol, "N.m"));
   }
 
+  // ---- moderate and rapid sweeps (Part 60 A 2.a, "moderate and rapid sweeps"): the same stop-to-stop path in
+  // `period`; the yoke's inertia and damping now show in the force, so the reference is the ideal feel under the
+  // same rig (dynamics included): the peak force each way, +-max(10 %, 5 lbf x lever arm) ----
+  for (const auto& [tag, period] : {std::pair<const char*, double>{"moderate", o.moderate_sweep_time},
+                                    std::pair<const char*, double>{"rapid", o.rapid_sweep_time}}) {
+    Rig r;
+    r.Kr = Kr;
+    r.Dr = Dr;
+    r.t = {0.0, settle, settle + period / 4, settle + 3 * period / 4, settle + period, settle + period + 1.0};
+    r.theta = {0.0, 0.0, Rp, Rn, 0.0, 0.0};
+    const double d = settle + period + 1.0;
+    const Trace ms = bench(o, q, r, d), rs = reference(p, q, r, d);
+    rep.diverged = rep.diverged || ms.diverged;
+    const std::size_t i0 = indexAt(ms, settle), i1 = std::min(indexAt(ms, settle + period), ms.t.size());
+    const std::size_t j1 = std::min(indexAt(rs, settle + period), rs.t.size());
+    rep.curves.push_back(curve(std::string("sweep_") + tag + "_measured", ms, i0, i1, true, 0.0));
+    rep.curves.push_back(curve(std::string("sweep_") + tag + "_reference", rs, i0, j1, true, 0.0));
+    for (int side = 0; side < 2; ++side) {
+      const double dir = side == 0 ? 1.0 : -1.0;
+      double fm = 0.0, fr = 0.0;
+      for (std::size_t i = i0; i < i1; ++i) fm = std::max(fm, dir * ms.force[i]);
+      for (std::size_t i = i0; i < j1; ++i) fr = std::max(fr, dir * rs.force[i]);
+      rep.tests.push_back(item(std::string("sweep_") + tag + ".peak_force_" + (side == 0 ? "positive" : "negative"),
+                               fm, fr, std::max(0.1 * fr, force_floor), "N.m"));
+    }
+  }
+
   // ---- dynamic: free release from 40 % of travel, both directions (Part 60 A 2.b, Att. 2) ----
   const double wn = std::sqrt(std::max(K1, 1e-3) / p.inertia);
   const double record = std::min(60.0, std::max(8.0, 5.0 * 2.0 * M_PI / wn));

@@ -45,6 +45,8 @@ TEST(FeelTest, EveryShippedProfilePasses) {
     EXPECT_TRUE(find(r, "static.breakout_positive")) << n;
     EXPECT_TRUE(find(r, "dynamic_positive.P0")) << n;
     EXPECT_TRUE(find(r, "trim_rate_up")) << n;
+    EXPECT_TRUE(find(r, "sweep_moderate.peak_force_positive")) << n;
+    EXPECT_TRUE(find(r, "sweep_rapid.peak_force_negative")) << n;
   }
 }
 
