@@ -16,9 +16,9 @@
        doc="real time: the nodelet manager hosting both yokes (sim.launch's /yokes_manager): record with active_yoke's in-process Recorder nodelet there (no TCP link per topic; the same standard bag); empty = rosbag record"/>
 
   <arg name="_yoke_topics" value="/pilot/hw/state /pilot/hw/command /pilot/controller/state /pilot/coupling/torque /pilot/safety/state
-                                 /pilot/hw/configuration /pilot/controller/configuration
+                                 /pilot/hw/configuration /pilot/controller/configuration /pilot/controller/feel_state
                                  /copilot/hw/state /copilot/hw/command /copilot/controller/state /copilot/coupling/torque /copilot/safety/state
-                                 /copilot/hw/configuration /copilot/controller/configuration"/>
+                                 /copilot/hw/configuration /copilot/controller/configuration /copilot/controller/feel_state"/>
   <arg name="_common_topics" value="/coupling/state /joint_states /tf /tf_static /diagnostics /rosout"/>
 
   <node if="$(eval not lockstep and manager == '')" pkg="rosbag" type="record" name="record" output="screen"
