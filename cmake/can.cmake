@@ -26,6 +26,7 @@ set(ACTIVE_YOKE_CAN_SOURCES
   src/core/can/virtual_sensor_module.cpp
   src/core/can/eds.cpp
   src/core/can/nmt_watch.cpp
+  src/core/can/identity.cpp
 )
 add_library(active_yoke_can ${ACTIVE_YOKE_CAN_SOURCES})
 target_include_directories(active_yoke_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)

@@ -75,6 +75,7 @@ ay_core_library(active_yoke_config
   SOURCES ${AY_CORE_SRC}/config/config_reader.cpp ${AY_CORE_SRC}/config/yoke_config.cpp
           ${AY_CORE_SRC}/config/controller_config.cpp ${AY_CORE_SRC}/config/factories.cpp
           ${AY_CORE_SRC}/config/package_root.cpp ${AY_CORE_SRC}/config/bench_config.cpp
+          ${AY_CORE_SRC}/config/server_tree_check.cpp
   LINK active_yoke_model active_yoke_control active_yoke_safety active_yoke_can ${YAML_CPP_LIBRARIES})
 target_include_directories(active_yoke_config PRIVATE ${YAML_CPP_INCLUDE_DIR})
 

@@ -25,6 +25,10 @@ yokes:
       rated_current: 3.0       # 0x6075 / 1000: motor rated current [A]
       counts_per_rev: 16384    # position encoder counts per motor revolution (14 bit) [counts]
       velocity_per_count: 1.0  # 0x606C unit in encoder counts per second [counts/s]
+      identity:                # 0x1018 the drive must answer at start-up, else it is refused (docs/can.md "Identity"); the real drive's values from its EDS or nameplate; a key left out is not checked (with eds_file: its EDS's DefaultValue is)
+        vendor_id: 0x00A1E0E0  # 0x1018:01 (the virtual drive's; a real drive's is CiA-assigned to its maker) [-]
+        product_code: 0x192    # 0x1018:02 [-]
+        revision: 0x00010000   # 0x1018:03 [-]
       eds_file: ""             # the drive's EDS (INI), package-relative or absolute: each start-up write and mapped object is checked against it before any frame; "" = no check (the hardware node's ~eds_file overrides it; sim_can.launch gives config/eds/virtual_cia402_drive.eds)
       tpdos:                   # transmission type 1 (every SYNC); raw values, converted by the drive scalings above
         - cob_id: 0x181
@@ -49,6 +53,9 @@ yokes:
     sensor: &sensor            # a third-party CiA 401 module: docs/can.md "A third-party CiA 401 module" (node_id, TPDO 0x280 + id, transmission type, heartbeat)
       node_id: 17
       heartbeat_ms: 100        # the module's heartbeat producer 0x1017 [ms], written to the module at start-up
+      identity:                # 0x1018 the module must answer (as the drive's; a third-party module: its vendor ID and product code)
+        vendor_id: 0x00A1E0E0  # 0x1018:01 [-]
+        product_code: 0x191    # 0x1018:02 [-]
       heartbeat_timeout: 0.3   # [s]
       tpdos:
         - cob_id: 0x191

@@ -33,6 +33,7 @@
   <param name="/use_sim_time" value="false"/>
   <param name="/active_yoke/lockstep" value="false"/>
   <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
+  <param name="yoke_config_file" value="$(arg config_file)"/>
 
   <!-- The one-process layout: both yokes, the coupling nodelet and the real-time recorder in one manager. -->
   <node if="$(arg _shared)" pkg="active_yoke" type="yoke_manager" name="yokes_manager" required="true"

@@ -49,6 +49,7 @@
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
   <!-- For the nodes of both yokes (clock, coupling); each yoke also has its own /YOKE/yoke_config (yoke.launch). -->
   <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
+  <param name="yoke_config_file" value="$(arg config_file)"/>
   <param if="$(eval compensate_yoke != '')" name="yoke_config/admittance/compensate_yoke" type="bool"
          value="$(arg compensate_yoke)"/>
 

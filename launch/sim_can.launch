@@ -53,6 +53,7 @@
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
   <!-- For the nodes of both yokes (clock, coupling); each yoke also has its own /YOKE/yoke_config (yoke.launch). -->
   <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
+  <param name="yoke_config_file" value="$(arg config_file)"/>
 
   <node if="$(arg lockstep)" pkg="active_yoke" type="lockstep_clock" name="lockstep_clock" required="true" output="$(arg output)">
     <rosparam param="yokes">[pilot, copilot]</rosparam>

@@ -57,6 +57,8 @@
   <group ns="$(arg yoke)">
     <!-- What is in force, where `rosparam get` shows it; every node of this yoke validates it at start-up. -->
     <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
+    <!-- the file it came from: each node parses it (duplicate / unknown keys) and refuses keys of the tree it lacks -->
+    <param name="yoke_config_file" value="$(arg config_file)"/>
     <param if="$(eval compensate_yoke != '')" name="yoke_config/admittance/compensate_yoke" type="bool"
            value="$(arg compensate_yoke)"/>
     <!-- The nodelet package's manager, with ~realtime_priority for its own threads (nodelet_as_node.h) -->
@@ -83,7 +85,7 @@
       <param name="cpu" value="$(arg cpu)"/>
       <param name="latency_report" value="$(arg latency_report)"/>
       <rosparam if="$(eval faults_file != '')" command="load" file="$(arg faults_file)" ns="faults"/>
-      <rosparam if="$(eval hardware == 'can')" command="load" file="$(arg bench_config_file)" ns="bench_config"/>
+      <param if="$(eval hardware == 'can')" name="bench_config_file" value="$(arg bench_config_file)"/>
       <param if="$(eval can_interface != '')" name="can_interface" value="$(arg can_interface)"/>
       <param if="$(eval eds_file != '')" name="eds_file" value="$(arg eds_file)"/>
     </node>
@@ -93,7 +95,7 @@
           pkg="$(eval 'nodelet' if use_nodelets else 'active_yoke')"
           type="$(eval 'nodelet' if use_nodelets else 'controller')"
           args="$(eval 'load active_yoke/Controller ' + _manager if use_nodelets else '')">
-      <rosparam command="load" file="$(arg controller_file)" ns="position_controller"/>
+      <param name="controller_file" value="$(arg controller_file)"/>
       <param if="$(eval Ja != '')" name="Ja" value="$(arg Ja)"/>
       <param if="$(eval Da != '')" name="Da" value="$(arg Da)"/>
       <param if="$(eval Ka != '')" name="Ka" value="$(arg Ka)"/>

@@ -70,7 +70,9 @@ void ControllerNodelet::loadConfiguration() {
   controller_name_ = controller.name;
   const AdmittanceParams start = yoke_.admittance;
 
-  const double smoothing = params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, 0.0, 1e3, "s");
+  // The same range as yoke.yaml's smoothing_time and a live request's floor: a start-up 0 is refused (issue 18).
+  const double smoothing =
+      params::getDouble(pnh, "smoothing_time", yoke_.smoothing_time, kMinLiveSmoothingTime, 10.0, "s");
   wait_for_coupling_ = params::getBool(pnh, "wait_for_coupling", false);
   verdict_max_age_ = static_cast<std::uint64_t>(std::llround(yoke_.safety.verdict_timeout * yoke_.rate_hz));
   monitor_ = std::make_unique<SenderIdentity>(

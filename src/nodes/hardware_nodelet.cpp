@@ -135,11 +135,7 @@ std::unique_ptr<HardwareBackend> HardwareNodelet::makeBackend(const std::string&
     c.rpdo_timeout_ms = lockstep_ ? 0 : static_cast<std::uint16_t>(
         params::getInt(pnh, "rpdo_timeout_ms", 50, 0, 250, "ms, 0x1400:05 of the drive; 0 = off"));
     c.heartbeat_priority = lockstep_ ? 0 : realtime_priority_;  // the heartbeat at the loop's priority
-    // Lockstep turns the loop watchdog and the drive's RPDO deadline off: never on a real drive (issue 18).
-    if (lockstep_ && c.bus.can_interface.compare(0, 5, "unix:") != 0)
-      throw params::ParamError(pnh.getNamespace() + ": can_interface = '" + c.bus.can_interface +
-                               "': lockstep (/active_yoke/lockstep true) is refused on a real CAN interface; it is "
-                               "for the virtual bench (unix:<path>) only");
+    c.lockstep = lockstep_;  // refused by the backend on a real CAN interface (issue 18)
     try {
       auto backend = std::make_unique<CanDriveBackend>(c);
       can_backend_ = backend.get();

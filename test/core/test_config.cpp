@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "active_yoke/core/config/config.h"
+#include "active_yoke/core/config/server_tree_check.h"
 
 namespace ay = active_yoke;
 
@@ -135,6 +136,36 @@ TEST(ConfigYoke, SafetyLimitsHaveUpperBoundsAndSmoothingTimeItsLiveFloor) {
             "y.yaml: safety.i2t_time_constant = 3600: must be a finite number in (0, 60] [s]");
   EXPECT_EQ(yokeError(kYoke + "smoothing_time: 0\n"),
             "y.yaml: smoothing_time = 0: must be a finite number in [0.05, 10] [s]");
+}
+
+// Issue 18 (minor): a tree on the parameter server is only what its file says (server_tree_check.h). Launch
+// overrides of the file's keys keep their value; a key the file lacks (left by an earlier launch on a persistent
+// master) is refused naming it; a list longer than the file's too.
+TEST(ServerTreeCheck, ATreeMayOverrideTheFilesKeysButHoldNoOtherKey) {
+  const YAML::Node file = YAML::Load(kYoke + "admittance: {Ja: 1.0, compensate_yoke: true}\n"
+                                             "safety: {peak_current: 12}\nlist: [1, 2]\n");
+  // What rosparam load gives, with the launch's compensate_yoke:=false override: fine.
+  EXPECT_NO_THROW(ay::requireTreeKeysInFile(YAML::Load(kYoke + "admittance: {Ja: 1.0, compensate_yoke: false}\n"
+                                                               "safety: {peak_current: 12}\nlist: [1, 2]\n"),
+                                            "/pilot/yoke_config", file, "y.yaml"));
+  // An earlier launch's file had torque_limit and safety.theta_max: this one does not.
+  EXPECT_EQ(errorOf([&] {
+              ay::requireTreeKeysInFile(YAML::Load(kYoke + "torque_limit: 20\n"), "/pilot/yoke_config", file, "y.yaml");
+            }),
+            "/pilot/yoke_config/torque_limit: on the parameter server but not in y.yaml (loaded there as "
+            "/pilot/yoke_config): a key left by an earlier launch on a persistent master, or a misspelled override; "
+            "only the file's keys are configuration (restart the master, or rosparam delete "
+            "/pilot/yoke_config/torque_limit)");
+  const std::string nested = errorOf([&] {
+    ay::requireTreeKeysInFile(YAML::Load(kYoke + "safety: {peak_current: 12, theta_max: 3}\n"), "/pilot/yoke_config",
+                              file, "y.yaml");
+  });
+  EXPECT_EQ(nested.rfind("/pilot/yoke_config/safety/theta_max: on the parameter server but not in y.yaml", 0), 0u)
+      << nested;
+  const std::string list = errorOf([&] {
+    ay::requireTreeKeysInFile(YAML::Load(kYoke + "list: [1, 2, 3]\n"), "/pilot/yoke_config", file, "y.yaml");
+  });
+  EXPECT_EQ(list.rfind("/pilot/yoke_config/list[2]: on the parameter server but not in y.yaml", 0), 0u) << list;
 }
 
 TEST(ConfigYoke, BooleanKeyRefusesOtherWords) {

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <vector>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -58,8 +60,10 @@ struct Swing {
 };
 
 // Runs the runtime's pair for `seconds` from the copilot yoke displaced by 0.01 rad.
+// `delay`: the torque computed from sample k is used by the controllers at sample k + delay (1: lockstep; real
+// time accepts up to 3).
 Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const ay::AdmittanceParams& a,
-                    const ay::PilotImpedance& pilot, double seconds) {
+                    const ay::PilotImpedance& pilot, double seconds, int delay = 1) {
   const ay::YokeConfig yoke = yokeConfig();
   const ay::ControllerConfig controller = pd();
   const double T = yoke.samplePeriod();
@@ -75,11 +79,13 @@ Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const 
   x(0) = x(1) = kStart;
   sims[1].setState(x);
   double tau[2] = {0.0, 0.0};
+  std::vector<std::array<double, 2>> computed;  // the coupling torques computed from each sample
   Swing swing;
   const auto n = static_cast<long>(seconds / T);
   for (long k = 0; k < n; ++k) {
     ay::PlantMeasurement m[2];
     ay::CouplingYokeInput in[2];
+    for (int i = 0; i < 2; ++i) tau[i] = k >= delay ? computed[static_cast<std::size_t>(k - delay)][i] : 0.0;
     for (int i = 0; i < 2; ++i) {
       m[i] = sims[i].measure();
       if (k == 0) {
@@ -89,7 +95,7 @@ Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const 
       li.theta_y = m[i].theta_y;
       li.theta_m = m[i].theta_m;
       li.torque_measured = m[i].torque_measured;
-      li.external_torque = tau[i];  // the torque of cycle k - 1, as the controller uses it
+      li.external_torque = tau[i];  // the torque of cycle k - delay (lockstep: k - 1), as the controller uses it
       sims[i].command(laws[i].step(li).torque_command);
       in[i].theta_y = m[i].theta_y;
       in[i].omega_y = rates[i].update(m[i].theta_y);
@@ -99,14 +105,16 @@ Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const 
     // The laws of coupling_law.h written out (CouplingLaw itself refuses gains beyond the schema's bounds, which
     // the oracle must cross).
     const double dth = in[1].theta_y - in[0].theta_y, dw = in[1].omega_y - in[0].omega_y;
+    std::array<double, 2> out{};
     if (mode == ay::CouplingMode::kRigid) {
       const double sync = gains.sync_stiffness * dth + gains.sync_damping * dw;
-      tau[0] = in[1].torque_measured + sync;
-      tau[1] = in[0].torque_measured - sync;
+      out[0] = in[1].torque_measured + sync;
+      out[1] = in[0].torque_measured - sync;
     } else {
-      tau[0] = gains.Kc * dth + gains.Dc * dw;
-      tau[1] = -tau[0];
+      out[0] = gains.Kc * dth + gains.Dc * dw;
+      out[1] = -out[0];
     }
+    computed.push_back(out);
     for (auto& s : sims) s.advance();
     const double apart = std::fabs(m[0].theta_y - m[1].theta_y), t = k * T;
     if (t >= 1.0 && t < 1.5) swing.early = std::max(swing.early, apart);
@@ -180,6 +188,47 @@ TEST(CoupledPairStability, TheRigidSyncLimitMatchesABruteForceSimulationOfTheRun
   EXPECT_LT(below.late, 0.1 * kStart) << "the runtime's pair does not settle below the model's edge";
   EXPECT_LT(below.late, below.early);
   EXPECT_GT(above.late, 2.0 * kStart) << "the runtime's pair does not diverge above the model's edge";
+}
+
+// Issue 18 (minor): the coupling delay the real-time path accepts. The controller takes the latest coupling torque up
+// to 3 cycles old (CouplingTorqueInput::kRealtimeMaxAge). A damped spring (Dc = 6 at Ja = 0.2) shows what the
+// lockstep delay alone misses: Kc = 50 N.m/rad is safe with the torque one cycle late (the model's edge 60.5), and
+// the runtime simulated that way settles; with it 3 cycles late the simulated runtime diverges, and the check over
+// the delays 1..3 (what the coupling node runs in real time) refuses it (its edge 25.3). Below that edge the
+// simulation with 3 cycles settles. The model is conservative against the simulation at this damping (the
+// simulated pair still settles somewhat above each model edge), never the other way round.
+TEST(CoupledPairStability, TheRealtimeCouplingDelayIsCheckedAndAGainSafeOnlyInLockstepIsRefused) {
+  const ay::AdmittanceParams a{0.2, 2.0, 10.0};
+  const ay::PilotImpedance hand{0.06, 0.0, 0.0};
+  const double Dc = 6.0;
+  const auto family = [&](double kc) { return ay::springLinearCoupling(kc, Dc); };
+  ay::CoupledPairSpec spec = pairSpec(a);
+  ay::CoupledPairStability lockstep(spec, pointEnvelope(hand.Jp, hand.Dp));
+  spec.max_coupling_delay = 3;  // every delay 1..3
+  ay::CoupledPairStability realtime(spec, pointEnvelope(hand.Jp, hand.Dp));
+  const double edge1 = lockstep.largestSafe(family, 500.0);
+  const double edge_rt = realtime.largestSafe(family, 500.0);
+  std::printf("spring edge Kc (Dc 6): delay 1 %.2f, delays 1..3 %.2f N.m/rad\n", edge1, edge_rt);
+  ASSERT_GT(edge_rt, 0.0);
+  ay::CouplingGains g;
+  g.Dc = Dc;
+  g.Kc = 50.0;
+  ASSERT_LT(g.Kc, edge1);
+  ASSERT_GT(g.Kc, edge_rt);
+  EXPECT_FALSE(ay::checkCoupledPair(lockstep, "spring", "Kc", "N.m/rad", g.Kc, 500.0, family).has_value());
+  const auto why = ay::checkCoupledPair(realtime, "spring", "Kc", "N.m/rad", g.Kc, 500.0, family);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("the largest safe Kc is"), std::string::npos) << *why;
+  const Swing one = simulatePair(ay::CouplingMode::kSpring, g, a, hand, 5.0, 1);
+  const Swing three = simulatePair(ay::CouplingMode::kSpring, g, a, hand, 5.0, 3);
+  g.Kc = 0.85 * edge_rt;
+  const Swing below = simulatePair(ay::CouplingMode::kSpring, g, a, hand, 5.0, 3);
+  std::printf("|theta_p - theta_c| [1, 1.5] s -> last 0.5 s: Kc 50 delay 1 %.3g -> %.3g, delay 3 %.3g -> %.3g; "
+              "0.85 edge delay 3 %.3g -> %.3g rad\n", one.early, one.late, three.early, three.late, below.early,
+              below.late);
+  EXPECT_LT(one.late, 0.1 * kStart) << "Kc 50 with the torque one cycle late should settle";
+  EXPECT_GT(three.late, 2.0 * kStart) << "Kc 50 with the torque three cycles late should diverge";
+  EXPECT_LT(below.late, 0.1 * kStart) << "below the real-time edge the 3-cycle runtime should settle";
 }
 
 namespace {

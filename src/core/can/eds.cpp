@@ -118,6 +118,8 @@ Eds Eds::parse(const std::string& text, const std::string& source) {
         fail("AccessType = '" + v + "': allowed ro, wo, rw, rwr, rww, const");
     } else if (k == "parametername") {
       entry.name = v;
+    } else if (k == "defaultvalue") {
+      entry.default_value = v;
     }
   }
   flush();
@@ -130,6 +132,14 @@ Eds Eds::load(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return parse(ss.str(), path);
+}
+
+bool Eds::defaultValue(std::uint16_t index, std::uint8_t sub, std::uint32_t& out) const {
+  const EdsEntry* e = find(index, sub);
+  unsigned long v = 0;
+  if (!e || e->default_value.empty() || !number(e->default_value, v) || v > 0xFFFFFFFFul) return false;
+  out = static_cast<std::uint32_t>(v);
+  return true;
 }
 
 const EdsEntry* Eds::find(std::uint16_t index, std::uint8_t sub) const {

@@ -90,6 +90,7 @@ bool SdoServer::onFrame(const CanFrame& f, FrameSink& sink) {
         const std::size_t n = (cs & 0x01) ? 4u - ((cs >> 2) & 0x3u) : 4u;
         const std::uint32_t code = od_.write(index, sub, f.data + 4, n);
         if (code != 0) return abort(index, sub, code, sink), true;
+        if (keep_ && index == kept_index_ && sub == kept_sub_) od_.set(index, sub, kept_value_);
         mode_ = Mode::kIdle;
       } else {
         if (!od_.exists(index, sub)) {
@@ -119,6 +120,7 @@ bool SdoServer::onFrame(const CanFrame& f, FrameSink& sink) {
         if (expected_ != 0 && size_ != expected_) return abort(index_, sub_, sdo_abort::kLengthMismatch, sink), true;
         const std::uint32_t code = od_.write(index_, sub_, buffer_, size_);
         if (code != 0) return abort(index_, sub_, code, sink), true;
+        if (keep_ && index_ == kept_index_ && sub_ == kept_sub_) od_.set(index_, sub_, kept_value_);
         mode_ = Mode::kIdle;
       }
       respond(d, sink);

@@ -37,6 +37,8 @@ VirtualCanDrive::VirtualCanDrive(const VirtualDriveConfig& c)
   od_.addInteger(0x1001, 0, 1, OdAccess::kReadOnly, 0);
   od_.addString(0x1008, 0, OdAccess::kConst, c.device_name);
   od_.addInteger(0x1016, 0, 1, OdAccess::kConst, 1);
+  od_.addInteger(0x1018, 0, 1, OdAccess::kConst, 4);  // identity: vendor, product, revision, serial
+  for (std::uint8_t sub = 1; sub <= 4; ++sub) od_.addInteger(0x1018, sub, 4, OdAccess::kReadOnly, c.identity[sub - 1]);
   od_.addInteger(0x1016, 1, 4, OdAccess::kReadWrite, 0);  // (master id << 16) | time [ms]; 0: off
   od_.addInteger(0x1017, 0, 2, OdAccess::kReadWrite, c.heartbeat_ms);
   od_.addInteger(0x1400, 5, 2, OdAccess::kReadWrite, 0);  // RPDO1 event timer: deadline monitoring [ms]; 0: off

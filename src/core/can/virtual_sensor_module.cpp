@@ -16,6 +16,8 @@ VirtualSensorModule::VirtualSensorModule(const VirtualSensorConfig& c)
   od_.addInteger(0x1001, 0, 1, OdAccess::kReadOnly, 0);
   od_.addString(0x1008, 0, OdAccess::kConst, c.device_name);
   od_.addInteger(0x1017, 0, 2, OdAccess::kReadWrite, c.heartbeat_ms);
+  od_.addInteger(0x1018, 0, 1, OdAccess::kConst, 4);  // identity: vendor, product, revision, serial
+  for (std::uint8_t sub = 1; sub <= 4; ++sub) od_.addInteger(0x1018, sub, 4, OdAccess::kReadOnly, c.identity[sub - 1]);
   od_.addInteger(tpdo_comm_index_, 2, 1, OdAccess::kReadWrite, c.transmission_type);  // transmission type
   od_.addInteger(kAnalogInput16Index, 0, 1, OdAccess::kConst, 2);
   od_.addInteger(kAnalogInput16Index, 1, 2, OdAccess::kReadOnly, 0);

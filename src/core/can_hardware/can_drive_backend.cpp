@@ -78,6 +78,16 @@ CanDriveBackend::CanDriveBackend(const CanDriveBackendConfig& config)
       sdo_(config.bus.drive.node_id, config.bus.sdo_timeout),
       watchdog_(LoopWatchdogConfig{config.master_node_id, config.master_heartbeat_ms * 1e-3, config.bus.drive.node_id,
                                    config.loop_stall_timeout}) {
+  // Lockstep turns the loop watchdog and the drive's RPDO deadline off: never on a real drive.
+  if (c_.lockstep && c_.bus.can_interface.compare(0, 5, "unix:") != 0)
+    throw std::invalid_argument(where(c_) + ": can_interface = '" + c_.bus.can_interface + "': lockstep "
+                                "(/active_yoke/lockstep true) is refused on a real CAN interface; it is for the virtual "
+                                "bench (unix:<path>) only");
+  if (c_.lockstep && (c_.loop_stall_timeout > 0.0 || c_.rpdo_timeout_ms > 0))
+    throw std::invalid_argument(where(c_) + ": lockstep with loop_stall_timeout = " +
+                                std::to_string(c_.loop_stall_timeout) + " s and rpdo_timeout_ms = " +
+                                std::to_string(c_.rpdo_timeout_ms) + ": both must be 0 in lockstep (the loop waits "
+                                "for /clock there, which the watchdog would take for a stall)");
   std::vector<PdoConfig> tpdos = c_.bus.drive.tpdos;
   tpdos.insert(tpdos.end(), c_.bus.sensor.tpdos.begin(), c_.bus.sensor.tpdos.end());
   cycle_ = std::make_unique<SyncCycle>(compilePdoSet(tpdos), compilePdoSet(c_.bus.drive.rpdos));
@@ -113,8 +123,19 @@ CanDriveBackend::CanDriveBackend(const CanDriveBackendConfig& config)
     c_.startup_writes.push_back(SdoWrite{static_cast<std::uint16_t>(0x1400 + rpdo_index_), 5, 2, c_.rpdo_timeout_ms,
                                          "RPDO event timer: the drive's deadline on the master's command [ms]"});
   // The drive's EDS, before any frame: every object the start-up writes or the PDOs map must be there.
+  // The drive's identity 0x1018: bench.yaml's drive.identity, each sub it leaves out from the EDS's DefaultValue.
+  drive_identity_ = c_.bus.drive.identity;
+  static const char* const kIdentityKeys[4] = {"vendor_id", "product_code", "revision", "serial_number"};
+  for (int i = 0; i < 4; ++i)
+    drive_identity_source_[i] = "yokes." + c_.bus.yoke + ".drive.identity." + kIdentityKeys[i];
   if (!c_.bus.drive.eds_file.empty()) {
-    const auto problems = checkAgainstEds(Eds::load(c_.bus.drive.eds_file), c_.bus.drive.node_id, c_.startup_writes,
+    const Eds eds = Eds::load(c_.bus.drive.eds_file);
+    const DeviceIdentity from_eds = identityFromEds(eds);
+    for (int i = 0; i < 4; ++i)
+      if (!drive_identity_.expected[i] && from_eds.expected[i])
+        drive_identity_source_[i] = "DefaultValue of [1018sub" + std::to_string(i + 1) + "] in " + c_.bus.drive.eds_file;
+    drive_identity_ = drive_identity_.orElse(from_eds);
+    const auto problems = checkAgainstEds(eds, c_.bus.drive.node_id, c_.startup_writes,
                                           c_.bus.drive.tpdos, c_.bus.drive.rpdos);
     if (!problems.empty()) {
       std::string m = where(c_) + ": the configuration does not fit the drive's EDS (drive.eds_file):";
@@ -278,6 +299,18 @@ void CanDriveBackend::startUp() {
     return client.valueU32();
   };
   checkIdentity(deviceType(sdo_, d.node_id, "drive"), deviceType(sensor_sdo, s.node_id, "sensor module"));
+  // 1c. Identity 0x1018 (vendor ID, product code, revision, serial) where the configuration or the EDS gives it.
+  {
+    std::string sensor_source[4];
+    static const char* const kKeys[4] = {"vendor_id", "product_code", "revision", "serial_number"};
+    for (int i = 0; i < 4; ++i) sensor_source[i] = "yokes." + c_.bus.yoke + ".sensor.identity." + kKeys[i];
+    const std::function<void()> pumpOnce = [&] { pumpProbes(monotonicS() + 0.002); };
+    const std::string problems = identityProblems(sdo_, d.node_id, drive_identity_, drive_identity_source_, pumpOnce) +
+                                 identityProblems(sensor_sdo, s.node_id, s.identity, sensor_source, pumpOnce);
+    if (!problems.empty())
+      throw std::runtime_error(where(c_) + ": the devices on the bus are not the configured ones (identity 0x1018):" +
+                               problems + "\nthe drive was not enabled");
+  }
   // 2. Configuration by SDO, in pre-operational.
   port_.send(nmtFrame(NmtCommand::kEnterPreOperational, d.node_id));
   port_.send(nmtFrame(NmtCommand::kEnterPreOperational, s.node_id));
@@ -374,6 +407,30 @@ void CanDriveBackend::checkIdentity(std::uint32_t drive_type, std::uint32_t sens
   if (!m.empty())
     throw std::runtime_error(where(c_) + ": the devices on the bus are not the configured ones (config/bench.yaml "
                              "node_id):" + m + "\nthe drive was not enabled");
+}
+
+std::string CanDriveBackend::identityProblems(SdoClient& client, std::uint8_t node, const DeviceIdentity& id,
+                                              const std::string (&source)[4], const std::function<void()>& pump) {
+  std::string m;
+  for (unsigned sub = 1; sub <= 4; ++sub) {
+    if (!id.expected[sub - 1]) continue;
+    client.startUpload(0x1018, static_cast<std::uint8_t>(sub), monotonicS(), port_);
+    while (client.busy()) {
+      pump();
+      client.poll(monotonicS(), port_);
+    }
+    if (client.state() != SdoState::kDone) {
+      char why[200], buf[400];
+      client.describe(why, sizeof why);
+      std::snprintf(buf, sizeof buf, "\n  node %u 0x1018:%02X (%s) could not be read: %s; expected 0x%08X (%s)", node,
+                    sub, identityFieldName(sub), why, *id.expected[sub - 1], source[sub - 1].c_str());
+      m += buf;
+      continue;
+    }
+    const std::string wrong = identityMismatch(node, sub, client.valueU32(), id, source[sub - 1]);
+    if (!wrong.empty()) m += "\n  " + wrong;
+  }
+  return m;
 }
 
 void CanDriveBackend::sendCommand(std::uint16_t controlword, double torque) {

@@ -88,6 +88,19 @@ can::AnalogInputConfig readAnalog(const Section& s, const std::string& key) {
   return c;
 }
 
+// `identity: {vendor_id, product_code, revision, serial_number}` (each optional): 0x1018:01..04 expected.
+can::DeviceIdentity readIdentity(const Section& s) {
+  can::DeviceIdentity id;
+  if (!s.has("identity")) return id;
+  const Section i = s.child("identity", {"vendor_id", "product_code", "revision", "serial_number"});
+  const char* keys[4] = {"vendor_id", "product_code", "revision", "serial_number"};
+  for (unsigned k = 0; k < 4; ++k)
+    if (i.has(keys[k]))
+      id.expected[k] = static_cast<std::uint32_t>(
+          i.integer(keys[k], 0, 0xFFFFFFFFLL, std::string("0x1018:0") + char('1' + k) + " UNSIGNED32", 0));
+  return id;
+}
+
 // Every key in `required` must be mapped in exactly one of the PDOs.
 void requireMapped(const Section& s, const std::string& key, const std::vector<can::PdoConfig>& pdos,
                    const std::vector<std::string>& required) {
@@ -124,7 +137,7 @@ BenchYokeConfig readYoke(const Section& y, const std::string& name) {
 
   const Section d = y.child("drive", {"node_id", "heartbeat_ms", "heartbeat_timeout", "master_heartbeat_consumer_ms",
                                       "rated_torque", "rated_current", "counts_per_rev", "velocity_per_count",
-                                      "tpdos", "rpdos", "startup_sdo", "eds_file"});
+                                      "tpdos", "rpdos", "startup_sdo", "eds_file", "identity"});
   BenchDriveConfig& D = c.drive;
   d.requireKey("node_id", "1..127");
   D.node_id = static_cast<std::uint8_t>(d.integer("node_id", 1, 127, "CANopen node ID", 1));
@@ -142,9 +155,10 @@ BenchYokeConfig readYoke(const Section& y, const std::string& name) {
   requireMapped(d, "rpdos", D.rpdos, {"controlword", "target_torque"});
   D.startup_sdo = readSdoWrites(d);
   D.eds_file = d.string("eds_file", "");
+  D.identity = readIdentity(d);
 
   const Section s = y.child("sensor", {"node_id", "heartbeat_ms", "heartbeat_timeout", "tpdos", "torque_sensor",
-                                       "potentiometer", "startup_sdo"});
+                                       "potentiometer", "startup_sdo", "identity"});
   BenchSensorConfig& S = c.sensor;
   s.requireKey("node_id", "1..127");
   S.node_id = static_cast<std::uint8_t>(s.integer("node_id", 1, 127, "CANopen node ID", 0x11));
@@ -157,6 +171,7 @@ BenchYokeConfig readYoke(const Section& y, const std::string& name) {
   S.torque = readAnalog(s, "torque_sensor");
   S.potentiometer = readAnalog(s, "potentiometer");
   S.startup_sdo = readSdoWrites(s);
+  S.identity = readIdentity(s);
 
   // One bus: no two PDOs may share a COB-ID (an RPDO on a TPDO's identifier would be read back as feedback).
   std::vector<can::PdoConfig> all = D.tpdos;

@@ -67,6 +67,11 @@ CoupledPairModel::CoupledPairModel(const CoupledPairSpec& spec) : spec_(spec) {
     yokes_[i].ctrl = controllerDiscrete(specs[i]->controller, specs[i]->sample_time);
     yokes_[i].nk = yokes_[i].ctrl.states();
   }
+  if (spec_.coupling_delay < 1 || spec_.coupling_delay > 10)
+    bad("coupling_delay", spec_.coupling_delay, "in [1, 10] [cycles]");
+  if (spec_.max_coupling_delay < 1 || spec_.max_coupling_delay > 10)
+    bad("max_coupling_delay", spec_.max_coupling_delay, "in [1, 10] [cycles]");
+  chain_ = spec_.coupling_delay - 1;
   if (spec_.pilot.sample_time != spec_.copilot.sample_time)
     bad("copilot.sample_time", spec_.copilot.sample_time, "equal to the pilot's (one clock for the pair) [s]");
   const double T = spec_.pilot.sample_time;
@@ -76,7 +81,7 @@ CoupledPairModel::CoupledPairModel(const CoupledPairSpec& spec) : spec_(spec) {
   // Both yokes get the larger block so that offsets are uniform.
   const int nk = std::max(yokes_[0].nk, yokes_[1].nk);
   const int d = std::max(spec_.pilot.command_delay, spec_.copilot.command_delay);
-  m_ = 4 + nk + 2 + d + 2;
+  m_ = 4 + nk + 2 + d + 2 + chain_;
   n_ = 2 * m_;
   Phi_ = Eigen::MatrixXd::Zero(n_, n_);
   eig_ = Eigen::EigenSolver<Eigen::MatrixXd>(n_);
@@ -85,9 +90,9 @@ CoupledPairModel::CoupledPairModel(const CoupledPairSpec& spec) : spec_(spec) {
 // One yoke's rows of the pair (everything but its coupling-torque row, which needs both yokes).
 void CoupledPairModel::fillYoke(int yoke, const YokeLoopSpec& s, const PairPilot& p) {
   const int o = yoke * m_;
-  const int nk_max = m_ - (4 + 2 + 2) - std::max(spec_.pilot.command_delay, spec_.copilot.command_delay);
+  const int nk_max = m_ - (4 + 2 + 2) - chain_ - std::max(spec_.pilot.command_delay, spec_.copilot.command_delay);
   const int ok = o + 4, oy = o + 4 + nk_max, ow = oy + 2;
-  const int d_max = m_ - (4 + nk_max + 2 + 2);
+  const int d_max = m_ - (4 + nk_max + 2 + 2) - chain_;
   const int orate = ow + d_max, oz = orate + 1;
   const StateSpace& ctrl = yokes_[yoke].ctrl;
   const int nk = yokes_[yoke].nk, d = s.command_delay;
@@ -166,23 +171,35 @@ const Eigen::MatrixXd& CoupledPairModel::transition(const LinearCoupling& cp, co
                                                     const PairPilot& copilot) {
   fillYoke(0, spec_.pilot, pilot);
   fillYoke(1, spec_.copilot, copilot);
-  // Coupling torques from sample k, held for the admittance input of sample k + 1 (z' = tau(x_k)).
-  const int orate = m_ - 2, oz = m_ - 1, p = 0, q = m_;
+  // Coupling torques from sample k, held for the admittance input of sample k + coupling_delay: with delay 1
+  // z' = tau(x_k); else tau(x_k) enters a chain of coupling_delay - 1 states after z (the last feeds z).
+  const int orate = m_ - 2 - chain_, oz = orate + 1, p = 0, q = m_;
+  const int in = chain_ > 0 ? oz + 1 : oz;  // where tau(x_k) goes
   const double kp = spec_.pilot.plant.k, kc = spec_.copilot.plant.k;
-  Phi_.row(p + oz).setZero();
-  Phi_(p + oz, q + 0) += cp.pilot_from_copilot_torque * kc;
-  Phi_(p + oz, q + 1) -= cp.pilot_from_copilot_torque * kc;
-  Phi_(p + oz, q + 0) += cp.pilot_stiffness;
-  Phi_(p + oz, p + 0) -= cp.pilot_stiffness;
-  Phi_(p + oz, q + orate) += cp.pilot_damping;
-  Phi_(p + oz, p + orate) -= cp.pilot_damping;
-  Phi_.row(q + oz).setZero();
-  Phi_(q + oz, p + 0) += cp.copilot_from_pilot_torque * kp;
-  Phi_(q + oz, p + 1) -= cp.copilot_from_pilot_torque * kp;
-  Phi_(q + oz, p + 0) += cp.copilot_stiffness;
-  Phi_(q + oz, q + 0) -= cp.copilot_stiffness;
-  Phi_(q + oz, p + orate) += cp.copilot_damping;
-  Phi_(q + oz, q + orate) -= cp.copilot_damping;
+  Phi_.row(p + in).setZero();
+  Phi_(p + in, q + 0) += cp.pilot_from_copilot_torque * kc;
+  Phi_(p + in, q + 1) -= cp.pilot_from_copilot_torque * kc;
+  Phi_(p + in, q + 0) += cp.pilot_stiffness;
+  Phi_(p + in, p + 0) -= cp.pilot_stiffness;
+  Phi_(p + in, q + orate) += cp.pilot_damping;
+  Phi_(p + in, p + orate) -= cp.pilot_damping;
+  Phi_.row(q + in).setZero();
+  Phi_(q + in, p + 0) += cp.copilot_from_pilot_torque * kp;
+  Phi_(q + in, p + 1) -= cp.copilot_from_pilot_torque * kp;
+  Phi_(q + in, p + 0) += cp.copilot_stiffness;
+  Phi_(q + in, q + 0) -= cp.copilot_stiffness;
+  Phi_(q + in, p + orate) += cp.copilot_damping;
+  Phi_(q + in, q + orate) -= cp.copilot_damping;
+  for (int o : {p, q}) {
+    if (chain_ == 0) continue;
+    // Chain oz+1 (newest) .. oz+chain_ (oldest); z' = the oldest.
+    Phi_.row(o + oz).setZero();
+    Phi_(o + oz, o + oz + chain_) = 1.0;
+    for (int i = 2; i <= chain_; ++i) {
+      Phi_.row(o + oz + i).setZero();
+      Phi_(o + oz + i, o + oz + i - 1) = 1.0;
+    }
+  }
   return Phi_;
 }
 
@@ -199,7 +216,12 @@ namespace active_yoke {
 
 CoupledPairStability::CoupledPairStability(const CoupledPairSpec& spec, const PilotEnvelope& e,
                                            const CoupledPairOptions& o)
-    : model_(spec), margin_factor_(e.margin_factor), rel_tol_(o.rel_tol) {
+    : margin_factor_(e.margin_factor), rel_tol_(o.rel_tol) {
+  for (int d = spec.coupling_delay; d <= std::max(spec.coupling_delay, spec.max_coupling_delay); ++d) {
+    CoupledPairSpec one = spec;
+    one.coupling_delay = d;
+    models_.emplace_back(one);  // validates the spec (max_coupling_delay too)
+  }
   auto nonNegative = [](const char* f, double v, const char* unit) {
     if (!(std::isfinite(v) && v >= 0)) bad(std::string("pilot_envelope.") + f, v, unit);
   };
@@ -219,11 +241,12 @@ CoupledPairStability::CoupledPairStability(const CoupledPairSpec& spec, const Pi
 
 double CoupledPairStability::worstSpectralRadius(const LinearCoupling& c) {
   double worst = 0.0;
-  for (const PairPilot& a : grid_)
-    for (const PairPilot& b : grid_) {
-      worst = std::max(worst, model_.spectralRadius(c, a, b));
-      if (!(worst < 1.0)) return worst;  // one unstable pilot pair decides
-    }
+  for (CoupledPairModel& model : models_)
+    for (const PairPilot& a : grid_)
+      for (const PairPilot& b : grid_) {
+        worst = std::max(worst, model.spectralRadius(c, a, b));
+        if (!(worst < 1.0)) return worst;  // one unstable pilot pair (at one delay) decides
+      }
   return worst;
 }
 

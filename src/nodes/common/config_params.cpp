@@ -7,6 +7,7 @@
 #include <ros/package.h>
 #include <yaml-cpp/yaml.h>
 
+#include "active_yoke/core/config/server_tree_check.h"
 #include "active_yoke/ros/param_helpers.h"
 
 namespace active_yoke {
@@ -107,7 +108,34 @@ struct Document {
   YAML::Node node;
   std::string where;
   std::string file_key;  // the parameter that named the file, for messages ("" when from the server)
+  // From the server: the file the launch loaded the tree from (`<tree>_file` next to it), "" if none named.
+  std::string tree_file;
+  std::string tree_file_key;
 };
+
+YAML::Node loadFile(const std::string& path, const std::string& key) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ParamError(key + " = '" + path + "': cannot open the file");
+  } catch (const YAML::ParserException& e) {
+    throw ParamError(key + " = '" + path + "': YAML syntax error: " + e.what());
+  }
+}
+
+// Issue 18: a tree from the server is checked against the file the launch loaded it from (server_tree_check.h):
+// the file itself through the schema (`parse`: duplicate and unknown keys), and no key in the tree the file lacks.
+template <class Parse>
+void checkTreeAgainstItsFile(const Document& d, Parse parse) {
+  if (d.tree_file.empty()) return;
+  const YAML::Node file = loadFile(d.tree_file, d.tree_file_key);
+  try {
+    parse(file, d.tree_file);
+    requireTreeKeysInFile(d.node, d.where, file, d.tree_file);
+  } catch (const std::exception& e) {
+    throw ParamError(d.tree_file_key + ": " + e.what());
+  }
+}
 
 Document findDocument(const ros::NodeHandle& pnh, const std::string& file_param, const std::string& tree_param,
                       bool search_upwards, const std::string& default_file) {
@@ -126,18 +154,16 @@ Document findDocument(const ros::NodeHandle& pnh, const std::string& file_param,
         throw ParamError(key + ": must be a dictionary (the content of a configuration YAML file)");
       d.node = toYaml(tree);
       d.where = key;
+      if (pnh.hasParam(key + "_file")) {
+        d.tree_file_key = key + "_file";
+        d.tree_file = resolvePackagePath(getString(pnh, d.tree_file_key, ""));
+      }
       return d;
     }
     path = resolvePackagePath(default_file);
     d.file_key = pnh.resolveName(file_param) + " (default)";
   }
-  try {
-    d.node = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ParamError(d.file_key + " = '" + path + "': cannot open the file");
-  } catch (const YAML::ParserException& e) {
-    throw ParamError(d.file_key + " = '" + path + "': YAML syntax error: " + e.what());
-  }
+  d.node = loadFile(path, d.file_key);
   d.where = path;
   return d;
 }
@@ -145,6 +171,7 @@ Document findDocument(const ros::NodeHandle& pnh, const std::string& file_param,
 // A configuration read from a file is put on the parameter server, so `rosparam get` shows it wherever it came from.
 void publishToServer(const ros::NodeHandle& pnh, const std::string& tree_param, const Document& d) {
   if (d.file_key.empty()) return;
+  pnh.deleteParam(tree_param);  // a tree left by an earlier run would keep the keys this file lacks
   pnh.setParam(tree_param, toXmlRpc(d.node));
 }
 
@@ -152,6 +179,7 @@ void publishToServer(const ros::NodeHandle& pnh, const std::string& tree_param, 
 
 YokeConfig loadYokeConfigParam(const ros::NodeHandle& pnh, ConfigSource* source) {
   const Document d = findDocument(pnh, "config_file", "yoke_config", true, "config/yoke.yaml");
+  checkTreeAgainstItsFile(d, [](const YAML::Node& n, const std::string& w) { parseYokeConfig(n, w); });
   YokeConfig config;
   try {
     config = parseYokeConfig(d.node, d.where);
@@ -177,6 +205,7 @@ YokeConfig loadYokeConfigParam(const ros::NodeHandle& pnh, ConfigSource* source)
 ControllerConfig loadControllerConfigParam(const ros::NodeHandle& pnh, ConfigSource* source) {
   const Document d =
       findDocument(pnh, "controller_file", "position_controller", false, "config/controllers/pd.yaml");
+  checkTreeAgainstItsFile(d, [](const YAML::Node& n, const std::string& w) { parseControllerConfig(n, w); });
   ControllerConfig config;
   try {
     config = parseControllerConfig(d.node, d.where);
@@ -190,12 +219,14 @@ ControllerConfig loadControllerConfigParam(const ros::NodeHandle& pnh, ConfigSou
 
 BenchConfig loadBenchConfigParam(const ros::NodeHandle& pnh, ConfigSource* source) {
   const Document d = findDocument(pnh, "bench_config_file", "bench_config", true, "config/bench.yaml");
+  checkTreeAgainstItsFile(d, [](const YAML::Node& n, const std::string& w) { parseBenchConfig(n, w); });
   BenchConfig config;
   try {
     config = parseBenchConfig(d.node, d.where);
   } catch (const std::exception& e) {
     throw ParamError(d.file_key.empty() ? std::string(e.what()) : d.file_key + ": " + e.what());
   }
+  publishToServer(pnh, "bench_config", d);
   if (source) *source = ConfigSource{d.where, dump(d.node)};
   return config;
 }

@@ -17,6 +17,8 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "active_yoke/core/can/can_hub.h"
 #include "active_yoke/core/can/cob_id.h"
@@ -593,6 +595,112 @@ TEST(CanDriveBackend, StartupChecksTheConfigurationAgainstTheDrivesEds) {
   std::remove(eds.c_str());
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   EXPECT_FALSE(bus.ever_enabled.load());
+}
+
+// Issue 18 item 7: the identity 0x1018 of the drive and the module against config/bench.yaml. Another drive model
+// on the drive's node ID, or a module of another revision, stops the start-up before any configuration write,
+// naming the node, the sub-index, the value read and the one expected (and where that came from).
+TEST(CanDriveBackend, AnotherDevicesIdentityStopsTheStartUpNamingNodeSubIndexReadAndExpected) {
+  VirtualBus bus;
+  bus.before_power_on = [](VirtualCanDrive& d) { d.od().set(0x1018, 2, 0x00000193); };
+  bus.sensor_config.identity[2] = 0x00020000;  // revision 2.0
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  c.bus.sensor.identity.expected[2] = 0x00010000;  // the module's revision asked for too
+  try {
+    CanDriveBackend b(c);
+    ADD_FAILURE() << "expected the start-up to fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("node 1 0x1018:02 (product code) = 0x00000193, expected 0x00000192 "
+                     "(yokes.pilot.drive.identity.product_code)"), std::string::npos) << m;
+    EXPECT_NE(m.find("node 17 0x1018:03 (revision number) = 0x00020000, expected 0x00010000 "
+                     "(yokes.pilot.sensor.identity.revision)"), std::string::npos) << m;
+    EXPECT_EQ(m.find("vendor ID"), std::string::npos) << "the vendor IDs match: " << m;
+    EXPECT_NE(m.find("the drive was not enabled"), std::string::npos) << m;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(bus.ever_enabled.load());
+  EXPECT_EQ(bus.sensor_1017.load(), 100) << "nothing written to the module (its power-on 0x1017)";
+}
+
+// Issue 18 item 7: with drive.eds_file and no drive.identity in bench.yaml, the EDS's DefaultValue of 0x1018:01..03
+// is what the drive must answer; the shipped EDS and the virtual drive agree.
+TEST(CanDriveBackend, WithoutAnIdentityInBenchYamlTheDrivesEdsGivesIt) {
+  {
+    VirtualBus bus;
+    bus.start();
+    CanDriveBackendConfig c = configFor(bus.iface());
+    c.bus.drive.identity = DeviceIdentity{};
+    c.bus.drive.eds_file = kRoot + "/config/eds/virtual_cia402_drive.eds";
+    CanDriveBackend b(c);
+    EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
+  }
+  VirtualBus bus;
+  bus.before_power_on = [](VirtualCanDrive& d) { d.od().set(0x1018, 1, 0x0000009A); };  // another maker's drive
+  bus.start();
+  CanDriveBackendConfig c = configFor(bus.iface());
+  c.bus.drive.identity = DeviceIdentity{};
+  c.bus.drive.eds_file = kRoot + "/config/eds/virtual_cia402_drive.eds";
+  try {
+    CanDriveBackend b(c);
+    ADD_FAILURE() << "expected the start-up to fail";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("node 1 0x1018:01 (vendor ID) = 0x0000009A, expected 0x00A1E0E0 (DefaultValue of [1018sub1] in " +
+                     c.bus.drive.eds_file + ")"), std::string::npos) << m;
+    EXPECT_NE(m.find("the drive was not enabled"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(bus.ever_enabled.load());
+}
+
+// Issue 18 (minor): the start-up writes are read back. A drive that acknowledges a write and keeps another value
+// (here its own 0x6072 limit, 3000 per mille, instead of the configured 781) stops the start-up naming the
+// object, the value written and the one read; the drive is never put operational nor enabled.
+TEST(CanDriveBackend, ADriveThatAcknowledgesAWriteButKeepsAnotherValueIsRefused) {
+  for (const auto& kept : std::vector<std::pair<std::uint16_t, std::uint32_t>>{{0x6072, 3000}, {0x6007, 0}}) {
+    SCOPED_TRACE(kept.first);
+    VirtualBus bus;
+    bus.before_power_on = [&](VirtualCanDrive& d) { d.sdoServer().setKeptValue(kept.first, 0, kept.second); };
+    bus.start();
+    try {
+      CanDriveBackend b(configFor(bus.iface()));
+      ADD_FAILURE() << "expected the start-up to fail";
+    } catch (const std::runtime_error& e) {
+      const std::string m = e.what();
+      char object[32];
+      std::snprintf(object, sizeof object, "node 1 0x%04X:00", kept.first);
+      EXPECT_NE(m.find(object), std::string::npos) << m;
+      const std::string values = kept.first == 0x6072 ? "written 781, read back 3000" : "written 3, read back 0";
+      EXPECT_NE(m.find(values), std::string::npos) << m;
+      EXPECT_NE(m.find("the drive was not enabled"), std::string::npos) << m;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    EXPECT_FALSE(bus.ever_enabled.load());
+  }
+}
+
+// Issue 18 (minor): lockstep turns the loop watchdog and the drive's RPDO deadline off, so the backend refuses it on
+// a real CAN interface (before any frame), and refuses a watchdog left on in lockstep.
+TEST(CanDriveBackend, LockstepIsRefusedOnARealCanInterface) {
+  CanDriveBackendConfig c = configFor("can0");
+  c.lockstep = true;
+  try {
+    CanDriveBackend b(c);
+    ADD_FAILURE() << "expected lockstep on can0 to be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("can_interface = 'can0': lockstep (/active_yoke/lockstep true) is refused on "
+                                         "a real CAN interface"), std::string::npos) << e.what();
+  }
+  VirtualBus bus;
+  bus.start();
+  c = configFor(bus.iface());
+  c.lockstep = true;
+  c.loop_stall_timeout = 0.02;
+  EXPECT_THROW(CanDriveBackend b(c), std::invalid_argument);
+  c.loop_stall_timeout = 0.0;
+  CanDriveBackend b(c);  // on the virtual bench's hub it runs
+  EXPECT_GT(cycles(b, 1.0, true, 50, [](const BackendSample& s) { return s.torque_applied > 0.9; }), 0);
 }
 
 // The same start-up, enable and torque over a real SocketCAN vcan0 (CAN_RAW, kernel loopback between the

@@ -21,17 +21,20 @@ struct EdsEntry {
   std::uint16_t data_type = 0;  // CiA 301 data type index (0x0005 UNSIGNED8, 0x0006 UNSIGNED16, ...)
   std::string access;           // ro, wo, rw, rwr, rww, const (lower case)
   std::string name;             // ParameterName
+  std::string default_value;    // DefaultValue as written ("" if none; may be "$NODEID+0x180")
 };
 
 class Eds {
  public:
   // Parses INI text: sections [XXXX] (a VAR at sub-index 0) and [XXXXsubY], keys DataType, AccessType,
-  // ParameterName, ObjectType. Throws std::invalid_argument naming `source`, the line and what is wrong.
+  // ParameterName, ObjectType, DefaultValue. Throws std::invalid_argument naming `source`, the line and what is wrong.
   static Eds parse(const std::string& text, const std::string& source);
   // Reads the file; throws std::runtime_error naming the path if it cannot be read.
   static Eds load(const std::string& path);
 
   const EdsEntry* find(std::uint16_t index, std::uint8_t sub_index) const;
+  // The object's DefaultValue as a plain number (C notation); false if absent or not a plain number.
+  bool defaultValue(std::uint16_t index, std::uint8_t sub_index, std::uint32_t& out) const;
   std::size_t size() const { return entries_.size(); }
   const std::string& source() const { return source_; }
 

@@ -22,6 +22,14 @@ class SdoServer {
 
   // Fault injection: every request for (index, sub) is answered with abort `code` (0 clears it).
   void setAbort(std::uint16_t index, std::uint8_t sub, std::uint32_t code);
+  // Fault injection: a download of (index, sub) is acknowledged, but the object then holds `value` (a drive that
+  // clamps a limit or keeps a read-only copy silently); `keep` false clears it.
+  void setKeptValue(std::uint16_t index, std::uint8_t sub, std::uint32_t value, bool keep = true) {
+    kept_index_ = index;
+    kept_sub_ = sub;
+    kept_value_ = value;
+    keep_ = keep;
+  }
   // Fault injection: requests are not answered at all.
   void setSilent(bool silent) { silent_ = silent; }
   std::uint64_t requests() const { return requests_; }
@@ -43,6 +51,10 @@ class SdoServer {
   std::uint16_t abort_index_ = 0;
   std::uint8_t abort_sub_ = 0;
   std::uint32_t abort_code_ = 0;
+  std::uint16_t kept_index_ = 0;
+  std::uint8_t kept_sub_ = 0;
+  std::uint32_t kept_value_ = 0;
+  bool keep_ = false;
   bool silent_ = false;
   std::uint64_t requests_ = 0;
 };

@@ -17,6 +17,7 @@
 
 #include "active_yoke/core/can/can_frame.h"
 #include "active_yoke/core/can/cia402.h"
+#include "active_yoke/core/can/identity.h"
 #include "active_yoke/core/can/nmt.h"
 #include "active_yoke/core/can/nmt_slave.h"
 #include "active_yoke/core/can/object_dictionary.h"
@@ -33,6 +34,9 @@ struct VirtualDriveConfig {
   std::uint32_t rated_current_ma = 3000;   // 0x6075 [mA]
   std::uint16_t heartbeat_ms = 100;        // 0x1017 at power-on [ms]
   int quick_stop_cycles = 5;               // SYNC cycles the quick stop takes before switch on disabled
+  // 0x1018 identity: vendor ID, product code, revision number, serial number (config/bench.yaml
+  // drive.identity and config/eds/virtual_cia402_drive.eds give the first three).
+  std::uint32_t identity[4] = {kVirtualVendorId, 0x00000192, 0x00010000, 0x00000001};
 };
 
 // 0x6007 abort connection option codes.

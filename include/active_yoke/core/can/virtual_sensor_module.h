@@ -8,6 +8,7 @@
 #include <string>
 
 #include "active_yoke/core/can/can_frame.h"
+#include "active_yoke/core/can/identity.h"
 #include "active_yoke/core/can/nmt_slave.h"
 #include "active_yoke/core/can/object_dictionary.h"
 #include "active_yoke/core/can/pdo_mapping.h"
@@ -25,6 +26,9 @@ struct VirtualSensorConfig {
   // {2, 0xFF} is a typical third-party CiA 401 module (analogue inputs on TPDO2, 0x280 + id, until configured).
   unsigned tpdo_number = 1;
   std::uint8_t transmission_type = 1;
+  // 0x1018 identity: vendor ID, product code, revision number, serial number (config/bench.yaml
+  // sensor.identity gives the first three).
+  std::uint32_t identity[4] = {kVirtualVendorId, 0x00000191, 0x00010000, 0x00000001};
 };
 
 class VirtualSensorModule {

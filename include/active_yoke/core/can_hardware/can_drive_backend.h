@@ -26,6 +26,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -60,6 +61,9 @@ struct CanDriveBackendConfig {
   double loop_stall_timeout = 0.02;           // [s] no loop cycle for this long: heartbeat off, drive disabled by SDO
   std::uint16_t rpdo_timeout_ms = 50;         // [ms] 0x1400+i:05 of the drive's command RPDO (event timer); 0: off
   int heartbeat_priority = 0;                 // SCHED_FIFO priority of the heartbeat thread (the loop's); 0: normal
+  // Lockstep (the loop waits for /clock): refused on a real CAN interface, only a unix:<path> hub (issue 18); there
+  // the loop watchdog and the drive's RPDO deadline must be off (0), as they cannot tell a wait from a stall.
+  bool lockstep = false;
 };
 
 // What /diagnostics shows; copied out of the cycle without blocking it.
@@ -99,6 +103,9 @@ class CanDriveBackend : public HardwareBackend {
  private:
   void startUp();
   void checkIdentity(std::uint32_t drive_type, std::uint32_t sensor_type) const;
+  // 0x1018 of one node against what is expected: "" or one line per problem.
+  std::string identityProblems(can::SdoClient& client, std::uint8_t node, const can::DeviceIdentity& id,
+                               const std::string (&source)[4], const std::function<void()>& pump);
   void handleFrame(const can::CanFrame& f, double now_s);
   void collect(double deadline_s);
   void drain();
@@ -118,6 +125,8 @@ class CanDriveBackend : public HardwareBackend {
   can::NmtWatch drive_nmt_, sensor_nmt_;  // NMT operational kept (issue 18 items 3, 4)
   can::SdoClient sdo_;  // start-up only
   can::BusLoad load_;
+  can::DeviceIdentity drive_identity_;  // bench.yaml drive.identity, else the EDS's DefaultValue (issue 18 item 7)
+  std::string drive_identity_source_[4];
   double receive_window_ = 6e-4;  // [s]
 
   // Where each value sits: TPDO index, field index.

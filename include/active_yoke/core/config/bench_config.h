@@ -12,6 +12,7 @@
 
 #include "active_yoke/core/can/cia401.h"
 #include "active_yoke/core/can/cia402.h"
+#include "active_yoke/core/can/identity.h"
 #include "active_yoke/core/can/pdo_mapping.h"
 #include "active_yoke/core/can/sdo_sequence.h"
 #include "active_yoke/core/config/config_error.h"
@@ -35,6 +36,7 @@ struct BenchDriveConfig {
   std::vector<can::PdoConfig> rpdos;                 // keys: controlword, target_torque
   std::vector<can::SdoWrite> startup_sdo;            // extra writes of this drive model, before the safety ones
   std::string eds_file;                              // the drive's EDS; "" = no check (package-relative or absolute)
+  can::DeviceIdentity identity;                      // 0x1018 expected (`identity`; unset subs: the EDS's, else none)
 };
 
 struct BenchSensorConfig {
@@ -45,6 +47,7 @@ struct BenchSensorConfig {
   can::AnalogInputConfig torque;      // 0x6401 channel of the torque sensor, [N.m]
   can::AnalogInputConfig potentiometer;  // 0x6401 channel of the potentiometer, [rad]
   std::vector<can::SdoWrite> startup_sdo;
+  can::DeviceIdentity identity;       // 0x1018 expected (`identity`; unset subs are not checked)
 };
 
 struct BenchYokeConfig {

@@ -57,6 +57,13 @@ struct PairPilot {
 struct CoupledPairSpec {
   YokeLoopSpec pilot, copilot;  // each yoke's loop; pilot_Kp / pilot_Dp are replaced by each PairPilot
   double rate_filter_hz = 100.0;  // the hardware's yoke-rate estimate cutoff (~rate_filter_hz) [Hz]
+  // CoupledPairModel: the coupling torque computed from sample k enters the admittance input of sample
+  // k + coupling_delay [cycles] (1: lockstep, where the controller waits for exactly the torque of cycle k - 1).
+  int coupling_delay = 1;
+  // CoupledPairStability: every delay coupling_delay..max_coupling_delay is checked [cycles]. Real time: the controller takes
+  // the latest torque up to CouplingTorqueInput::kRealtimeMaxAge (3) cycles old, so the pair must be stable
+  // with each of them (a constant delay each; a delay that varies from cycle to cycle is not covered).
+  int max_coupling_delay = 1;
 };
 
 // The closed pair's transition matrix. Storage is preallocated in the constructor.
@@ -82,6 +89,7 @@ class CoupledPairModel {
   CoupledPairSpec spec_;
   Yoke yokes_[2];
   int m_ = 0, n_ = 0;
+  int chain_ = 0;  // coupling_delay - 1 extra states per yoke: the torques on their way to the admittance input
   double rate_alpha_ = 1.0;
   Eigen::MatrixXd Phi_;
   Eigen::EigenSolver<Eigen::MatrixXd> eig_;
@@ -109,10 +117,10 @@ class CoupledPairStability {
 
   double marginFactor() const { return margin_factor_; }
   const std::vector<PairPilot>& grid() const { return grid_; }
-  const CoupledPairSpec& spec() const { return model_.spec(); }
+  const CoupledPairSpec& spec() const { return models_.front().spec(); }
 
  private:
-  CoupledPairModel model_;
+  std::vector<CoupledPairModel> models_;  // one per coupling delay coupling_delay..max_coupling_delay
   double margin_factor_ = 1.2;
   double rel_tol_ = 1e-3;
   std::vector<PairPilot> grid_;  // per yoke; the pair is checked on grid x grid
