@@ -91,7 +91,8 @@ ay_core_library(active_yoke_robust
           ${AY_CORE_SRC}/robust/safe_impedance.cpp ${AY_CORE_SRC}/robust/synth_hinfstruct.cpp ${AY_CORE_SRC}/robust/felt_synth.cpp
           ${AY_CORE_SRC}/robust/synth_io.cpp ${AY_CORE_SRC}/robust/synth_plant.cpp ${AY_CORE_SRC}/robust/yoke_loop.cpp
           ${AY_CORE_SRC}/robust/coupled_pair_stability.cpp ${AY_CORE_SRC}/robust/instability_modes.cpp
-  LINK active_yoke_config active_yoke_model active_yoke_control ${NLOPT_LIBRARIES} ${YAML_CPP_LIBRARIES})
+          ${AY_CORE_SRC}/robust/coupled_pair_guard.cpp
+  LINK active_yoke_config active_yoke_model active_yoke_control active_yoke_coupling ${NLOPT_LIBRARIES} ${YAML_CPP_LIBRARIES})
 target_include_directories(active_yoke_robust PRIVATE ${NLOPT_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})  # no header includes nlopt.hpp
 
 # The Foxglove WebSocket bridge (issue 21): protocol, per-client queues and decimation, access policy, static files

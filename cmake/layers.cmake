@@ -22,6 +22,8 @@ set(AY_LAYER_feel "util;control")
 # The profile schema and the profile safety check are the files of config/ and robust/ that know core/feel.
 set(AY_LAYER_EXTRA_feel_profile_config "feel")
 set(AY_LAYER_EXTRA_feel_profile_check "feel")
+# The coupled pair against the coupling in force (issue 18): the one file of robust/ that knows the coupling modes.
+set(AY_LAYER_EXTRA_coupled_pair_guard "coupling")
 # The scenario schema is the one file of config/ that describes a simulated session.
 set(AY_LAYER_EXTRA_scenario_config "sim")
 # Plant identification (issue 19); its experiment on the simulator is the one file that needs sim.

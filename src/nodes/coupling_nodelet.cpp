@@ -9,12 +9,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include <pluginlib/class_list_macros.hpp>
 
+#include "active_yoke/core/control/coupling_torque_input.h"
 #include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/ros/config_params.h"
@@ -83,27 +85,7 @@ YokeLoopSpec yokeLoop(ros::NodeHandle& nh, const char* yoke, PilotEnvelope& enve
 
 std::optional<std::string> CouplingNodelet::checkPair(CouplingMode mode, const CouplingGains& g) {
   if (!pair_) return std::nullopt;
-  const auto& ranges = couplingGainRanges();
-  switch (mode) {
-    case CouplingMode::kIndependent:
-      return std::nullopt;
-    case CouplingMode::kRigid:
-      return checkCoupledPair(*pair_, "rigid", "sync_stiffness", "N.m/rad", g.sync_stiffness, ranges[0].max,
-                              [&](double s) { return rigidLinearCoupling(s, g.sync_damping); });
-    case CouplingMode::kSpring:
-      return checkCoupledPair(*pair_, "spring", "Kc", "N.m/rad", g.Kc, ranges[2].max,
-                              [&](double s) { return springLinearCoupling(s, g.Dc); });
-    case CouplingMode::kPriority:
-      // Either yoke may become the follower (setPriority, takeover): both directions must hold.
-      for (bool copilot_follows : {true, false}) {
-        auto why = checkCoupledPair(*pair_, "priority", "follow_stiffness", "N.m/rad", g.follow_stiffness,
-                                    ranges[4].max,
-                                    [&](double s) { return followerLinearCoupling(copilot_follows, s); });
-        if (why) return why;
-      }
-      return std::nullopt;
-  }
-  return std::nullopt;
+  return pair_->check(mode, g);  // against both controllers' live impedance (CoupledPairGuard)
 }
 
 CouplingNodelet::~CouplingNodelet() {
@@ -152,6 +134,7 @@ void CouplingNodelet::onInit() {
     // an unsafe start-up coupling is fatal, an unsafe live one refused. ~pair_stability_check false switches it
     // off (the monitors still trip an unstable loop).
     pair_check_enabled_ = params::getBool(pnh, "pair_stability_check", true);
+    lockstep_ = params::getBool(nh, "/active_yoke/lockstep", false);
     if (pair_check_enabled_) {
       CoupledPairSpec spec;
       PilotEnvelope envelope_pilot, envelope_copilot;
@@ -159,7 +142,10 @@ void CouplingNodelet::onInit() {
       spec.copilot = yokeLoop(nh, "copilot", envelope_copilot);
       spec.rate_filter_hz = params::getDouble(pnh, "rate_filter_hz", 100.0, 1e-3, 0.5 * yoke.rate_hz,
                                               "Hz, the hardware's yoke-rate estimate cutoff");
-      pair_ = std::make_unique<CoupledPairStability>(spec, envelope_pilot);
+      // The coupling delay the controllers accept: exactly one cycle in lockstep; in real time the latest torque
+      // up to kRealtimeMaxAge cycles old, so every delay up to it is checked.
+      spec.max_coupling_delay = lockstep_ ? 1 : static_cast<int>(CouplingTorqueInput::kRealtimeMaxAge);
+      pair_ = std::make_unique<CoupledPairGuard>(spec, envelope_pilot);
       for (CouplingMode m : {requested_.mode}) {
         if (auto why = checkPair(m, g))
           throw std::runtime_error("unsafe start-up coupling: " + *why +
@@ -171,7 +157,6 @@ void CouplingNodelet::onInit() {
     stale_timeout_ = params::getDouble(pnh, "stale_timeout", 0.02, 1e-4, 10.0, "s");
     realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = off");
     lockstep_timeout_ = params::getDouble(pnh, "lockstep_timeout", 0.5, 1e-3, 10.0, "s, wall clock");
-    lockstep_ = params::getBool(nh, "/active_yoke/lockstep", false);
     pairing_ = std::make_unique<StatePairing>(lockstep_, stale_timeout_, lockstep_timeout_);
     const std::string initial_priority = params::getString(pnh, "priority", "");
     if (!initial_priority.empty()) {
@@ -209,6 +194,14 @@ void CouplingNodelet::onInit() {
   reconfigure_->setCallback([this](CouplingConfig& c, uint32_t level) { onReconfigure(c, level); });
   // The service name is absolute-in-root by design: /coupling/set_priority.
   priority_srv_ = nh.advertiseService("coupling/set_priority", &CouplingNodelet::onSetPriority, this);
+  // Each controller's reconfigure server publishes the impedance it accepted: the pair is re-checked on each.
+  if (pair_)
+    for (int i : {kPilot, kCopilot}) {
+      const boost::function<void(const dynamic_reconfigure::ConfigConstPtr&)> cb =
+          [this, i](const dynamic_reconfigure::ConfigConstPtr& c) { onImpedance(i, c); };
+      impedance_subs_[i] = nh.subscribe<dynamic_reconfigure::Config>(
+          std::string(kYokeNames[i]) + "/controller/parameter_updates", 4, cb);
+    }
 
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   updater_->setHardwareID("pilot/copilot coupling");
@@ -289,6 +282,7 @@ void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
   if (request_box_.read(r)) {
     law_->setMode(r.mode);
     law_->setGains(r.gains);  // validated by the reconfigure callback
+    pair_alert_ = r.alert;
   }
   PriorityRequest p;
   if (priority_box_.read(p) && p.sequence != applied_priority_sequence_) {
@@ -326,7 +320,13 @@ void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
   state_msg_.priority = priorityName(out.priority);
   state_msg_.dual_input = out.dual_input;
   state_msg_.link_healthy = out.link_healthy;
-  state_msg_.alert = out.alert.data();
+  if (pair_alert_[0] == '\0') {
+    state_msg_.alert = out.alert.data();
+  } else {  // the pair check's drop first, then the law's own alert (dual input, link lost), if any
+    std::snprintf(alert_text_.data(), alert_text_.size(), "%s%s%s", pair_alert_.data(), out.alert[0] ? "; " : "",
+                  out.alert.data());
+    state_msg_.alert = alert_text_.data();
+  }
   state_msg_.torque_pilot = in[kPilot].torque_measured;
   state_msg_.torque_copilot = in[kCopilot].torque_measured;
   state_telemetry_.publish(state_msg_);
@@ -352,9 +352,43 @@ void CouplingNodelet::compute(const std::array<bool, 2>& fresh) {
 
 // ---------------------------------------------------------------- non-real-time side
 
+void CouplingNodelet::onImpedance(int yoke, const dynamic_reconfigure::ConfigConstPtr& config) {
+  AdmittanceParams a;
+  int found = 0;
+  for (const auto& d : config->doubles) {
+    if (d.name == "Ja") a.Ja = d.value, ++found;
+    if (d.name == "Da") a.Da = d.value, ++found;
+    if (d.name == "Ka") a.Ka = d.value, ++found;
+  }
+  if (found != 3) return;  // not a controller's impedance (a group-only update)
+  boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
+  if (!pair_) return;
+  std::optional<std::string> why;
+  try {
+    why = pair_->onImpedance(yoke, a, requested_.mode, requested_.gains);
+  } catch (const std::exception& e) {
+    why = std::string("the pair check failed on the live impedance of the ") + kYokeNames[yoke] + " yoke: " +
+          e.what() + ": coupling dropped to independent";
+  }
+  if (!why) return;
+  // The coupling yields (core/robust/coupled_pair_guard.h): independent, faded out like a lost link, with the alert.
+  requested_.mode = CouplingMode::kIndependent;
+  std::snprintf(requested_.alert.data(), requested_.alert.size(), "%s", why->c_str());
+  request_box_.write(requested_);
+  pair_drops_.fetch_add(1, std::memory_order_relaxed);
+  last_refusal_ = *why;
+  NODELET_ERROR_STREAM(getName() << ": " << *why);
+  CouplingConfig shown;
+  reconfigure_->getConfigDefault(shown);
+  shown.mode = static_cast<int>(requested_.mode);
+  gainsToConfig(requested_.gains, shown);
+  reconfigure_->updateConfig(shown);  // rqt shows the mode in force
+}
+
 void CouplingNodelet::onReconfigure(CouplingConfig& config, uint32_t /*level*/) {
   // `config` is already clamped to the .cfg bounds, which are wider than anything accepted here.
   Request next = requested_;
+  next.alert[0] = '\0';  // the operator's request replaces a drop to independent by the pair check
   bool refused = false;
   std::string why_refused;
   if (auto mode = couplingModeFromInt(config.mode)) {
@@ -457,6 +491,7 @@ void CouplingNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
     status.add("follow_stiffness requested [N.m/rad]", requested_.gains.follow_stiffness);
     status.add("follow_torque_max requested [N.m]", requested_.gains.follow_torque_max);
     status.add("last refused request", last_refusal_);
+    status.add("couplings dropped to independent by a live impedance", pair_drops_.load());
   }
   status.add("mode in force", couplingModeName(mode));
   status.add("priority", priorityName(static_cast<Priority>(priority_in_force_.load())));

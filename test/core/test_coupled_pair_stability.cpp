@@ -19,6 +19,7 @@
 #include "active_yoke/core/config/scenario_config.h"
 #include "active_yoke/core/coupling/coupling_law.h"  // CouplingMode, CouplingGains
 #include "active_yoke/core/hardware/rate_estimator.h"
+#include "active_yoke/core/robust/coupled_pair_guard.h"
 #include "active_yoke/core/robust/coupled_pair_stability.h"
 #include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/core/sim/yoke_plant_sim.h"
@@ -318,4 +319,52 @@ TEST(CoupledPairStability, RefusesABadEnvelopeOrOptionNamingIt) {
   o.points_per_axis = 1;
   EXPECT_THROW(ay::CoupledPairStability(pairSpec({0.2, 2.0, 10.0}), yokeConfig().pilot_envelope, o),
                std::invalid_argument);
+}
+
+// Issue 18 (minor): the coupled-pair check follows the live impedance. A spring coupling safe at the shipped
+// impedance becomes unsafe when the copilot's controller takes a light, stiff feel: onImpedance names the yoke,
+// the impedance and the largest safe Kc (the same as a check built directly for that impedance), and the node
+// drops to independent; a coupling request is then judged against the live impedance; going back clears it.
+TEST(CoupledPairGuard, ALiveImpedanceChangeThatMakesTheCouplingUnsafeDropsItAndNamesTheLargestSafeGain) {
+  const ay::AdmittanceParams shipped = yokeConfig().admittance;
+  const ay::AdmittanceParams light{0.2, 2.0, 10.0};
+  ay::CoupledPairGuard guard(pairSpec(shipped), yokeConfig().pilot_envelope);
+  ay::CoupledPairSpec light_spec = pairSpec(shipped);
+  light_spec.copilot.admittance = light;
+  ay::CoupledPairStability direct(light_spec, yokeConfig().pilot_envelope);
+  ay::CouplingGains g;
+  const auto family = [&](double kc) { return ay::springLinearCoupling(kc, g.Dc); };
+  const double largest_light = direct.largestSafe(family, 500.0);
+  ay::CoupledPairStability at_shipped(pairSpec(shipped), yokeConfig().pilot_envelope);
+  const double largest_shipped = at_shipped.largestSafe(family, 500.0);
+  std::printf("largest safe Kc: %.2f N.m/rad at the shipped impedance, %.2f with the copilot at Ja 0.2\n",
+              largest_shipped, largest_light);
+  ASSERT_GT(largest_light, 0.0);
+  ASSERT_LT(largest_light, 0.95 * largest_shipped);
+  g.Kc = 0.5 * (largest_light + largest_shipped);  // safe before the change, unsafe after it
+  ASSERT_FALSE(guard.check(ay::CouplingMode::kSpring, g).has_value())
+      << "the test needs a Kc safe at the shipped impedance: " << *guard.check(ay::CouplingMode::kSpring, g);
+  EXPECT_FALSE(guard.onImpedance(1, shipped, ay::CouplingMode::kSpring, g).has_value()) << "unchanged";
+  const auto why = guard.onImpedance(1, light, ay::CouplingMode::kSpring, g);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("the live impedance of the copilot yoke (Ja = 0.2 kg.m^2, Da = 2 N.m.s/rad, Ka = 10 N.m/rad) "
+                      "makes spring coupling unsafe: Kc = "), std::string::npos) << *why;
+  EXPECT_NE(why->find("coupling dropped to independent"), std::string::npos) << *why;
+  const auto direct_why = ay::checkCoupledPair(direct, "spring", "Kc", "N.m/rad", g.Kc,
+                                               ay::couplingGainRanges()[2].max, family);
+  ASSERT_TRUE(direct_why.has_value());
+  EXPECT_NE(why->find(*direct_why), std::string::npos) << "the largest safe Kc as the direct check names it:\n"
+                                                       << *why << "\n" << *direct_why;
+  EXPECT_EQ(guard.impedance(1).Ja, 0.2);
+  EXPECT_EQ(guard.impedance(0).Ja, shipped.Ja);
+  // A coupling request now: against the live impedance.
+  EXPECT_TRUE(guard.check(ay::CouplingMode::kSpring, g).has_value());
+  ay::CouplingGains soft = g;
+  soft.Kc = 0.9 * largest_light;
+  EXPECT_FALSE(guard.check(ay::CouplingMode::kSpring, soft).has_value());
+  // Independent is never refused; back to the shipped feel, the coupling is safe again.
+  EXPECT_FALSE(guard.onImpedance(0, light, ay::CouplingMode::kIndependent, g).has_value());
+  EXPECT_FALSE(guard.onImpedance(1, shipped, ay::CouplingMode::kIndependent, g).has_value());
+  EXPECT_FALSE(guard.onImpedance(0, shipped, ay::CouplingMode::kSpring, g).has_value());
+  EXPECT_FALSE(guard.check(ay::CouplingMode::kSpring, g).has_value());
 }

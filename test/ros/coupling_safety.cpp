@@ -17,6 +17,7 @@
 #include <string>
 
 #include "active_yoke/ControllerState.h"
+#include "active_yoke/ControllerReconfigureConfig.h"
 #include "active_yoke/CouplingConfig.h"
 #include "active_yoke/CouplingState.h"
 #include "active_yoke/CouplingTorque.h"
@@ -78,6 +79,7 @@ class CouplingSafety : public ::testing::Test {
     trip_safety_ = new Recorder<SafetyState>(*nh_, "/trip/copilot/safety/state");
     trip_copilot_ = new Recorder<YokeState>(*nh_, "/trip/copilot/hw/state");
     log_ = new Recorder<rosgraph_msgs::Log>(*nh_, "/rosout");
+    live_state_ = new Recorder<CouplingState>(*nh_, "/live/coupling/state");
     diag_ = new Recorder<diagnostic_msgs::DiagnosticArray>(*nh_, "/diagnostics");
     // The second voice: for every torque of the coupling node, a fake one for the same cycle right after it, so
     // that without the publisher check it would overwrite the real one before the next state uses it.
@@ -100,6 +102,7 @@ class CouplingSafety : public ::testing::Test {
   static Recorder<CouplingTorque>*live_torque_, *trip_torque_;
   static Recorder<ControllerState>* live_ctl_;
   static Recorder<CouplingState>* trip_state_;
+  static Recorder<CouplingState>* live_state_;
   static Recorder<SafetyState>* trip_safety_;
   static Recorder<rosgraph_msgs::Log>* log_;
   static Recorder<diagnostic_msgs::DiagnosticArray>* diag_;
@@ -113,6 +116,7 @@ Recorder<YokeState>*CouplingSafety::live_pilot_ = nullptr, *CouplingSafety::live
 Recorder<CouplingTorque>*CouplingSafety::live_torque_ = nullptr, *CouplingSafety::trip_torque_ = nullptr;
 Recorder<ControllerState>* CouplingSafety::live_ctl_ = nullptr;
 Recorder<CouplingState>* CouplingSafety::trip_state_ = nullptr;
+Recorder<CouplingState>* CouplingSafety::live_state_ = nullptr;
 Recorder<SafetyState>* CouplingSafety::trip_safety_ = nullptr;
 Recorder<rosgraph_msgs::Log>* CouplingSafety::log_ = nullptr;
 Recorder<diagnostic_msgs::DiagnosticArray>* CouplingSafety::diag_ = nullptr;
@@ -237,6 +241,68 @@ TEST_F(CouplingSafety, ATrippedCopilotInRigidDropsThePilotToIndependentWithAFade
     }
   }
   EXPECT_TRUE(alert) << "no 'link lost: copilot yoke tripped' alert after the trip";
+}
+
+// Issue 18 (minor): the coupled-pair check follows the live impedance (core/robust/coupled_pair_guard.h). With Kc
+// at the largest safe value for the start-up impedance, the copilot's controller accepts a live Da 2 -> 0.5
+// N.m.s/rad (safe for the copilot alone), which lowers the pair's edge: the coupling node drops to independent
+// with the alert naming the yoke and the impedance, the reconfigure server shows independent, and a new spring
+// request at the old Kc is refused against the live impedance, naming a smaller largest safe Kc.
+TEST_F(CouplingSafety, ALiveImpedanceThatMakesTheCouplingUnsafeDropsItToIndependentWithTheAlert) {
+  dynamic_reconfigure::Client<CouplingConfig> coupling("/live/coupling");
+  CouplingConfig reply;
+  ASSERT_TRUE(coupling.setConfiguration(request(kUnsafeKc)));  // refused, naming the largest safe Kc
+  double largest = -1.0;
+  ASSERT_TRUE(waitUntil([&] { return (largest = largestNamed(*log_, nullptr)) > 0.0; }, 10.0));
+  ASSERT_TRUE(coupling.setConfiguration(request(largest)));
+  ASSERT_TRUE(coupling.getCurrentConfiguration(reply, ros::Duration(5.0)));
+  ASSERT_EQ(reply.mode, CouplingState::MODE_SPRING);
+  ASSERT_NEAR(reply.Kc, largest, 1e-9 * largest);
+  const std::size_t log_seen = log_->snapshot().size();
+  dynamic_reconfigure::Client<ControllerReconfigureConfig> copilot("/live/copilot/controller");
+  ControllerReconfigureConfig imp;
+  ASSERT_TRUE(copilot.getCurrentConfiguration(imp, ros::Duration(5.0)));
+  imp.Da = 0.5;
+  ASSERT_TRUE(copilot.setConfiguration(imp));
+  ControllerReconfigureConfig imp_reply;
+  ASSERT_TRUE(copilot.getCurrentConfiguration(imp_reply, ros::Duration(5.0)));
+  ASSERT_DOUBLE_EQ(imp_reply.Da, 0.5) << "the copilot's controller refused Da 0.5: the test needs it accepted";
+  const std::string alert = "the live impedance of the copilot yoke (Ja = 0.2 kg.m^2, Da = 0.5 N.m.s/rad, Ka = 10 "
+                            "N.m/rad) makes spring coupling unsafe: ";
+  std::string seen;
+  ASSERT_TRUE(waitUntil([&] {
+    for (const auto& s : live_state_->snapshot())
+      if (s->mode == CouplingState::MODE_INDEPENDENT && s->alert.rfind(alert, 0) == 0) {
+        seen = s->alert;
+        return true;
+      }
+    return false;
+  }, 20.0)) << "coupling/state never showed independent with the pair check's alert";
+  std::printf("alert: %s\n", seen.c_str());
+  EXPECT_NE(seen.find("coupling dropped to independent"), std::string::npos) << seen;
+  // The server's update reaches the client's cache asynchronously.
+  EXPECT_TRUE(waitUntil([&] {
+    return coupling.getCurrentConfiguration(reply, ros::Duration(1.0)) && reply.mode == CouplingState::MODE_INDEPENDENT;
+  }, 10.0)) << "the reconfigure server does not show the mode in force (mode " << reply.mode << ")";
+  // A spring request at the old Kc: judged against the live impedance, refused with a smaller largest safe Kc.
+  ASSERT_TRUE(coupling.setConfiguration(request(largest)));
+  ASSERT_TRUE(coupling.getCurrentConfiguration(reply, ros::Duration(5.0)));
+  EXPECT_EQ(reply.mode, CouplingState::MODE_INDEPENDENT) << "an unsafe spring request was accepted";
+  double now_largest = -1.0;
+  EXPECT_TRUE(waitUntil([&] {
+    const auto all = log_->snapshot();
+    for (std::size_t i = log_seen; i < all.size(); ++i) {
+      const auto at = all[i]->msg.find(kLargestText);
+      if (all[i]->level >= rosgraph_msgs::Log::ERROR && at != std::string::npos &&
+          all[i]->msg.find("coupling refused") != std::string::npos) {
+        now_largest = std::strtod(all[i]->msg.c_str() + at + sizeof(kLargestText) - 1, nullptr);
+        return true;
+      }
+    }
+    return false;
+  }, 10.0)) << "no refusal of the spring request against the live impedance";
+  EXPECT_GT(now_largest, 0.0);
+  EXPECT_LT(now_largest, largest);
 }
 
 ACTIVE_YOKE_ROSTEST_MAIN("coupling_safety_test")

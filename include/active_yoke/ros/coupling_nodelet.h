@@ -25,7 +25,8 @@
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/coupling/coupling_law.h"
 #include "active_yoke/core/coupling/state_pairing.h"
-#include "active_yoke/core/robust/coupled_pair_stability.h"
+#include "active_yoke/core/robust/coupled_pair_guard.h"
+#include <dynamic_reconfigure/Config.h>
 #include "active_yoke/core/util/message_pool.h"
 #include "active_yoke/core/util/triple_buffer.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
@@ -45,6 +46,8 @@ class CouplingNodelet : public nodelet::Nodelet {
   struct Request {
     CouplingMode mode = CouplingMode::kIndependent;
     CouplingGains gains;
+    // Why the coupling was dropped to independent by the pair check (a live impedance change); "" otherwise.
+    std::array<char, 512> alert{};
   };
   struct PriorityRequest {
     Priority priority = Priority::kNone;
@@ -61,6 +64,8 @@ class CouplingNodelet : public nodelet::Nodelet {
 
   // Non-real-time side.
   void onReconfigure(CouplingConfig& config, uint32_t level);
+  // A controller's live impedance as its reconfigure server publishes it (issue 18): the pair re-checked.
+  void onImpedance(int yoke, const dynamic_reconfigure::ConfigConstPtr& config);
   bool onSetPriority(SetPriority::Request& req, SetPriority::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
   void logEvents();
@@ -108,7 +113,11 @@ class CouplingNodelet : public nodelet::Nodelet {
   TripleBuffer<CouplingOutput::Alert> alert_box_;  // the newest event's alert, loop -> diagnostics thread
   std::uint64_t logged_losses_ = 0, logged_duals_ = 0;  // nodelet queue (timers) only
   ros::WallTimer event_timer_;
-  std::unique_ptr<CoupledPairStability> pair_;  // reconfigure side (and start-up) only
+  std::unique_ptr<CoupledPairGuard> pair_;  // reconfigure side (and start-up) only, under reconfigure_mutex_
+  std::array<ros::Subscriber, 2> impedance_subs_;  // <yoke>/controller/parameter_updates
+  std::array<char, 512> pair_alert_{};  // loop thread: the pair check's drop to independent, for coupling/state
+  std::array<char, 704> alert_text_{};  // loop thread: pair_alert_ and the law's alert together
+  std::atomic<std::uint64_t> pair_drops_{0};
   bool pair_check_enabled_ = true;
   std::atomic<std::uint64_t> updates_{0}, link_losses_{0}, dual_events_{0}, lockstep_timeouts_{0};
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -529,6 +529,8 @@ TEST(CanDriveBackend, AThirdPartyCia401ModuleWorksWithTheBenchYamlChangesOfDocsC
     y.replace(at, a.size(), b);
   };
   replace("      node_id: 17\n", "      node_id: 5\n");
+  replace("        vendor_id: 0x00A1E0E0  # 0x1018:01 [-]\n        product_code: 0x191 ",
+          "        vendor_id: 0x123\n        product_code: 0x00401A04 ");
   replace("        - cob_id: 0x191\n", "        - cob_id: 0x285\n");
   replace("      startup_sdo: []\n",
           "      startup_sdo:\n        - {index: 0x1801, subindex: 2, size: 1, value: 1, what: \"TPDO2 transmission type = "
@@ -540,6 +542,8 @@ TEST(CanDriveBackend, AThirdPartyCia401ModuleWorksWithTheBenchYamlChangesOfDocsC
   bus.sensor_config.tpdo_number = 2;          // analogue inputs on TPDO2 (0x280 + id)
   bus.sensor_config.transmission_type = 0xFF;  // event-driven until configured
   bus.sensor_config.heartbeat_ms = 0;          // no heartbeat until configured
+  bus.sensor_config.identity[0] = 0x00000123;  // another maker's module (0x1018:01, :02)
+  bus.sensor_config.identity[1] = 0x00401A04;
   bus.start();
   CanDriveBackendConfig c = configFor(bus.iface());
   const BenchConfig bench = loadBenchConfig(path);
