@@ -42,6 +42,8 @@ active_yoke_add_rostest_gtest(can_faults)       # issue 10: EMCY, heartbeat loss
 active_yoke_add_rostest_gtest(can_bus_off_kill) # issue 10: bus-off, no re-enable; hardware killed -> the drive quick-stops itself
 active_yoke_add_rostest_gtest(can_startup)      # issue 10: start-up SDO abort / SDO timeout -> named error, drive never enabled
 active_yoke_add_rostest_gtest(config_loading)   # issue 18: a duplicate key in the launched file, a stale key on the master -> the node stops naming it
+active_yoke_add_rostest_gtest(recorder_disk_full)  # issue 18: a failed bag write (file-size limit) stops the recording, not the shared manager
+add_dependencies(rostest_recorder_disk_full yoke_manager)
 active_yoke_add_rostest_gtest(bridge)           # issue 21: the Foxglove WebSocket bridge on the lockstep bench (docs/console.md)
 target_link_libraries(rostest_bridge active_yoke_bridge)
 target_include_directories(rostest_bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})

@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <memory>
@@ -83,7 +84,8 @@ void RecorderNodelet::write(const std::string& topic, const ros::MessageEvent<M 
       bag_.write(topic, t, *e.getConstMessage());
     }
   } catch (const std::exception& ex) {
-    write_failed_.store(true, std::memory_order_relaxed);
+    std::snprintf(failure_.data(), failure_.size(), "%s", ex.what());
+    write_failed_.store(true, std::memory_order_release);
     dropped_.fetch_add(1, std::memory_order_relaxed);
     NODELET_ERROR("%s: writing the bag failed (%s): recording stopped, the yokes run on", getName().c_str(), ex.what());
     return;
@@ -92,13 +94,14 @@ void RecorderNodelet::write(const std::string& topic, const ros::MessageEvent<M 
 }
 
 RecorderNodelet::~RecorderNodelet() {
+  diagnostics_timer_.stop();
   running_.store(false);
   if (writer_.joinable()) writer_.join();
   for (auto& s : subs_) s.shutdown();
   subs_.clear();
   if (open_) {
     try {
-      queue_.callAvailable();  // what came before the subscriptions closed
+      if (!write_failed_.load()) queue_.callAvailable();  // what came before the subscriptions closed
       bag_.close();
     } catch (const std::exception& e) {
       NODELET_ERROR("%s: closing the bag failed: %s", getName().c_str(), e.what());
@@ -122,6 +125,7 @@ void RecorderNodelet::onInit() {
     realtime_priority_ = params::getInt(pnh, "realtime_priority", 0, 0, 99, "SCHED_FIFO priority, 0 = normal");
     bag_.open(path, rosbag::bagmode::Write);
     open_ = true;
+    path_ = path;
   } catch (const std::exception& e) {
     params::reportFatal(getName(), e);
     throw;
@@ -148,12 +152,34 @@ void RecorderNodelet::onInit() {
     }
     list += " " + ops.topic;
   }
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  updater_->setHardwareID("bag " + path);
+  updater_->add("recorder", this, &RecorderNodelet::diagnose);
+  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this, pnh](const ros::WallTimerEvent&) {
+    updater_->force_update();
+    if (write_failed_.load(std::memory_order_acquire) && !failure_reported_) {
+      failure_reported_ = true;
+      ros::NodeHandle(pnh).setParam("recording", false);
+    }
+  });
   running_.store(true);
   writer_ = std::thread([this] { run(); });
   pthread_setname_np(writer_.native_handle(), "recorder");
   pnh.setParam("recording", true);
   NODELET_INFO("%s: recording to %s (in-process, every %.0f ms):%s", getName().c_str(), path.c_str(),
                poll_period_ * 1e3, list.c_str());
+}
+
+void RecorderNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  if (write_failed_.load(std::memory_order_acquire)) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
+                   std::string("recording stopped: writing the bag failed: ") + failure_.data());
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "recording");
+  }
+  status.add("bag", path_);
+  status.add("messages written", written_.load(std::memory_order_relaxed));
+  status.add("messages not recorded (after a failed write)", dropped_.load(std::memory_order_relaxed));
 }
 
 void RecorderNodelet::run() {

@@ -16,16 +16,23 @@
 // dropped by roscpp (the bag then has a gap: tests check it). Once every topic is subscribed it sets
 // ~recording true, which the hardware (~wait_for_param) waits for before its sample 0.
 //
+// A failed write (disk full, a file-size limit, the file removed) stops the recording, never the manager: the
+// writer catches it, the yokes' loops run on, and /diagnostics (task `recorder`) turns ERROR naming the bag and the
+// error, with the messages written and dropped; ~recording goes false (issue 18, minor).
+//
 // Params: ~bag [path, required], ~topics [list, or one space-separated string], ~poll_period [s, 0.002-1,
 // default 0.02], ~queue_size [messages per topic, 100-100000, default 2000], ~realtime_priority [the suite's P,
 // 0-99, default 0: the writer thread runs at SCHED_FIFO P - 2 like the telemetry threads; 0 = normal].
 #pragma once
 
+#include <array>
 #include <atomic>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
@@ -45,6 +52,7 @@ class RecorderNodelet : public nodelet::Nodelet {
  private:
   void onInit() override;
   void run();
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   rosbag::Bag bag_;
   bool open_ = false;
@@ -57,6 +65,11 @@ class RecorderNodelet : public nodelet::Nodelet {
   std::atomic<std::uint64_t> written_{0};
   std::atomic<bool> write_failed_{false};   // a bag write threw (disk full): recording stopped
   std::atomic<std::uint64_t> dropped_{0};   // messages not recorded since
+  std::array<char, 256> failure_{};         // why, written once by the writer thread before write_failed_
+  std::string path_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;  // /diagnostics: recording, or why it stopped
+  ros::WallTimer diagnostics_timer_;
+  bool failure_reported_ = false;           // diagnostics timer only
 };
 
 }  // namespace active_yoke
