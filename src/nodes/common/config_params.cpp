@@ -171,7 +171,8 @@ Document findDocument(const ros::NodeHandle& pnh, const std::string& file_param,
 // A configuration read from a file is put on the parameter server, so `rosparam get` shows it wherever it came from.
 void publishToServer(const ros::NodeHandle& pnh, const std::string& tree_param, const Document& d) {
   if (d.file_key.empty()) return;
-  pnh.deleteParam(tree_param);  // a tree left by an earlier run would keep the keys this file lacks
+  // The master replaces a dictionary value whole (rosmaster ParamDictionary.set_param), so no key of a tree left by
+  // an earlier run survives, and no reader ever sees the tree missing.
   pnh.setParam(tree_param, toXmlRpc(d.node));
 }
 
