@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <vector>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -17,6 +19,7 @@
 #include "active_yoke/core/config/scenario_config.h"
 #include "active_yoke/core/coupling/coupling_law.h"  // CouplingMode, CouplingGains
 #include "active_yoke/core/hardware/rate_estimator.h"
+#include "active_yoke/core/robust/coupled_pair_guard.h"
 #include "active_yoke/core/robust/coupled_pair_stability.h"
 #include "active_yoke/core/robust/safe_impedance.h"
 #include "active_yoke/core/sim/yoke_plant_sim.h"
@@ -58,8 +61,10 @@ struct Swing {
 };
 
 // Runs the runtime's pair for `seconds` from the copilot yoke displaced by 0.01 rad.
+// `delay`: the torque computed from sample k is used by the controllers at sample k + delay (1: lockstep; real
+// time accepts up to 3).
 Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const ay::AdmittanceParams& a,
-                    const ay::PilotImpedance& pilot, double seconds) {
+                    const ay::PilotImpedance& pilot, double seconds, int delay = 1) {
   const ay::YokeConfig yoke = yokeConfig();
   const ay::ControllerConfig controller = pd();
   const double T = yoke.samplePeriod();
@@ -75,11 +80,13 @@ Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const 
   x(0) = x(1) = kStart;
   sims[1].setState(x);
   double tau[2] = {0.0, 0.0};
+  std::vector<std::array<double, 2>> computed;  // the coupling torques computed from each sample
   Swing swing;
   const auto n = static_cast<long>(seconds / T);
   for (long k = 0; k < n; ++k) {
     ay::PlantMeasurement m[2];
     ay::CouplingYokeInput in[2];
+    for (int i = 0; i < 2; ++i) tau[i] = k >= delay ? computed[static_cast<std::size_t>(k - delay)][i] : 0.0;
     for (int i = 0; i < 2; ++i) {
       m[i] = sims[i].measure();
       if (k == 0) {
@@ -89,7 +96,7 @@ Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const 
       li.theta_y = m[i].theta_y;
       li.theta_m = m[i].theta_m;
       li.torque_measured = m[i].torque_measured;
-      li.external_torque = tau[i];  // the torque of cycle k - 1, as the controller uses it
+      li.external_torque = tau[i];  // the torque of cycle k - delay (lockstep: k - 1), as the controller uses it
       sims[i].command(laws[i].step(li).torque_command);
       in[i].theta_y = m[i].theta_y;
       in[i].omega_y = rates[i].update(m[i].theta_y);
@@ -99,14 +106,16 @@ Swing simulatePair(ay::CouplingMode mode, const ay::CouplingGains& gains, const 
     // The laws of coupling_law.h written out (CouplingLaw itself refuses gains beyond the schema's bounds, which
     // the oracle must cross).
     const double dth = in[1].theta_y - in[0].theta_y, dw = in[1].omega_y - in[0].omega_y;
+    std::array<double, 2> out{};
     if (mode == ay::CouplingMode::kRigid) {
       const double sync = gains.sync_stiffness * dth + gains.sync_damping * dw;
-      tau[0] = in[1].torque_measured + sync;
-      tau[1] = in[0].torque_measured - sync;
+      out[0] = in[1].torque_measured + sync;
+      out[1] = in[0].torque_measured - sync;
     } else {
-      tau[0] = gains.Kc * dth + gains.Dc * dw;
-      tau[1] = -tau[0];
+      out[0] = gains.Kc * dth + gains.Dc * dw;
+      out[1] = -out[0];
     }
+    computed.push_back(out);
     for (auto& s : sims) s.advance();
     const double apart = std::fabs(m[0].theta_y - m[1].theta_y), t = k * T;
     if (t >= 1.0 && t < 1.5) swing.early = std::max(swing.early, apart);
@@ -180,6 +189,47 @@ TEST(CoupledPairStability, TheRigidSyncLimitMatchesABruteForceSimulationOfTheRun
   EXPECT_LT(below.late, 0.1 * kStart) << "the runtime's pair does not settle below the model's edge";
   EXPECT_LT(below.late, below.early);
   EXPECT_GT(above.late, 2.0 * kStart) << "the runtime's pair does not diverge above the model's edge";
+}
+
+// Issue 18 (minor): the coupling delay the real-time path accepts. The controller takes the latest coupling torque up
+// to 3 cycles old (CouplingTorqueInput::kRealtimeMaxAge). A damped spring (Dc = 6 at Ja = 0.2) shows what the
+// lockstep delay alone misses: Kc = 50 N.m/rad is safe with the torque one cycle late (the model's edge 60.5), and
+// the runtime simulated that way settles; with it 3 cycles late the simulated runtime diverges, and the check over
+// the delays 1..3 (what the coupling node runs in real time) refuses it (its edge 25.3). Below that edge the
+// simulation with 3 cycles settles. The model is conservative against the simulation at this damping (the
+// simulated pair still settles somewhat above each model edge), never the other way round.
+TEST(CoupledPairStability, TheRealtimeCouplingDelayIsCheckedAndAGainSafeOnlyInLockstepIsRefused) {
+  const ay::AdmittanceParams a{0.2, 2.0, 10.0};
+  const ay::PilotImpedance hand{0.06, 0.0, 0.0};
+  const double Dc = 6.0;
+  const auto family = [&](double kc) { return ay::springLinearCoupling(kc, Dc); };
+  ay::CoupledPairSpec spec = pairSpec(a);
+  ay::CoupledPairStability lockstep(spec, pointEnvelope(hand.Jp, hand.Dp));
+  spec.max_coupling_delay = 3;  // every delay 1..3
+  ay::CoupledPairStability realtime(spec, pointEnvelope(hand.Jp, hand.Dp));
+  const double edge1 = lockstep.largestSafe(family, 500.0);
+  const double edge_rt = realtime.largestSafe(family, 500.0);
+  std::printf("spring edge Kc (Dc 6): delay 1 %.2f, delays 1..3 %.2f N.m/rad\n", edge1, edge_rt);
+  ASSERT_GT(edge_rt, 0.0);
+  ay::CouplingGains g;
+  g.Dc = Dc;
+  g.Kc = 50.0;
+  ASSERT_LT(g.Kc, edge1);
+  ASSERT_GT(g.Kc, edge_rt);
+  EXPECT_FALSE(ay::checkCoupledPair(lockstep, "spring", "Kc", "N.m/rad", g.Kc, 500.0, family).has_value());
+  const auto why = ay::checkCoupledPair(realtime, "spring", "Kc", "N.m/rad", g.Kc, 500.0, family);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("the largest safe Kc is"), std::string::npos) << *why;
+  const Swing one = simulatePair(ay::CouplingMode::kSpring, g, a, hand, 5.0, 1);
+  const Swing three = simulatePair(ay::CouplingMode::kSpring, g, a, hand, 5.0, 3);
+  g.Kc = 0.85 * edge_rt;
+  const Swing below = simulatePair(ay::CouplingMode::kSpring, g, a, hand, 5.0, 3);
+  std::printf("|theta_p - theta_c| [1, 1.5] s -> last 0.5 s: Kc 50 delay 1 %.3g -> %.3g, delay 3 %.3g -> %.3g; "
+              "0.85 edge delay 3 %.3g -> %.3g rad\n", one.early, one.late, three.early, three.late, below.early,
+              below.late);
+  EXPECT_LT(one.late, 0.1 * kStart) << "Kc 50 with the torque one cycle late should settle";
+  EXPECT_GT(three.late, 2.0 * kStart) << "Kc 50 with the torque three cycles late should diverge";
+  EXPECT_LT(below.late, 0.1 * kStart) << "below the real-time edge the 3-cycle runtime should settle";
 }
 
 namespace {
@@ -269,4 +319,52 @@ TEST(CoupledPairStability, RefusesABadEnvelopeOrOptionNamingIt) {
   o.points_per_axis = 1;
   EXPECT_THROW(ay::CoupledPairStability(pairSpec({0.2, 2.0, 10.0}), yokeConfig().pilot_envelope, o),
                std::invalid_argument);
+}
+
+// Issue 18 (minor): the coupled-pair check follows the live impedance. A spring coupling safe at the shipped
+// impedance becomes unsafe when the copilot's controller takes a light, stiff feel: onImpedance names the yoke,
+// the impedance and the largest safe Kc (the same as a check built directly for that impedance), and the node
+// drops to independent; a coupling request is then judged against the live impedance; going back clears it.
+TEST(CoupledPairGuard, ALiveImpedanceChangeThatMakesTheCouplingUnsafeDropsItAndNamesTheLargestSafeGain) {
+  const ay::AdmittanceParams shipped = yokeConfig().admittance;
+  const ay::AdmittanceParams light{0.2, 2.0, 10.0};
+  ay::CoupledPairGuard guard(pairSpec(shipped), yokeConfig().pilot_envelope);
+  ay::CoupledPairSpec light_spec = pairSpec(shipped);
+  light_spec.copilot.admittance = light;
+  ay::CoupledPairStability direct(light_spec, yokeConfig().pilot_envelope);
+  ay::CouplingGains g;
+  const auto family = [&](double kc) { return ay::springLinearCoupling(kc, g.Dc); };
+  const double largest_light = direct.largestSafe(family, 500.0);
+  ay::CoupledPairStability at_shipped(pairSpec(shipped), yokeConfig().pilot_envelope);
+  const double largest_shipped = at_shipped.largestSafe(family, 500.0);
+  std::printf("largest safe Kc: %.2f N.m/rad at the shipped impedance, %.2f with the copilot at Ja 0.2\n",
+              largest_shipped, largest_light);
+  ASSERT_GT(largest_light, 0.0);
+  ASSERT_LT(largest_light, 0.95 * largest_shipped);
+  g.Kc = 0.5 * (largest_light + largest_shipped);  // safe before the change, unsafe after it
+  ASSERT_FALSE(guard.check(ay::CouplingMode::kSpring, g).has_value())
+      << "the test needs a Kc safe at the shipped impedance: " << *guard.check(ay::CouplingMode::kSpring, g);
+  EXPECT_FALSE(guard.onImpedance(1, shipped, ay::CouplingMode::kSpring, g).has_value()) << "unchanged";
+  const auto why = guard.onImpedance(1, light, ay::CouplingMode::kSpring, g);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("the live impedance of the copilot yoke (Ja = 0.2 kg.m^2, Da = 2 N.m.s/rad, Ka = 10 N.m/rad) "
+                      "makes spring coupling unsafe: Kc = "), std::string::npos) << *why;
+  EXPECT_NE(why->find("coupling dropped to independent"), std::string::npos) << *why;
+  const auto direct_why = ay::checkCoupledPair(direct, "spring", "Kc", "N.m/rad", g.Kc,
+                                               ay::couplingGainRanges()[2].max, family);
+  ASSERT_TRUE(direct_why.has_value());
+  EXPECT_NE(why->find(*direct_why), std::string::npos) << "the largest safe Kc as the direct check names it:\n"
+                                                       << *why << "\n" << *direct_why;
+  EXPECT_EQ(guard.impedance(1).Ja, 0.2);
+  EXPECT_EQ(guard.impedance(0).Ja, shipped.Ja);
+  // A coupling request now: against the live impedance.
+  EXPECT_TRUE(guard.check(ay::CouplingMode::kSpring, g).has_value());
+  ay::CouplingGains soft = g;
+  soft.Kc = 0.9 * largest_light;
+  EXPECT_FALSE(guard.check(ay::CouplingMode::kSpring, soft).has_value());
+  // Independent is never refused; back to the shipped feel, the coupling is safe again.
+  EXPECT_FALSE(guard.onImpedance(0, light, ay::CouplingMode::kIndependent, g).has_value());
+  EXPECT_FALSE(guard.onImpedance(1, shipped, ay::CouplingMode::kIndependent, g).has_value());
+  EXPECT_FALSE(guard.onImpedance(0, shipped, ay::CouplingMode::kSpring, g).has_value());
+  EXPECT_FALSE(guard.check(ay::CouplingMode::kSpring, g).has_value());
 }
