@@ -52,7 +52,7 @@ DBUS_FATAL_WARNINGS=0 xvfb-run -n "$disp" -s "-screen 0 1024x768x24" fgfs \
   --generic=socket,out,30,127.0.0.1,5701,udp,active_yoke-out \
   --generic=socket,in,30,,5702,udp,active_yoke-in \
   --generic=socket,in,30,,5703,udp,active_yoke-in-ap --telnet=5401 \
-  ${FGFS_EXTRA} > "$OUT/fgfs.log" 2>&1 &
+  ${FGFS_EXTRA:-} > "$OUT/fgfs.log" 2>&1 &
 fg_pid=$!
 
 # Until its flight model flies: the telnet server answers and the simulation clock runs with the aircraft airborne.
