@@ -87,6 +87,14 @@ ay_build() {
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   cmake -S "$AY_ROOT" -B "$AY_BUILD" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "${launcher[@]}" >/dev/null
+  # catkin caches the test environment (catkin_generated/setup_cached.sh, which `make run_tests` runs every test in)
+  # at configure time, before the first configure has made the devel space: on a fresh clone it holds no devel
+  # PYTHONPATH and LD_LIBRARY_PATH (empty on Debian), and a test node importing active_yoke.msg fails with "No module named
+  # 'active_yoke'". A second configure sees the devel space.
+  if ! grep -q "^export PYTHONPATH=.*$AY_BUILD/devel/lib/python3/dist-packages" \
+      "$AY_BUILD/catkin_generated/setup_cached.sh" 2>/dev/null; then
+    cmake "$AY_BUILD" >/dev/null
+  fi
   local log="$AY_BUILD/build.log"
   if ! make -C "$AY_BUILD" -j"$(nproc)" --no-print-directory all tests >"$log" 2>&1; then
     grep -E 'error|Error' "$log" | head -40 >&2
