@@ -30,6 +30,7 @@ flightgear:
     stale_time: 1.0                # [s] no valid datagram for this long: the link is stale, the feel fades to safe
     smoothing_time: 0.3            # [s] first-order lag on q, airspeed, the autopilot's target and the trim
     override_release_time: 0.5     # [s] the autopilot's pitch lock is sent off this long after a pilot override
+    override_hold_time: 2.0        # [s] and then until FlightGear has reported it off this long (the KAP140 re-asserts it)
   axis:
     travel: 0.35                   # [rad] yoke angle at full elevator (the profile's travel to its soft stop)
     pull_sign: 1                   # +1: theta_y > 0 is a pull (nose up, negative FlightGear elevator)

@@ -163,6 +163,7 @@ void FlightGearBridgeNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapp
   stat.add("elevator datagrams sent", c.elevator_sent);
   stat.add("autopilot releases sent", c.release_sent);
   stat.add("pilot overrides", l.overrides);
+  stat.add("autopilot re-assertions released", l.reassertions);
   stat.add("socket errors", c.socket_errors);
   stat.add("q [Pa]", last_inputs_.q);
   stat.add("autopilot owns pitch", last_inputs_.ap_pitch);

@@ -125,7 +125,7 @@ TEST(FlightLink, TheAutopilotOwnsThePitchAxisUntilThePilotOverrides) {
   link.onPilotOverride(0.2);
   EXPECT_TRUE(link.sendAutopilotRelease(0.2));
   EXPECT_TRUE(link.sendAutopilotRelease(0.7));
-  EXPECT_FALSE(link.sendAutopilotRelease(0.71));
+  EXPECT_TRUE(link.sendAutopilotRelease(0.71));  // past the release time, FlightGear still says engaged: held
   ASSERT_TRUE(link.elevatorToSend(0.3, 0.12, &e));  // FlightGear still says engaged: the pilot's elevator goes out
   EXPECT_DOUBLE_EQ(e, -0.24 + 0.1);
   EXPECT_FALSE(link.update(0.3).ap_pitch);
@@ -136,6 +136,52 @@ TEST(FlightLink, TheAutopilotOwnsThePitchAxisUntilThePilotOverrides) {
   EXPECT_EQ(link.counters().overrides, 1u);
 }
 
+// The flight of docs/flightgear.md: 0.5 s after the bridge's 0.5 s release the KAP140 re-asserted its own pitch lock
+// for 0.3 s, and the feel back-drove the yoke the pilot had just taken. Within override_hold_time (2 s) of the lock
+// last seen off, a lock reported again is released again and never shown to the feel; after the hold, an engagement
+// is the pilot's own and the autopilot owns the axis again.
+TEST(FlightLink, ALockTheAutopilotReassertsByItselfAfterAnOverrideIsReleasedAgainNotFollowed) {
+  fg::FlightLink link(config());  // release 0.5 s, hold 2 s
+  fg::FlightState s = cruise(1000.0);
+  s.has_elevator = true;
+  s.elevator = -0.3;
+  s.ap_pitch = true;
+  link.onState(0.0, s);
+  ASSERT_TRUE(link.update(0.0).ap_pitch);
+  link.onPilotOverride(0.1);
+  double t = 0.1;
+  auto datagram = [&](bool engaged) {  // FlightGear at 50 Hz
+    s.ap_pitch = engaged;
+    link.onState(t, s);
+    const fg::FeelInputs in = link.update(t);
+    t += 0.02;
+    return in;
+  };
+  while (t < 0.2) EXPECT_FALSE(datagram(true).ap_pitch);   // FlightGear takes the release after 0.1 s
+  while (t < 1.1) EXPECT_FALSE(datagram(false).ap_pitch);  // off; the release ends at 0.6 s of link time
+  while (t < 1.4) {                                         // the KAP140 re-asserts its lock for 0.3 s
+    EXPECT_FALSE(datagram(true).ap_pitch) << t;             // the feel is never told "engaged"
+    EXPECT_TRUE(link.sendAutopilotRelease(t)) << t;         // and the lock is sent off again
+    double e = 0.0;
+    EXPECT_TRUE(link.elevatorToSend(t, 0.1, &e)) << t;      // the pilot's elevator goes out
+  }
+  EXPECT_EQ(link.counters().reassertions, 1u);
+  const double off_again = t;
+  while (t < off_again + 1.98) {
+    EXPECT_FALSE(datagram(false).ap_pitch);
+    EXPECT_TRUE(link.sendAutopilotRelease(t)) << t;  // held until the lock has been off for 2 s again
+  }
+  while (t < off_again + 2.5) datagram(false);
+  EXPECT_FALSE(link.sendAutopilotRelease(t));
+  // A deliberate engagement after the hold: the autopilot owns the axis, nothing is released.
+  EXPECT_TRUE(datagram(true).ap_pitch);
+  EXPECT_FALSE(link.sendAutopilotRelease(t));
+  double e = 0.0;
+  EXPECT_FALSE(link.elevatorToSend(t, 0.1, &e));
+  EXPECT_EQ(link.counters().reassertions, 1u);
+  EXPECT_EQ(link.counters().overrides, 1u);
+}
+
 TEST(FlightLink, ConfigurationOutOfRangeIsRefusedNamingTheKey) {
   fg::FlightLinkConfig c = config();
   c.stale_time = 0.0;
@@ -143,6 +189,9 @@ TEST(FlightLink, ConfigurationOutOfRangeIsRefusedNamingTheKey) {
   c = config();
   c.axis.travel = std::nan("");
   EXPECT_NE(fg::validateFlightLinkConfig(c).find("travel = nan"), std::string::npos);
+  c = config();
+  c.override_hold_time = 45.0;
+  EXPECT_EQ(fg::validateFlightLinkConfig(c), "override_hold_time = 45: must be a finite number in [0, 30] [s]");
   c = config();
   c.axis.pull_sign = 0.5;
   EXPECT_EQ(fg::validateFlightLinkConfig(c), "pull_sign = 0.5: must be 1 or -1");

@@ -122,7 +122,16 @@ TEST(FlightGearBridge, NothingSentWhileTheAutopilotFliesAndTheLockReleasedAfterA
   const std::vector<double> elevator = FakeFlightGear::readAll(peer.elevator_rx, peer.in);
   ASSERT_EQ(elevator.size(), 1u);  // and the pilot's elevator goes out again
   EXPECT_NEAR(elevator[0], -0.1, 1e-4);
-  bridge.send(1.8, 0.05);  // past override_release_time, FlightGear still says engaged: its autopilot flies again
+  bridge.send(1.8, 0.05);  // past override_release_time, FlightGear still says engaged: released again
+  const std::vector<double> again = FakeFlightGear::readAll(peer.ap_rx, peer.ap);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0], 0.0);
+  peer.sendState(100.0, 33.84, false, -0.3);  // FlightGear took it at 1.9
+  receiveFor(bridge, 1.9, 2);
+  bridge.send(3.0, 0.05);  // off for 1.1 s: still held (override_hold_time 2 s)
+  EXPECT_EQ(FakeFlightGear::readAll(peer.ap_rx, peer.ap).size(), 1u);
+  bridge.update(4.0);
+  bridge.send(4.0, 0.05);  // off for 2.1 s: the override is over, nothing more released
   EXPECT_TRUE(FakeFlightGear::readAll(peer.ap_rx, peer.ap).empty());
 }
 

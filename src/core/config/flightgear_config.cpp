@@ -55,11 +55,13 @@ FlightGearConfig parse(const YAML::Node& root, const std::string& source, const 
   b.elevator_port = static_cast<int>(n.integer("elevator_port", 1, 65535, "", b.elevator_port));
   b.autopilot_port = static_cast<int>(n.integer("autopilot_port", 1, 65535, "", b.autopilot_port));
 
-  const Section l = s.child("link", {"stale_time", "smoothing_time", "override_release_time"});
+  const Section l = s.child("link", {"stale_time", "smoothing_time", "override_release_time",
+                                        "override_hold_time"});
   b.link.stale_time = l.number("stale_time", closed(0.05, 30.0), "s", b.link.stale_time);
   b.link.smoothing_time = l.number("smoothing_time", closed(0.0, 10.0), "s", b.link.smoothing_time);
   b.link.override_release_time =
       l.number("override_release_time", closed(0.05, 10.0), "s", b.link.override_release_time);
+  b.link.override_hold_time = l.number("override_hold_time", closed(0.0, 30.0), "s", b.link.override_hold_time);
 
   const Section a = s.child("axis", {"travel", "pull_sign"});
   b.link.axis.travel = a.number("travel", closed(0.01, 1.6), "rad", b.link.axis.travel);

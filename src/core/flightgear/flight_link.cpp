@@ -14,6 +14,7 @@ std::string validateFlightLinkConfig(const FlightLinkConfig& c) {
       {"stale_time", c.stale_time, closed(0.05, 30.0), "s"},
       {"smoothing_time", c.smoothing_time, closed(0.0, 10.0), "s"},
       {"override_release_time", c.override_release_time, closed(0.05, 10.0), "s"},
+      {"override_hold_time", c.override_hold_time, closed(0.0, 30.0), "s"},
       {"travel", c.axis.travel, closed(0.01, 1.6), "rad"},
   };
   for (const Check& k : checks) {
@@ -42,6 +43,16 @@ FlightLink::FlightLink(const FlightLinkConfig& config) : c_(config) {
 }
 
 void FlightLink::onState(double t, const FlightState& s) {
+  if (overriding_) {
+    if (overrideOver(t)) {
+      overriding_ = false;  // released and seen off for the hold: an engagement from now on is the pilot's own
+    } else if (s.ap_pitch) {
+      if (ap_off_since_ >= 0.0) ++counters_.reassertions;  // it was off and came back by itself
+      ap_off_since_ = -1.0;
+    } else if (ap_off_since_ < 0.0) {
+      ap_off_since_ = t;
+    }
+  }
   if (!s.ap_pitch) ap_filter_started_ = false;  // the next engagement starts its filter at its own target
   last_ = s;
   last_rx_ = t;
@@ -57,6 +68,7 @@ LinkStatus FlightLink::status(double t) const {
 }
 
 FeelInputs FlightLink::update(double t) {
+  if (overriding_ && overrideOver(t)) overriding_ = false;
   FeelInputs out;
   out.status = status(t);
   const bool live = out.status == LinkStatus::kLive;
@@ -108,11 +120,17 @@ bool FlightLink::elevatorToSend(double t, double theta, double* elevator) const 
 }
 
 void FlightLink::onPilotOverride(double t) {
+  overriding_ = true;
   override_until_ = t + c_.override_release_time;
+  ap_off_since_ = (seen_ && !last_.ap_pitch) ? t : -1.0;
   ++counters_.overrides;
 }
 
-bool FlightLink::sendAutopilotRelease(double t) const { return t <= override_until_; }
+bool FlightLink::overrideOver(double t) const {
+  return t > override_until_ && ap_off_since_ >= 0.0 && t - ap_off_since_ >= c_.override_hold_time;
+}
+
+bool FlightLink::sendAutopilotRelease(double t) const { return overriding_ && !overrideOver(t); }
 
 }  // namespace flightgear
 }  // namespace active_yoke

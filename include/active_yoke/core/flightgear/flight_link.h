@@ -7,7 +7,11 @@
 //     and no cue stays on after a crash or a quit;
 //   - decides whether the yoke's elevator is sent: not while the autopilot owns the pitch axis (a generic input
 //     writes its property on every datagram and would fight the autopilot), except after a pilot override, when
-//     the autopilot's pitch lock is sent off for override_release_time and the pilot's elevator goes out again.
+//     the autopilot's pitch lock is sent off and the pilot's elevator goes out again: for override_release_time at
+//     least, and then until FlightGear has reported the lock off for override_hold_time without a break. The KAP140
+//     re-asserts its own lock by its Nasal logic once nobody writes it (seen in the flight of docs/flightgear.md:
+//     0.5 s after a 0.5 s release, for 0.3 s); a lock reported again within the hold is released again and never
+//     offered to the feel as an engagement, so the feel does not back-drive the yoke the pilot has just taken.
 // Time is the caller's [s] (monotonic or sim time); no allocation, no clock of its own.
 #pragma once
 
@@ -24,6 +28,7 @@ struct FlightLinkConfig {
   double stale_time = 1.0;             // [s] no valid datagram for this long: the link is stale
   double smoothing_time = 0.3;         // [s] time constant of the filters on q, airspeed, targets (0 = none)
   double override_release_time = 0.5;  // [s] how long the autopilot's pitch lock is sent off after an override
+  double override_hold_time = 2.0;     // [s] after that, how long FlightGear must report it off before it may engage
   YokeAxis axis;
 };
 
@@ -49,6 +54,7 @@ struct LinkCounters {
   std::uint64_t states = 0;     // valid datagrams taken
   std::uint64_t stale_events = 0;
   std::uint64_t overrides = 0;
+  std::uint64_t reassertions = 0;  // the lock reported engaged again while an override held it off
 };
 
 class FlightLink {
@@ -66,7 +72,7 @@ class FlightLink {
 
   // The feel disengaged the autopilot on the pilot's force at t.
   void onPilotOverride(double t);
-  // Whether the autopilot's pitch lock is to be sent off at t.
+  // Whether the autopilot's pitch lock is to be sent off at t (an override is holding the axis for the pilot).
   bool sendAutopilotRelease(double t) const;
 
   LinkStatus status(double t) const;
@@ -84,7 +90,12 @@ class FlightLink {
   bool ap_filter_started_ = false;
   double t_filter_ = 0.0;
   double airspeed_f_ = 0.0, q_f_ = 0.0, ap_theta_f_ = 0.0, trim_theta_f_ = 0.0;
+  // The pilot's override: active from onPilotOverride until the release time has passed and FlightGear has then
+  // reported the lock off for override_hold_time.
+  bool overriding_ = false;
   double override_until_ = -1.0;
+  double ap_off_since_ = -1.0;  // [s] first datagram of the current unbroken run with the lock off; < 0: none
+  bool overrideOver(double t) const;
   LinkCounters counters_;
 };
 
