@@ -110,3 +110,19 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_fault_campaign_can PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endif()
+
+if(CATKIN_ENABLE_TESTING)
+  # Issue 18 (minors): the master heartbeat thread's own bus connection closed or refusing -> FAULT_DRIVE from the
+  # next cycle, zero torque at the drive; the thread at the loop's SCHED_FIFO priority. Rows to $AY_FAULT_CAMPAIGN_DIR.
+  catkin_add_gtest(test_heartbeat_bus_failure test/core/can_hardware/test_heartbeat_bus_failure.cpp
+                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(TARGET test_heartbeat_bus_failure)
+    target_link_libraries(test_heartbeat_bus_failure active_yoke_can_hardware active_yoke_config)
+    if(TARGET GTest::gtest_main)
+      target_link_libraries(test_heartbeat_bus_failure GTest::gtest_main)
+    else()
+      target_link_libraries(test_heartbeat_bus_failure gtest_main)
+    endif()
+    target_compile_definitions(test_heartbeat_bus_failure PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endif()

@@ -177,14 +177,17 @@ CanDriveBackend::~CanDriveBackend() {
 
 namespace {
 
-// Counts what the bus refused, so that a failing heartbeat connection is loud (a fault of the cycle).
+// Counts what the bus refused, and whether the last frame was refused, so that a failing heartbeat connection is
+// loud: a fault of every cycle while it refuses, until a frame is sent again (a fault of the cycle).
 struct CountingSink : FrameSink {
   FrameSink& out;
   std::atomic<std::uint64_t>& failures;
-  CountingSink(FrameSink& o, std::atomic<std::uint64_t>& f) : out(o), failures(f) {}
+  std::atomic<bool>& refusing;
+  CountingSink(FrameSink& o, std::atomic<std::uint64_t>& f, std::atomic<bool>& r) : out(o), failures(f), refusing(r) {}
   bool send(const CanFrame& frame) override {
     const bool ok = out.send(frame);
     if (!ok) failures.fetch_add(1, std::memory_order_relaxed);
+    refusing.store(!ok, std::memory_order_release);
     return ok;
   }
 };
@@ -204,7 +207,7 @@ void CanDriveBackend::heartbeatLoop() {
     hb_bus_failed_.store(true, std::memory_order_release);  // loud: a drive fault from the next cycle on
     return;
   }
-  CountingSink sink(hb, hb_send_failures_);
+  CountingSink sink(hb, hb_send_failures_, hb_refusing_);
   CanFrame f;
   while (hb_running_.load(std::memory_order_relaxed)) {
     watchdog_.poll(monotonicS(), sink);  // the heartbeat while the loop advances; the drive disabled when it stalls
@@ -607,7 +610,10 @@ void CanDriveBackend::decodeSample() {
     bits |= fault::kDrive;
   }
   const std::uint64_t hb_failures = hb_send_failures_.load(std::memory_order_relaxed);
-  if (hb_bus_failed_.load(std::memory_order_acquire) || hb_failures != hb_send_failures_seen_) {
+  // While the bus refuses them (not only in the cycle a refusal was counted: HeartbeatBusFailure.Refused...), so
+  // that the cause's text stays until a heartbeat is sent again.
+  const bool hb_refusing = hb_refusing_.load(std::memory_order_acquire);
+  if (hb_bus_failed_.load(std::memory_order_acquire) || hb_refusing || hb_failures != hb_send_failures_seen_) {
     hb_send_failures_seen_ = hb_failures;
     bits |= fault::kDrive;
     std::snprintf(text, sizeof text, "the master's heartbeat thread %s on %s: the drive's consumer will stop it",

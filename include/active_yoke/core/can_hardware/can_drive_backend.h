@@ -165,8 +165,9 @@ class CanDriveBackend : public HardwareBackend {
   LoopWatchdog watchdog_;
   std::uint64_t watchdog_trips_seen_ = 0;
   std::atomic<bool> hb_running_{false};
-  std::atomic<bool> hb_bus_failed_{false};        // the heartbeat thread could not open its connection
+  std::atomic<bool> hb_bus_failed_{false};        // the heartbeat thread could not open its connection, or it closed
   std::atomic<std::uint64_t> hb_send_failures_{0};  // heartbeats (or watchdog SDOs) the bus refused
+  std::atomic<bool> hb_refusing_{false};            // the last of them was refused (cleared by one sent)
   std::uint64_t hb_send_failures_seen_ = 0;
   std::atomic<int> hb_priority_error_{0};  // pthread_setschedparam's error (EPERM: no real-time rights)
   std::thread hb_thread_;
