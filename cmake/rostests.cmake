@@ -102,6 +102,29 @@ add_dependencies(rostest_campaign_chain ${PROJECT_NAME}_generate_messages_cpp ${
 foreach(t campaign_chain_sim_per_yoke campaign_chain_can_one_process campaign_chain_can_per_yoke)
   add_rostest(test/ros/${t}.test DEPENDENCIES rostest_campaign_chain)
 endforeach()
+# The plain-node layout (use_nodelets:=false): the controller and the monitor killed and stopped alone, a stale
+# hw/state with the hardware running (test/ros/campaign_chain_nodes.cpp restarts the nodes it killed).
+add_rostest_gtest(rostest_campaign_chain_nodes test/ros/campaign_chain_sim_nodes.test test/ros/campaign_chain_nodes.cpp)
+target_include_directories(rostest_campaign_chain_nodes PRIVATE ${PROJECT_SOURCE_DIR}/include
+                           ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
+target_link_libraries(rostest_campaign_chain_nodes active_yoke_can ${catkin_LIBRARIES})
+target_compile_definitions(rostest_campaign_chain_nodes PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ACTIVE_YOKE_PYTHON="${PYTHON_EXECUTABLE}"
+                           ACTIVE_YOKE_NODE_DIR="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
+add_dependencies(rostest_campaign_chain_nodes ${PROJECT_NAME}_generate_messages_cpp ${ACTIVE_YOKE_ROSTEST_RUNTIME})
+add_rostest(test/ros/campaign_chain_can_nodes.test DEPENDENCIES rostest_campaign_chain_nodes)
+# The coupling's rows: two spring-coupled yokes, the coupling unloaded (one-process), killed and stopped (per-yoke).
+add_rostest_gtest(rostest_campaign_coupling test/ros/campaign_coupling_sim_one_process.test test/ros/campaign_coupling.cpp)
+target_include_directories(rostest_campaign_coupling PRIVATE ${PROJECT_SOURCE_DIR}/include
+                           ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
+target_link_libraries(rostest_campaign_coupling active_yoke_can ${catkin_LIBRARIES})
+target_compile_definitions(rostest_campaign_coupling PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ACTIVE_YOKE_PYTHON="${PYTHON_EXECUTABLE}"
+                           ACTIVE_YOKE_NODE_DIR="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
+add_dependencies(rostest_campaign_coupling ${PROJECT_NAME}_generate_messages_cpp yoke_manager ${ACTIVE_YOKE_ROSTEST_RUNTIME})
+foreach(t campaign_coupling_sim_per_yoke campaign_coupling_can_one_process campaign_coupling_can_per_yoke)
+  add_rostest(test/ros/${t}.test DEPENDENCIES rostest_campaign_coupling)
+endforeach()
 
 # Issue 19: identify.launch through the suite (docs/identification.md). One test node (test/ros/identify.cpp)
 # judges several launches: the sim backend with the issue's truth, the virtual CAN bench, the stops (a hand on

@@ -23,7 +23,7 @@ import sys
 BEGIN = "<!-- fault-campaign:begin -->"
 END = "<!-- fault-campaign:end -->"
 BACKENDS = ("sim", "can")
-LAYOUTS = ("one_process", "per_yoke", "core")
+LAYOUTS = ("one_process", "per_yoke", "nodes", "core")
 FIELDS = {  # name -> allowed types
     "id": (str,), "fault": (str,), "backend": (str,), "layout": (str,), "injected": (str,),
     "detected_by": (str,), "cycles_to_zero_torque": (int, type(None)), "bound_cycles": (int,),
@@ -32,7 +32,7 @@ FIELDS = {  # name -> allowed types
 HEADER = ("| id | fault | backend | layout | injected | detected by | cycles to zero torque at the drive (bound) "
           "| latched | recovery | test |")
 RULE = "|---|---|---|---|---|---|---|---|---|---|"
-ROW_KEY = re.compile(r"^\| `([a-z0-9_]+)` \| .*? \| (sim|can) \| (one_process|per_yoke|core) \|")
+ROW_KEY = re.compile(r"^\| `([a-z0-9_]+)` \| .*? \| (sim|can) \| (one_process|per_yoke|nodes|core) \|")
 MEASURED_CELL = re.compile(r"^(\S+) \((real time; )?bound \d+\)$")
 
 
