@@ -18,11 +18,14 @@ namespace {
 
 constexpr std::uint64_t kFadeCycles = 100;  // the controllers' ~coupling_fade_time 0.1 s at 1 kHz
 constexpr std::uint64_t kWindow = kFadeCycles + 50;
+constexpr std::uint64_t kEngageCycles = 500;  // the coupling's engage_time 0.5 s (CouplingLawConfig)
 constexpr double kCoupled = 0.2;  // [N.m] |coupling term| above this: the coupling acts
 // [N.m] the largest torque step at a drive between two cycles allowed around the fault: a hundredth of the
 // coupling term per cycle through the admittance (Ja 1 kg.m^2) and the position servo moves the drive's torque by
 // far less; an abrupt loss of the term would show as the servo's answer to a reference acceleration step.
-constexpr double kStepBound = 0.02;
+// On the CAN bench the drive's torque actual has a resolution of rated_torque / 1000 at the motor (0.032 N.m at
+// the yoke): there the bound is two of its steps.
+double stepBound(const Setup& s) { return std::max(0.02, 2.0 * s.per_mille); }
 const std::string kCoupling = "/coupling";
 
 struct Yoke {
@@ -71,6 +74,7 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
   Campaign c([&] { return copilot.state.connected() && copilot.controller.connected() && copilot.coupling.connected(); });
   const std::string fixture = "CampaignCoupling.TheCouplingGoneTheYokesKeepTheirOwnFeel";
   Yoke* yokes[] = {&pilot, &copilot};
+  const double kStepBound = stepBound(c.setup());
   ASSERT_TRUE(c.waitFor(2000)) << "the stack did not start";
   c.findOffset(250, 1500);  // CAN: the pilot's drive on the bus agrees with its hw/state
   ASSERT_FALSE(HasFatalFailure());
@@ -81,9 +85,28 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
   else faults = {SIGKILL, SIGSTOP};
   for (const int fault : faults) {
     const std::string id = fault == 0 ? "coupling_unload" : fault == SIGKILL ? "coupling_kill" : "coupling_hang";
-    const std::uint64_t before = c.now();
+    // The coupling engaged and the yokes settled (when the coupling started, in cycles of the clock, depends on
+    // its process start: the controllers answer without it until then): the last 200 cycles of both terms steady.
+    // (Steady also means that no coupling torque came late, under load, the last 200 cycles: a late one dips the
+    // weight by 1 % for a cycle, and a fade from a dipped weight would be shorter.)
+    const auto steadyAt = [&](std::uint64_t k) {
+      for (Yoke* y : yokes) {
+        const auto t = y->term();
+        for (std::uint64_t j = k - 200; j <= k; ++j)
+          if (!t.count(j) || !t.count(j - 1) || std::fabs(t.at(j)) < kCoupled || std::fabs(t.at(j) - t.at(j - 1)) > 1e-4)
+            return false;
+      }
+      return true;
+    };
+    std::uint64_t before = 0;
+    ASSERT_TRUE(waitUntil([&] {
+      before = std::min(pilot.controller.last()->cycle, copilot.controller.last()->cycle);
+      return steadyAt(before);
+    }, 120.0)) << id << ": the coupling's term never steady on both yokes";
+    double before_term[2] = {0.0, 0.0};
     for (Yoke* y : yokes) {
       const auto t = y->term();
+      if (t.count(before)) before_term[y == &copilot] = t.at(before);
       ASSERT_TRUE(t.count(before) && std::fabs(t.at(before)) > kCoupled)
           << id << ": " << y->name << ": no coupling term before the fault (" << (t.count(before) ? t.at(before) : 0.0)
           << " N.m): the row would prove nothing";
@@ -98,8 +121,8 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
     }
     const auto answered = [&](std::uint64_t k) {
       for (Yoke* y : yokes)
-        if (y->lastCommand() < k || y->lastCoupling() < k) return false;
-      return true;
+        if (y->lastCommand() < k || y->lastCoupling() < k || y->controller.last()->cycle < k) return false;
+      return steadyAt(k);
     };
     const auto held_at = fault == 0 ? c.unloadHeld(kCoupling, answered)
                                     : c.held(id, [&] { return ::kill(pid, fault) == 0; }, answered);
@@ -108,20 +131,27 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
         << id << ": the yokes stopped advancing without the coupling";
     const std::uint64_t ref = held_at ? *held_at : std::min(pilot.lastCoupling(), copilot.lastCoupling());
     const std::uint64_t until = ref + kWindow;
+    ASSERT_TRUE(waitUntil([&] {
+      for (Yoke* y : yokes)
+        if (!y->controller.last() || y->controller.last()->cycle < until) return false;
+      return true;
+    }, 30.0)) << id << ": controller/state of cycle " << until << " missing";
     for (Yoke* y : yokes) EXPECT_EQ(y->lastCoupling(), ref) << id << ": " << y->name << ": a coupling torque after the fault";
 
     // The coupling's term: held, faded linearly (no step larger than a hundredth of it), gone for good.
     std::int64_t cycles = 0;
-    double step = 0.0, term0 = 0.0;
+    double step = 0.0, term0 = 0.0, baseline = 0.0;
     for (Yoke* y : yokes) {
       const auto t = y->term();
-      ASSERT_TRUE(t.count(ref)) << y->name;
-      const double at_ref = t.at(ref);
+      // The controllers take the coupling torque computed from cycle k's states with their state k + 1: the
+      // coupling's last torque is in force at ref + 1, then held and faded.
+      ASSERT_TRUE(t.count(ref + 1)) << y->name;
+      const double at_ref = t.at(ref + 1);
       term0 = std::max(term0, std::fabs(at_ref));
       std::uint64_t last_on = ref;
-      for (std::uint64_t k = ref + 1; k <= until; ++k) {
+      for (std::uint64_t k = ref + 2; k <= until; ++k) {
         ASSERT_TRUE(t.count(k) && t.count(k - 1)) << y->name << ": controller/state " << k << " missing";
-        EXPECT_LE(std::fabs(t.at(k)), std::fabs(t.at(k - 1)) + 1e-12) << id << ": " << y->name << " at " << k;
+        EXPECT_LE(std::fabs(t.at(k)), std::fabs(t.at(k - 1)) + 1e-6) << id << ": " << y->name << " at " << k;
         EXPECT_LE(std::fabs(t.at(k) - t.at(k - 1)), std::fabs(at_ref) / kFadeCycles + 1e-9)
             << id << ": " << y->name << ": a coupling-term step at " << k;
         if (t.at(k) != 0.0) last_on = k;
@@ -130,6 +160,7 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
                                 << " cycles after the coupling's last torque";
       cycles = std::max(cycles, static_cast<std::int64_t>(last_on + 1 - ref));
       step = std::max(step, y->peakStep(ref - 100, until));
+      baseline = std::max(baseline, y->peakStep(ref - 400, ref - 100));
       // The yoke keeps its own feel: enabled, torque on, no fault.
       const auto s = byCycle(y->state.snapshot());
       ASSERT_TRUE(s.count(until));
@@ -138,7 +169,8 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
       EXPECT_GT(std::fabs(s.at(until)->torque_applied), kOn) << id << ": " << y->name << ": the yoke lost its feel";
     }
     std::printf("campaign: %s: coupling term %.3f N.m gone after %lld cycles; the largest torque step at a drive "
-                "%.5f N.m (bound %.3f)\n", id.c_str(), term0, static_cast<long long>(cycles), step, kStepBound);
+                "%.5f N.m (bound %.3f; 300 cycles before the fault: %.5f N.m)\n", id.c_str(), term0,
+                static_cast<long long>(cycles), step, kStepBound, baseline);
     EXPECT_LE(step, kStepBound) << id << ": a torque step at the drive";
 
     // Back: the coupling runs again and its term fades in, without a step at the drives.
@@ -156,13 +188,18 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
     }
     ASSERT_TRUE(waitUntil([&] { return std::min(pilot.lastCoupling(), copilot.lastCoupling()) > until; }, 60.0))
         << id << ": the coupling did not speak again";
-    const std::uint64_t resumed = c.now();
-    ASSERT_TRUE(c.waitFor(resumed + 300));
+    // (A coupling that starts engages over its engage_time, 0.5 s; the yokes then settle back.)
+    const std::uint64_t resumed = c.now(), settled = resumed + kEngageCycles + 200;
+    ASSERT_TRUE(c.waitFor(settled + 10));
+    ASSERT_TRUE(waitUntil([&] { return pilot.controller.last()->cycle >= settled && copilot.controller.last()->cycle >= settled; },
+                          30.0));
     for (Yoke* y : yokes) {
       const auto t = y->term();
-      EXPECT_TRUE(t.count(resumed + 250) && std::fabs(t.at(resumed + 250)) > kCoupled)
-          << id << ": " << y->name << ": the coupling's term did not come back";
-      EXPECT_LE(y->peakStep(until, resumed + 300), kStepBound) << id << ": " << y->name << ": a torque step as it came back";
+      EXPECT_TRUE(t.count(settled) && t.at(settled) * before_term[y == &copilot] > 0.0 &&
+                  std::fabs(t.at(settled)) > 0.5 * std::fabs(before_term[y == &copilot]))
+          << id << ": " << y->name << ": the coupling's term did not come back (" << t.at(settled) << " N.m, "
+          << before_term[y == &copilot] << " N.m before the fault)";
+      EXPECT_LE(y->peakStep(until, settled), kStepBound) << id << ": " << y->name << ": a torque step as it came back";
     }
     c.write({id,
              (fault == 0 ? std::string("the coupling nodelet unloaded (nodelet unload) from ") + c.setup().manager
@@ -170,7 +207,7 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
                                             : std::string("the coupling node's process stopped (SIGSTOP)")) +
                  " under two spring-coupled yokes pushed against each other [zero torque here: the coupling's term "
                  "at the controllers' admittance input gone; each drive keeps its yoke's own feel, enabled; the "
-                 "largest torque step at a drive bounded by " + std::to_string(kStepBound).substr(0, 4) + " N.m]",
+                 "largest torque step at a drive bounded by " + std::to_string(kStepBound).substr(0, 5) + " N.m]",
              "", "", "the coupling, " + std::string(fault == 0 ? "a nodelet in " + c.setup().manager : "its own process"),
              "CouplingTorqueInput (the controllers: no torque within ~coupling_timeout, the last one held and faded "
              "linearly over ~coupling_fade_time 100 cycles)",

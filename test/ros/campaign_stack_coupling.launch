@@ -48,6 +48,7 @@
     <param name="mode" value="spring"/>
     <param name="Kc" value="5.0"/>
     <param name="Dc" value="1.0"/>
-    <param name="lockstep_timeout" value="0.05"/>
+    <!-- lockstep_timeout: the default 0.5 s (wall). It waits only for the yokes' states, which always come: a shorter
+         one loses the link under load (one yoke's state later than it) and re-engages over 0.5 s. -->
   </node>
 </launch>
