@@ -28,7 +28,9 @@
       <param name="authorized_publisher" value="controller"/>
       <param name="monitor_publisher" value="monitor"/>
       <param name="auto_enable" value="true"/>  <!-- the virtual bench: the hand holds the yoke only from 0.3 s -->
-      <param name="lockstep_timeout" value="0.05"/>
+      <!-- Longer than the controller's coupling_timeout (50 ms): with the coupling dead the controller answers
+           each state 50 ms after it came, and the hardware waits for that answer instead of stepping without it. -->
+      <param name="lockstep_timeout" value="0.1"/>
       <rosparam if="$(arg _can)" command="load" file="$(arg _bench)" ns="bench_config"/>
       <param if="$(arg _can)" name="can_interface" value="$(arg bus)"/>
       <param if="$(arg _can)" name="eds_file" value="$(find active_yoke)/config/eds/virtual_cia402_drive.eds"/>
