@@ -40,6 +40,7 @@
   <arg name="console_address" default="127.0.0.1" doc="console:=true: the address the bridge listens on; a non-loopback one needs console_token for controls"/>
   <arg name="console_port" default="8765" doc="console:=true: TCP port of the console and the bridge (0 = any free port)"/>
   <arg name="console_token" default="" doc="console:=true on a non-loopback address: the token for controls (?token=...); empty = generated and printed"/>
+  <arg name="console_in_manager" default="true" doc="console:=true with the one-process layout: the bridge as a nodelet in /yokes_manager (the 1 kHz topics by pointer, docs/performance.md); false = the bridge node, a process of its own"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
   <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else find('active_yoke') + '/config/scenarios/' + scenario)"/>
@@ -152,5 +153,7 @@
     <arg name="address" value="$(arg console_address)"/>
     <arg name="port" value="$(arg console_port)"/>
     <arg name="token" value="$(arg console_token)"/>
+    <arg name="manager" value="$(eval _manager if console_in_manager else '')"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
 </launch>

@@ -9,6 +9,10 @@
 #include <sstream>
 #include <thread>
 
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -17,7 +21,6 @@
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
-#include <topic_tools/shape_shifter.h>
 
 #include "active_yoke/ControllerState.h"
 #include "active_yoke/FeelState.h"
@@ -27,7 +30,9 @@
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
+#include "active_yoke/core/util/realtime_priority.h"
 #include "active_yoke/ros/param_helpers.h"
+#include "active_yoke/ros/telemetry_publisher.h"
 
 namespace active_yoke {
 
@@ -45,9 +50,12 @@ class FunctionCallback : public ros::CallbackInterface {
   std::function<void()> fn_;
 };
 
-template <class M>
-bridge::Channel channelFor(uint32_t id, const std::string& topic) {
-  return bridge::Channel{id, topic, "ros1", ros::message_traits::datatype<M>(), ros::message_traits::definition<M>()};
+constexpr long kDataPollNs = 5'000'000;  // the data thread takes what came every 5 ms (a wake-up per poll, not per message)
+constexpr uint32_t kTopicQueue = 50;      // messages per topic between polls: 50 ms of a 1 kHz topic
+
+void normalScheduling() {
+  sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
 }
 
 // record.launch's topics: what a recorded session holds (scripts/session_report.py reads it).
@@ -93,18 +101,59 @@ bool sameValue(double a, double b) { return a == b || std::fabs(a - b) <= 1e-12 
 
 BridgeNodelet::~BridgeNodelet() {
   if (server_) server_->stop();
+  running_.store(false);
+  if (data_thread_.joinable()) data_thread_.join();
+  if (control_thread_.joinable()) control_thread_.join();
+  for (auto& kv : topics_) kv.second.sub.shutdown();
   recording_timer_.stop();
+  diagnostics_timer_.stop();
   if (recording_ && recording_->running()) recording_->stop();  // SIGINT: rosbag closes the bag
-  if (control_spinner_) control_spinner_->stop();
 }
 
 void BridgeNodelet::defer(std::function<void()> fn) {
   control_queue_.addCallback(boost::make_shared<FunctionCallback>(std::move(fn)));
 }
 
+void BridgeNodelet::onData(std::function<void()> fn) {
+  data_queue_.addCallback(boost::make_shared<FunctionCallback>(std::move(fn)));
+}
+
+// A channel and its typed subscription: in the yokes' manager roscpp hands the message over by pointer (no
+// serialization); the gate drops what no client takes before anything is serialized or posted.
+template <class M>
+void BridgeNodelet::addChannel(uint32_t id, const std::string& topic, std::vector<bridge::Channel>& channels) {
+  channels.push_back(
+      bridge::Channel{id, topic, "ros1", ros::message_traits::datatype<M>(), ros::message_traits::definition<M>()});
+  Topic& t = topics_[id];
+  t.name = topic;
+  t.type = ros::message_traits::datatype<M>();
+  bridge::SourceGate* gate = &t.gate;
+  t.subscribe = [this, id, topic, gate] {
+    bridge::WebSocketServer* server = server_.get();
+    ros::SubscribeOptions ops;
+    ops.initByFullCallbackType<const ros::MessageEvent<M const>&>(
+        topic, kTopicQueue, [server, id, gate](const ros::MessageEvent<M const>& e) {
+          const uint64_t t_ns = e.getReceiptTime().toNSec();
+          if (!gate->accept(t_ns)) return;
+          const M& m = *e.getConstMessage();
+          auto bytes = std::make_shared<std::vector<uint8_t>>(ros::serialization::serializationLength(m));
+          ros::serialization::OStream s(bytes->data(), static_cast<uint32_t>(bytes->size()));
+          ros::serialization::serialize(s, m);
+          server->publish(id, t_ns, std::move(bytes));
+        });
+    ops.callback_queue = &data_queue_;
+    ops.transport_hints = ros::TransportHints().tcpNoDelay();  // as a plain node: over TCP
+    return nh_.subscribe(ops);
+  };
+}
+
 void BridgeNodelet::onInit() {
+  // Every callback of this nodelet on its own queues (none on the manager's worker threads).
   nh_ = getNodeHandle();
-  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  nh_.setCallbackQueue(&data_queue_);
+  pnh_ = getPrivateNodeHandle();
+  pnh_.setCallbackQueue(&data_queue_);
+  ros::NodeHandle& pnh = pnh_;
   bridge::BridgeOptions options;
   bridge::WebSocketServerOptions wso;
   std::vector<std::string> yokes{"pilot", "copilot"};
@@ -118,6 +167,10 @@ void BridgeNodelet::onInit() {
     options.queue.max_frames =
         static_cast<std::size_t>(params::getInt(pnh, "queue_frames", 512, 1, 100000, "messages per client"));
     if (pnh.hasParam("yokes")) pnh.getParam("yokes", yokes);
+    const int priority = params::getInt(pnh, "realtime_priority", 0, 0, 99,
+                                        "the suite's SCHED_FIFO priority P in the yokes' manager; the data thread "
+                                        "runs at P - 2, 0 = normal scheduling");
+    data_priority_ = telemetryPriority(priority);
     bridge::SessionRecordingOptions rec;
     rec.directory = params::getString(pnh, "record_dir", defaultRecordDirectory());
     rec.topics = params::getStringList(pnh, "record_topics", defaultRecordTopics(yokes));
@@ -164,30 +217,28 @@ void BridgeNodelet::onInit() {
   }
 
   // Channels: per yoke, then the pair's. Ids are stable for a given ~yokes.
+  yokes_ = yokes;
+  pnh.setParam("subscribed", false);
   uint32_t id = 1;
   std::vector<bridge::Channel> channels;
-  auto add = [&](bridge::Channel c) {
-    topics_[c.id] = Topic{c.topic, c.schema_name, ros::Subscriber()};
-    channels.push_back(std::move(c));
-  };
   for (const std::string& y : yokes) {
     const std::string ns = "/" + y + "/";
-    add(channelFor<YokeState>(id++, ns + "hw/state"));
-    add(channelFor<MotorCommand>(id++, ns + "hw/command"));
-    add(channelFor<ControllerState>(id++, ns + "controller/state"));
-    add(channelFor<SafetyState>(id++, ns + "safety/state"));
-    add(channelFor<SafetyVerdict>(id++, ns + "safety/verdict"));
-    add(channelFor<CouplingTorque>(id++, ns + "coupling/torque"));
-    add(channelFor<std_msgs::String>(id++, ns + "hw/configuration"));
-    add(channelFor<std_msgs::String>(id++, ns + "controller/configuration"));
+    addChannel<YokeState>(id++, ns + "hw/state", channels);
+    addChannel<MotorCommand>(id++, ns + "hw/command", channels);
+    addChannel<ControllerState>(id++, ns + "controller/state", channels);
+    addChannel<SafetyState>(id++, ns + "safety/state", channels);
+    addChannel<SafetyVerdict>(id++, ns + "safety/verdict", channels);
+    addChannel<CouplingTorque>(id++, ns + "coupling/torque", channels);
+    addChannel<std_msgs::String>(id++, ns + "hw/configuration", channels);
+    addChannel<std_msgs::String>(id++, ns + "controller/configuration", channels);
   }
-  add(channelFor<CouplingState>(id++, "/coupling/state"));
-  add(channelFor<sensor_msgs::JointState>(id++, "/joint_states"));
-  add(channelFor<diagnostic_msgs::DiagnosticArray>(id++, "/diagnostics"));
-  add(channelFor<rosgraph_msgs::Log>(id++, "/rosout_agg"));
+  addChannel<CouplingState>(id++, "/coupling/state", channels);
+  addChannel<sensor_msgs::JointState>(id++, "/joint_states", channels);
+  addChannel<diagnostic_msgs::DiagnosticArray>(id++, "/diagnostics", channels);
+  addChannel<rosgraph_msgs::Log>(id++, "/rosout_agg", channels);
   // Added later, after the others so that their ids stay: the recording state, the force feel (issue 20).
-  add(channelFor<std_msgs::String>(id++, pnh.resolveName("recording")));
-  for (const std::string& y : yokes) add(channelFor<FeelState>(id++, "/" + y + "/controller/feel_state"));
+  addChannel<std_msgs::String>(id++, pnh.resolveName("recording"), channels);
+  for (const std::string& y : yokes) addChannel<FeelState>(id++, "/" + y + "/controller/feel_state", channels);
   std::vector<bridge::Service> services;
   uint32_t sid = 1;
   for (const std::string& y : yokes) {
@@ -227,8 +278,37 @@ void BridgeNodelet::onInit() {
     publishRecording();
   });
 
-  control_spinner_.reset(new ros::AsyncSpinner(1, &control_queue_));
-  control_spinner_->start();
+  // The threads: started here, so from whichever thread loads the nodelet; each sets its own scheduling.
+  running_.store(true);
+  const std::string thread_prefix = name;
+  data_thread_ = std::thread([this, thread_prefix] {
+    nameThisThread(threadName(thread_prefix, "data"));
+    if (data_priority_ > 0) {
+      const std::string refused = setRealtimePriority(data_priority_);
+      if (!refused.empty()) {
+        normalScheduling();
+        NODELET_WARN("%s: data thread at normal priority: %s", thread_prefix.c_str(), refused.c_str());
+      }
+    } else {
+      normalScheduling();
+    }
+    timespec next{};
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    while (running_.load(std::memory_order_relaxed) && ros::ok()) {
+      data_queue_.callAvailable();
+      next.tv_nsec += kDataPollNs;
+      while (next.tv_nsec >= 1000000000L) {
+        next.tv_nsec -= 1000000000L;
+        ++next.tv_sec;
+      }
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    }
+  });
+  control_thread_ = std::thread([this, thread_prefix] {
+    nameThisThread(threadName(thread_prefix, "ctl"));
+    normalScheduling();
+    while (running_.load(std::memory_order_relaxed) && ros::ok()) control_queue_.callAvailable(ros::WallDuration(0.1));
+  });
   try {
     server_->start();
   } catch (const std::exception& e) {
@@ -251,7 +331,6 @@ void BridgeNodelet::onInit() {
     status.add("oversized frames refused", c.oversized);
     status.add("message frames dropped (slow clients)", c.dropped);
     status.add("message frames queued", c.queued_data);
-    status.add("messages of the wrong type dropped", type_mismatches_.load());
   });
   diagnostics_timer_ =
       nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->force_update(); });
@@ -264,44 +343,45 @@ void BridgeNodelet::onInit() {
 
 // ------------------------------------------------------------------------------------------------ topics
 
+// Subscribing and unsubscribing on the data thread too: roscpp takes there the locks the publishers take.
 void BridgeNodelet::onFirstSubscriber(uint32_t channel_id) {
-  defer([this, channel_id] { subscribeTopic(channel_id); });
+  onData([this, channel_id] { subscribeTopic(channel_id); });
 }
 
 void BridgeNodelet::onLastUnsubscribed(uint32_t channel_id) {
-  defer([this, channel_id] {
+  onData([this, channel_id] {
     auto it = topics_.find(channel_id);
-    if (it != topics_.end()) it->second.sub.shutdown();
+    if (it == topics_.end()) return;
+    it->second.sub.shutdown();
+    it->second.sub = ros::Subscriber();
+    publishSubscribed();
+  });
+}
+
+void BridgeNodelet::onChannelPeriods(uint32_t channel_id, const std::vector<uint64_t>& periods_ns) {
+  onData([this, channel_id, periods_ns] {
+    auto it = topics_.find(channel_id);
+    if (it != topics_.end()) it->second.gate.setPeriods(periods_ns);
   });
 }
 
 void BridgeNodelet::subscribeTopic(uint32_t channel_id) {
   auto it = topics_.find(channel_id);
   if (it == topics_.end() || it->second.sub) return;
-  Topic& t = it->second;
-  ros::SubscribeOptions ops;
-  ops.topic = t.name;
-  ops.queue_size = 50;  // roscpp drops the oldest for a slow bridge; the publisher never waits
-  ops.md5sum = ros::message_traits::md5sum<topic_tools::ShapeShifter>();
-  ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
-  const std::string type = t.type;
-  bridge::WebSocketServer* server = server_.get();
-  std::atomic<uint64_t>* mismatches = &type_mismatches_;
-  ops.helper = boost::make_shared<
-      ros::SubscriptionCallbackHelperT<const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(
-      [server, channel_id, type, mismatches](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
-        const auto& m = *e.getConstMessage();
-        if (m.getDataType() != type) {  // the channel advertises this type's definition
-          mismatches->fetch_add(1, std::memory_order_relaxed);
-          return;
-        }
-        auto bytes = std::make_shared<std::vector<uint8_t>>(m.size());
-        ros::serialization::OStream s(bytes->data(), bytes->size());
-        m.write(s);
-        server->publish(channel_id, e.getReceiptTime().toNSec(), std::move(bytes));
-      });
-  ops.transport_hints = ros::TransportHints().tcpNoDelay();
-  t.sub = nh_.subscribe(ops);
+  it->second.sub = it->second.subscribe();
+  publishSubscribed();
+}
+
+void BridgeNodelet::publishSubscribed() {
+  bool all = !yokes_.empty();
+  for (const std::string& y : yokes_) {
+    bool found = false;
+    for (const auto& kv : topics_) found = found || (kv.second.name == "/" + y + "/hw/state" && kv.second.sub);
+    all = all && found;
+  }
+  if (all == subscribed_) return;
+  subscribed_ = all;
+  pnh_.setParam("subscribed", all);
 }
 
 // ------------------------------------------------------------------------------------------------ parameters

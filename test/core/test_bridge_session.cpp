@@ -2,6 +2,7 @@
 // decimation rates, the access policy's refusals and the counting of malformed and oversized frames.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "active_yoke/core/bridge/bridge.h"
@@ -379,4 +380,77 @@ TEST(BridgeSession, MalformedAndOversizedFramesAreCountedAndAnswered) {
   for (const json& j : t) EXPECT_EQ(j["level"], 2) << j.dump();
   EXPECT_NE(t[5]["message"].get<std::string>().find("max_frame_bytes = 1024"), std::string::npos);
   EXPECT_EQ(b.subscriberCount(1), 1u);  // the good subscription stands
+}
+
+// The gate where the messages arrive (SourceGate) against the brute-force oracle: for clients of several rates,
+// what each client's decimator accepts from the gated stream equals what it accepts from the whole stream, on a
+// jittered 1 kHz source whose clock restarts once.
+TEST(SourceGate, ChangesNothingOfWhatEachClientAccepts) {
+  std::mt19937 rng(21);
+  std::uniform_int_distribution<int> jitter_us(-400, 400);
+  std::vector<uint64_t> stamps;
+  for (int k = 0; k < 20000; ++k) {
+    const int64_t base = (k < 12000 ? k : k - 11000) * 1'000'000LL + 5'000'000'000LL;  // restart at k = 12000
+    stamps.push_back(static_cast<uint64_t>(base + 1000LL * jitter_us(rng)));
+  }
+  for (const std::vector<double>& rates : std::vector<std::vector<double>>{
+           {60.0}, {60.0, 60.0}, {60.0, 25.0}, {7.0, 60.0, 333.0}, {45.0, 60.0}, {0.0, 60.0}}) {
+    std::vector<uint64_t> periods;
+    for (double r : rates) periods.push_back(Decimator(r).periodNs());
+    SourceGate gate;
+    gate.setPeriods(periods);
+    std::vector<Decimator> whole, gated;
+    for (double r : rates) whole.emplace_back(r), gated.emplace_back(r);
+    std::vector<std::vector<uint64_t>> got_whole(rates.size()), got_gated(rates.size());
+    std::size_t passed = 0;
+    for (uint64_t t : stamps) {
+      for (std::size_t i = 0; i < rates.size(); ++i) {
+        if (whole[i].accept(t)) got_whole[i].push_back(t);
+      }
+      if (!gate.accept(t)) continue;
+      ++passed;
+      for (std::size_t i = 0; i < rates.size(); ++i) {
+        if (gated[i].accept(t)) got_gated[i].push_back(t);
+      }
+    }
+    for (std::size_t i = 0; i < rates.size(); ++i) {
+      EXPECT_EQ(got_gated[i], got_whole[i]) << "rate " << rates[i] << " of " << rates.size() << " clients";
+      EXPECT_GT(got_whole[i].size(), 0u);
+    }
+    const bool takes_all = std::find(rates.begin(), rates.end(), 0.0) != rates.end();
+    if (takes_all) EXPECT_EQ(passed, stamps.size());
+    else EXPECT_LT(passed, stamps.size() / 2) << "the gate thins a 1 kHz stream";
+  }
+  SourceGate closed;
+  EXPECT_FALSE(closed.open());
+  EXPECT_FALSE(closed.accept(1));
+}
+
+// The periods the suite side's gate needs follow the subscriptions: distinct, per channel, empty once none is left.
+TEST(BridgeSession, TellsTheSuiteTheDecimationPeriodsOfEachChannel) {
+  struct PeriodHandler : RecordingHandler {
+    std::vector<std::pair<uint32_t, std::vector<uint64_t>>> periods;
+    void onChannelPeriods(uint32_t c, const std::vector<uint64_t>& p) override { periods.emplace_back(c, p); }
+  } h;
+  Bridge b(localOptions(), &h);
+  b.addChannel(Channel{1, "/pilot/hw/state", "ros1", "active_yoke/YokeState", "uint64 cycle"});
+  b.addChannel(Channel{2, "/copilot/hw/state", "ros1", "active_yoke/YokeState", "uint64 cycle"});
+  const ClientId a = b.connect("127.0.0.1:1", "/"), c = b.connect("127.0.0.1:2", "/");
+  const uint64_t p60 = Decimator(60.0).periodNs(), p25 = Decimator(25.0).periodNs();
+  b.onText(a, subscribe(1, 1));  // the default 60 Hz
+  b.onText(c, subscribe(7, 1, 25.0));
+  b.onText(c, subscribe(8, 1, 60.0));
+  b.onText(c, subscribe(9, 2, 5000.0));  // every message
+  ASSERT_EQ(h.periods.size(), 4u);
+  EXPECT_EQ(h.periods[0], (std::pair<uint32_t, std::vector<uint64_t>>{1, {p60}}));
+  EXPECT_EQ(h.periods[1], (std::pair<uint32_t, std::vector<uint64_t>>{1, {p60, p25}}));  // ascending periods
+  EXPECT_EQ(h.periods[2].second, (std::vector<uint64_t>{p60, p25}));
+  EXPECT_EQ(h.periods[3], (std::pair<uint32_t, std::vector<uint64_t>>{2, {0}}));
+  EXPECT_EQ(b.channelPeriods(1), (std::vector<uint64_t>{p60, p25}));
+  b.disconnect(c);
+  EXPECT_EQ(b.channelPeriods(1), (std::vector<uint64_t>{p60}));
+  EXPECT_TRUE(b.channelPeriods(2).empty());
+  EXPECT_EQ(h.periods.back(), (std::pair<uint32_t, std::vector<uint64_t>>{2, {}}));
+  b.disconnect(a);
+  EXPECT_TRUE(b.channelPeriods(1).empty());
 }

@@ -9,7 +9,9 @@ import uPlot from "uplot";
 import yaml from "js-yaml";
 
 const WINDOW_S = 10; // scrolling window of the plots [s] (the ROS clock: sim time in lockstep)
-const DRAW_PERIOD_MS = 33; // plots redrawn at 30 Hz; the bridge sends each topic at up to 60 Hz
+// The plots are redrawn on the browser's animation frames (60 Hz on most screens) that follow new data: the
+// bridge sends each topic at up to 60 Hz, so a page that keeps up draws 60 updates per second. (A 33 ms interval
+// timer, the first version, drew fewer than 30: its ticks slip behind a busy main thread and never catch up.)
 const DRIVE_STATES = ["DISABLED", "ENABLED", "FAULT"];
 const FAULT_BITS = [
   [1, "command timeout"], [2, "non-finite command"], [4, "unauthorized command"], [8, "torque clamped"],
@@ -45,6 +47,9 @@ const seconds = (stamp) => stamp.sec + stamp.nsec * 1e-9;
 const ay = {
   connected: false, control: null, channels: new Map(), services: new Map(), yokes: new Map(),
   parameters: new Map(), refusals: new Map(), received: {}, log: [], recording: null, time: 0,
+  // The plot update rate, for the benchmark and the tests: frames that drew new data, and the milliseconds the
+  // page spent drawing them (performance.now() clock).
+  frames: 0, drawMs: 0,
 };
 window.ayConsole = ay;
 
@@ -243,9 +248,10 @@ class Scope {
     values.forEach((v, i) => this.columns[off + i].fill(v));
   }
   draw() {
-    if (!this.dirty) return;
+    if (!this.dirty) return false;
     this.dirty = false;
     this.plot.setData(this.columns);
+    return true;
   }
 }
 
@@ -443,11 +449,19 @@ for (const [id, on] of [["record-start", true], ["record-stop", false]]) {
   }));
 }
 
-setInterval(() => {
+function frame() {
+  const t0 = performance.now();
+  let drew = false;
   for (const y of ay.yokes.values()) {
-    y.position.draw();
-    y.torque.draw();
-    y.current.draw();
+    drew = y.position.draw() || drew;
+    drew = y.torque.draw() || drew;
+    drew = y.current.draw() || drew;
   }
-  setText($("clock"), `t = ${fmt(ay.time, 2)} s`);
-}, DRAW_PERIOD_MS);
+  if (drew) {
+    ay.frames += 1;
+    ay.drawMs += performance.now() - t0;
+    setText($("clock"), `t = ${fmt(ay.time, 2)} s`);
+  }
+  requestAnimationFrame(frame);
+}
+requestAnimationFrame(frame);

@@ -19,6 +19,10 @@ namespace active_yoke {
 inline bool nodeSubscribesAll(const std::string& node, const std::vector<std::string>& topics) {
   bool recording = false;
   if (ros::param::get(ros::names::resolve(node) + "/recording", recording)) return recording;
+  // The console's bridge, in the manager too, says it likewise with ~subscribed (every yoke's hw/state subscribed
+  // for a client).
+  bool subscribed = false;
+  if (ros::param::get(ros::names::resolve(node) + "/subscribed", subscribed)) return subscribed;
   XmlRpc::XmlRpcValue args, result, payload;
   args[0] = ros::this_node::getName();
   if (!ros::master::execute("getSystemState", args, result, payload, false)) return false;

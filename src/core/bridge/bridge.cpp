@@ -252,7 +252,18 @@ void Bridge::subscribe(Client& c, const Subscription& s) {
                       : s.max_rate_hz > 0.0                     ? s.max_rate_hz
                                                                 : options_.default_max_rate_hz;
   c.subscriptions[s.id] = ClientSubscription{s.channel_id, Decimator(rate)};
+  if (handler_) handler_->onChannelPeriods(s.channel_id, channelPeriods(s.channel_id));
   if (subscribers_[s.channel_id]++ == 0 && handler_) handler_->onFirstSubscriber(s.channel_id);
+}
+
+std::vector<uint64_t> Bridge::channelPeriods(uint32_t channel_id) const {
+  std::set<uint64_t> periods;
+  for (const auto& kv : clients_) {
+    for (const auto& s : kv.second->subscriptions) {
+      if (s.second.channel_id == channel_id) periods.insert(s.second.decimator.periodNs());
+    }
+  }
+  return std::vector<uint64_t>(periods.begin(), periods.end());
 }
 
 void Bridge::unsubscribe(Client& c, uint32_t subscription_id) {
@@ -260,6 +271,7 @@ void Bridge::unsubscribe(Client& c, uint32_t subscription_id) {
   if (it == c.subscriptions.end()) return;
   const uint32_t channel = it->second.channel_id;
   c.subscriptions.erase(it);
+  if (handler_) handler_->onChannelPeriods(channel, channelPeriods(channel));
   auto n = subscribers_.find(channel);
   if (n != subscribers_.end() && n->second > 0 && --n->second == 0 && handler_) handler_->onLastUnsubscribed(channel);
 }

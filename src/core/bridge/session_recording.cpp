@@ -2,6 +2,7 @@
 #include "active_yoke/core/bridge/session_recording.h"
 
 #include <signal.h>
+#include <sched.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -62,7 +63,16 @@ std::string SessionRecording::start(long long utc_seconds) {
   for (std::string& a : args) argv.push_back(&a[0]);
   argv.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = ::posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  // At normal scheduling whatever thread asks (the bridge may run in the yokes' real-time manager): a recorder
+  // inheriting SCHED_FIFO would compete with the loops.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sched_param normal{};
+  posix_spawnattr_setschedpolicy(&attr, SCHED_OTHER);
+  posix_spawnattr_setschedparam(&attr, &normal);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSCHEDULER);
+  const int rc = ::posix_spawnp(&pid, argv[0], nullptr, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   if (rc != 0) return "could not start " + options_.program + ": " + std::strerror(rc);
   pid_ = pid;
   stopping_ = false;

@@ -4,6 +4,9 @@
 #endif
 #include "active_yoke/core/bridge/websocket_server.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -200,7 +203,14 @@ void WebSocketServer::start() {
   d.port = d.server.get_local_endpoint(ec).port();
   d.arm();
   d.running = true;
-  d.thread = std::thread([&d] { d.io.run(); });
+  d.thread = std::thread([&d] {
+    // Normal scheduling even when started from a real-time thread (the bridge may be a nodelet of the yokes'
+    // manager): the browsers' traffic never competes with the loops.
+    sched_param normal{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    pthread_setname_np(pthread_self(), "bridge_io");
+    d.io.run();
+  });
 }
 
 void WebSocketServer::stop() {

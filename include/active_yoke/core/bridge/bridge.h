@@ -54,6 +54,9 @@ class BridgeHandler {
   virtual ~BridgeHandler() = default;
   virtual void onFirstSubscriber(uint32_t /*channel_id*/) {}
   virtual void onLastUnsubscribed(uint32_t /*channel_id*/) {}
+  // The distinct decimation periods [ns] of a channel's subscriptions changed (channelPeriods; empty when none):
+  // the suite side may thin the messages it publishes with a SourceGate of these periods.
+  virtual void onChannelPeriods(uint32_t /*channel_id*/, const std::vector<uint64_t>& /*periods_ns*/) {}
   virtual void setParameters(ClientId client, const std::string& origin, const std::vector<Parameter>& parameters,
                              const std::string& request_id) = 0;
   virtual void getParameters(ClientId client, const std::vector<std::string>& names,
@@ -100,6 +103,9 @@ class Bridge {
   bool hasControl(ClientId client) const;
   std::string origin(ClientId client) const;
   std::size_t subscriberCount(uint32_t channel_id) const;
+  // The distinct periods [ns] of the decimators of every subscription to the channel, ascending (0 = a client
+  // takes every message).
+  std::vector<uint64_t> channelPeriods(uint32_t channel_id) const;
   const BridgeCounters& counters() const { return counters_; }
   const BridgeOptions& options() const { return options_; }
   ServerInfo serverInfo() const;
