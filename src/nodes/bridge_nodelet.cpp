@@ -282,7 +282,7 @@ void BridgeNodelet::onInit() {
   running_.store(true);
   const std::string thread_prefix = name;
   data_thread_ = std::thread([this, thread_prefix] {
-    nameThisThread(threadName(thread_prefix, "data"));
+    nameThisThread("bridge_data");
     if (data_priority_ > 0) {
       const std::string refused = setRealtimePriority(data_priority_);
       if (!refused.empty()) {
@@ -304,8 +304,8 @@ void BridgeNodelet::onInit() {
       clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     }
   });
-  control_thread_ = std::thread([this, thread_prefix] {
-    nameThisThread(threadName(thread_prefix, "ctl"));
+  control_thread_ = std::thread([this] {
+    nameThisThread("bridge_ctl");
     normalScheduling();
     while (running_.load(std::memory_order_relaxed) && ros::ok()) control_queue_.callAvailable(ros::WallDuration(0.1));
   });

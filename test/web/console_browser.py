@@ -104,18 +104,61 @@ class ConsoleBrowser(unittest.TestCase):
         results = os.path.join(cls.tmp, 'checks.json')
         screenshot = os.environ.get('AY_CONSOLE_SCREENSHOT', os.path.join(cls.tmp, 'console.png'))
         started = time.time()
-        p = subprocess.run(
+        browser = subprocess.Popen(
             ['node', os.path.join(ROOT, 'test', 'web', 'console_browser.mjs'),
              '--url', 'http://127.0.0.1:%d/' % cls.port, '--open-url', 'http://127.0.0.1:%d/' % cls.open_port,
              '--results', results, '--screenshot', screenshot, '--chromium', CHROMIUM],
-            capture_output=True, text=True, timeout=NODE_TIMEOUT)
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        # The protocol client runs while the browser does (test_2 checks what it got): once the clock runs, so that
+        # its messages are of different cycles (the clock holds cycle 0 until the page has subscribed).
+        cls.protocol = cls.run_protocol_client()
+        try:
+            out, _ = browser.communicate(timeout=NODE_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            browser.kill()
+            out, _ = browser.communicate()
         cls.browser_seconds = time.time() - started
-        cls.run_log = p.stdout + p.stderr
+        cls.run_log = out
         if os.path.isfile(results):
             with open(results) as f:
                 cls.checks = json.load(f)
         sys.stderr.write('console_browser.mjs: %.1f s, exit %d, screenshot %s\n%s\n' %
-                         (cls.browser_seconds, p.returncode, screenshot, cls.run_log[-3000:]))
+                         (cls.browser_seconds, browser.returncode, screenshot, cls.run_log[-3000:]))
+
+    @classmethod
+    def run_protocol_client(cls):
+        """protocol_hw_state.mjs against /pilot/hw/state, with the same cycles collected over ROS meanwhile."""
+        ros = {}
+        lock = threading.Lock()
+        first = threading.Event()
+
+        def on(m):
+            with lock:
+                ros[m.cycle] = m
+            if m.cycle > 0:
+                first.set()
+
+        sub = rospy.Subscriber('/pilot/hw/state', YokeState, on, queue_size=2000, tcp_nodelay=True)
+        first.wait(NODE_TIMEOUT)  # the clock runs and this subscription is connected
+        out = os.path.join(cls.tmp, 'protocol.json')
+        p = subprocess.run(['node', os.path.join(ROOT, 'test', 'web', 'protocol_hw_state.mjs'),
+                            '--url', 'ws://127.0.0.1:%d/' % cls.port, '--topic', '/pilot/hw/state',
+                            '--count', '30', '--out', out], capture_output=True, text=True, timeout=90)
+        got = None
+        if p.returncode == 0:
+            with open(out) as f:
+                got = json.load(f)
+            # until ROS has the last decoded cycle too (bounded: a lost message only lowers the count matched)
+            last = max(int(m['message']['cycle']) for m in got['messages'])
+            deadline = time.time() + 10.0
+            while time.time() < deadline:
+                with lock:
+                    if max(ros) >= last:
+                        break
+                time.sleep(0.05)
+        sub.unregister()
+        with lock:
+            return {'returncode': p.returncode, 'log': p.stdout + p.stderr, 'got': got, 'ros': dict(ros)}
 
     def setUp(self):
         if self.skip:
@@ -189,24 +232,9 @@ class ConsoleBrowser(unittest.TestCase):
     # ------------------------------------------------------------------------------------------ the protocol
 
     def test_2_protocol_decodes_hw_state(self):
-        ros = {}
-        lock = threading.Lock()
-
-        def on(m):
-            with lock:
-                ros[m.cycle] = m
-
-        sub = rospy.Subscriber('/pilot/hw/state', YokeState, on, queue_size=2000, tcp_nodelay=True)
-        time.sleep(1.0)  # the subscription connects before the WebSocket client starts counting
-        out = os.path.join(self.tmp, 'protocol.json')
-        p = subprocess.run(['node', os.path.join(ROOT, 'test', 'web', 'protocol_hw_state.mjs'),
-                            '--url', 'ws://127.0.0.1:%d/' % self.port, '--topic', '/pilot/hw/state',
-                            '--count', '30', '--out', out], capture_output=True, text=True, timeout=90)
-        time.sleep(0.5)
-        sub.unregister()
-        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
-        with open(out) as f:
-            got = json.load(f)
+        p = self.protocol
+        self.assertEqual(p['returncode'], 0, p['log'])
+        got, ros = p['got'], p['ros']
         self.assertEqual(got['channel']['encoding'], 'ros1')
         self.assertEqual(got['channel']['schemaName'], 'active_yoke/YokeState')
         self.assertEqual([f.split(' ')[1] for f in got['fields']], ['header'] + YOKE_FIELDS)
@@ -214,8 +242,7 @@ class ConsoleBrowser(unittest.TestCase):
         for m in got['messages']:
             self.assertTrue(m['roundtrip'], 'decoded and re-encoded bytes differ: %s' % m)
             d = m['message']
-            with lock:
-                r = ros.get(int(d['cycle']))
+            r = ros.get(int(d['cycle']))
             if r is None:
                 continue
             matched += 1

@@ -1,6 +1,7 @@
 // Keeps N consoles open in Debian's chromium headless (playwright-core) for scripts/console_benchmark: prints
 // "ready" once every page plots both yokes, then on SIGTERM / SIGINT prints one JSON line with what each page
-// received per wall second over the time it was open after "ready" (messages per topic), and exits.
+// received per wall second over the time it was open after "ready" (messages per topic), its plot update rate
+// (animation frames that drew new data, per wall second) and the milliseconds one such frame took, and exits.
 //   node open_consoles.mjs --url http://127.0.0.1:PORT/ --pages 3 [--chromium /usr/bin/chromium]
 import { createRequire } from "node:module";
 
@@ -38,7 +39,10 @@ for (const page of pages) {
     return (r["/pilot/hw/state"] ?? 0) > 10 && (r["/copilot/hw/state"] ?? 0) > 10;
   }, null, { timeout: 120000, polling: 200 });
 }
-const counts = () => Promise.all(pages.map((p) => p.evaluate(() => ({ ...window.ayConsole.received }))));
+// What each page received per topic, and its plot updates (frames that drew new data) and their drawing time.
+const counts = () => Promise.all(pages.map((p) => p.evaluate(() => ({
+  ...window.ayConsole.received, frames: window.ayConsole.frames, drawMs: window.ayConsole.drawMs,
+}))));
 const start = { t: Date.now(), counts: await counts() };
 console.log("ready");
 
@@ -48,9 +52,13 @@ async function end() {
   ending = true;
   const now = await counts();
   const wall = (Date.now() - start.t) / 1000;
-  const rates = now.map((c, i) => Object.fromEntries(Object.entries(c).map(([topic, k]) =>
+  const rates = now.map((c, i) => Object.fromEntries(Object.entries(c).filter(([k]) => k.startsWith("/")).map(([topic, k]) =>
     [topic, Math.round((10 * (k - (start.counts[i][topic] ?? 0))) / wall) / 10])));
-  console.log(JSON.stringify({ pages: n, window_s: Math.round(wall * 10) / 10, received_per_s: rates }));
+  const frames = now.map((c, i) => Math.round((10 * (c.frames - start.counts[i].frames)) / wall) / 10);
+  const drawMs = now.map((c, i) => Math.round((100 * (c.drawMs - start.counts[i].drawMs)) /
+    Math.max(1, c.frames - start.counts[i].frames)) / 100);
+  console.log(JSON.stringify({ pages: n, window_s: Math.round(wall * 10) / 10, received_per_s: rates,
+    plot_updates_per_s: frames, draw_ms_per_update: drawMs }));
   await browser.close();
   process.exit(0);
 }

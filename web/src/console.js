@@ -9,9 +9,12 @@ import uPlot from "uplot";
 import yaml from "js-yaml";
 
 const WINDOW_S = 10; // scrolling window of the plots [s] (the ROS clock: sim time in lockstep)
-// The plots are redrawn on the browser's animation frames (60 Hz on most screens) that follow new data: the
-// bridge sends each topic at up to 60 Hz, so a page that keeps up draws 60 updates per second. (A 33 ms interval
-// timer, the first version, drew fewer than 30: its ticks slip behind a busy main thread and never catch up.)
+// The plotted topics at 40 per second (maxRateHz): 40 plot updates per second where the page keeps up, a third less
+// of the page's work than the bridge's default 60 (docs/performance.md measures it on a loaded machine).
+const PLOT_RATE_HZ = 40;
+// The plots are redrawn on the browser's animation frames (60 Hz on most screens) that follow new data: a page
+// that keeps up draws one update per message of the plotted topics, PLOT_RATE_HZ. (A 33 ms interval timer, the
+// first version, drew fewer than 30: its ticks slip behind a busy main thread.)
 const DRIVE_STATES = ["DISABLED", "ENABLED", "FAULT"];
 const FAULT_BITS = [
   [1, "command timeout"], [2, "non-finite command"], [4, "unauthorized command"], [8, "torque clamped"],
@@ -64,7 +67,8 @@ function logLine(text, level = "info") {
 
 const params = new URLSearchParams(location.search);
 const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/${location.search}`;
-const client = new FoxgloveClient({ ws: new WebSocket(wsUrl, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+const ws = new WebSocket(wsUrl, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+const client = new FoxgloveClient({ ws });
 const readers = new Map(); // subscription id -> { topic, reader, onMessage }
 let nextCallId = 1;
 const pendingCalls = new Map(); // call id -> { service, reader, done }
@@ -163,12 +167,23 @@ client.on("serviceCallFailure", ({ callId, message }) => {
   c.done(`${c.service.name}: failed: ${message}`);
 });
 
-function subscribe(topic, onMessage) {
+// maxRateHz (the bridge's extension of the subscribe op; FoxgloveClient.subscribe has no field for it): the plotted
+// topics at PLOT_RATE_HZ, a 1 kHz topic shown as text at 10. These subscriptions are sent directly on the socket,
+// their ids from a range of their own (FoxgloveClient numbers its own from 0). Topics published on a change (the
+// monitor's safety/state) keep the bridge's default: a rate limit could hold back the last change.
+let nextRatedId = 1 << 20;
+function subscribe(topic, onMessage, maxRateHz = 0) {
   const c = ay.channels.get(topic);
   if (!c || c.subscribed) return false;
   c.subscribed = true;
   const reader = new MessageReader(parseDefinition(c.schema, { ros2: false }));
-  const id = client.subscribe(c.id);
+  let id;
+  if (maxRateHz > 0) {
+    id = nextRatedId++;
+    ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id, channelId: c.id, maxRateHz }] }));
+  } else {
+    id = client.subscribe(c.id);
+  }
   readers.set(id, { topic, reader, onMessage });
   return true;
 }
@@ -333,13 +348,13 @@ function makeYoke(name) {
     const bits = FAULT_BITS.filter(([b]) => m.fault_bits & b).map(([, n]) => n);
     setText(y.faults, bits.length ? bits.join(", ") : "none");
     setText(y.cycle, String(m.cycle));
-  });
+  }, PLOT_RATE_HZ);
   const inForce = ["Ja", "Da", "Ka"].map((p) => panel.querySelector(`[data-inforce="${CSS.escape(`${ns}/controller/${p}`)}"]`));
   subscribe(`${ns}/controller/state`, (m) => {
     const t = seconds(m.header.stamp);
     y.position.push(t, m.theta_ref, m.theta_ref - m.tracking_error); // θy = θref − (θref − θy), same sample
     [m.Ja, m.Da, m.Ka].forEach((v, i) => setText(inForce[i], fmt(v, 4)));
-  });
+  }, PLOT_RATE_HZ);
   subscribe(`${ns}/safety/state`, (m) => {
     y.safety = m;
     y.current_rms = m.current_rms;
@@ -423,7 +438,7 @@ function layout() {
       setText($("coupling-dual"), m.dual_input ? "YES" : "no");
       setText($("coupling-priority"), m.priority || "none");
       setText($("coupling-alert"), m.alert);
-    });
+    }, 10); // a 1 kHz topic shown as text: 10 per second
     client.getParameters([], "initial");
     client.subscribeParameterUpdates([...ay.yokes.keys()].flatMap((y) =>
       IMPEDANCE.map(([p]) => `/${y}/controller/${p}`)).concat(["/coupling/mode", ...COUPLING_GAINS.map(([p]) => `/coupling/${p}`)]));
@@ -450,6 +465,7 @@ for (const [id, on] of [["record-start", true], ["record-stop", false]]) {
 }
 
 function frame() {
+  requestAnimationFrame(frame); // first: a throwing plot must not end the drawing
   const t0 = performance.now();
   let drew = false;
   for (const y of ay.yokes.values()) {
@@ -462,6 +478,5 @@ function frame() {
     ay.drawMs += performance.now() - t0;
     setText($("clock"), `t = ${fmt(ay.time, 2)} s`);
   }
-  requestAnimationFrame(frame);
 }
 requestAnimationFrame(frame);
