@@ -18,6 +18,13 @@ const browser = await chromium.launch({
   handleSIGINT: false, handleSIGTERM: false, handleSIGHUP: false,
 });
 const pages = [];
+// What each page received per topic, and its plot updates (frames that drew new data) and their drawing time.
+const counts = () => Promise.all(pages.map((p) => p.evaluate(() => (window.ayConsole ? {
+  ...window.ayConsole.received, frames: window.ayConsole.frames, drawMs: window.ayConsole.drawMs,
+} : { frames: 0, drawMs: 0 })).catch(() => ({ frames: 0, drawMs: 0 }))));
+let ending = false;
+
+
 for (let i = 0; i < n; i++) {
   const context = await browser.newContext({ viewport: { width: 1300, height: 1500 } });
   const page = await context.newPage();
@@ -33,23 +40,25 @@ for (let i = 0; i < n; i++) {
   }
   pages.push(page);
 }
+// SIGTERM before "ready": the report covers the time since the pages loaded, and says they were not ready.
+let start = null;
+const loaded = { t: Date.now(), counts: null };
+process.on("SIGTERM", () => end());
+process.on("SIGINT", () => end());
 for (const page of pages) {
   await page.waitForFunction(() => {
     const r = window.ayConsole?.received ?? {};
     return (r["/pilot/hw/state"] ?? 0) > 10 && (r["/copilot/hw/state"] ?? 0) > 10;
   }, null, { timeout: 120000, polling: 200 });
 }
-// What each page received per topic, and its plot updates (frames that drew new data) and their drawing time.
-const counts = () => Promise.all(pages.map((p) => p.evaluate(() => ({
-  ...window.ayConsole.received, frames: window.ayConsole.frames, drawMs: window.ayConsole.drawMs,
-}))));
-const start = { t: Date.now(), counts: await counts() };
+start = { t: Date.now(), counts: await counts() };
 console.log("ready");
 
-let ending = false;
 async function end() {
   if (ending) return;
   ending = true;
+  const ready = start !== null;
+  if (!ready) start = { t: loaded.t, counts: pages.map(() => ({ frames: 0, drawMs: 0 })) };
   const now = await counts();
   const wall = (Date.now() - start.t) / 1000;
   const rates = now.map((c, i) => Object.fromEntries(Object.entries(c).filter(([k]) => k.startsWith("/")).map(([topic, k]) =>
@@ -57,11 +66,9 @@ async function end() {
   const frames = now.map((c, i) => Math.round((10 * (c.frames - start.counts[i].frames)) / wall) / 10);
   const drawMs = now.map((c, i) => Math.round((100 * (c.drawMs - start.counts[i].drawMs)) /
     Math.max(1, c.frames - start.counts[i].frames)) / 100);
-  console.log(JSON.stringify({ pages: n, window_s: Math.round(wall * 10) / 10, received_per_s: rates,
+  console.log(JSON.stringify({ pages: n, ready, window_s: Math.round(wall * 10) / 10, received_per_s: rates,
     plot_updates_per_s: frames, draw_ms_per_update: drawMs }));
   await browser.close();
   process.exit(0);
 }
-process.on("SIGTERM", end);
-process.on("SIGINT", end);
 setInterval(() => {}, 1000);
