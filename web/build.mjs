@@ -14,7 +14,7 @@ await build({
   format: "iife",
   target: ["chrome90", "firefox90"],
   outfile: join(here, "dist", "console.js"),
-  minify: false,
+  minify: true, // half the bytes to parse: a page loads and connects sooner on a loaded machine
   sourcemap: false,
   legalComments: "eof",
   logLevel: "warning",

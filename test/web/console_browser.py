@@ -102,12 +102,13 @@ class ConsoleBrowser(unittest.TestCase):
         cls.open_port = bound_port('/open/bridge')
         cls.tmp = tempfile.mkdtemp(prefix='console_browser_')
         results = os.path.join(cls.tmp, 'checks.json')
-        screenshot = os.environ.get('AY_CONSOLE_SCREENSHOT', os.path.join(cls.tmp, 'console.png'))
+        # The screenshot (docs/figures/console.png) only when asked: it checks nothing and a full page takes seconds.
+        screenshot = os.environ.get('AY_CONSOLE_SCREENSHOT', '')
         started = time.time()
         browser = subprocess.Popen(
             ['node', os.path.join(ROOT, 'test', 'web', 'console_browser.mjs'),
              '--url', 'http://127.0.0.1:%d/' % cls.port, '--open-url', 'http://127.0.0.1:%d/' % cls.open_port,
-             '--results', results, '--screenshot', screenshot, '--chromium', CHROMIUM],
+             '--results', results, '--chromium', CHROMIUM] + (['--screenshot', screenshot] if screenshot else []),
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         # The protocol client runs while the browser does (test_2 checks what it got): once the clock runs, so that
         # its messages are of different cycles (the clock holds cycle 0 until the page has subscribed).
@@ -123,7 +124,8 @@ class ConsoleBrowser(unittest.TestCase):
             with open(results) as f:
                 cls.checks = json.load(f)
         sys.stderr.write('console_browser.mjs: %.1f s, exit %d, screenshot %s\n%s\n' %
-                         (cls.browser_seconds, browser.returncode, screenshot, cls.run_log[-3000:]))
+                         (cls.browser_seconds, browser.returncode, screenshot or 'not asked (AY_CONSOLE_SCREENSHOT)',
+                          cls.run_log[-3000:]))
 
     @classmethod
     def run_protocol_client(cls):

@@ -12,9 +12,11 @@ const WINDOW_S = 10; // scrolling window of the plots [s] (the ROS clock: sim ti
 // The plotted topics at 40 per second (maxRateHz): 40 plot updates per second where the page keeps up, a third less
 // of the page's work than the bridge's default 60 (docs/performance.md measures it on a loaded machine).
 const PLOT_RATE_HZ = 40;
-// The plots are redrawn on the browser's animation frames (60 Hz on most screens) that follow new data: a page
-// that keeps up draws one update per message of the plotted topics, PLOT_RATE_HZ. (A 33 ms interval timer, the
-// first version, drew fewer than 30: its ticks slip behind a busy main thread.)
+// The plots are redrawn on a 20 ms timer when new data came: a page that keeps up draws one update per message of
+// the plotted topics, PLOT_RATE_HZ (the first version's 33 ms timer could not reach 30 updates per second: its
+// ticks slip behind a busy main thread). Not requestAnimationFrame: headless chromium on a starved machine
+// delivered 1-2 animation frames per second while the page received 50 messages per second (docs/performance.md).
+const DRAW_PERIOD_MS = 20;
 const DRIVE_STATES = ["DISABLED", "ENABLED", "FAULT"];
 const FAULT_BITS = [
   [1, "command timeout"], [2, "non-finite command"], [4, "unauthorized command"], [8, "torque clamped"],
@@ -465,7 +467,6 @@ for (const [id, on] of [["record-start", true], ["record-stop", false]]) {
 }
 
 function frame() {
-  requestAnimationFrame(frame); // first: a throwing plot must not end the drawing
   const t0 = performance.now();
   let drew = false;
   for (const y of ay.yokes.values()) {
@@ -479,4 +480,4 @@ function frame() {
     setText($("clock"), `t = ${fmt(ay.time, 2)} s`);
   }
 }
-requestAnimationFrame(frame);
+setInterval(frame, DRAW_PERIOD_MS);
