@@ -9,7 +9,14 @@ import uPlot from "uplot";
 import yaml from "js-yaml";
 
 const WINDOW_S = 10; // scrolling window of the plots [s] (the ROS clock: sim time in lockstep)
-const DRAW_PERIOD_MS = 33; // plots redrawn at 30 Hz; the bridge sends each topic at up to 60 Hz
+// The plotted topics at 40 per second (maxRateHz): 40 plot updates per second where the page keeps up, a third less
+// of the page's work than the bridge's default 60 (docs/performance.md measures it on a loaded machine).
+const PLOT_RATE_HZ = 40;
+// The plots are redrawn on a 20 ms timer when new data came: a page that keeps up draws one update per message of
+// the plotted topics, PLOT_RATE_HZ (the first version's 33 ms timer could not reach 30 updates per second: its
+// ticks slip behind a busy main thread). Not requestAnimationFrame: headless chromium on a starved machine
+// delivered 1-2 animation frames per second while the page received 50 messages per second (docs/performance.md).
+const DRAW_PERIOD_MS = 20;
 const DRIVE_STATES = ["DISABLED", "ENABLED", "FAULT"];
 const FAULT_BITS = [
   [1, "command timeout"], [2, "non-finite command"], [4, "unauthorized command"], [8, "torque clamped"],
@@ -45,6 +52,9 @@ const seconds = (stamp) => stamp.sec + stamp.nsec * 1e-9;
 const ay = {
   connected: false, control: null, channels: new Map(), services: new Map(), yokes: new Map(),
   parameters: new Map(), refusals: new Map(), received: {}, log: [], recording: null, time: 0,
+  // The plot update rate, for the benchmark and the tests: frames that drew new data, and the milliseconds the
+  // page spent drawing them (performance.now() clock).
+  frames: 0, drawMs: 0,
 };
 window.ayConsole = ay;
 
@@ -59,7 +69,8 @@ function logLine(text, level = "info") {
 
 const params = new URLSearchParams(location.search);
 const wsUrl = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/${location.search}`;
-const client = new FoxgloveClient({ ws: new WebSocket(wsUrl, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+const ws = new WebSocket(wsUrl, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+const client = new FoxgloveClient({ ws });
 const readers = new Map(); // subscription id -> { topic, reader, onMessage }
 let nextCallId = 1;
 const pendingCalls = new Map(); // call id -> { service, reader, done }
@@ -158,12 +169,23 @@ client.on("serviceCallFailure", ({ callId, message }) => {
   c.done(`${c.service.name}: failed: ${message}`);
 });
 
-function subscribe(topic, onMessage) {
+// maxRateHz (the bridge's extension of the subscribe op; FoxgloveClient.subscribe has no field for it): the plotted
+// topics at PLOT_RATE_HZ, a 1 kHz topic shown as text at 10. These subscriptions are sent directly on the socket,
+// their ids from a range of their own (FoxgloveClient numbers its own from 0). Topics published on a change (the
+// monitor's safety/state) keep the bridge's default: a rate limit could hold back the last change.
+let nextRatedId = 1 << 20;
+function subscribe(topic, onMessage, maxRateHz = 0) {
   const c = ay.channels.get(topic);
   if (!c || c.subscribed) return false;
   c.subscribed = true;
   const reader = new MessageReader(parseDefinition(c.schema, { ros2: false }));
-  const id = client.subscribe(c.id);
+  let id;
+  if (maxRateHz > 0) {
+    id = nextRatedId++;
+    ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id, channelId: c.id, maxRateHz }] }));
+  } else {
+    id = client.subscribe(c.id);
+  }
   readers.set(id, { topic, reader, onMessage });
   return true;
 }
@@ -243,9 +265,10 @@ class Scope {
     values.forEach((v, i) => this.columns[off + i].fill(v));
   }
   draw() {
-    if (!this.dirty) return;
+    if (!this.dirty) return false;
     this.dirty = false;
     this.plot.setData(this.columns);
+    return true;
   }
 }
 
@@ -327,13 +350,13 @@ function makeYoke(name) {
     const bits = FAULT_BITS.filter(([b]) => m.fault_bits & b).map(([, n]) => n);
     setText(y.faults, bits.length ? bits.join(", ") : "none");
     setText(y.cycle, String(m.cycle));
-  });
+  }, PLOT_RATE_HZ);
   const inForce = ["Ja", "Da", "Ka"].map((p) => panel.querySelector(`[data-inforce="${CSS.escape(`${ns}/controller/${p}`)}"]`));
   subscribe(`${ns}/controller/state`, (m) => {
     const t = seconds(m.header.stamp);
     y.position.push(t, m.theta_ref, m.theta_ref - m.tracking_error); // θy = θref − (θref − θy), same sample
     [m.Ja, m.Da, m.Ka].forEach((v, i) => setText(inForce[i], fmt(v, 4)));
-  });
+  }, PLOT_RATE_HZ);
   subscribe(`${ns}/safety/state`, (m) => {
     y.safety = m;
     y.current_rms = m.current_rms;
@@ -417,7 +440,7 @@ function layout() {
       setText($("coupling-dual"), m.dual_input ? "YES" : "no");
       setText($("coupling-priority"), m.priority || "none");
       setText($("coupling-alert"), m.alert);
-    });
+    }, 10); // a 1 kHz topic shown as text: 10 per second
     client.getParameters([], "initial");
     client.subscribeParameterUpdates([...ay.yokes.keys()].flatMap((y) =>
       IMPEDANCE.map(([p]) => `/${y}/controller/${p}`)).concat(["/coupling/mode", ...COUPLING_GAINS.map(([p]) => `/coupling/${p}`)]));
@@ -443,11 +466,18 @@ for (const [id, on] of [["record-start", true], ["record-stop", false]]) {
   }));
 }
 
-setInterval(() => {
+function frame() {
+  const t0 = performance.now();
+  let drew = false;
   for (const y of ay.yokes.values()) {
-    y.position.draw();
-    y.torque.draw();
-    y.current.draw();
+    drew = y.position.draw() || drew;
+    drew = y.torque.draw() || drew;
+    drew = y.current.draw() || drew;
   }
-  setText($("clock"), `t = ${fmt(ay.time, 2)} s`);
-}, DRAW_PERIOD_MS);
+  if (drew) {
+    ay.frames += 1;
+    ay.drawMs += performance.now() - t0;
+    setText($("clock"), `t = ${fmt(ay.time, 2)} s`);
+  }
+}
+setInterval(frame, DRAW_PERIOD_MS);
