@@ -8,7 +8,7 @@ add_executable(yoke_analysis
   src/tools/yoke_analysis_margin.cpp src/tools/yoke_analysis_ja_limit.cpp src/tools/yoke_analysis_synth.cpp
   src/tools/yoke_analysis_controller.cpp src/tools/yoke_analysis_tradeoff.cpp
   src/tools/yoke_analysis_modes.cpp)
-target_link_libraries(yoke_analysis active_yoke_robust active_yoke_scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(yoke_analysis active_yoke_robust active_yoke_scenario active_yoke_plant_overlay CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS yoke_analysis RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Plant identification on the simulator and the re-check of the safe envelope (issue 19, docs/identification.md).

@@ -298,8 +298,10 @@ class IdentifyNode {
       const auto t0 = std::chrono::steady_clock::now();
       const ay::IdentifiedPlant id = ay::identifyPlant(experiment_->recordings(), start, io);
       const double identify_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ay::VerdictOptions vo;
+      vo.plant_file = output_ + "/plant.yaml";
       const ay::RobustnessVerdict verdict =
-          ay::checkIdentifiedPlant(yoke_config_, id, ay::loadControllerDirectory(controllers_dir_));
+          ay::checkIdentifiedPlant(yoke_config_, id, ay::loadControllerDirectory(controllers_dir_), vo);
       ay::IdentifyReportInfo info;
       info.producer = "the identify node";
       info.yoke = yoke_;

@@ -29,6 +29,7 @@ struct CommonOptions {
   bool json = false;        // one JSON object on stdout instead of a table
   std::string csv;          // the curve of the subcommand goes to this file
   std::string compensate;   // "on" / "off" / "" (= admittance.compensate_yoke of the yoke config)
+  std::string plant_overlay;  // an identified plant.yaml (yoke_identify, issue 19) over the config's plant; "" = none
 };
 void addCommonOptions(CLI::App& sub, CommonOptions& o);
 
@@ -36,6 +37,7 @@ void addCommonOptions(CLI::App& sub, CommonOptions& o);
 struct Setup {
   std::string package_root;     // directory holding config/yoke.yaml ("" if none was found)
   std::string config_path, controller_path;
+  std::string overlay_summary;  // what --plant-overlay changed ("" without one)
   ay::YokeConfig yoke;
   ay::ControllerConfig controller;
   ay::YokeLoopSpec spec;        // plant, admittance (config start-up values), controller, T, d

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "active_yoke/core/config/plant_overlay.h"
 #include "yoke_analysis.h"
 
 namespace yoke_analysis {
@@ -23,6 +24,9 @@ void addCommonOptions(CLI::App& sub, CommonOptions& o) {
   sub.add_option("--compensate-yoke", o.compensate,
                  "on/off: yoke-inertia and friction compensation of the outer loop (default: "
                  "admittance.compensate_yoke of the yoke config); with it every Ja is the felt inertia");
+  sub.add_option("--plant-overlay", o.plant_overlay,
+                 "an identified plant.yaml (yoke_identify / identify.launch) loaded over the config's plant, as the "
+                 "nodes' plant_overlay does: the analysis (and the compensation it models) on the identified yoke");
 }
 
 namespace {
@@ -65,6 +69,7 @@ Setup loadSetup(const CommonOptions& o, const char* argv0) {
   s.config_path = fromPackage(o.config, "config/yoke.yaml", "--config");
   s.controller_path = fromPackage(o.controller, "config/controllers/pd.yaml", "--controller");
   s.yoke = ay::loadYokeConfig(s.config_path);
+  if (!o.plant_overlay.empty()) s.yoke = ay::applyPlantOverlay(s.yoke, o.plant_overlay, &s.overlay_summary);
   s.controller = ay::loadControllerConfig(s.controller_path);
   if (o.rate_hz != 0.0) s.yoke.rate_hz = requirePositive("--rate", o.rate_hz, "Hz");
   if (o.delay_samples < 0 || o.delay_samples > 100) {
@@ -127,6 +132,7 @@ nlohmann::json describe(const Setup& s, const char* subcommand) {
   j["controller"] = s.controller.name;
   j["controller_file"] = s.controller_path;
   j["config_file"] = s.config_path;
+  if (!s.overlay_summary.empty()) j["plant_overlay"] = s.overlay_summary;
   j["rate_hz"] = s.yoke.rate_hz;
   j["delay_samples"] = s.spec.command_delay;
   j["plant"] = {{"k", s.spec.plant.k}, {"f", s.spec.plant.f}, {"Jm", s.spec.plant.Jm}, {"Jy", s.spec.plant.Jy}};

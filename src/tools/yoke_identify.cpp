@@ -89,7 +89,9 @@ int main(int argc, char** argv) {
 
     ay::RobustnessVerdict verdict;
     if (!no_robustness) {
-      verdict = ay::checkIdentifiedPlant(yoke, id, ay::loadControllerDirectory(controllers_dir));
+      ay::VerdictOptions vo;
+      vo.plant_file = output_dir + "/plant.yaml";
+      verdict = ay::checkIdentifiedPlant(yoke, id, ay::loadControllerDirectory(controllers_dir), vo);
     } else {
       verdict.lines.push_back("robustness re-check skipped (--no-robustness)");
     }
@@ -102,6 +104,9 @@ int main(int argc, char** argv) {
     info.identify_seconds = identify_s;
     ay::writeIdentifyReport(output_dir, yoke, id, verdict, info);
     std::printf("identified in %.3f s: %s\n", identify_s, ay::identifiedSummary(id).c_str());
+    if (!no_robustness)
+      std::printf("robustness re-check over the 95 %% box in %.2f s (%.2f s CPU, %.2f s of it the controllers')\n",
+                  verdict.seconds, verdict.cpu_seconds, verdict.cpu_seconds_controllers);
     for (const auto& l : verdict.lines) std::printf("verdict: %s\n", l.c_str());
     std::printf("wrote %s/plant.yaml, report.txt, frf_*.csv, validation_*.csv\n", output_dir.c_str());
     if (!no_plot) ay::plotIdentifyReport(pkg, output_dir);

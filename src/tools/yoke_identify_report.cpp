@@ -125,10 +125,20 @@ void writeIdentifyReport(const std::string& dir, const YokeConfig& yoke, const I
       << cv.safe_Ja_nominal << ", worst over the box " << cv.safe_Ja_worst << " kg.m^2";
     if (std::isfinite(cv.safe_Ja_configured))
       o << "; mu margin at the start-up impedance " << cv.mu_margin_configured << " configured, "
-        << cv.mu_margin_identified << " identified; clench modes on the identified plant " << cv.clench_low_hz << "-"
-        << cv.clench_high_hz << " Hz (" << (cv.band_covers ? "inside" : "OUTSIDE") << " the detector band)";
+        << cv.mu_margin_identified << " identified, " << cv.mu_margin_worst << " worst over the box; clench modes "
+        << "over the box " << cv.clench_low_hz << "-" << cv.clench_high_hz << " Hz ("
+        << (cv.band_covers ? "inside" : "OUTSIDE") << " the detector band)";
     o << "\n";
   }
+  for (const auto& c : verdict.couplings) {
+    o << "coupled pair, " << c.mode << " mode: " << c.gain << " " << c.value << " N.m/rad ("
+      << (c.value_safe ? "safe" : "NOT SAFE") << " over the box); largest safe " << c.largest_configured
+      << " on the configured plant, " << c.largest_worst << " over the box\n";
+  }
+  o << "felt inertia error of the compensation over Jy's interval: [" << verdict.felt_inertia_error_low << ", "
+    << verdict.felt_inertia_error_high << "] kg.m^2\n";
+  o << "robustness re-check: " << verdict.seconds << " s wall, " << verdict.cpu_seconds << " s CPU ("
+    << verdict.cpu_seconds_controllers << " s the controllers' checks, the rest the coupled pair)\n";
   o << "verdict:\n";
   for (const auto& l : verdict.lines) o << "  " << l << '\n';
 }
