@@ -89,7 +89,10 @@ void writeIdentifyReport(const std::string& dir, const YokeConfig& yoke, const I
       << "  f: " << id.f.value << "                # [N.m.s/rad]\n"
       << "  Jm: " << id.Jm.value << "               # [kg.m^2]\n"
       << "  Jy: " << id.Jy.value << "               # [kg.m^2]\n"
-      << "  coulomb_friction: " << id.coulomb_friction.value << " # motor side [N.m]\n"
+      // A frictionless yoke's estimate scatters around 0 and may come out a hair below it; the overlay (and the
+      // plant schema) take only a physical friction, so the file holds the estimate clipped at 0 (its interval
+      // keeps the raw one).
+      << "  coulomb_friction: " << std::max(0.0, id.coulomb_friction.value) << " # motor side [N.m]\n"
       << "  torque_offset: " << id.torque_offset.value << "    # torque sensor [N.m]\n"
       << "  motor_kt: " << id.motor_kt.value << "         # motor side [N.m/A]\n";
     auto iv = [&](const char* key, const Estimate& e) { o << "  " << key << ": [" << e.low << ", " << e.high << "]\n"; };

@@ -59,9 +59,12 @@ std::vector<YokePlantParams> identifiedBoxPlants(const YokePlantParams& base, co
   return plants;
 }
 
-std::string resynthesisCommand(const std::string& plant_file, const std::string& out) {
-  return "yoke_analysis synth --objective felt --plant-overlay " + plant_file + " --seed 1 --starts 4 --name " +
-         "hinf_identified --out " + out;
+std::string resynthesisCommand(const std::string& plant_file, const std::string& out, double ja_limit_target) {
+  // The shipped hinf.yaml's design (its provenance header): the felt objective, margin 0.53 at Ja0 1 and 0.1, seed 1,
+  // 4 random starts from the PD; its Ja-limit target 0.0405 kg.m^2 is admittance_limits.Ja_min / margin_factor less
+  // 3 %, so that the live check accepts the whole configured range.
+  return "yoke_analysis synth --objective felt --plant-overlay " + plant_file + " --margin-target 0.53 " +
+         "--ja-limit-target " + num(ja_limit_target, 3) + " --seed 1 --starts 4 --name hinf_identified --out " + out;
 }
 
 RobustnessVerdict checkIdentifiedPlant(const YokeConfig& configured, const IdentifiedPlant& id,
@@ -260,7 +263,9 @@ RobustnessVerdict checkIdentifiedPlant(const YokeConfig& configured, const Ident
       const std::string dir = slash == std::string::npos ? std::string() : options.plant_file.substr(0, slash + 1);
       findings.push_back("controller " + cv.file + " is not safe on this yoke (no Ja up to admittance_limits.Ja_max is "
                          "robustly stable over the 95 % box): re-synthesize: " +
-                         resynthesisCommand(options.plant_file, dir + "hinf_identified.yaml") +
+                         resynthesisCommand(options.plant_file, dir + "hinf_identified.yaml",
+                                            0.97 * configured.admittance_limits.Ja_min /
+                                                configured.pilot_envelope.margin_factor) +
                          ", then run the suite with plant_overlay:=" + options.plant_file +
                          " and that controller (docs/identification.md)");
     } else if (!cv.limit_holds) {

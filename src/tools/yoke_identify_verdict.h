@@ -83,8 +83,9 @@ std::vector<YokePlantParams> identifiedBoxPlants(const YokePlantParams& base, co
                                                  int levels = 2);
 
 // The command that re-synthesizes a controller on the identified plant (yoke_analysis synth, felt objective, with
-// the identification loaded as the plant overlay), writing `out`.
-std::string resynthesisCommand(const std::string& plant_file, const std::string& out);
+// the identification loaded as the plant overlay, hinf.yaml's margin target and the given Ja-limit target
+// [kg.m^2]), writing `out`.
+std::string resynthesisCommand(const std::string& plant_file, const std::string& out, double ja_limit_target);
 
 // `configured` is the yoke config the suite runs (its compensation uses the configured Jy and f/k); the loop is
 // analysed with the identified plant (and each corner of its box) in place of the configured one.
