@@ -61,7 +61,7 @@ ay_core_library(active_yoke_coupling
 
 ay_core_library(active_yoke_hardware
   SOURCES ${AY_CORE_SRC}/hardware/drive_supervisor.cpp ${AY_CORE_SRC}/hardware/rate_estimator.cpp
-          ${AY_CORE_SRC}/hardware/latency_histogram.cpp
+          ${AY_CORE_SRC}/hardware/latency_histogram.cpp ${AY_CORE_SRC}/hardware/command_authorization.cpp
   LINK active_yoke_safety)
 
 ay_core_library(active_yoke_sim
