@@ -318,8 +318,9 @@ RobustnessVerdict checkIdentifiedPlant(const YokeConfig& configured, const Ident
     v.lines.push_back("the shipped admittance_limits hold: the configured plant lies inside every identified 95 % "
                       "interval and, for every shipped controller, the safe Ja over the whole box is within 2 % of "
                       "what the safe-impedance check computes on the configured plant; the clench modes over the box "
-                      "lie in the detector's band; the coupled pair's start-up gains are safe and the coupling "
-                      "guard's limits hold over the box");
+                      "lie in the detector's band" +
+                      std::string(v.couplings.empty() ? "" : "; the coupled pair's start-up gains are safe and the "
+                                                             "coupling guard's limits hold over the box"));
   } else {
     v.lines.push_back("the shipped limits do not all hold on this yoke:");
     for (const std::string& f : findings) v.lines.push_back(f);
