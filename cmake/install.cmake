@@ -20,7 +20,7 @@ catkin_install_python(PROGRAMS
   scripts/plot_csv.py scripts/session_report.py scripts/plot_analysis.py scripts/plot_sessions.py
   scripts/plot_tradeoff.py scripts/loop_benchmark scripts/trip_latency_benchmark
   scripts/plot_identify.py scripts/plot_feel_test.py scripts/plot_flight.py
-  scripts/feel_player.py
+  scripts/feel_player.py scripts/feel_test_recorder.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/sim.sh scripts/run_benchmarks.sh scripts/feel_report.sh scripts/fly_flightgear.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -16,7 +16,7 @@
   <arg name="compensate_yoke" default="" doc="overrides admittance.compensate_yoke of config_file for both yokes: true = every Ja is the felt inertia, false = the admittance model's (the paper's setting, e.g. Fig. 7); empty = config_file value"/>
   <arg name="safe_impedance" default="true" doc="check start-up and live (Ja, Da, Ka) against the pilot envelope (unsafe start-up fatal); false: only the monitor guards, e.g. a scenario beyond the safe limit on purpose"/>
   <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
-  <arg name="scenario" default="" doc="pilot scenario for the pilot yoke: file name under config/scenarios (e.g. fig7_clench_pd.yaml), empty = free yoke"/>
+  <arg name="scenario" default="" doc="pilot scenario for the pilot yoke: file name under config/scenarios (e.g. fig7_clench_pd.yaml) or an absolute path, empty = free yoke"/>
   <arg name="copilot_scenario" default="" doc="scenario for the copilot yoke (same form), empty = free yoke"/>
   <arg name="lockstep" default="false" doc="true: deterministic lockstep on /clock from /lockstep_clock (use_sim_time); false: real time"/>
   <arg name="gate_coupling" default="$(eval lockstep and coupling != 'independent')"
@@ -42,8 +42,8 @@
   <arg name="console_token" default="" doc="console:=true on a non-loopback address: the token for controls (?token=...); empty = generated and printed"/>
 
   <arg name="_controller_file" value="$(find active_yoke)/config/controllers/$(arg controller).yaml"/>
-  <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else find('active_yoke') + '/config/scenarios/' + scenario)"/>
-  <arg name="_copilot_scenario_file" value="$(eval '' if copilot_scenario == '' else find('active_yoke') + '/config/scenarios/' + copilot_scenario)"/>
+  <arg name="_pilot_scenario_file" value="$(eval '' if scenario == '' else scenario if scenario.startswith('/') else find('active_yoke') + '/config/scenarios/' + scenario)"/>
+  <arg name="_copilot_scenario_file" value="$(eval '' if copilot_scenario == '' else copilot_scenario if copilot_scenario.startswith('/') else find('active_yoke') + '/config/scenarios/' + copilot_scenario)"/>
   <arg name="_wait_for_coupling" value="$(eval lockstep and coupling != 'independent')"/>
   <arg name="_shared" value="$(eval use_nodelets and shared_manager)"/>
   <arg name="_manager" value="$(eval '/yokes_manager' if _shared else '')"/>

@@ -27,6 +27,13 @@ def test(report, name):
     return None
 
 
+def where(report):
+    """' (pilot yoke, rigid coupling)' for a report of a recorded yoke (launch/feel_test.launch), else ''."""
+    if report.get("source") != "recording":
+        return ""
+    return f" ({report.get('yoke') or 'recorded'} yoke, {report.get('coupling', 'independent')} coupling)"
+
+
 def sweep(report, out):
     c = report["curves"]
     fig, ax = plt.subplots(figsize=(8, 5.5))
@@ -36,7 +43,7 @@ def sweep(report, out):
                     label=f"reference +- {tol:.3g} N.m (Part 60 force band)")
     ax.plot(ref["x"], ref["y"], color="black", linewidth=1, label="reference (ideal feel)")
     m = c["sweep_measured"]
-    ax.plot(m["x"], m["y"], color="tab:red", linewidth=1.2, label="measured (bench, rig force)")
+    ax.plot(m["x"], m["y"], color="tab:red", linewidth=1.2, label="measured (bench, %s force)" % ("sensor" if report.get("force") == "sensor" else "rig"))
     # The moderate and rapid sweeps of the same path (dynamics in the force): measured dashed over their references.
     for tag, color in (("moderate", "tab:blue"), ("rapid", "tab:green")):
         if f"sweep_{tag}_measured" in c:
@@ -46,7 +53,7 @@ def sweep(report, out):
                     linestyle="--", label=f"{tag} sweep measured")
     ax.set_xlabel("yoke position [rad]")
     ax.set_ylabel("force (torque) on the yoke [N.m]")
-    ax.set_title(f"{report['profile']}: static sweep stop to stop, q = {report['q']:.0f} Pa "
+    ax.set_title(f"{report['profile']}{where(report)}: static sweep stop to stop, q = {report['q']:.0f} Pa "
                  f"({'PASS' if report['pass'] else 'FAIL'})")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left")
@@ -92,7 +99,7 @@ def table(report, out):
     tab.set_fontsize(8)
     for i, t in enumerate(report["tests"], start=1):
         tab[i, 5].set_facecolor("#c8f0c8" if t["pass"] else "#f5c0c0")
-    ax.set_title(f"{report['profile']}: control-feel tests, {'PASS' if report['pass'] else 'FAIL'}")
+    ax.set_title(f"{report['profile']}{where(report)}: control-feel tests, {'PASS' if report['pass'] else 'FAIL'}")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
@@ -107,7 +114,8 @@ def main():
         report = json.load(f)
     if "tests" not in report or "curves" not in report:
         sys.exit(f"{a.report}: not a yoke_feel_test report (no tests / curves)")
-    sweep(report, a.output + "_sweep.png")
+    if "sweep_reference" in report["curves"]:  # a plan without the static sweep (yoke_feel_test --tests) has none
+        sweep(report, a.output + "_sweep.png")
     release(report, a.output + "_release.png")
     table(report, a.output + "_table.png")
     print(f"{a.output}_sweep.png, {a.output}_release.png, {a.output}_table.png")

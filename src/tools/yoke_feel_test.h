@@ -6,6 +6,7 @@
 // ideal feel (Ja theta'' = C_rig - F(theta, omega), RK4 at 0.1 ms, no plant, no servo) under the same rig.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct BenchOptions {
   double rig_stiffness = 8.0;      // Kr [N.m/rad]
   double rig_damping = 1.0;        // Dr [N.m.s/rad]
   double sweep_time = 24.0;        // slow sweep: 0 -> +travel -> -travel -> 0 [s]
+  double sweep_periods = 40.0;     // ... and at least this many periods of the yoke on the rig (quasi-static) [-]
   double moderate_sweep_time = 4.0;  // the same path, moderate [s]
   double rapid_sweep_time = 2.0;     // and rapid [s]
 };
@@ -54,6 +56,57 @@ struct Report {
 };
 
 Report run(const BenchOptions& options);
+
+// ---- the same tests on a recorded run (the suite on the sim backend, or a live yoke: launch/feel_test.launch) ----
+
+// One test of the plan: the rig's commanded path and release, or the yoke free with a trim command.
+struct Segment {
+  std::string test;               // static | moderate | rapid | release_positive | release_negative | trim_up | trim_down
+  double start = 0.0;             // in the concatenated timeline (after Plan::lead) [s]
+  double duration = 0.0;          // [s]
+  std::vector<double> t, theta;   // the rig's knots [s from the segment's start], [rad]
+  double release = std::numeric_limits<double>::infinity();  // the rig lets go [s from the start]
+  bool attached = true;           // false: the yoke free (trim tests)
+  int trim = 0;                   // +1 up, -1 down between trim_on and trim_off [s from the start]
+  double trim_on = 0.0, trim_off = 0.0;
+};
+
+// Every test, one after the other: the suite flies them as one session (the rig is the sim's pilot model).
+struct Plan {
+  double q = 0.0;                 // [Pa]
+  double Kr = 0.0, Dr = 0.0;      // the rig [N.m/rad], [N.m.s/rad]
+  double lead = 2.0;              // the session's time before the first test (the controller's fade-in) [s]
+  std::vector<Segment> segments;
+  double end() const { return segments.empty() ? lead : lead + segments.back().start + segments.back().duration; }
+};
+
+// `tests`: the kinds to include (empty: all), e.g. {"static", "release_positive"}.
+Plan makePlan(const BenchOptions& options, const std::vector<std::string>& tests = {});
+
+// The session's files for the suite's sim backend (launch/feel_test.launch): `scenario` (the rig as the pilot
+// model of config/scenarios, for both yokes or the pilot's only), `inputs` (scripts/feel_player.py's timeline: the
+// flight state at the plan's q on the ground, the trim commands). `true_plant_k`/`compensation` make a wrong bench
+// on purpose (0 / -1: as configured).
+void writeScenario(const Plan& plan, const std::string& name, const std::string& controller_file,
+                   const std::string& scenario, double true_plant_k = 0.0, int compensation = -1);
+void writeInputs(const Plan& plan, const std::string& profile, const std::string& inputs);
+
+// A recorded yoke: time [s, the session's clock], angle [rad], rate [rad/s], the torque sensor [N.m].
+struct Recording {
+  std::vector<double> t, theta, omega, torque;
+};
+Recording readRecordingCsv(const std::string& path);  // columns t,theta,omega,torque (a header line); throws
+
+enum class ForceSource {
+  kRig,     // the rig's spring and damper on the plan's path and the measured angle/rate (the rig is the gauge)
+  kSensor,  // the bench's torque sensor (a live yoke moved by a person)
+};
+// The plan's tests on the recording (resampled at 1 ms; a gap over 5 ms throws), against the same references.
+// `force_rec`: the force is taken from that recording (the rig's yoke) and the positions from `rec` (a yoke
+// coupled to it): the force the pilot applies against where the other yoke is. `reference_inertia` > 0 replaces
+// the profile's Ja in the ideal feel (the coupled pair's, see docs/force_feel.md).
+Report analyseRecording(const FeelProfile& profile, const Plan& plan, const Recording& rec, ForceSource force,
+                        const Recording* force_rec = nullptr, double reference_inertia = 0.0);
 
 }  // namespace feel_test
 }  // namespace active_yoke

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "active_yoke/core/config/factories.h"
@@ -263,177 +265,391 @@ Curve curve(const std::string& name, const Trace& tr, std::size_t i0, std::size_
   return c;
 }
 
+
+Rig rigOf(const Plan& plan, const Segment& seg) {
+  Rig r;
+  r.t = seg.t;
+  r.theta = seg.theta;
+  r.release = seg.release;
+  r.Kr = seg.attached ? plan.Kr : 0.0;
+  r.Dr = seg.attached ? plan.Dr : 0.0;
+  return r;
+}
+
+TrimSchedule trimOf(const Segment& seg) {
+  if (seg.trim == 0) return nullptr;
+  return [seg](double t) {
+    TrimInput in;
+    if (t >= seg.trim_on && t < seg.trim_off) in.command = seg.trim > 0 ? TrimCommand::kUp : TrimCommand::kDown;
+    return in;
+  };
+}
+
+using Measure = std::function<Trace(const Segment&)>;
+
+// Every test of the plan: `measure` flies a segment (from rest, its clock from 0) and returns its trace.
+Report analyse(const FeelProfile& p, const Plan& plan, const Measure& measure) {
+  Report rep;
+  rep.profile = profileName(p);
+  const double q = plan.q;
+  rep.q = q;
+  const double breakout_tol = 2.0 * kLbf * p.lever_arm, force_floor = 5.0 * kLbf * p.lever_arm;
+  const double A = p.travel;
+  const double K1 = scheduleAt(p.schedule, q).gradient * p.force.gradient.positive.segments[0].slope;
+
+  for (const Segment& seg : plan.segments) {
+    const Rig rig = rigOf(plan, seg);
+    if (seg.test == "static") {
+      // ---- static: one slow uninterrupted sweep 0 -> +travel -> -travel -> 0 (Part 60 A 2.a.1) ----
+      const Trace mb = measure(seg), rb = reference(p, q, rig, seg.duration);
+      rep.diverged = rep.diverged || mb.diverged;
+      const std::size_t b0 = indexAt(mb, seg.t[1]), b1 = indexAt(mb, seg.t[2]),
+                        b2 = indexAt(mb, 0.5 * (seg.t[2] + seg.t[3])), b3 = indexAt(mb, seg.t[3]),
+                        b4 = std::min(indexAt(mb, seg.t[4]), mb.t.size());
+      auto branches = [&](const Trace& tr, int which) -> std::pair<std::size_t, std::size_t> {
+        const std::size_t e[] = {b0, b1, b2, b3, std::min(b4, tr.t.size())};
+        return {std::min(e[which], tr.t.size()), std::min(e[which + 1], tr.t.size())};
+      };
+      rep.curves.push_back(curve("sweep_measured", mb, b0, std::min(b4, mb.t.size()), true, 0.0));
+      rep.curves.push_back(curve("sweep_reference", rb, b0, b4, true, 0.0));
+      const double xb = std::max(3.0 * p.force.breakout.width, 0.01);
+      for (int side = 0; side < 2; ++side) {
+        const double dir = side == 0 ? 1.0 : -1.0;
+        const char* tag = side == 0 ? "positive" : "negative";
+        // Outgoing branch: 0 -> +A is branch 0, 0 -> -A is branch 2; returning: 1 (+A -> 0) and 3 (-A -> 0).
+        const auto out_m = branches(mb, side == 0 ? 0 : 2), out_r = branches(rb, side == 0 ? 0 : 2);
+        const auto ret_m = branches(mb, side == 0 ? 1 : 3), ret_r = branches(rb, side == 0 ? 1 : 3);
+        rep.tests.push_back(item(std::string("static.breakout_") + tag,
+                                 std::abs(forceAt(mb, out_m.first, out_m.second, dir * xb, dir)),
+                                 std::abs(forceAt(rb, out_r.first, out_r.second, dir * xb, dir)), breakout_tol, "N.m"));
+        // Gradient per segment within the swept travel, away from the breakout and the segment's ends.
+        const GradientSide& gs = side == 0 ? p.force.gradient.positive : p.force.gradient.negative;
+        const double scale = scheduleAt(p.schedule, q).gradient;
+        double start = 0.0;
+        for (std::size_t i = 0; i < gs.count; ++i) {
+          const double end = (i + 1 == gs.count) ? 1e9 : std::abs(gs.segments[i].to);
+          const double a = std::max(start, 2.0 * xb), b = std::min(end, 0.95 * A);
+          start = end;
+          const double len = b - a;
+          if (len < 0.03) continue;
+          const double lo = a + 0.15 * len, hi = b - 0.15 * len;
+          const double x0 = side == 0 ? lo : -hi, x1 = side == 0 ? hi : -lo;
+          const double s_out = slope(mb, out_m.first, out_m.second, x0, x1),
+                       s_ret = slope(mb, ret_m.first, ret_m.second, x0, x1);
+          const double ref = scale * gs.segments[i].slope;
+          rep.tests.push_back(item(std::string("static.gradient_") + tag + "[" + std::to_string(i) + "]",
+                                   0.5 * (s_out + s_ret), ref, 0.1 * ref, "N.m/rad"));
+        }
+        const double fm = forceAt(mb, out_m.first, out_m.second, dir * 0.95 * A, dir);
+        const double fr = forceAt(rb, out_r.first, out_r.second, dir * 0.95 * A, dir);
+        rep.tests.push_back(item(std::string("static.force_at_") + tag + "_travel", std::abs(fm), std::abs(fr),
+                                 std::max(0.1 * std::abs(fr), force_floor), "N.m"));
+        // Friction as the hysteresis width at half travel: outgoing minus returning force.
+        const double hm = std::abs(forceAt(mb, out_m.first, out_m.second, dir * 0.5 * A, dir) -
+                                   forceAt(mb, ret_m.first, ret_m.second, dir * 0.5 * A, -dir));
+        const double hr = std::abs(forceAt(rb, out_r.first, out_r.second, dir * 0.5 * A, dir) -
+                                   forceAt(rb, ret_r.first, ret_r.second, dir * 0.5 * A, -dir));
+        rep.tests.push_back(item(std::string("static.hysteresis_") + tag, hm, hr, breakout_tol, "N.m"));
+      }
+    } else if (seg.test == "moderate" || seg.test == "rapid") {
+      // ---- moderate and rapid sweeps (Part 60 A 2.a, "moderate and rapid sweeps"): the same stop-to-stop path
+      // in less time; the yoke's inertia and damping now show in the force, so the reference is the ideal feel
+      // under the same rig (dynamics included): the peak force each way, +-max(10 %, 5 lbf x lever arm) ----
+      const Trace ms = measure(seg), rs = reference(p, q, rig, seg.duration);
+      rep.diverged = rep.diverged || ms.diverged;
+      const std::size_t i0 = indexAt(ms, seg.t[1]), i1 = std::min(indexAt(ms, seg.t[4]), ms.t.size());
+      const std::size_t j1 = std::min(indexAt(rs, seg.t[4]), rs.t.size());
+      rep.curves.push_back(curve("sweep_" + seg.test + "_measured", ms, i0, i1, true, 0.0));
+      rep.curves.push_back(curve("sweep_" + seg.test + "_reference", rs, i0, j1, true, 0.0));
+      for (int side = 0; side < 2; ++side) {
+        const double dir = side == 0 ? 1.0 : -1.0;
+        double fm = 0.0, fr = 0.0;
+        for (std::size_t i = i0; i < i1; ++i) fm = std::max(fm, dir * ms.force[i]);
+        for (std::size_t i = i0; i < j1; ++i) fr = std::max(fr, dir * rs.force[i]);
+        rep.tests.push_back(item("sweep_" + seg.test + ".peak_force_" + (side == 0 ? "positive" : "negative"), fm, fr,
+                                 std::max(0.1 * fr, force_floor), "N.m"));
+      }
+    } else if (seg.test.rfind("release_", 0) == 0) {
+      // ---- dynamic: free release from 40 % of travel (Part 60 A 2.b, Att. 2) ----
+      const std::string tag = seg.test.substr(8);
+      const Trace md = measure(seg), rd = reference(p, q, rig, seg.duration);
+      rep.diverged = rep.diverged || md.diverged;
+      const std::size_t ir = indexAt(md, seg.release);
+      rep.curves.push_back(curve("release_" + tag + "_measured", md, ir, md.t.size(), false, seg.release));
+      rep.curves.push_back(curve("release_" + tag + "_reference", rd, ir, rd.t.size(), false, seg.release));
+      const FreeResponse fm = analyse(md, seg.release), fr = analyse(rd, seg.release);
+      const std::string pre = "dynamic_" + tag + ".";
+      const bool underdamped = fr.peaks.size() >= 1 && fr.peaks[0] > 0.05;
+      if (!underdamped) {
+        rep.tests.push_back(item(pre + "t_0.9_to_0.1", fm.t01 - fm.t09, fr.t01 - fr.t09, 0.1 * (fr.t01 - fr.t09), "s"));
+        continue;
+      }
+      const double t0m = fm.zeros.empty() ? std::nan("") : fm.zeros[0] - fm.t09;
+      rep.tests.push_back(item(pre + "t_0.9_to_first_zero", t0m, fr.zeros[0] - fr.t09, 0.1 * (fr.zeros[0] - fr.t09), "s"));
+      for (std::size_t n = 0; n < 3 && 2 * n + 2 < fr.zeros.size(); ++n) {
+        const double pr = fr.zeros[2 * n + 2] - fr.zeros[2 * n];
+        const double pm = 2 * n + 2 < fm.zeros.size() ? fm.zeros[2 * n + 2] - fm.zeros[2 * n] : std::nan("");
+        rep.tests.push_back(item(pre + "P" + std::to_string(n), pm, pr, 0.1 * (n + 1) * pr, "s"));
+      }
+      rep.tests.push_back(item(pre + "A1", fm.peaks.empty() ? std::nan("") : fm.peaks[0], fr.peaks[0],
+                               0.1 * fr.peaks[0], "fraction of Ad"));
+      auto overshoots = [](const FreeResponse& f) {
+        int c = 0;
+        for (double a : f.peaks) c += a > 0.05;
+        return static_cast<double>(c);
+      };
+      rep.tests.push_back(item(pre + "overshoots_above_5pct", overshoots(fm), overshoots(fr), 1.0, "-"));
+    } else if (seg.test == "trim_up" || seg.test == "trim_down") {
+      // ---- trim rate (Part 60 A 2.a.7), the yoke free: it follows the neutral; fitted over the last 40 % ----
+      const Trace tt = measure(seg);
+      rep.diverged = rep.diverged || tt.diverged;
+      if (tt.t.size() < 2) {
+        rep.diverged = true;
+        continue;
+      }
+      const double span = seg.trim_off - seg.trim_on;
+      const std::size_t i0 = indexAt(tt, seg.trim_on + 0.6 * span), i1 = std::min(indexAt(tt, seg.trim_off), tt.t.size() - 1);
+      const double rate = (tt.theta[i1] - tt.theta[i0]) / (tt.t[i1] - tt.t[i0]);
+      rep.tests.push_back(item(seg.test == "trim_up" ? "trim_rate_up" : "trim_rate_down", seg.trim * rate, p.trim.rate,
+                               0.1 * p.trim.rate, "rad/s"));
+    }
+  }
+  (void)K1;
+  rep.pass = !rep.diverged && !rep.tests.empty() &&
+             std::all_of(rep.tests.begin(), rep.tests.end(), [](const TestItem& i) { return i.pass; });
+  return rep;
+}
+
 }  // namespace
 
-Report run(const BenchOptions& o) {
-  Report rep;
+Plan makePlan(const BenchOptions& o, const std::vector<std::string>& tests) {
   const FeelProfile& p = o.profile;
-  rep.profile = profileName(p);
-  const double q = o.q >= 0.0 ? o.q : p.schedule.q_default;
-  rep.q = q;
-  const double Kr = o.rig_stiffness, Dr = o.rig_damping;
-  const double breakout_tol = 2.0 * kLbf * p.lever_arm, force_floor = 5.0 * kLbf * p.lever_arm;
+  Plan plan;
+  plan.q = o.q >= 0.0 ? o.q : p.schedule.q_default;
+  plan.Kr = o.rig_stiffness;
+  plan.Dr = o.rig_damping;
+  const double q = plan.q, Kr = plan.Kr;
+  auto wanted = [&](const std::string& k) { return tests.empty() || std::find(tests.begin(), tests.end(), k) != tests.end(); };
   const double settle = 2.0;  // fade-in and the q filter
-
-  // ---- static: one slow uninterrupted sweep 0 -> +travel -> -travel -> 0 (Part 60 A 2.a.1) ----
   const double A = p.travel;
   const double Rp = A + staticForce(p, q, A) / Kr, Rn = -A + staticForce(p, q, -A) / Kr;
-  Rig sweep;
-  sweep.Kr = Kr;
-  sweep.Dr = Dr;
-  // Slow enough to be quasi-static: 40 periods of the yoke on the rig per sweep at least.
   const double K1 = scheduleAt(p.schedule, q).gradient * p.force.gradient.positive.segments[0].slope;
-  const double ts = std::max(o.sweep_time, 40.0 * 2.0 * M_PI / std::sqrt((K1 + Kr) / p.inertia));
-  sweep.t = {0.0, settle, settle + ts / 4, settle + 3 * ts / 4, settle + ts, settle + ts + 1.0};
-  sweep.theta = {0.0, 0.0, Rp, Rn, 0.0, 0.0};
-  const double dur = settle + ts + 1.0;
-  const Trace mb = bench(o, q, sweep, dur), rb = reference(p, q, sweep, dur);
-  rep.diverged = rep.diverged || mb.diverged;
-  const std::size_t b0 = indexAt(mb, settle), b1 = indexAt(mb, settle + ts / 4), b2 = indexAt(mb, settle + ts / 2),
-                    b3 = indexAt(mb, settle + 3 * ts / 4), b4 = std::min(indexAt(mb, settle + ts), mb.t.size());
-  auto branches = [&](const Trace& tr, int which) -> std::pair<std::size_t, std::size_t> {
-    const std::size_t e[] = {b0, b1, b2, b3, std::min(b4, tr.t.size())};
-    return {std::min(e[which], tr.t.size()), std::min(e[which + 1], tr.t.size())};
+  double at = 0.0;
+  auto add = [&](Segment s) {
+    s.start = at;
+    at += s.duration;
+    plan.segments.push_back(std::move(s));
   };
-  rep.curves.push_back(curve("sweep_measured", mb, b0, std::min(b4, mb.t.size()), true, 0.0));
-  rep.curves.push_back(curve("sweep_reference", rb, b0, b4, true, 0.0));
-  const double xb = std::max(3.0 * p.force.breakout.width, 0.01);
-  for (int side = 0; side < 2; ++side) {
-    const double dir = side == 0 ? 1.0 : -1.0;
-    const char* tag = side == 0 ? "positive" : "negative";
-    // Outgoing branch: 0 -> +A is branch 0, 0 -> -A is branch 2; returning: 1 (+A -> 0) and 3 (-A -> 0).
-    const auto out_m = branches(mb, side == 0 ? 0 : 2), out_r = branches(rb, side == 0 ? 0 : 2);
-    const auto ret_m = branches(mb, side == 0 ? 1 : 3), ret_r = branches(rb, side == 0 ? 1 : 3);
-    rep.tests.push_back(item(std::string("static.breakout_") + tag, std::abs(forceAt(mb, out_m.first, out_m.second, dir * xb, dir)),
-                             std::abs(forceAt(rb, out_r.first, out_r.second, dir * xb, dir)), breakout_tol, "N.m"));
-    // Gradient per segment within the swept travel, away from the breakout and the segment's ends.
-    const GradientSide& gs = side == 0 ? p.force.gradient.positive : p.force.gradient.negative;
-    const double scale = scheduleAt(p.schedule, q).gradient;
-    double start = 0.0;
-    for (std::size_t i = 0; i < gs.count; ++i) {
-      const double end = (i + 1 == gs.count) ? 1e9 : std::abs(gs.segments[i].to);
-      const double a = std::max(start, 2.0 * xb), b = std::min(end, 0.95 * A);
-      start = end;
-      const double len = b - a;
-      if (len < 0.03) continue;
-      const double lo = a + 0.15 * len, hi = b - 0.15 * len;
-      const double x0 = side == 0 ? lo : -hi, x1 = side == 0 ? hi : -lo;
-      const double s_out = slope(mb, out_m.first, out_m.second, x0, x1), s_ret = slope(mb, ret_m.first, ret_m.second, x0, x1);
-      const double ref = scale * gs.segments[i].slope;
-      rep.tests.push_back(item(std::string("static.gradient_") + tag + "[" + std::to_string(i) + "]",
-                               0.5 * (s_out + s_ret), ref, 0.1 * ref, "N.m/rad"));
-    }
-    const double fm = forceAt(mb, out_m.first, out_m.second, dir * 0.95 * A, dir);
-    const double fr = forceAt(rb, out_r.first, out_r.second, dir * 0.95 * A, dir);
-    rep.tests.push_back(item(std::string("static.force_at_") + tag + "_travel", std::abs(fm), std::abs(fr),
-                             std::max(0.1 * std::abs(fr), force_floor), "N.m"));
-    // Friction as the hysteresis width at half travel: outgoing minus returning force.
-    const double hm = std::abs(forceAt(mb, out_m.first, out_m.second, dir * 0.5 * A, dir) -
-                               forceAt(mb, ret_m.first, ret_m.second, dir * 0.5 * A, -dir));
-    const double hr = std::abs(forceAt(rb, out_r.first, out_r.second, dir * 0.5 * A, dir) -
-                               forceAt(rb, ret_r.first, ret_r.second, dir * 0.5 * A, -dir));
-    rep.tests.push_back(item(std::string("static.hysteresis_") + tag, hm, hr, breakout_tol, "N.m"));
-  }
-
-  // ---- moderate and rapid sweeps (Part 60 A 2.a, "moderate and rapid sweeps"): the same stop-to-stop path in
-  // `period`; the yoke's inertia and damping now show in the force, so the reference is the ideal feel under the
-  // same rig (dynamics included): the peak force each way, +-max(10 %, 5 lbf x lever arm) ----
-  for (const auto& [tag, period] : {std::pair<const char*, double>{"moderate", o.moderate_sweep_time},
-                                    std::pair<const char*, double>{"rapid", o.rapid_sweep_time}}) {
-    Rig r;
-    r.Kr = Kr;
-    r.Dr = Dr;
-    r.t = {0.0, settle, settle + period / 4, settle + 3 * period / 4, settle + period, settle + period + 1.0};
-    r.theta = {0.0, 0.0, Rp, Rn, 0.0, 0.0};
-    const double d = settle + period + 1.0;
-    const Trace ms = bench(o, q, r, d), rs = reference(p, q, r, d);
-    rep.diverged = rep.diverged || ms.diverged;
-    const std::size_t i0 = indexAt(ms, settle), i1 = std::min(indexAt(ms, settle + period), ms.t.size());
-    const std::size_t j1 = std::min(indexAt(rs, settle + period), rs.t.size());
-    rep.curves.push_back(curve(std::string("sweep_") + tag + "_measured", ms, i0, i1, true, 0.0));
-    rep.curves.push_back(curve(std::string("sweep_") + tag + "_reference", rs, i0, j1, true, 0.0));
-    for (int side = 0; side < 2; ++side) {
-      const double dir = side == 0 ? 1.0 : -1.0;
-      double fm = 0.0, fr = 0.0;
-      for (std::size_t i = i0; i < i1; ++i) fm = std::max(fm, dir * ms.force[i]);
-      for (std::size_t i = i0; i < j1; ++i) fr = std::max(fr, dir * rs.force[i]);
-      rep.tests.push_back(item(std::string("sweep_") + tag + ".peak_force_" + (side == 0 ? "positive" : "negative"),
-                               fm, fr, std::max(0.1 * fr, force_floor), "N.m"));
-    }
-  }
-
-  // ---- dynamic: free release from 40 % of travel, both directions (Part 60 A 2.b, Att. 2) ----
+  auto sweep = [&](const std::string& name, double period) {
+    Segment s;
+    s.test = name;
+    s.t = {0.0, settle, settle + period / 4, settle + 3 * period / 4, settle + period, settle + period + 1.0};
+    s.theta = {0.0, 0.0, Rp, Rn, 0.0, 0.0};
+    s.duration = settle + period + 1.0;
+    add(s);
+  };
+  // Slow enough to be quasi-static: 40 periods of the yoke on the rig per sweep at least (sweep_periods).
+  if (wanted("static")) sweep("static", std::max(o.sweep_time, o.sweep_periods * 2.0 * M_PI / std::sqrt((K1 + Kr) / p.inertia)));
+  if (wanted("moderate")) sweep("moderate", o.moderate_sweep_time);
+  if (wanted("rapid")) sweep("rapid", o.rapid_sweep_time);
   const double wn = std::sqrt(std::max(K1, 1e-3) / p.inertia);
   const double record = std::min(60.0, std::max(8.0, 5.0 * 2.0 * M_PI / wn));
   for (int side = 0; side < 2; ++side) {
-    const double dir = side == 0 ? 1.0 : -1.0;
-    const char* tag = side == 0 ? "positive" : "negative";
-    const double th0 = dir * 0.4 * A;
-    Rig hold;
-    hold.Kr = Kr;
-    hold.Dr = Dr;
+    const std::string name = side == 0 ? "release_positive" : "release_negative";
+    if (!wanted(name)) continue;
+    const double th0 = (side == 0 ? 1.0 : -1.0) * 0.4 * A;
     const double R = th0 + staticForce(p, q, th0) / Kr;
-    hold.t = {0.0, settle, settle + 1.5, settle + 3.5};
-    hold.theta = {0.0, 0.0, R, R};
-    hold.release = settle + 3.5;
-    const double d = hold.release + record;
-    const Trace md = bench(o, q, hold, d), rd = reference(p, q, hold, d);
-    rep.diverged = rep.diverged || md.diverged;
-    const std::size_t ir = indexAt(md, hold.release);
-    rep.curves.push_back(curve(std::string("release_") + tag + "_measured", md, ir, md.t.size(), false, hold.release));
-    rep.curves.push_back(curve(std::string("release_") + tag + "_reference", rd, ir, rd.t.size(), false, hold.release));
-    const FreeResponse fm = analyse(md, hold.release), fr = analyse(rd, hold.release);
-    const std::string pre = std::string("dynamic_") + tag + ".";
-    const bool underdamped = fr.peaks.size() >= 1 && fr.peaks[0] > 0.05;
-    if (!underdamped) {
-      rep.tests.push_back(item(pre + "t_0.9_to_0.1", fm.t01 - fm.t09, fr.t01 - fr.t09, 0.1 * (fr.t01 - fr.t09), "s"));
-      continue;
-    }
-    const double t0m = fm.zeros.empty() ? std::nan("") : fm.zeros[0] - fm.t09;
-    rep.tests.push_back(item(pre + "t_0.9_to_first_zero", t0m, fr.zeros[0] - fr.t09, 0.1 * (fr.zeros[0] - fr.t09), "s"));
-    for (std::size_t n = 0; n < 3 && 2 * n + 2 < fr.zeros.size(); ++n) {
-      const double pr = fr.zeros[2 * n + 2] - fr.zeros[2 * n];
-      const double pm = 2 * n + 2 < fm.zeros.size() ? fm.zeros[2 * n + 2] - fm.zeros[2 * n] : std::nan("");
-      rep.tests.push_back(item(pre + "P" + std::to_string(n), pm, pr, 0.1 * (n + 1) * pr, "s"));
-    }
-    rep.tests.push_back(item(pre + "A1", fm.peaks.empty() ? std::nan("") : fm.peaks[0], fr.peaks[0], 0.1 * fr.peaks[0],
-                             "fraction of Ad"));
-    auto overshoots = [](const FreeResponse& f) {
-      int c = 0;
-      for (double a : f.peaks) c += a > 0.05;
-      return static_cast<double>(c);
-    };
-    rep.tests.push_back(item(pre + "overshoots_above_5pct", overshoots(fm), overshoots(fr), 1.0, "-"));
+    Segment s;
+    s.test = name;
+    s.t = {0.0, settle, settle + 1.5, settle + 3.5};
+    s.theta = {0.0, 0.0, R, R};
+    s.release = settle + 3.5;
+    s.duration = s.release + record;
+    add(s);
   }
-
-  // ---- trim rate (Part 60 A 2.a.7), the yoke free: it follows the neutral ----
   for (int side = 0; side < 2; ++side) {
-    const double dir = side == 0 ? 1.0 : -1.0;
+    const std::string name = side == 0 ? "trim_up" : "trim_down";
+    if (!wanted(name)) continue;
     // Long enough for the yoke's lag behind the moving neutral to settle (6 decay times 2 Ja / D of the free
     // yoke), short of the trim range; the rate is fitted over the last 40 %.
     const double D = scheduleAt(p.schedule, q).damping * p.force.damping + p.force.friction.maxDamping();
     const double span = std::min(std::max(4.0, 6.0 * 2.0 * p.inertia / std::max(D, 1e-3)),
                                  0.9 * std::min(p.trim.neutral_max, -p.trim.neutral_min) / p.trim.rate);
-    const double t_on = settle, t_off = settle + span;
-    Rig none;
-    none.t = {0.0, 1.0};
-    none.theta = {0.0, 0.0};
-    const TrimSchedule trim = [&](double t) {
-      TrimInput in;
-      if (t >= t_on && t < t_off) in.command = side == 0 ? TrimCommand::kUp : TrimCommand::kDown;
-      return in;
-    };
-    const Trace tt = bench(o, q, none, t_off + 1.0, trim);
-    rep.diverged = rep.diverged || tt.diverged;
-    const std::size_t i0 = indexAt(tt, t_on + 0.6 * span), i1 = std::min(indexAt(tt, t_off), tt.t.size() - 1);
-    const double rate = (tt.theta[i1] - tt.theta[i0]) / (tt.t[i1] - tt.t[i0]);
-    rep.tests.push_back(item(std::string("trim_rate_") + (side == 0 ? "up" : "down"), dir * rate, p.trim.rate,
-                             0.1 * p.trim.rate, "rad/s"));
+    Segment s;
+    s.test = name;
+    s.t = {0.0, 1.0};
+    s.theta = {0.0, 0.0};
+    s.attached = false;
+    s.trim = side == 0 ? 1 : -1;
+    s.trim_on = settle;
+    s.trim_off = settle + span;
+    s.duration = s.trim_off + 1.0;
+    add(s);
   }
+  return plan;
+}
 
-  rep.pass = !rep.diverged && !rep.tests.empty() &&
-             std::all_of(rep.tests.begin(), rep.tests.end(), [](const TestItem& i) { return i.pass; });
-  return rep;
+Report run(const BenchOptions& o) {
+  const Plan plan = makePlan(o);
+  return analyse(o.profile, plan,
+                 [&](const Segment& seg) { return bench(o, plan.q, rigOf(plan, seg), seg.duration, trimOf(seg)); });
+}
+
+Recording readRecordingCsv(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot be read");
+  Recording r;
+  std::string line;
+  std::getline(f, line);  // header
+  std::size_t n = 1;
+  while (std::getline(f, line)) {
+    ++n;
+    if (line.empty()) continue;
+    double v[4];
+    std::istringstream is(line);
+    for (double& x : v) {
+      std::string cell;
+      if (!std::getline(is, cell, ',')) throw std::runtime_error(path + ":" + std::to_string(n) + ": needs 4 columns t,theta,omega,torque");
+      x = std::stod(cell);
+    }
+    if (!r.t.empty() && !(v[0] > r.t.back())) continue;  // a repeated cycle (lockstep re-sends cycle 0)
+    r.t.push_back(v[0]);
+    r.theta.push_back(v[1]);
+    r.omega.push_back(v[2]);
+    r.torque.push_back(v[3]);
+  }
+  if (r.t.size() < 2) throw std::runtime_error(path + ": fewer than 2 samples");
+  return r;
+}
+
+Report analyseRecording(const FeelProfile& profile_in, const Plan& plan, const Recording& rec, ForceSource force,
+                        const Recording* force_rec, double reference_inertia) {
+  FeelProfile profile = profile_in;
+  if (reference_inertia > 0.0) profile.inertia = reference_inertia;
+  const Recording& frec = force_rec ? *force_rec : rec;
+  const Measure measure = [&](const Segment& seg) {
+    Trace tr;
+    const Rig rig = rigOf(plan, seg);
+    const double t0 = plan.lead + seg.start;
+    const long n = std::lround(seg.duration / 1e-3);
+    std::size_t j = 0, jf = 0;
+    // Linear interpolation of recording r at time t, its cursor moving forward; false if r does not cover t.
+    auto sample = [&](const Recording& r, std::size_t& c, double t, double* th, double* om, double* tq) {
+      while (c + 1 < r.t.size() && r.t[c + 1] < t - 1e-9) ++c;
+      if (c + 1 >= r.t.size() || r.t[c] > t + 1e-9) return false;
+      if (r.t[c + 1] - r.t[c] > 5e-3 + 1e-9)
+        throw std::runtime_error("the recording has a gap of " + std::to_string(r.t[c + 1] - r.t[c]) + " s at t = " +
+                                 std::to_string(r.t[c]) + " s (every 1 ms sample is needed)");
+      const double w = std::clamp((t - r.t[c]) / (r.t[c + 1] - r.t[c]), 0.0, 1.0);
+      *th = r.theta[c] + w * (r.theta[c + 1] - r.theta[c]);
+      *om = r.omega[c] + w * (r.omega[c + 1] - r.omega[c]);
+      *tq = r.torque[c] + w * (r.torque[c + 1] - r.torque[c]);
+      return true;
+    };
+    for (long k = 0; k < n; ++k) {
+      const double s = k * 1e-3, t = t0 + s;
+      double th, om, tq, fth, fom, ftq;
+      if (!sample(rec, j, t, &th, &om, &tq) || !sample(frec, jf, t, &fth, &fom, &ftq)) {
+        tr.diverged = true;  // the recording does not cover the segment
+        break;
+      }
+      tr.t.push_back(s);
+      tr.theta.push_back(th);
+      tr.force.push_back(force == ForceSource::kRig ? rig.force(s, fth, fom) : ftq);
+      if (!std::isfinite(th) || std::abs(th) > 3.0) {
+        tr.diverged = true;
+        break;
+      }
+    }
+    return tr;
+  };
+  return analyse(profile, plan, measure);
+}
+
+namespace {
+
+// The rig's commanded path of a segment as the plant pilot's intended torque components (see Rig::pilot), at
+// `t0` in the session; appended as YAML flow mappings.
+void appendTorque(std::ostream& os, const Rig& rig, double t0) {
+  auto num = [](double v) {
+    std::ostringstream s;
+    s.precision(12);
+    s << v;
+    return s.str();
+  };
+  for (std::size_t i = 1; i < rig.t.size(); ++i) {
+    const double dth = rig.theta[i] - rig.theta[i - 1], dt = rig.t[i] - rig.t[i - 1];
+    if (dth == 0.0) continue;
+    os << "    - {shape: ramp_hold, t_start: " << num(t0 + rig.t[i - 1]) << ", ramp_time: " << num(dt)
+       << ", amplitude: " << num(rig.Kr * dth) << "}\n";
+    if (rig.Dr > 0.0)
+      os << "    - {shape: step, t_start: " << num(t0 + rig.t[i - 1]) << ", duration: " << num(dt)
+         << ", amplitude: " << num(rig.Dr * dth / dt) << "}\n";
+  }
+  if (std::isfinite(rig.release) && rig.position(rig.release) != 0.0)
+    os << "    - {shape: step, t_start: " << num(t0 + rig.release) << ", amplitude: " << num(-rig.Kr * rig.position(rig.release))
+       << "}\n";
+}
+
+}  // namespace
+
+void writeScenario(const Plan& plan, const std::string& name, const std::string& controller_file,
+                   const std::string& path, double true_plant_k, int compensation) {
+  std::ofstream os(path);
+  if (!os) throw std::runtime_error(path + ": cannot be written");
+  os.precision(12);
+  os << "# Written by yoke_feel_test --write-scenario: the feel test's rig (a spring " << plan.Kr << " N.m/rad and damper "
+     << plan.Dr << " N.m.s/rad\n# to the commanded path) as the pilot model, every test one after the other from "
+     << plan.lead << " s (docs/force_feel.md).\n";
+  os << "name: " << name << "\n";
+  os << "description: \"feel test rig:";
+  for (const Segment& s : plan.segments) os << " " << s.test << "@" << plan.lead + s.start;
+  os << "\"\n";
+  os << "controller: " << controller_file << "\n";
+  os << "duration: " << plan.end() << "\n";
+  if (true_plant_k > 0.0) os << "true_plant: {k: " << true_plant_k << "}\n";
+  if (compensation >= 0) os << "yoke_overrides: {compensate_yoke: " << (compensation == 1 ? "true" : "false") << "}\n";
+  os << "pilot:\n";
+  const bool first_attached = plan.segments.empty() || plan.segments.front().attached;
+  os << "  impedance: {Jp: 0.0, Dp: " << (first_attached ? plan.Dr : 0.0) << ", Kp: " << (first_attached ? plan.Kr : 0.0)
+     << "}\n";
+  // Impedance events: the rig lets go at a release and takes the yoke again at the next attached segment.
+  std::ostringstream ev;
+  ev.precision(12);
+  bool attached = first_attached;
+  for (const Segment& s : plan.segments) {
+    const double t0 = plan.lead + s.start;
+    if (s.attached != attached)
+      ev << "    - {type: clench, t: " << t0 << ", rise_time: 0.0, Jp: 0.0, Dp: " << (s.attached ? plan.Dr : 0.0)
+         << ", Kp: " << (s.attached ? plan.Kr : 0.0) << "}\n";
+    attached = s.attached;
+    if (s.attached && std::isfinite(s.release)) {
+      ev << "    - {type: clench, t: " << t0 + s.release << ", rise_time: 0.0, Jp: 0.0, Dp: 0.0, Kp: 0.0}\n";
+      attached = false;
+    }
+  }
+  if (!ev.str().empty()) os << "  events:\n" << ev.str();
+  std::ostringstream tq;
+  tq.precision(12);
+  for (const Segment& s : plan.segments)
+    if (s.attached) appendTorque(tq, rigOf(plan, s), plan.lead + s.start);
+  os << "  torque:" << (tq.str().empty() ? " []\n" : "\n" + tq.str());
+}
+
+void writeInputs(const Plan& plan, const std::string& profile, const std::string& path) {
+  std::ofstream os(path);
+  if (!os) throw std::runtime_error(path + ": cannot be written");
+  os.precision(12);
+  os << "# Written by yoke_feel_test --write-scenario: the feel test's simulator inputs (scripts/feel_player.py):\n"
+        "# on the ground at the plan's q, the trim commands of the trim-rate tests.\n";
+  os << "profile: " << profile << "\n";
+  os << "period: 0.01\n";
+  os << "timeline:\n";
+  os << "  - {from: 0.0, to: " << plan.end() + 1.0 << ", flight: {q: " << plan.q << ", on_ground: true}}\n";
+  for (const Segment& s : plan.segments)
+    if (s.trim != 0)
+      os << "  - {from: " << plan.lead + s.start + s.trim_on << ", to: " << plan.lead + s.start + s.trim_off
+         << ", trim: {command: " << s.trim << "}}\n";
 }
 
 }  // namespace feel_test

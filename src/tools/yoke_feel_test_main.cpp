@@ -1,5 +1,9 @@
 // yoke_feel_test --profile FILE_OR_NAME --json OUT: the control-feel tests of a profile on the core simulator
 // (issue 20). Exit status 0 when every test passes, 1 when one fails, 2 on a usage or configuration error.
+// The suite and a live yoke (launch/feel_test.launch): --write-scenario DIR writes the rig's session for the sim
+// backend (DIR/feel_test.yaml, DIR/feel_test_inputs.yaml) and exits; --recording CSV analyses a recorded yoke
+// (scripts/feel_test_recorder.py) with the same tests and references.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -20,6 +24,26 @@ int main(int argc, char** argv) {
   std::string profile, json_out, yoke_file, controller = "pd";
   double q = -1.0, gain = 1.0;
   int compensation = -1;
+  std::string write_dir, recording, force_recording, force_source = "rig", coupling = "independent", yoke_name, tests_csv;
+  double true_k_factor = 0.0;
+  app.add_option("--write-scenario", write_dir, "write the rig's session for the suite's sim backend to DIR and exit");
+  app.add_option("--true-sensor-stiffness", true_k_factor,
+                 "--write-scenario: a wrong bench, the plant's true torque-sensor stiffness = this x the configured one [-]");
+  app.add_option("--recording", recording, "analyse this recorded yoke (CSV t,theta,omega,torque) instead of the core simulator");
+  app.add_option("--force-recording", force_recording,
+                 "--recording: take the force from this yoke's recording (the rig's yoke; the positions from --recording)");
+  app.add_option("--force", force_source, "--recording: rig (the rig's spring on the plan's path) | sensor (the torque sensor)")
+      ->check(CLI::IsMember({"rig", "sensor"}));
+  app.add_option("--coupling", coupling,
+                 "--recording: the coupling in force: independent | rigid (the reference is the coupled pair's, Ja + Jy)")
+      ->check(CLI::IsMember({"independent", "rigid"}));
+  double sweep_time = 24.0;
+  app.add_option("--sweep-time", sweep_time, "the slow sweep's time, 0 -> +travel -> -travel -> 0 (at least 40 periods of the yoke on the rig) [s]");
+  double sweep_periods = 40.0;
+  app.add_option("--sweep-periods", sweep_periods, "... and at least this many periods of the yoke on the rig [-]");
+  app.add_option("--yoke", yoke_name, "--recording: the yoke's name, for the report");
+  app.add_option("--tests", tests_csv, "the tests of the plan, comma separated (static, moderate, rapid, release_positive, "
+                                       "release_negative, trim_up, trim_down); default all");
   app.add_option("--profile", profile, "profile name (config/profiles/NAME.yaml) or path to a .yaml")->required();
   app.add_option("--json", json_out, "write the report (JSON) here")->required();
   app.add_option("--yoke-config", yoke_file, "yoke config (default: the package's config/yoke.yaml)");
@@ -46,13 +70,83 @@ int main(int argc, char** argv) {
     o.q = q;
     o.torque_sensor_gain = gain;
     o.compensation = compensation;
-    const feel_test::Report r = feel_test::run(o);
+    if (!(std::isfinite(sweep_time) && sweep_time > 0.0))
+      throw ConfigError("--sweep-time = " + std::to_string(sweep_time) + ": must be > 0 [s]");
+    o.sweep_time = sweep_time;
+    if (!(std::isfinite(sweep_periods) && sweep_periods >= 5.0))
+      throw ConfigError("--sweep-periods = " + std::to_string(sweep_periods) + ": must be >= 5 [-]");
+    o.sweep_periods = sweep_periods;
+    std::vector<std::string> tests;
+    for (std::size_t a = 0; !tests_csv.empty() && a <= tests_csv.size();) {
+      const std::size_t b = std::min(tests_csv.find(',', a), tests_csv.size());
+      const std::string t = tests_csv.substr(a, b - a);
+      static const std::vector<std::string> kinds = {"static", "moderate", "rapid", "release_positive",
+                                                     "release_negative", "trim_up", "trim_down"};
+      if (std::find(kinds.begin(), kinds.end(), t) == kinds.end())
+        throw ConfigError("--tests: '" + t + "' is not a test (static, moderate, rapid, release_positive, "
+                          "release_negative, trim_up, trim_down)");
+      tests.push_back(t);
+      a = b + 1;
+    }
+    const feel_test::Plan plan = feel_test::makePlan(o, tests);
+    if (!write_dir.empty()) {
+      if (!(true_k_factor == 0.0 || (std::isfinite(true_k_factor) && true_k_factor > 0.0)))
+        throw ConfigError("--true-sensor-stiffness = " + std::to_string(true_k_factor) + ": must be > 0 [-]");
+      // A controller by name as the package-relative path, so that the file does not name this checkout.
+      const std::string cref = controller.find('/') != std::string::npos ? cpath : "config/controllers/" + controller + ".yaml";
+      feel_test::writeScenario(plan, "feel_test_" + profileName(o.profile), cref, write_dir + "/feel_test.yaml",
+                               true_k_factor > 0.0 ? true_k_factor * o.yoke.plant.k : 0.0);
+      feel_test::writeInputs(plan, profile, write_dir + "/feel_test_inputs.yaml");
+      // What the recorder needs to analyse the session with the same plan (scripts/feel_test_recorder.py).
+      std::ofstream pf(write_dir + "/feel_test_plan.yaml");
+      pf.precision(12);
+      pf << "# Written by yoke_feel_test --write-scenario: the plan the recorded session is analysed with.\n";
+      pf << "profile: " << profile << "\nend: " << plan.end() << "\ntool_args: [--controller, " << controller;
+      if (!tests_csv.empty()) pf << ", --tests, " << tests_csv;
+      if (sweep_time != 24.0) pf << ", --sweep-time, " << sweep_time;
+      if (sweep_periods != 40.0) pf << ", --sweep-periods, " << sweep_periods;
+      if (q >= 0.0) pf << ", --q, " << q;
+      if (!yoke_file.empty()) pf << ", --yoke-config, " << yoke_file;
+      pf << "]\ntests:";
+      for (const auto& seg : plan.segments) pf << "\n  - {test: " << seg.test << ", from: " << plan.lead + seg.start
+                                             << ", to: " << plan.lead + seg.start + seg.duration << "}";
+      pf << "\n";
+      if (!pf) throw ConfigError(write_dir + "/feel_test_plan.yaml: cannot be written");
+      std::cout << write_dir << "/feel_test.yaml, " << write_dir << "/feel_test_inputs.yaml: " << plan.segments.size()
+                << " tests, " << plan.end() << " s\n";
+      return 0;
+    }
+    feel_test::Report r;
+    double reference_inertia = o.profile.inertia;
+    if (!recording.empty()) {
+      const feel_test::Recording rec = feel_test::readRecordingCsv(recording);
+      feel_test::Recording frec;
+      if (!force_recording.empty()) frec = feel_test::readRecordingCsv(force_recording);
+      // Rigid coupling (core/coupling: each yoke's admittance gets both sensors' torques): the pair moves as one
+      // yoke whose admittance (Ja - Jy with compensation) gets the pilot's torque minus both yokes' own inertia
+      // reactions, Jy theta'' each; one of them is compensated, so the pilot feels Ja + Jy and the profile's force.
+      if (coupling == "rigid") reference_inertia = o.profile.inertia + o.yoke.plant.Jy;
+      r = feel_test::analyseRecording(o.profile, plan, rec,
+                                      force_source == "rig" ? feel_test::ForceSource::kRig : feel_test::ForceSource::kSensor,
+                                      force_recording.empty() ? nullptr : &frec, reference_inertia);
+    } else {
+      r = feel_test::run(o);
+    }
     nlohmann::json j;
     j["profile"] = r.profile;
     j["q"] = r.q;
     j["torque_sensor_gain"] = gain;
     j["compensation"] = compensation < 0 ? o.yoke.compensate_yoke : compensation == 1;
     j["diverged"] = r.diverged;
+    j["source"] = recording.empty() ? "core simulator" : "recording";
+    if (!recording.empty()) {
+      j["recording"] = recording;
+      j["force"] = force_source;
+      if (!force_recording.empty()) j["force_recording"] = force_recording;
+      j["coupling"] = coupling;
+      j["yoke"] = yoke_name;
+    }
+    j["reference_inertia"] = reference_inertia;
     j["safety"] = {{"safe", safety.safe},
                    {"smallest_safe_inertia", safety.smallest_safe_inertia},
                    {"stiffness_range", {safety.range.stiffness_min, safety.range.stiffness_max}},

@@ -1,0 +1,8 @@
+# Written by yoke_feel_test --write-scenario: the feel test's simulator inputs (scripts/feel_player.py):
+# on the ground at the plan's q, the trim commands of the trim-rate tests.
+profile: light_aircraft_pitch
+period: 0.01
+timeline:
+  - {from: 0.0, to: 85.0148587007, flight: {q: 0, on_ground: true}}
+  - {from: 72.0148587007, to: 76.0148587007, trim: {command: 1}}
+  - {from: 79.0148587007, to: 83.0148587007, trim: {command: -1}}
