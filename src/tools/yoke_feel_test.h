@@ -97,6 +97,10 @@ struct Recording {
 };
 Recording readRecordingCsv(const std::string& path);  // columns t,theta,omega,torque (a header line); throws
 
+// The plan flown as one session on the core simulator, as the suite's sim backend flies it: the pilot model (and
+// true plant) from `scenario` (a file of writeScenario), the trim commands of the plan, the plant's truth recorded.
+Recording flyScenarioOnCore(const BenchOptions& options, const Plan& plan, const std::string& scenario);
+
 enum class ForceSource {
   kRig,     // the rig's spring and damper on the plan's path and the measured angle/rate (the rig is the gauge)
   kSensor,  // the bench's torque sensor (a live yoke moved by a person)

@@ -566,6 +566,54 @@ Report analyseRecording(const FeelProfile& profile_in, const Plan& plan, const R
   return analyse(profile, plan, measure);
 }
 
+Recording flyScenarioOnCore(const BenchOptions& o, const Plan& plan, const std::string& scenario_file) {
+  const ScenarioConfig scenario = loadScenarioConfig(scenario_file);
+  YokeConfig yoke = o.yoke;
+  if (o.compensation >= 0) yoke.compensate_yoke = o.compensation == 1;
+  YokePlantSim plant(makeScenarioPlantSimConfig(yoke, scenario), scenario.pilot);
+  const double T = plant.samplePeriod();
+  const ForceLawParams& f = o.profile.force;
+  YokeControlLaw law(makeController(o.controller, T),
+                     AdmittanceParams{o.profile.inertia, f.damping, f.gradient.positive.segments[0].slope},
+                     makeControlLawConfig(yoke));
+  FeelSystemConfig fc;
+  fc.sample_time = T;
+  fc.fallback_on_stale_link = false;
+  FeelSystem feel(o.profile, o.profile, fc);
+  law.setForceLaw(&feel);
+  FeelInputs in;
+  in.dynamic_pressure = plan.q;
+  in.on_ground = true;
+  Recording rec;
+  PlantMeasurement m = plant.measure();
+  law.start(m.theta_y, m.theta_m, m.torque_measured);
+  const long n = std::lround(plan.end() / T) + 1;
+  for (long k = 0; k < n; ++k) {
+    if (k > 0) m = plant.measure();
+    const double t = m.t;
+    in.flight_stamp = in.autopilot_stamp = in.trim_stamp = t;
+    in.trim = TrimInput{};
+    for (const Segment& s : plan.segments) {
+      const double t0 = plan.lead + s.start;
+      if (s.trim != 0 && t >= t0 + s.trim_on && t < t0 + s.trim_off)
+        in.trim.command = s.trim > 0 ? TrimCommand::kUp : TrimCommand::kDown;
+    }
+    feel.update(t, in, law.admittance().theta(), m.torque_measured);
+    ControlLawInput ci;
+    ci.theta_y = m.theta_y;
+    ci.theta_m = m.theta_m;
+    ci.torque_measured = m.torque_measured;
+    plant.command(law.step(ci).torque_command);
+    rec.t.push_back(t);
+    rec.theta.push_back(m.x_true(0));
+    rec.omega.push_back(m.x_true(2));
+    rec.torque.push_back(m.torque_measured);
+    if (!std::isfinite(m.x_true(0)) || std::abs(m.x_true(0)) > 3.0) break;
+    plant.advance();
+  }
+  return rec;
+}
+
 namespace {
 
 // The rig's commanded path of a segment as the plant pilot's intended torque components (see Rig::pilot), at

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -105,6 +106,91 @@ TEST(FeelTest, TheToolWritesTheJsonInterface) {
                           out + " > /dev/null";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
   std::remove(out.c_str());
+}
+
+// The suite's path (launch/feel_test.launch): the plan flown as one session from the scenario file the tool writes
+// (the rig as the pilot model, as the sim backend reads it), recorded and analysed by analyseRecording, gives what
+// the core bench gives test by test from rest: the concatenation, the scenario's pilot model and the analysis of
+// a recording are checked against run(), an independent path (its own rig, its own runs).
+TEST(FeelTest, TheSuitesScenarioAndRecordingGiveTheCoreReport) {
+  const feel_test::BenchOptions o = options("light_aircraft_pitch");
+  const feel_test::Plan plan = feel_test::makePlan(o);
+  const std::string dir = ::testing::TempDir();
+  feel_test::writeScenario(plan, "feel_test_light", kRoot + "/config/controllers/pd.yaml", dir + "/feel_test.yaml");
+  const feel_test::Recording rec = feel_test::flyScenarioOnCore(o, plan, dir + "/feel_test.yaml");
+  ASSERT_NEAR(rec.t.back(), plan.end(), 2e-3);
+  const feel_test::Report suite = feel_test::analyseRecording(o.profile, plan, rec, feel_test::ForceSource::kRig);
+  const feel_test::Report core = feel_test::run(o);
+  EXPECT_TRUE(suite.pass);
+  ASSERT_EQ(suite.tests.size(), core.tests.size());
+  for (std::size_t i = 0; i < core.tests.size(); ++i) {
+    EXPECT_EQ(suite.tests[i].name, core.tests[i].name);
+    EXPECT_DOUBLE_EQ(suite.tests[i].reference, core.tests[i].reference) << core.tests[i].name;
+    // Each segment starts where the last left the yoke (at rest within the breakout and friction, not exactly 0).
+    EXPECT_NEAR(suite.tests[i].measured, core.tests[i].measured, 0.25 * core.tests[i].tolerance) << core.tests[i].name;
+  }
+  // The force from the torque sensor instead of the rig (a live yoke moved by a person): the statics agree with the
+  // rig's (the sensor reads the pilot's torque less the yoke's inertia reaction, nil when quasi-static).
+  const feel_test::Report sensor = feel_test::analyseRecording(o.profile, plan, rec, feel_test::ForceSource::kSensor);
+  for (const auto& t : sensor.tests)
+    if (t.name.find("static.gradient") == 0) {
+      EXPECT_TRUE(t.pass) << t.name << " " << t.measured;
+    }
+}
+
+TEST(FeelTest, CompensationOffFailsTheDynamicTestsThroughTheSuitesPath) {
+  feel_test::BenchOptions o = options("light_aircraft_pitch");
+  const feel_test::Plan plan = feel_test::makePlan(o, {"static", "release_positive"});
+  const std::string path = std::string(::testing::TempDir()) + "/feel_test_plan.yaml";
+  feel_test::writeScenario(plan, "feel_test_light", kRoot + "/config/controllers/pd.yaml", path);
+  o.compensation = 0;  // the pilot feels Ja + Jy = 0.18 kg.m^2 instead of 0.15
+  const feel_test::Report r = feel_test::analyseRecording(o.profile, plan, feel_test::flyScenarioOnCore(o, plan, path),
+                                                          feel_test::ForceSource::kRig);
+  EXPECT_FALSE(r.pass);
+  ASSERT_TRUE(find(r, "dynamic_positive.P0"));
+  EXPECT_FALSE(find(r, "dynamic_positive.P0")->pass);
+  EXPECT_GT(find(r, "dynamic_positive.P0")->measured, find(r, "dynamic_positive.P0")->reference);
+  for (const auto& t : r.tests)
+    if (t.name.find("static.") == 0) {
+      EXPECT_TRUE(t.pass) << t.name;
+    }
+}
+
+TEST(FeelTest, AStifferTrueTorqueSensorIsNoWrongBench) {
+  // The scenario's true_plant.k 1.3 x the configured k: the sim's torque sensor reads the torque through it, not
+  // its twist times the configured k, so the reading and every gradient stay as on the right bench (within 2 %);
+  // a sensor reading wrong is --torque-sensor-gain's wrong bench (ATorqueSensorReading30PercentHighFailsTheGradients).
+  const feel_test::BenchOptions o = options("light_aircraft_pitch");
+  const feel_test::Plan plan = feel_test::makePlan(o, {"static"});
+  const std::string dir = ::testing::TempDir();
+  feel_test::writeScenario(plan, "right", kRoot + "/config/controllers/pd.yaml", dir + "/right.yaml");
+  feel_test::writeScenario(plan, "stiff", kRoot + "/config/controllers/pd.yaml", dir + "/stiff.yaml", 1.3 * o.yoke.plant.k);
+  const auto right = feel_test::analyseRecording(o.profile, plan, feel_test::flyScenarioOnCore(o, plan, dir + "/right.yaml"),
+                                                 feel_test::ForceSource::kRig);
+  const auto stiff = feel_test::analyseRecording(o.profile, plan, feel_test::flyScenarioOnCore(o, plan, dir + "/stiff.yaml"),
+                                                 feel_test::ForceSource::kRig);
+  ASSERT_EQ(right.tests.size(), stiff.tests.size());
+  for (std::size_t i = 0; i < right.tests.size(); ++i)
+    if (right.tests[i].name.find("static.gradient_") == 0) {
+      EXPECT_NEAR(stiff.tests[i].measured / right.tests[i].measured, 1.0, 0.02) << right.tests[i].name;
+    }
+}
+
+TEST(FeelTest, TheShippedPlansAreWhatTheToolWrites) {
+  // config/scenarios/feel_test/<profile>/ (launch/feel_test.launch's default plans) must not drift from the tool.
+  for (const std::string& n : shippedFeelProfiles(kRoot)) {
+    const std::string dir = std::string(::testing::TempDir()) + "/plan_" + n;
+    const std::string cmd = "mkdir -p " + dir + " && " + YOKE_FEEL_TEST_BIN + " --profile " + n + " --json " + dir +
+                            "/x.json --write-scenario " + dir + " > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << n;
+    for (const char* f : {"feel_test.yaml", "feel_test_inputs.yaml", "feel_test_plan.yaml"}) {
+      std::ifstream a(dir + "/" + f), b(kRoot + "/config/scenarios/feel_test/" + n + "/" + f);
+      ASSERT_TRUE(b.good()) << n << "/" << f << " is not shipped";
+      const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+      EXPECT_EQ(sa, sb) << n << "/" << f << ": regenerate with yoke_feel_test --profile " << n
+                        << " --json /tmp/x.json --write-scenario config/scenarios/feel_test/" << n;
+    }
+  }
 }
 
 }  // namespace
