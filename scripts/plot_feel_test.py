@@ -31,7 +31,7 @@ def where(report):
     """' (pilot yoke, rigid coupling)' for a report of a recorded yoke (launch/feel_test.launch), else ''."""
     if report.get("source") != "recording":
         return ""
-    return f" ({report.get('yoke') or 'recorded'} yoke, {report.get('coupling', 'independent')} coupling)"
+    return f" ({report.get('yoke') or 'recorded'} yoke, {report.get('coupling', 'independent')} coupling, the suite)\n"
 
 
 def sweep(report, out):

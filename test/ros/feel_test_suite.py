@@ -1,0 +1,56 @@
+#!/usr/bin/python3
+"""Issue 20 (feel_test_rigid.test, feel_test_wrong_bench.test): the feel test flown on the suite (launch/feel_test.launch,
+lockstep, both yokes) and analysed from the recording by yoke_feel_test --recording. Params: ~out (the launch's out
+directory), ~expect: pass (every yoke passes every test) | compensation_off (every yoke fails its free-release
+periods, P0 long: the felt inertia Ja + Jy), ~reference_inertia [kg.m^2] (the reports' reference Ja), ~tests (the
+test names every report must hold)."""
+import json
+import os
+import time
+import unittest
+
+import rospy
+
+YOKES = ['pilot', 'copilot']
+
+
+class FeelTestSuite(unittest.TestCase):
+    def test_the_recorded_yokes_get_the_feel_report(self):
+        out = rospy.get_param('~out')
+        expect = rospy.get_param('~expect')
+        names = rospy.get_param('~tests')
+        ref_ja = float(rospy.get_param('~reference_inertia'))
+        summary = os.path.join(out, 'summary.json')
+        end = time.time() + 540.0
+        while time.time() < end and not os.path.exists(summary):
+            time.sleep(0.5)
+        self.assertTrue(os.path.exists(summary), 'no %s: the session did not end' % summary)
+        with open(summary) as f:
+            s = json.load(f)
+        for y in YOKES:
+            with open(s['yokes'][y]['json']) as f:
+                r = json.load(f)
+            tests = {t['name']: t for t in r['tests']}
+            print('%s: %s' % (y, ', '.join('%s %.4g/%.4g %s' % (n, t['measured'] if t['measured'] is not None else float('nan'),
+                                                                 t['reference'], 'PASS' if t['pass'] else 'FAIL')
+                                            for n, t in tests.items())))
+            self.assertEqual(r['source'], 'recording', y)
+            self.assertAlmostEqual(r['reference_inertia'], ref_ja, places=9, msg=y)
+            self.assertGreaterEqual(s['yokes'][y]['samples'], int(1000 * s['end']) - 2, '%s: cycles lost' % y)
+            for n in names:
+                self.assertIn(n, tests, '%s: %s missing' % (y, n))
+            if expect == 'pass':
+                self.assertTrue(r['pass'], '%s: %s' % (y, [n for n, t in tests.items() if not t['pass']]))
+                self.assertEqual(s['yokes'][y]['exit'], 0, y)
+            else:
+                self.assertFalse(r['pass'], y)
+                self.assertEqual(s['yokes'][y]['exit'], 1, y)
+                p0 = tests['dynamic_positive.P0']
+                self.assertFalse(p0['pass'], y)
+                self.assertGreater(p0['measured'], p0['reference'], '%s: the heavier felt inertia lengthens P0' % y)
+
+
+if __name__ == '__main__':
+    import rostest
+    rospy.init_node('feel_test_suite')
+    rostest.rosrun('active_yoke', 'feel_test_suite', FeelTestSuite)
