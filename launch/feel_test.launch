@@ -43,6 +43,13 @@
        recorder_window cycles ahead of its acknowledgements, so no cycle is lost however slow the machine. -->
   <param if="$(eval suite == 'sim')" name="/lockstep_clock/wait_for_subscriber" value="/feel_test_recorder"/>
   <param if="$(eval suite == 'sim')" name="/lockstep_clock/recorder_ack" value="/feel_test_recorder/ack"/>
+  <!-- A Python node may take long to start on a loaded machine: without it the session would be lost anyway. -->
+  <param if="$(eval suite == 'sim')" name="/lockstep_clock/wait_for_subscriber_timeout" value="600.0"/>
+  <!-- Deterministic on a loaded machine: the clock waits up to 30 s (wall) for a cycle's commands and coupling
+       torques, and the coupling up to 10 s for both yokes' states of a cycle, before either goes on without them
+       (the defaults, 2 s and 0.5 s, let a stalled copilot drop the rigid coupling to independent for a moment). -->
+  <param if="$(eval suite == 'sim')" name="/lockstep_clock/timeout" value="30.0"/>
+  <param if="$(eval suite == 'sim')" name="/coupling/lockstep_timeout" value="10.0"/>
   <node if="$(eval suite == 'sim')" pkg="active_yoke" type="feel_player.py" name="feel_player"
         args="$(arg plan_dir)/feel_test_inputs.yaml"/>
 

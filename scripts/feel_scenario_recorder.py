@@ -6,7 +6,8 @@ expected, tolerance, pass).
   feel_scenario_recorder.py --scenario feel_trim --profile light_aircraft_pitch --end 15 --out DIR [--name NAME]
 Checks (both yokes):
   feel_trim        the neutral moves at trim.rate while trim up is held (3-8 s) and the held yoke moves with it;
-                   after the release (10-10.5 s) the neutral is where the yoke is; the trim target 0 (12 s) is reached
+                   after the release (10-10.5 s) the neutral is where the yoke is (clamped to the trim range); the
+                   trim target 0 (12 s) is reached
   feel_autopilot   engaged and back-driven to +0.1 and -0.05 rad; overridden by the push (9 s) and latched; off at
                    12.9 s; engaged again at 15.9 s
   feel_shaker      with a shaker enabled for the air: none before 4 s, full level during the stall warning (4.5-7 s),
@@ -73,7 +74,7 @@ def main():
                     return
                 last[y] = m.cycle
                 t = m.header.stamp.to_sec()
-                if t <= args.end:
+                if t <= args.end and not done.is_set():
                     hw[y].append((t, m.theta_y, m.torque_measured))
                 low = min(last.values())
                 finished = all(r and r[-1][0] >= args.end - 1e-3 for r in hw.values())
@@ -86,7 +87,8 @@ def main():
     def on_fs(y):
         def cb(m):
             with lock:
-                fs[y].append((m.header.stamp.to_sec(), m))
+                if not done.is_set():
+                    fs[y].append((m.header.stamp.to_sec(), m))
         return cb
 
     subs = [rospy.Subscriber('/%s/hw/state' % y, YokeState, on_hw(y), queue_size=100000, tcp_nodelay=True) for y in YOKES]
@@ -94,9 +96,10 @@ def main():
     while not done.wait(0.2):
         if rospy.is_shutdown():
             return
-    rospy.sleep(0.0)
-    for s in subs:
-        s.unregister()
+    # The subscriptions stay (the callbacks keep acknowledging, so the clock runs on); the data is no longer appended.
+    with lock:
+        hw = {y: list(v) for y, v in hw.items()}
+        fs = {y: list(v) for y, v in fs.items()}
 
     def theta(y, t):
         r = hw[y]
@@ -120,7 +123,10 @@ def main():
             n3, n8 = state(y, 3.0).trim_neutral, state(y, 8.0).trim_neutral
             c.append(check('trim neutral moved 3-8 s [rad]', n8 - n3, min(5.0 * rate, prof.get('trim', {}).get('neutral_max', 0.5)), 0.1 * 5.0 * rate))
             c.append(check('yoke moved with it 3-8.5 s [rad]', theta(y, 8.5) - theta(y, 3.0), n8 - n3, 0.2 * abs(n8 - n3) + 0.005))
-            c.append(check('after the release the neutral is at the yoke [rad]', state(y, 11.9).trim_neutral, theta(y, 11.9), 0.01))
+            tr = prof.get('trim', {})
+            at = min(max(theta(y, 11.9), tr.get('neutral_min', -0.5)), tr.get('neutral_max', 0.5))  # within the trim range
+            c.append(check('after the release the neutral is at the yoke (within the trim range) [rad]',
+                           state(y, 11.9).trim_neutral, at, 0.01))
             c.append(check('trim target 0 reached [rad]', state(y, 14.9).trim_neutral, 0.0, 1e-3))
         elif args.scenario == 'feel_autopilot':
             first = next((s for s, m in fs[y] if s > 9.0 and m.autopilot == 'overridden'), float('nan'))

@@ -93,8 +93,8 @@ def main():
     while not done.wait(0.2):
         if rospy.is_shutdown():
             return
-    for s in subs:
-        s.unregister()
+    # The subscriptions stay: the callbacks keep acknowledging, so the lockstep clock runs on while the reports are
+    # written (rows past --end are not kept).
     feel_test = tool('yoke_feel_test')
     plot = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'plot_feel_test.py')
     summary = {'profile': args.profile, 'coupling': args.coupling, 'force': args.force, 'end': args.end, 'yokes': {}}

@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
       pf.precision(12);
       pf << "# Written by yoke_feel_test --write-scenario: the plan the recorded session is analysed with.\n";
       pf << "profile: " << profile << "\nend: " << plan.end() << "\ntool_args: [--controller, " << controller;
-      if (!tests_csv.empty()) pf << ", --tests, " << tests_csv;
+      if (!tests_csv.empty()) pf << ", --tests, \"" << tests_csv << "\"";  // quoted: a comma list is one argument
       if (sweep_time != 24.0) pf << ", --sweep-time, " << sweep_time;
       if (sweep_periods != 40.0) pf << ", --sweep-periods, " << sweep_periods;
       if (q >= 0.0) pf << ", --q, " << q;
