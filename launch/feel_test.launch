@@ -25,6 +25,7 @@
   <arg name="copilot_scenario" default="$(eval '' if coupling == 'rigid' else plan_dir + '/feel_test.yaml')"
        doc="suite:=sim: the copilot yoke's scenario (a wrong bench on purpose: a plan written with --true-sensor-stiffness); empty = hands off"/>
   <arg name="compensate_yoke" default="" doc="suite:=sim: overrides admittance.compensate_yoke (false: a wrong bench on purpose); empty = config value"/>
+  <arg name="safe_impedance" default="true" doc="suite:=sim: false lets a profile the safety check refuses fly under the monitors (a wrong bench on purpose: compensation off)"/>
   <arg name="controller" default="pd" doc="inner position controller (the plan's tool_args name the one it was written for)"/>
   <arg name="output" default="log" doc="roslaunch output of the suite nodes: screen | log"/>
   <arg name="exit" default="true" doc="true: the launch ends once the reports are written (the recorder is required)"/>
@@ -37,6 +38,7 @@
     <arg name="scenario" value="$(arg plan_dir)/feel_test.yaml"/>
     <arg name="copilot_scenario" value="$(arg copilot_scenario)"/>
     <arg name="compensate_yoke" value="$(arg compensate_yoke)"/>
+    <arg name="safe_impedance" value="$(arg safe_impedance)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <!-- Lockstep: cycle 0 waits for the recorder to subscribe to both yokes' hw/state, and the clock keeps at most

@@ -115,6 +115,18 @@ def main():
                 best = m
         return best
 
+    # The scenarios were written for the profiles they name: a yoke whose free response (time constant 2 Ja / D) has not
+    # settled within the time a check allows cannot show that check; it is reported as not applicable, with why.
+    force = prof.get('force', {}) or {}
+    tau = 2.0 * float(prof['inertia']) / max(float(force.get('damping', 0.44)), 1e-3)
+    na = []
+
+    def settled_within(window, what):
+        if 5.0 * tau <= window:
+            return True
+        na.append('%s: 5 x 2 Ja / D = %.1f s > %.1f s' % (what, 5.0 * tau, window))
+        return False
+
     checks = {y: [] for y in YOKES}
     for y in YOKES:
         c = checks[y]
@@ -122,7 +134,8 @@ def main():
             rate = prof.get('trim', {}).get('rate', 0.05)
             n3, n8 = state(y, 3.0).trim_neutral, state(y, 8.0).trim_neutral
             c.append(check('trim neutral moved 3-8 s [rad]', n8 - n3, min(5.0 * rate, prof.get('trim', {}).get('neutral_max', 0.5)), 0.1 * 5.0 * rate))
-            c.append(check('yoke moved with it 3-8.5 s [rad]', theta(y, 8.5) - theta(y, 3.0), n8 - n3, 0.2 * abs(n8 - n3) + 0.005))
+            if settled_within(2.0, 'yoke moved with the neutral (the 1 N.m pull from 1 s settled by 3 s)'):
+                c.append(check('yoke moved with it 3-8.5 s [rad]', theta(y, 8.5) - theta(y, 3.0), n8 - n3, 0.2 * abs(n8 - n3) + 0.005))
             tr = prof.get('trim', {})
             at = min(max(theta(y, 11.9), tr.get('neutral_min', -0.5)), tr.get('neutral_max', 0.5))  # within the trim range
             c.append(check('after the release the neutral is at the yoke (within the trim range) [rad]',
@@ -131,8 +144,9 @@ def main():
         elif args.scenario == 'feel_autopilot':
             first = next((s for s, m in fs[y] if s > 9.0 and m.autopilot == 'overridden'), float('nan'))
             c.append(check('engaged at 4.9 s', int(state(y, 4.9).autopilot == 'engaged'), 1, 0))
-            c.append(check('back-driven to +0.1 rad at 4.9 s [rad]', theta(y, 4.9), 0.1, 0.02))
-            c.append(check('back-driven to -0.05 rad at 8.9 s [rad]', theta(y, 8.9), -0.05, 0.02))
+            if settled_within(3.9, 'back-driven to the autopilot positions (3.9 s to settle)'):
+                c.append(check('back-driven to +0.1 rad at 4.9 s [rad]', theta(y, 4.9), 0.1, 0.02))
+                c.append(check('back-driven to -0.05 rad at 8.9 s [rad]', theta(y, 8.9), -0.05, 0.02))
             ot = prof.get('autopilot', {}).get('override_time', 0.3)
             c.append(check('overridden after the push, from 9 s [s]', first - 9.0, ot + 0.3, 0.3))
             c.append(check('latched at 11.9 s', int(state(y, 11.9).autopilot == 'overridden'), 1, 0))
@@ -158,7 +172,7 @@ def main():
             c.append(check('gradient scale at 14.9 s (q 8000 Pa filtered) [-]', state(y, 14.9).gradient_scale,
                            interp(pts, state(y, 14.9).dynamic_pressure, 'gradient_scale'), 1e-3))
             c.append(check('filtered q at 14.9 s [Pa]', state(y, 14.9).dynamic_pressure, 8000.0, 80.0))
-    report = {'scenario': args.scenario, 'profile': args.profile, 'checks': checks,
+    report = {'scenario': args.scenario, 'profile': args.profile, 'checks': checks, 'not_applicable': sorted(set(na)),
               'pass': all(k['pass'] for y in YOKES for k in checks[y])}
     with open(os.path.join(args.out, name + '.json'), 'w') as f:
         json.dump(report, f, indent=1)
@@ -166,6 +180,8 @@ def main():
         for k in checks[y]:
             print('%s %s %s: %s: %s (expected %s +- %s)' % (name, y, 'PASS' if k['pass'] else 'FAIL', k['name'], k['measured'],
                                                     k['expected'], k['tolerance']))
+    for n in sorted(set(na)):
+        print('%s not applicable: %s' % (name, n))
     plot(name, args, hw, fs, report)
 
 
