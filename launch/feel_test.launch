@@ -47,6 +47,7 @@
   <param if="$(eval suite == 'sim')" name="/lockstep_clock/recorder_ack" value="/feel_test_recorder/ack"/>
   <!-- A Python node may take long to start on a loaded machine: without it the session would be lost anyway. -->
   <param if="$(eval suite == 'sim')" name="/lockstep_clock/wait_for_subscriber_timeout" value="600.0"/>
+  <param if="$(eval suite == 'sim')" name="/lockstep_clock/recorder_timeout" value="600.0"/>
   <!-- Deterministic on a loaded machine: the clock waits up to 30 s (wall) for a cycle's commands and coupling
        torques, and the coupling up to 10 s for both yokes' states of a cycle, before either goes on without them
        (the defaults, 2 s and 0.5 s, let a stalled copilot drop the rigid coupling to independent for a moment). -->

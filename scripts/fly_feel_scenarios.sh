@@ -32,6 +32,7 @@ for pair in "${pairs[@]}"; do
   rosparam set /lockstep_clock/wait_for_subscriber /feel_scenario_recorder
   rosparam set /lockstep_clock/recorder_ack /feel_scenario_recorder/ack
   rosparam set /lockstep_clock/wait_for_subscriber_timeout 600.0
+  rosparam set /lockstep_clock/recorder_timeout 600.0
   # Before the player and the recorder start: they must run on the lockstep clock (sim.launch sets it too, later).
   rosparam set /use_sim_time true
   roslaunch active_yoke sim.launch lockstep:=true profile:="$profile" scenario:="$scenario.yaml" \
