@@ -93,9 +93,16 @@ def main():
 
     subs = [rospy.Subscriber('/%s/hw/state' % y, YokeState, on_hw(y), queue_size=100000, tcp_nodelay=True) for y in YOKES]
     subs += [rospy.Subscriber('/%s/controller/feel_state' % y, FeelState, on_fs(y), queue_size=10000) for y in YOKES]
+    quiet, quiet_n = 0, 0
     while not done.wait(0.2):
         if rospy.is_shutdown():
             return
+        with lock:
+            n = sum(len(r) for r in hw.values())
+        quiet = quiet + 1 if n == quiet_n else 0
+        quiet_n = n
+        if quiet >= 5:  # the clock went on before this node listened: acknowledge its cycle (feel_test_recorder.py)
+            ack.publish(UInt64(int(round(rospy.get_rostime().to_sec() * 1000.0))))
     # The subscriptions stay (the callbacks keep acknowledging, so the clock runs on); the data is no longer appended.
     with lock:
         hw = {y: list(v) for y, v in hw.items()}

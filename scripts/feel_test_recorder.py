@@ -65,6 +65,7 @@ def main():
     rows = {y: [] for y in args.yokes}
     last = {y: -1 for y in args.yokes}
     origin = [None]
+    quiet_n = [0]
     done = threading.Event()
     ack = rospy.Publisher('~ack', UInt64, queue_size=100)
 
@@ -90,9 +91,20 @@ def main():
 
     subs = [rospy.Subscriber('/%s/hw/state' % y, YokeState, on_state(y), queue_size=100000, tcp_nodelay=True)
             for y in args.yokes]
+    # The clock may have gone past cycle 0 before this node was connected (on a loaded machine it can give up waiting
+    # for it), then it waits at recorder_window cycles for an acknowledgement of a cycle this node never saw:
+    # with no sample for 1 s (wall), acknowledge the clock's own cycle so that it goes on (the cycles already past
+    # are lost, before the plan's lead ends they do not matter; a gap later fails the analysis).
+    quiet = 0
     while not done.wait(0.2):
         if rospy.is_shutdown():
             return
+        with lock:
+            n = sum(len(r) for r in rows.values())
+        quiet = quiet + 1 if n == quiet_n[0] else 0
+        quiet_n[0] = n
+        if quiet >= 5 and args.clock == 'session':
+            ack.publish(UInt64(int(round(rospy.get_rostime().to_sec() * 1000.0))))
     # The subscriptions stay: the callbacks keep acknowledging, so the lockstep clock runs on while the reports are
     # written (rows past --end are not kept).
     feel_test = tool('yoke_feel_test')
@@ -118,6 +130,7 @@ def main():
             subprocess.run(['/usr/bin/python3', plot, out, '-o', os.path.join(args.out, y)],
                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         summary['yokes'][y] = {'exit': res.returncode, 'pass': res.returncode == 0, 'samples': len(rows[y]),
+                               'first': rows[y][0][0] if rows[y] else None,
                                'json': out}
     with open(os.path.join(args.out, 'summary.json.tmp'), 'w') as f:
         json.dump(summary, f, indent=1)

@@ -36,7 +36,11 @@ class FeelTestSuite(unittest.TestCase):
                                             for n, t in tests.items())))
             self.assertEqual(r['source'], 'recording', y)
             self.assertAlmostEqual(r['reference_inertia'], ref_ja, places=9, msg=y)
-            self.assertGreaterEqual(s['yokes'][y]['samples'], int(1000 * s['end']) - 2, '%s: cycles lost' % y)
+            # Every cycle from the plan's 2 s lead on (a cycle before it may be lost on a loaded machine, see
+            # feel_test_recorder.py; a gap later would fail the analysis: exit 2).
+            self.assertLessEqual(s['yokes'][y]['first'], 1.0, '%s: the recording starts late' % y)
+            self.assertGreaterEqual(s['yokes'][y]['samples'], int(1000 * (s['end'] - s['yokes'][y]['first'])) - 2,
+                                    '%s: cycles lost' % y)
             for n in names:
                 self.assertIn(n, tests, '%s: %s missing' % (y, n))
             if expect == 'pass':
