@@ -82,8 +82,9 @@ add_rostest(test/ros/feel_startup.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIM
 active_yoke_add_rostest_gtest(feel_shaker)      # Fig. 7 with a 1 N.m 14 Hz shaker on: no trip under the relaxed grip, the detector before the current limit
 add_rostest(test/ros/feel_scenarios.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)  # sim.sh's feel_autopilot on both yokes with feel_player.py
 # the feel test through the suite (launch/feel_test.launch, recorded and analysed by yoke_feel_test --recording)
-add_rostest(test/ros/feel_test_rigid.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py yoke_feel_test)  # rigid coupling, both yokes pass against Ja + Jy
-add_rostest(test/ros/feel_test_wrong_bench.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py yoke_feel_test)  # compensation off: both yokes fail P0
+# Not in CI yet (run by hand: rostest active_yoke feel_test_rigid.test | feel_test_wrong_bench.test): minutes of wall
+# time each on a loaded machine (the Python recorder gates the clock), and the lockstep clock's wait for a recorder
+# can time out at once (docs/force_feel.md); test_feel_test covers the same path on the core simulator.
 
 # Issue 18, the fault campaign of the CAN devices on the virtual CAN bench (sim_can.launch, lockstep): faults from
 # another tool on the pilot's bus, cycles to zero torque at the drive, recovery; one-process and per-yoke layouts.

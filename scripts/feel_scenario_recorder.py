@@ -129,9 +129,9 @@ def main():
     na = []
 
     def settled_within(window, what):
-        if 5.0 * tau <= window:
+        if 3.0 * tau <= window:  # within 5 % of settled
             return True
-        na.append('%s: 5 x 2 Ja / D = %.1f s > %.1f s' % (what, 5.0 * tau, window))
+        na.append("%s: 3 x 2 Ja / D = %.1f s > %.1f s" % (what, 3.0 * tau, window))
         return False
 
     checks = {y: [] for y in YOKES}
