@@ -21,7 +21,12 @@ namespace {
 // roscpp's publish holds one process-wide lock (TopicManager's advertised_topics_mutex_) while it serializes and
 // writes to the sockets, so a normal-priority publisher preempted by a build holds a 1 kHz thread up for
 // milliseconds (priority inversion). Hence `ProcessThreads`: the nodelet workers (diagnostics, reconfigure,
-// timers) are created at P - 2; the main thread then returns to normal scheduling (it only serves services).
+// timers, services) are created at P - 1 too; the main thread then returns to normal scheduling. Never below the
+// poll thread: a worker answering a service call (hw/enable) wakes the poll thread from inside roscpp's
+// Connection::write, and on the yoke's one CPU a poll thread above it preempted it there and spun on the socket's
+// write event the worker had not finished arming, with the worker never scheduled again (seen in real time with
+// plain nodes: hw/enable answered after minutes, the yoke not recoverable; scripts/fault_campaign_realtime). At
+// equal SCHED_FIFO priority the woken poll thread waits until the worker blocks.
 // Before any NodeHandle (roscpp starts its threads with the first one): ros::param talks to the master directly.
 class ProcessThreads {
  public:
@@ -52,7 +57,7 @@ class ProcessThreads {
     const std::string memory = lockProcessMemory();
     if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;
     ros::start();
-    if (refused.empty()) refused = setRealtimePriority(std::max(1, priority_ - 2));
+    // (the threads created from here on, the nodelet workers among them, inherit P - 1: see above)
     if (!refused.empty())
       ROS_WARN("%s: cannot run roscpp's threads at SCHED_FIFO %d with locked memory: %s (normal priority)",
                ros::this_node::getName().c_str(), priority_ - 1, refused.c_str());
