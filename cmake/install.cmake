@@ -15,14 +15,17 @@ if(NOT EXISTS ${PROJECT_SOURCE_DIR}/web/dist/console.js)
 endif()
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# The scripts a user runs (rosrun active_yoke <name>); each finds the package through the package path.
+# The scripts a user runs (rosrun active_yoke <name>); each finds the package through the package path. The source
+# tree's own tools (scripts/fault_campaign.py, scripts/fault_campaign_realtime: they read test/) are not executable
+# and not installed: `python3 scripts/<name>` in a checkout.
 catkin_install_python(PROGRAMS
   scripts/plot_csv.py scripts/session_report.py scripts/plot_analysis.py scripts/plot_sessions.py
   scripts/plot_tradeoff.py scripts/loop_benchmark scripts/trip_latency_benchmark
   scripts/plot_identify.py scripts/plot_feel_test.py scripts/plot_flight.py
-  scripts/feel_player.py scripts/feel_test_recorder.py
+  scripts/feel_player.py scripts/feel_test_recorder.py scripts/feel_scenario_recorder.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(PROGRAMS scripts/sim.sh scripts/run_benchmarks.sh scripts/feel_report.sh scripts/fly_flightgear.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/sim.sh scripts/run_benchmarks.sh scripts/feel_report.sh scripts/fly_flightgear.sh
+  scripts/fly_feel_scenarios.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Every program and library this package builds, found after all cmake/*.cmake files have run, so that a target a
 # new file adds (ay_core_library, add_executable, add_library) is installed without an install() line of its own.
