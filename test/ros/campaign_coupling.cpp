@@ -110,6 +110,10 @@ TEST(CampaignCoupling, TheCouplingGoneTheYokesKeepTheirOwnFeel) {
       ASSERT_TRUE(t.count(before) && std::fabs(t.at(before)) > kCoupled)
           << id << ": " << y->name << ": no coupling term before the fault (" << (t.count(before) ? t.at(before) : 0.0)
           << " N.m): the row would prove nothing";
+      // The controller's state of a cycle can reach this test before the hardware's (per-yoke layout: two
+      // processes, two connections): wait for the hardware's state of that cycle too.
+      ASSERT_TRUE(waitUntil([&] { return byCycle(y->state.snapshot()).count(before) > 0; }, 20.0))
+          << id << ": " << y->name << ": no hw/state of cycle " << before;
       const auto s = byCycle(y->state.snapshot());
       ASSERT_TRUE(s.count(before) && std::fabs(s.at(before)->torque_applied) > kOn) << id << ": " << y->name;
     }
