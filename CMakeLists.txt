@@ -63,5 +63,6 @@ include(cmake/nodes.cmake)      # nodes and nodelets (roscpp)
 include(cmake/tests.cmake)      # gtest unit tests, rostests, launch-file checks
 include(cmake/benchmarks.cmake) # Google Benchmark programs (not run by the tests)
 
+include(cmake/web.cmake)        # the console page's bundle web/dist, rebuilt when web/src changed
 include(cmake/install.cmake)    # make install: every built program and library, headers, launch, config, scripts
 include(cmake/pch.cmake)        # precompiled roscpp headers for the ROS-heavy targets (build time, docs/performance.md)

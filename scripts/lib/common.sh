@@ -119,7 +119,13 @@ ay_web_deps() {
   fi
   local web="$AY_ROOT/web"
   if [ -f "$web/dist/console.js" ] && [ "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
-    ay_log "console npm packages up to date (web/node_modules)"; return 0
+    ay_log "console npm packages up to date (web/node_modules)"
+    # The bundle of this checkout, not of the one npm ci ran in (the build's console_bundle target does the same).
+    if [ -n "$(find "$web/src" "$web/build.mjs" -newer "$web/dist/console.js" -print -quit)" ]; then
+      ay_log "web/src changed since the bundle was built: node build.mjs"
+      (cd "$web" && node build.mjs) || ay_die "node build.mjs in $web failed"
+    fi
+    return 0
   fi
   ay_log "npm ci in web/ (the console's packages, pinned by web/package-lock.json)"
   (cd "$web" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund >/dev/null) \

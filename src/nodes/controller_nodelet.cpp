@@ -181,7 +181,7 @@ void ControllerNodelet::onInit() {
   // Lockstep: published from the control thread, so a deterministic run records the same order every time.
   state_telemetry_.setThreadName(threadName(getName(), "t_state"));
   state_telemetry_.setCpu(cpu_);
-  state_telemetry_.start(state_pub_, params::lockstepMode(nh), 1024, state_msg_, telemetryPriority(realtime_priority_));
+  state_telemetry_.start(state_pub_, params::lockstepMode(nh), 1024, state_msg_, publisherPriority(realtime_priority_));
 
   // Reconfigure server in the private namespace (/<yoke>/controller), seeded with the values in force so rqt
   // shows the truth; the first callback (from setCallback) then just re-confirms them.
@@ -220,7 +220,7 @@ void ControllerNodelet::onInit() {
   // nodelet's own queue (the hand-off to the loop is the FeelRuntime's triple buffers).
   if (feel_) {
     feel_->start(nh, pnh, params::lockstepMode(nh) ? &control_queue_ : nullptr, params::lockstepMode(nh), cpu_,
-                 telemetryPriority(realtime_priority_), threadName(getName(), "t_feel"));
+                 publisherPriority(realtime_priority_), threadName(getName(), "t_feel"));
   }
   if (wait_for_coupling_) {
     deferral_timer_ = control_nh.createWallTimer(ros::WallDuration(kDeferralCheckPeriod),

@@ -178,7 +178,7 @@ void CouplingNodelet::onInit() {
   }
   state_pub_ = nh.advertise<CouplingState>("coupling/state", kCycleTopicQueue);
   state_telemetry_.setThreadName("coupling/t");
-  state_telemetry_.start(state_pub_, lockstep_, 1024, state_msg_, telemetryPriority(realtime_priority_));
+  state_telemetry_.start(state_pub_, lockstep_, 1024, state_msg_, publisherPriority(realtime_priority_));
 
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<CouplingConfig>>(reconfigure_mutex_, pnh);
   {

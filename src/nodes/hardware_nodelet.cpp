@@ -240,8 +240,8 @@ void HardwareNodelet::setup() {
     wrench_telemetry_.setThreadName(threadName(getName(), "t_wrnch"));
     joint_telemetry_.setCpu(cpu_);
     wrench_telemetry_.setCpu(cpu_);
-    joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_, telemetryPriority(realtime_priority_), 0.02);
-    wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_, telemetryPriority(realtime_priority_), 0.02);
+    joint_telemetry_.start(joint_pub_, lockstep_, 256, joint_msg_, publisherPriority(realtime_priority_), 0.02);
+    wrench_telemetry_.start(wrench_pub_, lockstep_, 256, wrench_msg_, publisherPriority(realtime_priority_), 0.02);
   }
   // What ran, for a recording: the yoke configuration in force (latched, once).
   configuration_pub_ = nh.advertise<std_msgs::String>("hw/configuration", 1, /*latch=*/true);

@@ -28,10 +28,24 @@
 
 namespace active_yoke {
 
-// The telemetry threads' priority for a node at ~realtime_priority P: P - 2 (below the loops, the monitor and the
-// coupling loop), 0 (normal) when P is 0.
+// The priority of a thread that takes messages from roscpp's queues without publishing (the recorder's writer, the
+// bridge's data thread) for a node at ~realtime_priority P: P - 2 (below the loops, the monitor and the coupling
+// loop), 0 (normal) when P is 0.
 inline int telemetryPriority(int realtime_priority) {
   return realtime_priority > 0 ? (realtime_priority > 3 ? realtime_priority - 2 : 1) : 0;
+}
+
+// The priority of a thread that publishes through roscpp (TelemetryPublisher's) for a node at ~realtime_priority P:
+// P - 1, the priority of roscpp's poll thread (src/nodes/common/nodelet_as_node.cpp), never below it. A publish to a
+// subscriber in another process arms the socket's write event (TransportTCP::enableWrite: epoll_ctl with POLLOUT,
+// then `expecting_write_ = true`). A poll thread above the publisher, on the same CPU (a yoke's threads are pinned
+// to its CPU), is woken by the epoll_ctl and preempts the publisher between the two: it sees POLLOUT, which its
+// transport does not expect yet and ignores, and polls again at once (level-triggered), for ever, the publisher never
+// scheduled to finish: a livelock that took the yoke's CPU (the hardware node's service worker was caught in it,
+// docs/safety.md section 4). At equal SCHED_FIFO priority the woken poll thread waits until the publisher sleeps.
+// 0 (normal) when P is 0.
+inline int publisherPriority(int realtime_priority) {
+  return realtime_priority > 0 ? (realtime_priority > 2 ? realtime_priority - 1 : 1) : 0;
 }
 
 template <class Msg>
@@ -44,7 +58,8 @@ class TelemetryPublisher {
 
   // `prototype` sizes the slots (its strings and arrays as long as the messages will be). `capacity` messages
   // are held while the publishing thread is behind.
-  // `priority` > 0: the publishing thread runs at SCHED_FIFO `priority` (below the loops): roscpp's publish holds
+  // `priority` > 0: the publishing thread runs at SCHED_FIFO `priority` (publisherPriority: below the loops, with
+  // roscpp's poll thread): roscpp's publish holds
   // a process-wide lock that the 1 kHz threads take too, so a publisher preempted by the machine's normal load
   // would hold them up (priority inversion); 0 = normal scheduling.
   // `poll_period`: how often the publishing thread wakes to publish what came (a wake-up costs more than a
