@@ -86,7 +86,7 @@
   </include>
 
   <node ns="$(arg yoke)" pkg="active_yoke" type="identify" name="identify" required="$(arg required)" output="$(arg output_mode)"
-        launch-prefix="$(eval '' if int(realtime_priority) == 0 else 'chrt -f ' + str(int(realtime_priority) - 1))">
+        launch-prefix="$(eval '' if int(realtime_priority) == 0 else ('' if int(cpu) &lt; 0 else 'taskset -c ' + str(int(cpu)) + ' ') + 'chrt -f ' + str(int(realtime_priority) - 1))">
     <param name="output" value="$(arg output)"/>
     <param name="plant_overlay" value="$(arg plant_overlay)"/>
     <param name="fixture" value="$(arg fixture)"/>
@@ -109,6 +109,9 @@
   <node if="$(eval record and not lockstep)" pkg="nodelet" type="nodelet" name="record" output="$(arg output_mode)"
         clear_params="true" args="load active_yoke/Recorder /$(arg yoke)/manager">
     <param name="bag" value="$(arg bag)"/>
+    <!-- its writer at SCHED_FIFO P - 2: at normal priority, preempted while it holds its queue's lock, it would hold
+         up the hardware loop's publish (the recorder's subscriptions are fed by the loop) -->
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
     <param name="topics" value="/$(arg yoke)/hw/state /$(arg yoke)/hw/command /$(arg yoke)/safety/state /$(arg yoke)/hw/configuration /$(arg yoke)/identify/status /diagnostics /rosout"/>
   </node>
 </launch>

@@ -58,9 +58,28 @@ class ProcessThreads {
     if (!memory.empty()) refused += (refused.empty() ? "" : "; ") + std::string("mlockall: ") + memory;
     ros::start();
     // (the threads created from here on, the nodelet workers among them, inherit P - 1: see above)
+    startTimerThreads();
     if (!refused.empty())
       ROS_WARN("%s: cannot run roscpp's threads at SCHED_FIFO %d with locked memory: %s (normal priority)",
                ros::this_node::getName().c_str(), priority_ - 1, refused.c_str());
+  }
+  // roscpp's three timer threads (ROS, wall and steady time) start with the first timer of their kind, from the
+  // thread that creates it. In a manager that is the main thread at normal priority serving load_nodelet (onInit
+  // runs there): the timer threads then ran at SCHED_OTHER, and each holds its TimerManager's locks while it queues a
+  // timer's callback, locks the real-time threads take when they run it (the monitor's 5 ms staleness check, a
+  // steady timer served by the monitor's thread). Preempted on the yoke's CPU with the locks held and starved by
+  // the machine's normal load, such a thread stopped the monitor for 34 ms (perf sched trace of identify.launch in
+  // real time: the monitor blocked on a futex from 36014.478 s until the steady timer thread ran again at .512 s)
+  // and the hardware cut the drive on a stale verdict. Started here, at P - 1 and on the yoke's CPU, they inherit both.
+  static void startTimerThreads() {
+    ros::NodeHandle nh;  // ros::start() was called: the last NodeHandle going does not shut roscpp down
+    ros::WallTimer wall = nh.createWallTimer(ros::WallDuration(3600.0), [](const ros::WallTimerEvent&) {}, true);
+    ros::SteadyTimer steady =
+        nh.createSteadyTimer(ros::WallDuration(3600.0), [](const ros::SteadyTimerEvent&) {}, true);
+    ros::Timer ros_time = nh.createTimer(ros::Duration(3600.0), [](const ros::TimerEvent&) {}, true);
+    wall.stop();
+    steady.stop();
+    ros_time.stop();
   }
   // Once the nodelet loader (and its worker threads) exist.
   void mainThreadToNormal() const {
