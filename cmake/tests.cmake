@@ -40,6 +40,7 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_hardware active_yoke_sim)
   ay_core_gtest(test_command_authorization active_yoke_hardware)  # issue 19: the hand-over rule of the drive's commands
   ay_core_gtest(test_latency_histogram active_yoke_hardware)
+  ay_core_gtest(test_loop_stall_injection active_yoke_hardware)  # issue 18: the hardware node's test-only loop stall
   ay_core_gtest(test_sensor_model active_yoke_sim)
   ay_core_gtest(test_simulator active_yoke_sim)
   ay_core_gtest(test_lockstep_gate active_yoke_sim)

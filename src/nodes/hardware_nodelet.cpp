@@ -132,6 +132,9 @@ std::unique_ptr<HardwareBackend> HardwareNodelet::makeBackend(const std::string&
     // ~eds_file overrides bench.yaml's drive.eds_file (sim_can.launch: the virtual drive's EDS).
     c.bus.drive.eds_file = params::getString(pnh, "eds_file", c.bus.drive.eds_file);
     if (!c.bus.drive.eds_file.empty()) c.bus.drive.eds_file = params::resolvePackagePath(c.bus.drive.eds_file);
+    const std::string no_injection = faultInjectionRefusal(kind, c.bus.can_interface);
+    if (fault_injection_ && !no_injection.empty())
+      throw params::ParamError(pnh.resolveName("fault_injection") + " = true: " + no_injection);
     c.master_node_id = bench.master_node_id;
     c.master_heartbeat_ms = bench.master_heartbeat_ms;
     c.gear_ratio = config_.plant.gear_ratio;
@@ -198,6 +201,8 @@ void HardwareNodelet::setup() {
   SenderIdentity authorized = params::senderIdentityParam(pnh, nh.getNamespace(), "authorized_publisher");
   monitor_ = std::make_unique<SenderIdentity>(params::senderIdentityParam(pnh, nh.getNamespace(), "monitor_publisher"));
   backend_kind_ = params::getString(pnh, "backend", "sim");
+  // Test-only hooks (issue 18 item 1): off unless asked for, refused on a real CAN interface (makeBackend).
+  fault_injection_ = params::getBool(pnh, "fault_injection", false);
   backend_ = makeBackend(backend_kind_);
   period_ = backend_->samplePeriod();
   verdict_max_age_ = static_cast<std::uint64_t>(std::llround(config_.safety.verdict_timeout / period_));
@@ -267,6 +272,23 @@ void HardwareNodelet::setup() {
           res.message = req.data ? "fixture mounted from the next cycle" : "fixture removed from the next cycle";
           return true;
         });
+  }
+
+  if (fault_injection_) {
+    const double stall = params::getDouble(pnh, "loop_stall_duration", 0.5, 1e-3, LoopStallInjector::kMaxDurationS,
+                                           "s, wall: how long hw/fault/stall_loop stops the loop inside its cycle");
+    loop_stall_ = std::make_unique<LoopStallInjector>(stall);
+    stall_srv_ = nh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+        "hw/fault/stall_loop", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+          const std::string refused = loop_stall_->request();
+          res.success = refused.empty();
+          res.message = res.success ? "the loop stalls " + std::to_string(loop_stall_->durationS()) +
+                                          " s from its next cycle (the process and its other threads live on)"
+                                    : refused;
+          return true;
+        });
+    NODELET_WARN("%s: ~fault_injection is on (a test stack): hw/fault/stall_loop stops the loop for %.3f s",
+                 getName().c_str(), stall);
   }
 
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
@@ -354,6 +376,8 @@ void HardwareNodelet::stepAndPublish(const ros::Time& stamp) {
   ++cycle_;
   cycles_.fetch_add(1, std::memory_order_relaxed);
   publishCurrent(stamp);
+  // ~fault_injection: the cycle blocks after publishing its state, as a loop held on roscpp's publish lock would.
+  if (loop_stall_) loop_stall_->stallIfRequested();
 }
 
 void HardwareNodelet::publishCurrent(const ros::Time& stamp) {

@@ -284,7 +284,127 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
              std::nullopt, 0, true, false, "none needed: the bag ends there, the yoke runs on", fixture});
   }
 
-  // 9, 10 (CAN only: the simulated drive lives in the yoke's process and stops with it). The process that hosts
+  // 9. The hardware's loop stopped for ~loop_stall_duration (0.5 s) inside its cycle while its process lives
+  // (issue 18 item 1; hw/fault/stall_loop, the node's test-only hook, on with ~fault_injection in
+  // campaign_stack.launch): the cycle sleeps after publishing its state. In lockstep nothing takes the torque off,
+  // by design, and nothing has to: the plant steps with the loop (the simulated drive inside the stalled loop; the
+  // virtual bench one plant period per SYNC of the master), so the stall pauses the simulated world; the heartbeat
+  // is not tied to the loop and the drive has no RPDO deadline in lockstep (they cannot tell a stall from a wait
+  // for /clock). What acts when time goes on is the real-time row loop_stall_rt (scripts/fault_campaign_realtime).
+  // Checked here: the stall happened (no hardware cycle for half the stall or more; CAN: no SYNC on the bus), the
+  // process lived (CAN: the master's heartbeat on the bus all through the gap), the drive pushed through it (CAN:
+  // its torque actual and statusword by SDO in the gap), no plant time passed (the torque at the drive goes on
+  // from where it was, no step), no fault bit, no recovery needed.
+  {
+    struct Arrivals {
+      std::mutex m;
+      std::vector<std::pair<std::uint64_t, double>> v;  // (hw/state cycle, CLOCK_MONOTONIC receipt)
+    } arrivals;
+    ros::Subscriber sub = c.nh().subscribe<YokeState>("/pilot/hw/state", 4000, [&](const YokeState::ConstPtr& s) {
+      std::lock_guard<std::mutex> l(arrivals.m);
+      arrivals.v.emplace_back(s->cycle, monotonicNow());
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+    ASSERT_TRUE(waitUntil([&] { return sub.getNumPublishers() > 0; }, 10.0));
+    ASSERT_TRUE(c.waitFor(c.now() + 100));
+    double stall_s = 0.0;
+    ASSERT_TRUE(ros::NodeHandle().getParam("/pilot/hardware/loop_stall_duration", stall_s));
+    const std::uint64_t before = c.now();
+    ASSERT_TRUE(c.onAt(before)) << "no torque on before the stall: nothing to show";
+    const double t_call = monotonicNow();
+    std_srvs::Trigger stall;
+    ASSERT_TRUE(ros::service::call("/pilot/hw/fault/stall_loop", stall)) << "no hw/fault/stall_loop (~fault_injection?)";
+    ASSERT_TRUE(stall.response.success) << stall.response.message;
+    std::optional<std::uint32_t> torque_mid, sw_mid;
+    std::size_t heartbeats = 0;
+    double sync_gap = 0.0;
+    if (c.spy()) {
+      // In the gap (no SYNC for 0.1 s), what the drive has in effect, read by SDO as a bench engineer would.
+      auto last_sync = [&] {
+        double t = 0.0;
+        for (const auto& x : c.spy()->snapshot())
+          if (!can::isErrorFrame(x.f) && can::frameId(x.f) == can::kSyncCobId && x.f.len <= 1) t = x.t;
+        return t;
+      };
+      ASSERT_TRUE(waitUntil([&] { return monotonicNow() - last_sync() > 0.1; }, 10.0)) << "the SYNCs never stopped";
+      torque_mid = c.spy()->upload(1, 0x6077, 0);
+      sw_mid = c.spy()->upload(1, 0x6041, 0);
+    }
+    ASSERT_TRUE(waitUntil([&] { return monotonicNow() > t_call + stall_s; }, 10.0));
+    ASSERT_TRUE(c.waitFor(c.now() + 300)) << "the yoke did not run again after the stall";
+    const std::uint64_t after = c.now();
+    // The stall: the longest wait between two consecutive hardware states after the call.
+    double gap = 0.0;
+    std::uint64_t stalled_at = 0;
+    {
+      std::lock_guard<std::mutex> l(arrivals.m);
+      for (std::size_t i = 1; i < arrivals.v.size(); ++i)
+        if (arrivals.v[i].second > t_call && arrivals.v[i].first == arrivals.v[i - 1].first + 1 &&
+            arrivals.v[i].second - arrivals.v[i - 1].second > gap) {
+          gap = arrivals.v[i].second - arrivals.v[i - 1].second;
+          stalled_at = arrivals.v[i - 1].first;
+        }
+    }
+    EXPECT_GE(gap, 0.5 * stall_s) << "no hardware cycle stalled (the longest wait between two states " << gap << " s)";
+    ASSERT_GT(stalled_at, before);
+    if (c.spy()) {
+      // The loop's last SYNC before the stall, the next after it, and the master's heartbeats between.
+      const auto frames = c.spy()->snapshot();
+      int master_hb_ms = 0;
+      ros::NodeHandle().getParam("/pilot/hardware/bench_config/master/heartbeat_ms", master_hb_ms);
+      const std::uint32_t hb_cob = 0x700 + 0x7F;
+      double prev = 0.0, from = 0.0, to = 0.0;
+      for (const auto& x : frames)
+        if (x.t > t_call - 1.0 && !can::isErrorFrame(x.f) && can::frameId(x.f) == can::kSyncCobId && x.f.len <= 1) {
+          if (prev > 0.0 && x.t - prev > sync_gap) {
+            sync_gap = x.t - prev;
+            from = prev;
+            to = x.t;
+          }
+          prev = x.t;
+        }
+      for (const auto& x : frames) heartbeats += x.t > from && x.t < to && can::frameId(x.f) == hb_cob;
+      EXPECT_GE(sync_gap, 0.5 * stall_s) << "no SYNC gap on the bus: the loop did not stall";
+      ASSERT_GT(master_hb_ms, 0);
+      EXPECT_GE(static_cast<double>(heartbeats), sync_gap / (1e-3 * master_hb_ms) - 2.0)
+          << "the master's heartbeat stopped during the stall: the process did not live on";
+      EXPECT_TRUE(torque_mid && static_cast<std::int16_t>(*torque_mid) != 0)
+          << "the drive's torque went off in the stall: lockstep has no watchdog, something else acted";
+      EXPECT_TRUE(sw_mid && can::driveStateFromStatusword(static_cast<std::uint16_t>(*sw_mid)) ==
+                                can::DriveState::kOperationEnabled)
+          << "statusword in the stall";
+    }
+    // No plant time passed: the torque at the drive on every cycle around the stall, with no step across it.
+    const std::uint64_t from = stalled_at > 50 ? stalled_at - 50 : 0;
+    const auto t = c.driveAt(from, after);
+    const double step_max = c.spy() ? 2.0 * c.setup().per_mille + 1e-9 : 0.02;
+    double worst_step = 0.0;
+    for (std::uint64_t k = from; k <= after; ++k) {
+      ASSERT_TRUE(t.count(k) && std::fabs(t.at(k)) > kOn) << "the torque at the drive went off at cycle " << k;
+      if (k > from) worst_step = std::max(worst_step, std::fabs(t.at(k) - t.at(k - 1)));
+    }
+    EXPECT_LE(worst_step, step_max) << "the torque at the drive stepped around the stall";
+    const std::string det = c.seen(from, after);
+    EXPECT_EQ(det, "hw/state none") << det;
+    std::printf("campaign: loop_stall: no hardware cycle for %.3f s after cycle %llu (asked %.3f s); largest torque "
+                "step at the drive %.4f N.m; CAN: SYNC gap %.3f s, %zu master heartbeats in it, torque actual in it "
+                "%d per mille\n", gap, static_cast<unsigned long long>(stalled_at), stall_s, worst_step, sync_gap,
+                heartbeats, torque_mid ? static_cast<int>(static_cast<std::int16_t>(*torque_mid)) : 0);
+    const std::string lockstep_why =
+        c.spy() ? "the virtual bench's plant advances one period per SYNC of the master and no SYNC came; the "
+                  "master's heartbeat went on from its own thread (not tied to the loop in lockstep) and the drive "
+                  "has no RPDO deadline in lockstep, so the drive held its torque (read by SDO in the gap: operation "
+                  "enabled, torque on)"
+                : "the simulated drive lives in the stalled loop";
+    c.write({"loop_stall", "the hardware's loop stopped for " + std::to_string(static_cast<int>(std::lround(stall_s * 1e3))) +
+                 " ms inside its cycle, its process and other threads alive (hw/fault/stall_loop, ~fault_injection)",
+             "", "", "the hardware node's loop thread (the cycle sleeps after publishing its state)",
+             "nothing, by design in lockstep: the stall pauses the simulated world (" + lockstep_why + "); no plant "
+                 "time passed with the torque on, the torque went on without a step; " + det +
+                 ". In real time: loop_stall_rt",
+             std::nullopt, 0, true, false, "none needed: the yoke goes on where it was", fixture});
+  }
+
+  // 10, 11 (CAN only: the simulated drive lives in the yoke's process and stops with it). The process that hosts
   // the yoke's hardware (the CAN master), controller and monitor hung (SIGSTOP), then continued; then killed
   // (SIGKILL). Nothing in it can act: the drive's own consumer of the master's heartbeat (0x1016) must quick-stop
   // it. Wall time, read on the bus: the drive's EMCY 0x8130, then its torque actual 0x6077 and statusword by SDO.

@@ -54,6 +54,9 @@
       <param name="monitor_publisher" value="monitor"/>
       <param name="auto_enable" value="true"/>  <!-- the virtual bench: the hand holds the yoke only from 0.3 s -->
       <param name="lockstep_timeout" value="0.05"/>
+      <!-- The campaign's loop_stall row: hw/fault/stall_loop stops the loop 0.5 s (test-only; refused on a real bus). -->
+      <param name="fault_injection" value="true"/>
+      <param name="loop_stall_duration" value="0.5"/>
       <rosparam if="$(arg _can)" command="load" file="$(arg _bench)" ns="bench_config"/>
       <param if="$(arg _can)" name="can_interface" value="$(arg bus)"/>
       <param if="$(arg _can)" name="eds_file" value="$(find active_yoke)/config/eds/virtual_cia402_drive.eds"/>

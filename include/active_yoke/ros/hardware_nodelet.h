@@ -27,6 +27,7 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
 
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyVerdict.h"
@@ -38,6 +39,7 @@
 #include "active_yoke/core/safety/verdict_heartbeat.h"
 #include "active_yoke/core/hardware/hardware_backend.h"
 #include "active_yoke/core/hardware/latency_histogram.h"
+#include "active_yoke/core/hardware/loop_stall_injection.h"
 #include "active_yoke/core/hardware/rate_estimator.h"
 #include "active_yoke/core/safety/sender_identity.h"
 #include <geometry_msgs/WrenchStamped.h>
@@ -168,6 +170,11 @@ class HardwareNodelet : public nodelet::Nodelet {
   ros::Subscriber command_sub_, verdict_sub_, clock_sub_;
   ros::ServiceServer enable_srv_;
   ros::ServiceServer fixture_srv_;  // sim backend only: the identification fixture (issue 19)
+  // ~fault_injection only (issue 18 item 1, test-only, refused on a real CAN interface): hw/fault/stall_loop
+  // stops the cycle owner for ~loop_stall_duration inside its cycle (core/hardware/loop_stall_injection.h).
+  bool fault_injection_ = false;
+  std::unique_ptr<LoopStallInjector> loop_stall_;
+  ros::ServiceServer stall_srv_;
   ros::WallTimer lockstep_timer_, diagnostics_timer_;
   std::uint64_t warned_unauthorized_ = 0, warned_nonfinite_ = 0, warned_verdicts_ = 0, warned_held_ = 0;  // diagnostics timer only
   std::unique_ptr<diagnostic_updater::Updater> updater_;
