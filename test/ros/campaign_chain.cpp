@@ -14,6 +14,16 @@
 // time, the test injected it.
 #include "campaign_chain_fixture.h"
 
+namespace {
+// How long each "gone" window lasts [cycles], from the last good cycle of what failed: long enough for every
+// row's cut and detection, no longer (CI time: without the controller the clock waits its timeout, 0.1 s wall,
+// for every cycle, and without the monitor the hardware waits its lockstep_timeout and then the controller goes
+// quiet too). The controller's: the watchdog cuts at 6, the monitor's deadline trip (command_slack_cycles 20)
+// comes at 31 and shows in hw/state at 32. The monitor's: the verdict timeout cuts at 22.
+constexpr std::uint64_t kControllerGone = 36;
+constexpr std::uint64_t kMonitorGone = 30;
+}  // namespace
+
 TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
   Campaign c;
   const std::string fixture = "Campaign.TheRosChainFaultsOneAfterTheOther";
@@ -89,8 +99,8 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
   {
     const auto held_at = c.unloadHeld(kController, [&](std::uint64_t k) { return c.lastCommand() >= k; });
     nan_voice = std::make_unique<Voice>("controller", "nan");  // for fault 4: python starts meanwhile
-    ASSERT_TRUE(waitUntil([&] { return c.now() >= c.lastCommand() + 45; }, 60.0));
-    const std::uint64_t ref = held_at ? *held_at : c.lastCommand(), until = ref + 45;
+    ASSERT_TRUE(waitUntil([&] { return c.now() >= c.lastCommand() + kControllerGone; }, 60.0));
+    const std::uint64_t ref = held_at ? *held_at : c.lastCommand(), until = ref + kControllerGone;
     EXPECT_EQ(c.lastCommand(), ref) << "a command after the unload";
     const auto cut = c.cyclesToZero(ref, until);
     ASSERT_TRUE(cut.has_value()) << "the torque at the drive stayed on after the controller was unloaded";
@@ -193,7 +203,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
         << "not every safety/verdict subscriber connected to the stray publisher";
     ASSERT_TRUE(c.unload(kMonitor));
     monitor_voice = std::make_unique<Voice>("monitor", "future");  // for fault 6: python starts meanwhile
-    const std::uint64_t ref = c.frozenVerdict(40), until = ref + 40;
+    const std::uint64_t ref = c.frozenVerdict(kMonitorGone), until = ref + kMonitorGone;
     ASSERT_GT(ref, 0u) << "the hardware's verdict in force kept moving without the monitor";
     c.expectVerdictFrozen(ref, until, "stray verdicts");
     const auto cut = c.cyclesToZero(ref, until);
@@ -230,7 +240,7 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
         << "the stand-in monitor did not start, or not every safety/verdict subscriber connected to it";
     ASSERT_TRUE(c.unload(kMonitor));
     v.speak();
-    const std::uint64_t ref = c.frozenVerdict(40), until = ref + 40;
+    const std::uint64_t ref = c.frozenVerdict(kMonitorGone), until = ref + kMonitorGone;
     ASSERT_GT(ref, 0u) << mode << ": the stand-in's verdicts kept the hardware's verdict in force moving";
     EXPECT_LE(ref, c.lastVerdict(run) + 1) << "the last verdict the hardware took is not the monitor's";
     std::uint64_t fakes = 0;
@@ -365,7 +375,8 @@ TEST(Campaign, TheRosChainFaultsOneAfterTheOther) {
       for (const auto& x : frames) heartbeats += x.t > from && x.t < to && can::frameId(x.f) == hb_cob;
       EXPECT_GE(sync_gap, 0.5 * stall_s) << "no SYNC gap on the bus: the loop did not stall";
       ASSERT_GT(master_hb_ms, 0);
-      EXPECT_GE(static_cast<double>(heartbeats), sync_gap / (1e-3 * master_hb_ms) - 2.0)
+      // (Half of them at least: a starved heartbeat thread sends late, not twice; a dead one sends none.)
+      EXPECT_GE(static_cast<double>(heartbeats), std::max(2.0, 0.5 * sync_gap / (1e-3 * master_hb_ms)))
           << "the master's heartbeat stopped during the stall: the process did not live on";
       EXPECT_TRUE(torque_mid && static_cast<std::int16_t>(*torque_mid) != 0)
           << "the drive's torque went off in the stall: lockstep has no watchdog, something else acted";

@@ -482,6 +482,10 @@ class Campaign {
       ros::WallDuration(0.05).sleep();
       return ros::service::call("/pilot/hw/enable", e) && e.response.success;
     }, 30.0);
+    if (ok && hw_.last()) {
+      enable_accepted_at_ = hw_.last()->cycle;
+      enable_accepted_cmes_ = hw_.last()->torque_measured;
+    }
     return ok ? "" : "hw/enable refused: " + e.response.message;
   }
   bool enableRefused(std::string& message) {
@@ -505,7 +509,7 @@ class Campaign {
         back = k;
         break;
       }
-    ASSERT_GT(back, 0u) << what << ": the torque did not come back at the drive";
+    ASSERT_GT(back, 0u) << what << ": the torque did not come back at the drive (" << recoveryText(from, end) << ")";
     EXPECT_TRUE(onAt(end)) << what << ": no torque at the drive " << kSettle << " cycles after the recovery";
     const auto s = byCycle(hw_.snapshot());
     ASSERT_TRUE(s.count(back));
@@ -516,6 +520,30 @@ class Campaign {
     }
     ASSERT_TRUE(s.count(end));
     EXPECT_EQ(s.at(end)->drive_state, YokeState::DRIVE_ENABLED) << what;
+  }
+
+  // What hw/state said over [from, to] (for a recovery that failed: was the enable taken, what stopped it).
+  std::string recoveryText(std::uint64_t from, std::uint64_t to) const {
+    const auto s = byCycle(hw_.snapshot());
+    std::uint64_t enabled = 0, first_enabled = 0, last_enabled = 0;
+    std::uint32_t bits = 0;
+    double cmes = 0.0;
+    for (std::uint64_t k = from; k <= to; ++k) {
+      if (!s.count(k)) continue;
+      const auto& m = s.at(k);
+      bits |= m->fault_bits;
+      cmes = std::max(cmes, std::fabs(m->torque_measured));
+      if (m->drive_state == YokeState::DRIVE_ENABLED) {
+        ++enabled;
+        if (!first_enabled) first_enabled = k;
+        last_enabled = k;
+      }
+    }
+    std::ostringstream o;
+    o << "hw/state " << from << "-" << to << ": DRIVE_ENABLED in " << enabled << " cycles (" << first_enabled << "-"
+      << last_enabled << "), fault bits " << bitsText(bits) << ", |C_mes| up to " << cmes << " N.m; hw/enable "
+      << "accepted at cycle " << enable_accepted_at_ << " (|C_mes| " << enable_accepted_cmes_ << " N.m)";
+    return o.str();
   }
 
   void write(campaign::Row r) {
@@ -559,6 +587,8 @@ class Campaign {
   Recorder<SafetyState> safety_;
   std::unique_ptr<HoldGate> gate_;
   std::int64_t offset_ = 0;
+  std::uint64_t enable_accepted_at_ = 0;  // the newest hw/state when hw/enable last answered success
+  double enable_accepted_cmes_ = 0.0;
   double start_wall_ = ros::WallTime::now().toSec();
 };
 
