@@ -85,6 +85,10 @@ add_rostest(test/ros/feel_scenarios.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNT
 # Not in CI yet (run by hand: rostest active_yoke feel_test_rigid.test | feel_test_wrong_bench.test): minutes of wall
 # time each on a loaded machine (the Python recorder gates the clock), and the lockstep clock's wait for a recorder
 # can time out at once (docs/force_feel.md); test_feel_test covers the same path on the core simulator.
+# The lockstep clock's wait for its recorder, whatever the interleaving of its onInit and its check timer (the race
+# that let the clock release cycle 0 without the recorder): the clock nodelet in the test node, no suite.
+active_yoke_add_rostest_gtest(feel_test_clock_wait)
+target_link_libraries(rostest_feel_test_clock_wait active_yoke_nodelets)
 
 # Issue 18, the fault campaign of the CAN devices on the virtual CAN bench (sim_can.launch, lockstep): faults from
 # another tool on the pilot's bus, cycles to zero torque at the drive, recovery; one-process and per-yoke layouts.

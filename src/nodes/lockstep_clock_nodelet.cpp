@@ -94,6 +94,17 @@ void LockstepClockNodelet::onInit() {
   }
 
   clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", kCycleTopicQueue);
+  // Everything the callbacks read is set before the first of them can run: onInit runs on the manager's thread,
+  // the callbacks on this nodelet's queue from the moment a subscriber or the check timer exists. (The wait for
+  // the recorder used to start after the check timer: an expiry run before it saw a wait started at 0 s, a
+  // timeout, and released cycle 0 without the recorder; feel_test_wrong_bench lost its first cycles once on a
+  // loaded machine, and test/ros/feel_test_clock_wait.cpp reproduces the interleaving.)
+  const bool held = gate_->held();
+  if (held) wait_started_ = wallNow();
+  // rosbag record (like any node under use_sim_time) subscribes only once the time is valid (non-zero): hence
+  // t_0 = 1 ns. When held, cycle 0 stays until the recorder listens, and is re-sent once (pollSubscriber). Nobody
+  // is connected yet: t_0 is re-sent until every participant answered it (LockstepGate).
+  apply(gate_->start(wallNow()));
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   for (std::size_t i = 0; i < yokes_.size(); ++i) {
     subs_.push_back(nh.subscribe<MotorCommand>(
@@ -114,6 +125,7 @@ void LockstepClockNodelet::onInit() {
   }
   check_timer_ = nh.createWallTimer(ros::WallDuration(std::min(0.01, timeout_ / 4.0)),
                                     [this](const ros::WallTimerEvent&) { onCheckTimer(); });
+  // From here on the callbacks may run: onInit only logs what it read above.
   std::string list;
   for (const auto& y : yokes_) list += " " + y;
   NODELET_INFO("lockstep_clock: T = %.6f s, yokes:%s, gate_coupling %s, timeout %.3f s, duration %.3f s%s",
@@ -121,13 +133,7 @@ void LockstepClockNodelet::onInit() {
                gate.gate_recorder ? (", at most " + std::to_string(gate.recorder_window) + " cycles ahead of " +
                                      recorder_ack_).c_str()
                                   : "");
-  if (gate_->held()) {
-    // rosbag record (like any node under use_sim_time) subscribes only once the time is valid (non-zero):
-    // hence t_0 = 1 ns. Cycle 0 is then held until the recorder listens, and re-sent once.
-    wait_started_ = wallNow();
-    NODELET_INFO("lockstep_clock: waiting for %s to subscribe before cycle 0", wait_for_.c_str());
-  }
-  apply(gate_->start(wallNow()));
+  if (held) NODELET_INFO("lockstep_clock: waiting for %s to subscribe before cycle 0", wait_for_.c_str());
 }
 
 void LockstepClockNodelet::startWallDuration() {
