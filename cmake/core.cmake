@@ -138,6 +138,7 @@ ay_core_library(active_yoke_feel
           ${AY_CORE_SRC}/feel/autopilot_backdrive.cpp ${AY_CORE_SRC}/feel/q_schedule.cpp ${AY_CORE_SRC}/feel/cues.cpp
           ${AY_CORE_SRC}/feel/feel_profile.cpp ${AY_CORE_SRC}/feel/feel_system.cpp
           ${AY_CORE_SRC}/feel/feel_runtime.cpp
+          ${AY_CORE_SRC}/feel/coupled_feel_reference.cpp  # the static reference with the coupling on (offline)
   LINK active_yoke_control active_yoke_util)
 # The feel profile schema (config/feel_profile_config) and the safety check of a profile (robust/feel_profile_check):
 # libraries of their own, so that neither active_yoke_config nor active_yoke_robust depends on core/feel.

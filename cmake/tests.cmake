@@ -95,6 +95,8 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_feel_profile active_yoke_feel_config active_yoke_feel_check)
   ay_core_gtest(test_feel_test yoke_feel_test_bench nlohmann_json::nlohmann_json)
   ay_core_gtest(test_feel_cue_safety active_yoke_feel active_yoke_scenario)
+  ay_core_gtest(test_feel_coupled_reference active_yoke_feel_config active_yoke_scenario active_yoke_coupling
+                active_yoke_hardware)  # issue 20: the spring / priority coupling's static reference
   add_dependencies(test_feel_test yoke_feel_test)
   target_compile_definitions(test_feel_test PRIVATE YOKE_FEEL_TEST_BIN="$<TARGET_FILE:yoke_feel_test>")
 
