@@ -81,10 +81,12 @@ active_yoke_add_rostest_gtest(feel_switch)      # live switch by name and path, 
 add_rostest(test/ros/feel_startup.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME})  # a malformed / unsafe / unknown profile stops the controller, named
 active_yoke_add_rostest_gtest(feel_shaker)      # Fig. 7 with a 1 N.m 14 Hz shaker on: no trip under the relaxed grip, the detector before the current limit
 add_rostest(test/ros/feel_scenarios.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} ${PROJECT_NAME}_generate_messages_py)  # sim.sh's feel_autopilot on both yokes with feel_player.py
-# the feel test through the suite (launch/feel_test.launch, recorded and analysed by yoke_feel_test --recording)
-# Not in CI yet (run by hand: rostest active_yoke feel_test_rigid.test | feel_test_wrong_bench.test): minutes of wall
-# time each on a loaded machine (the Python recorder gates the clock), and the lockstep clock's wait for a recorder
-# can time out at once (docs/force_feel.md); test_feel_test covers the same path on the core simulator.
+# the feel test through the suite (launch/feel_test.launch, recorded and analysed by yoke_feel_test --recording), short
+# plans (9 s of session each); their verdicts (OUT/verdict.json) join the CI's feel report (scripts/feel_report.sh).
+add_rostest(test/ros/feel_test_rigid.test  # both yokes, rigid coupling, transport_pitch: pass against Ja + Jy
+  DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} yoke_feel_test ${PROJECT_NAME}_generate_messages_py)
+add_rostest(test/ros/feel_test_wrong_bench.test  # both yokes, independent, light: the pilot's passes, the copilot's (compensation off) fails P0
+  DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} yoke_feel_test ${PROJECT_NAME}_generate_messages_py)
 # The lockstep clock's wait for its recorder, whatever the interleaving of its onInit and its check timer (the race
 # that let the clock release cycle 0 without the recorder): the clock nodelet in the test node, no suite.
 active_yoke_add_rostest_gtest(feel_test_clock_wait)

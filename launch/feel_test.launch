@@ -26,6 +26,8 @@
        doc="suite:=sim: the copilot yoke's scenario (a wrong bench on purpose: a plan written with --true-sensor-stiffness); empty = hands off"/>
   <arg name="compensate_yoke" default="" doc="suite:=sim: overrides admittance.compensate_yoke (false: a wrong bench on purpose); empty = config value"/>
   <arg name="safe_impedance" default="true" doc="suite:=sim: false lets a profile the safety check refuses fly under the monitors (a wrong bench on purpose: compensation off)"/>
+  <arg name="copilot_compensate_yoke" default="" doc="suite:=sim: overrides admittance.compensate_yoke of the copilot's yoke only (false: a wrong bench on one yoke, the pilot's the right one in the same session); empty = as compensate_yoke"/>
+  <arg name="copilot_safe_impedance" default="$(arg safe_impedance)" doc="suite:=sim: the copilot controller's safe_impedance_check (false with copilot_compensate_yoke:=false: the safety check refuses that bench)"/>
   <arg name="controller" default="pd" doc="inner position controller (the plan's tool_args name the one it was written for)"/>
   <arg name="output" default="log" doc="roslaunch output of the suite nodes: screen | log"/>
   <arg name="exit" default="true" doc="true: the launch ends once the reports are written (the recorder is required)"/>
@@ -53,6 +55,10 @@
        (the defaults, 2 s and 0.5 s, let a stalled copilot drop the rigid coupling to independent for a moment). -->
   <param if="$(eval suite == 'sim')" name="/lockstep_clock/timeout" value="30.0"/>
   <param if="$(eval suite == 'sim')" name="/coupling/lockstep_timeout" value="10.0"/>
+  <!-- A wrong bench on the copilot's yoke only (set after sim.launch's values, which they override). -->
+  <param if="$(eval suite == 'sim' and copilot_compensate_yoke != '')" name="/copilot/yoke_config/admittance/compensate_yoke"
+         type="bool" value="$(arg copilot_compensate_yoke)"/>
+  <param if="$(eval suite == 'sim')" name="/copilot/controller/safe_impedance_check" type="bool" value="$(arg copilot_safe_impedance)"/>
   <node if="$(eval suite == 'sim')" pkg="active_yoke" type="feel_player.py" name="feel_player"
         args="$(arg plan_dir)/feel_test_inputs.yaml"/>
 

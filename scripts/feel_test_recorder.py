@@ -60,6 +60,10 @@ def main():
     if not args.end > 0:
         sys.exit('feel_test_recorder: --end = %g: must be > 0 [s]' % args.end)
     os.makedirs(args.out, exist_ok=True)
+    # A summary of an earlier session in OUT would read as this one's to whoever waits for it (feel_test_suite.py).
+    for stale in ['summary.json'] + [y + '.json' for y in args.yokes]:
+        if os.path.exists(os.path.join(args.out, stale)):
+            os.remove(os.path.join(args.out, stale))
     rospy.init_node('feel_test_recorder')
     lock = threading.Lock()
     rows = {y: [] for y in args.yokes}

@@ -30,6 +30,9 @@ struct BenchOptions {
   double sweep_periods = 40.0;     // ... and at least this many periods of the yoke on the rig (quasi-static) [-]
   double moderate_sweep_time = 4.0;  // the same path, moderate [s]
   double rapid_sweep_time = 2.0;     // and rapid [s]
+  // The plan's timing (the suite's short rostests shorten it; the core report keeps the defaults):
+  double settle = 2.0;          // each test's rest before the rig moves (fade-in, the q filter) [s], >= 0
+  double release_record = 0.0;  // recorded after a free release [s]; 0: max(8, 5 periods), at most 60
 };
 
 struct TestItem {

@@ -430,7 +430,7 @@ Plan makePlan(const BenchOptions& o, const std::vector<std::string>& tests) {
   plan.Dr = o.rig_damping;
   const double q = plan.q, Kr = plan.Kr;
   auto wanted = [&](const std::string& k) { return tests.empty() || std::find(tests.begin(), tests.end(), k) != tests.end(); };
-  const double settle = 2.0;  // fade-in and the q filter
+  const double settle = o.settle;  // fade-in and the q filter
   const double A = p.travel;
   const double Rp = A + staticForce(p, q, A) / Kr, Rn = -A + staticForce(p, q, -A) / Kr;
   const double K1 = scheduleAt(p.schedule, q).gradient * p.force.gradient.positive.segments[0].slope;
@@ -453,7 +453,7 @@ Plan makePlan(const BenchOptions& o, const std::vector<std::string>& tests) {
   if (wanted("moderate")) sweep("moderate", o.moderate_sweep_time);
   if (wanted("rapid")) sweep("rapid", o.rapid_sweep_time);
   const double wn = std::sqrt(std::max(K1, 1e-3) / p.inertia);
-  const double record = std::min(60.0, std::max(8.0, 5.0 * 2.0 * M_PI / wn));
+  const double record = o.release_record > 0.0 ? o.release_record : std::min(60.0, std::max(8.0, 5.0 * 2.0 * M_PI / wn));
   for (int side = 0; side < 2; ++side) {
     const std::string name = side == 0 ? "release_positive" : "release_negative";
     if (!wanted(name)) continue;

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   app.add_option("--sweep-time", sweep_time, "the slow sweep's time, 0 -> +travel -> -travel -> 0 (at least 40 periods of the yoke on the rig) [s]");
   double sweep_periods = 40.0;
   app.add_option("--sweep-periods", sweep_periods, "... and at least this many periods of the yoke on the rig [-]");
+  double settle = 2.0, release_record = 0.0;
+  app.add_option("--settle", settle, "each test's rest before the rig moves [s] (default 2)");
+  app.add_option("--release-record", release_record,
+                 "the time recorded after a free release [s] (default 0: max(8 s, 5 periods of the free yoke))");
   app.add_option("--yoke", yoke_name, "--recording: the yoke's name, for the report");
   app.add_option("--tests", tests_csv, "the tests of the plan, comma separated (static, moderate, rapid, release_positive, "
                                        "release_negative, trim_up, trim_down); default all");
@@ -76,6 +80,12 @@ int main(int argc, char** argv) {
     if (!(std::isfinite(sweep_periods) && sweep_periods >= 5.0))
       throw ConfigError("--sweep-periods = " + std::to_string(sweep_periods) + ": must be >= 5 [-]");
     o.sweep_periods = sweep_periods;
+    if (!(std::isfinite(settle) && settle >= 0.0 && settle <= 60.0))
+      throw ConfigError("--settle = " + std::to_string(settle) + ": must be in [0, 60] [s]");
+    o.settle = settle;
+    if (!(std::isfinite(release_record) && release_record >= 0.0 && release_record <= 60.0))
+      throw ConfigError("--release-record = " + std::to_string(release_record) + ": must be in [0, 60] [s] (0: automatic)");
+    o.release_record = release_record;
     std::vector<std::string> tests;
     for (std::size_t a = 0; !tests_csv.empty() && a <= tests_csv.size();) {
       const std::size_t b = std::min(tests_csv.find(',', a), tests_csv.size());
@@ -105,6 +115,8 @@ int main(int argc, char** argv) {
       if (!tests_csv.empty()) pf << ", --tests, \"" << tests_csv << "\"";  // quoted: a comma list is one argument
       if (sweep_time != 24.0) pf << ", --sweep-time, " << sweep_time;
       if (sweep_periods != 40.0) pf << ", --sweep-periods, " << sweep_periods;
+      if (settle != 2.0) pf << ", --settle, " << settle;
+      if (release_record != 0.0) pf << ", --release-record, " << release_record;
       if (q >= 0.0) pf << ", --q, " << q;
       if (!yoke_file.empty()) pf << ", --yoke-config, " << yoke_file;
       pf << "]\ntests:";

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Issue 20 (feel_test_rigid.test, feel_test_wrong_bench.test): the feel test flown on the suite (launch/feel_test.launch,
 lockstep, both yokes) and analysed from the recording by yoke_feel_test --recording. Params: ~out (the launch's out
-directory), ~expect: pass (every yoke passes every test) | compensation_off (every yoke fails its free-release
-periods, P0 long: the felt inertia Ja + Jy), ~reference_inertia [kg.m^2] (the reports' reference Ja), ~tests (the
-test names every report must hold)."""
+directory), ~expect: pass (the yoke passes every test) | compensation_off (the yoke fails its free-release
+periods, P0 long: the felt inertia Ja + Jy), for every yoke or as a mapping yoke -> expectation,
+~reference_inertia [kg.m^2] (the reports' reference Ja), ~tests (the test names every report must hold).
+Writes OUT/verdict.json (each yoke's expectation and whether its report met it), which scripts/feel_report.sh
+puts in the CI's feel report."""
 import json
 import os
 import time
@@ -20,6 +22,11 @@ class FeelTestSuite(unittest.TestCase):
         expect = rospy.get_param('~expect')
         names = rospy.get_param('~tests')
         ref_ja = float(rospy.get_param('~reference_inertia'))
+        expects = expect if isinstance(expect, dict) else {y: expect for y in YOKES}
+        verdict = {'test': rospy.get_param('~test_name', os.path.basename(out.rstrip('/'))), 'out': out, 'yokes': {}}
+        verdict_path = os.path.join(out, 'verdict.json')
+        if os.path.exists(verdict_path):
+            os.remove(verdict_path)
         summary = os.path.join(out, 'summary.json')
         end = time.time() + 540.0
         while time.time() < end and not os.path.exists(summary):
@@ -28,6 +35,10 @@ class FeelTestSuite(unittest.TestCase):
         with open(summary) as f:
             s = json.load(f)
         for y in YOKES:
+            expect = expects[y]
+            verdict['yokes'][y] = {'expect': expect, 'met': False, 'json': s['yokes'][y]['json']}
+            with open(verdict_path, 'w') as f:
+                json.dump(verdict, f, indent=1)
             with open(s['yokes'][y]['json']) as f:
                 r = json.load(f)
             tests = {t['name']: t for t in r['tests']}
@@ -52,6 +63,10 @@ class FeelTestSuite(unittest.TestCase):
                 p0 = tests['dynamic_positive.P0']
                 self.assertFalse(p0['pass'], y)
                 self.assertGreater(p0['measured'], p0['reference'], '%s: the heavier felt inertia lengthens P0' % y)
+            verdict['yokes'][y]['met'] = True
+            verdict['yokes'][y]['failed_tests'] = [n for n, t in tests.items() if not t['pass']]
+            with open(verdict_path, 'w') as f:
+                json.dump(verdict, f, indent=1)
 
 
 if __name__ == '__main__':

@@ -3,12 +3,12 @@
 name: feel_test_light_aircraft_pitch
 description: "feel test rig: release_positive@2"
 controller: config/controllers/pd.yaml
-duration: 15.5
+duration: 9
 pilot:
   impedance: {Jp: 0.0, Dp: 1, Kp: 8}
   events:
-    - {type: clench, t: 7.5, rise_time: 0.0, Jp: 0.0, Dp: 0.0, Kp: 0.0}
+    - {type: clench, t: 6, rise_time: 0.0, Jp: 0.0, Dp: 0.0, Kp: 0.0}
   torque:
-    - {shape: ramp_hold, t_start: 4, ramp_time: 1.5, amplitude: 2.67}
-    - {shape: step, t_start: 4, duration: 1.5, amplitude: 0.2225}
-    - {shape: step, t_start: 7.5, amplitude: -2.67}
+    - {shape: ramp_hold, t_start: 2.5, ramp_time: 1.5, amplitude: 2.67}
+    - {shape: step, t_start: 2.5, duration: 1.5, amplitude: 0.2225}
+    - {shape: step, t_start: 6, amplitude: -2.67}

@@ -3,4 +3,4 @@
 profile: light_aircraft_pitch
 period: 0.01
 timeline:
-  - {from: 0.0, to: 16.5, flight: {q: 0, on_ground: true}}
+  - {from: 0.0, to: 10, flight: {q: 0, on_ground: true}}

@@ -1,6 +1,6 @@
 # Written by yoke_feel_test --write-scenario: the plan the recorded session is analysed with.
 profile: light_aircraft_pitch
-end: 15.5
-tool_args: [--controller, pd, --tests, "release_positive"]
+end: 9
+tool_args: [--controller, pd, --tests, "release_positive", --settle, 0.5, --release-record, 3]
 tests:
-  - {test: release_positive, from: 2, to: 15.5}
+  - {test: release_positive, from: 2, to: 9}

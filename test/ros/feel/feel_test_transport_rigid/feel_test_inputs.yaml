@@ -3,5 +3,4 @@
 profile: transport_pitch
 period: 0.01
 timeline:
-  - {from: 0.0, to: 23.5, flight: {q: 3000, on_ground: true}}
-  - {from: 17.5, to: 21.5, trim: {command: 1}}
+  - {from: 0.0, to: 10, flight: {q: 3000, on_ground: true}}
