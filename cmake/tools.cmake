@@ -18,6 +18,7 @@ install(TARGETS yoke_identify RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATI
 # yoke_feel_test (issue 20): the control-feel tests of a feel profile; the bench is a library for its gtest.
 add_library(yoke_feel_test_bench STATIC src/tools/yoke_feel_test_bench.cpp)
 target_link_libraries(yoke_feel_test_bench active_yoke_feel_config active_yoke_feel active_yoke_scenario)
+target_link_libraries(yoke_feel_test_bench active_yoke_coupling active_yoke_hardware)  # the spring-coupled pair (issue 20)
 add_executable(yoke_feel_test src/tools/yoke_feel_test_main.cpp)
 target_link_libraries(yoke_feel_test yoke_feel_test_bench active_yoke_feel_check CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS yoke_feel_test RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -19,10 +19,10 @@
   <arg name="plan_dir" default="$(find active_yoke)/config/scenarios/feel_test/$(arg profile)"
        doc="the plan: feel_test.yaml (the rig as the pilot model), feel_test_inputs.yaml, feel_test_plan.yaml (yoke_feel_test --write-scenario)"/>
   <arg name="suite" default="sim" doc="sim: sim.launch in lockstep, the rig in the sim's pilot model | bench: bench.launch on the CAN bench"/>
-  <arg name="coupling" default="independent" doc="independent: the rig on both yokes, each analysed on its own | rigid: the rig on the pilot's yoke, the copilot's hands off, both analysed against the pilot's force"/>
+  <arg name="coupling" default="independent" doc="independent: the rig on both yokes, each analysed on its own | rigid: the rig on the pilot's yoke, the copilot's hands off, both analysed against the pilot's force | spring: the rig on the pilot's yoke, the copilot's hands off, the pilot's analysed against the spring-coupled pair (a plan written with the option coupling spring)"/>
   <arg name="out" default="/tmp/active_yoke_feel_test" doc="the directory of the recordings (CSV), the reports (JSON) and the figures (PNG)"/>
   <arg name="force" default="$(eval 'rig' if suite == 'sim' else 'sensor')" doc="rig: the rig's spring on the plan's path is the force gauge | sensor: the bench's torque sensor"/>
-  <arg name="copilot_scenario" default="$(eval '' if coupling == 'rigid' else plan_dir + '/feel_test.yaml')"
+  <arg name="copilot_scenario" default="$(eval '' if coupling in ('rigid', 'spring') else plan_dir + '/feel_test.yaml')"
        doc="suite:=sim: the copilot yoke's scenario (a wrong bench on purpose: a plan written with --true-sensor-stiffness); empty = hands off"/>
   <arg name="compensate_yoke" default="" doc="suite:=sim: overrides admittance.compensate_yoke (false: a wrong bench on purpose); empty = config value"/>
   <arg name="safe_impedance" default="true" doc="suite:=sim: false lets a profile the safety check refuses fly under the monitors (a wrong bench on purpose: compensation off)"/>
@@ -69,7 +69,7 @@
   </include>
 
   <arg name="_recorder_args" value="$(eval '--plan ' + plan_dir + '/feel_test_plan.yaml --out ' + out + ' --profile ' + profile
-      + ' --coupling ' + coupling + ' --force ' + force + (' --force-from pilot' if coupling == 'rigid' else '')
+      + ' --coupling ' + coupling + ' --force ' + force + (' --force-from pilot' if coupling in ('rigid', 'spring') else '')
       + (' --exit' if exit else '') + ('' if suite == 'sim' else ' --clock first'))"/>
   <node pkg="active_yoke" type="feel_test_recorder.py" name="feel_test_recorder" output="screen" required="$(arg exit)"
         args="$(arg _recorder_args)"/>

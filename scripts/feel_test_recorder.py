@@ -6,12 +6,14 @@ OUT/<yoke>.csv (t, theta, omega, torque) and runs yoke_feel_test --recording on 
 position and force get the same tests, references, JSON (OUT/<yoke>.json) and figures (OUT/<yoke>_*.png) as the
 core simulator's report; OUT/summary.json holds every yoke's verdict.
   feel_test_recorder.py --plan PLAN.yaml --out DIR --profile P [--yokes pilot copilot] [--coupling independent|rigid]
-      [--force rig|sensor] [--force-from YOKE] [--clock session|first] [--exit] [-- extra yoke_feel_test options]
+      [--coupling independent|rigid|spring] [--force rig|sensor] [--force-from YOKE] [--clock session|first] [--exit]
+      [-- extra yoke_feel_test options]
 PLAN.yaml (yoke_feel_test --write-scenario) gives the end and the options the plan was written with (tool_args).
 --clock first: the session's clock starts at the first sample (real time: stamps are wall time); session (the
 default, lockstep): the stamps are the session's clock.
 --force-from YOKE: the force is the rig's on YOKE (rigid coupling: the rig flies the pilot's yoke, the copilot's
-is analysed against the pilot's force)."""
+is analysed against the pilot's force; spring coupling: only YOKE is analysed, against the spring-coupled pair's
+references)."""
 import argparse
 import json
 import os
@@ -47,7 +49,7 @@ def main():
     ap.add_argument('--clock', default='session', choices=['session', 'first'])
     ap.add_argument('--profile', required=True)
     ap.add_argument('--yokes', nargs='+', default=['pilot', 'copilot'])
-    ap.add_argument('--coupling', default='independent', choices=['independent', 'rigid'])
+    ap.add_argument('--coupling', default='independent', choices=['independent', 'rigid', 'spring'])
     ap.add_argument('--force', default='rig', choices=['rig', 'sensor'])
     ap.add_argument('--force-from', default='')
     ap.add_argument('--exit', action='store_true', help='end (and with required="true" the launch) when done')
@@ -55,6 +57,13 @@ def main():
     with open(args.plan) as f:
         plan = yaml.safe_load(f) or {}
     extra = [str(a) for a in plan.get('tool_args', [])] + extra
+    # A plan for the spring-coupled pair has its rig path against the pair's force (yoke_feel_test --coupling
+    # spring --write-scenario): analysed under any other coupling, or another plan under spring, the rig's force
+    # would be computed on a path that was not flown.
+    if (plan.get('coupling', '') == 'spring') != (args.coupling == 'spring'):
+        sys.exit('feel_test_recorder: --coupling %s with a plan written for coupling %s (%s): write the plan with the '
+                 'same coupling (yoke_feel_test --coupling spring --write-scenario DIR)'
+                 % (args.coupling, plan.get('coupling', 'independent or rigid'), args.plan))
     if args.end <= 0:
         args.end = float(plan.get('end', 0.0))
     if not args.end > 0:
@@ -121,6 +130,11 @@ def main():
             for r in rows[y]:
                 f.write('%.6f,%.9g,%.9g,%.9g\n' % r)
     for y in args.yokes:
+        if args.coupling == 'spring' and args.force_from and y != args.force_from:
+            # The spring-coupled copilot's yoke does not reach the travel: the rig's yoke is analysed (yoke_feel_test).
+            summary['yokes'][y] = {'exit': None, 'pass': None, 'samples': len(rows[y]), 'analysed': False,
+                                   'first': rows[y][0][0] if rows[y] else None, 'json': None}
+            continue
         out = os.path.join(args.out, y + '.json')
         cmd = [feel_test, '--profile', args.profile, '--json', out, '--recording', os.path.join(args.out, y + '.csv'),
                '--force', args.force, '--coupling', args.coupling, '--yoke', y] + extra

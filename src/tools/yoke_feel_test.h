@@ -6,6 +6,7 @@
 // ideal feel (Ja theta'' = C_rig - F(theta, omega), RK4 at 0.1 ms, no plant, no servo) under the same rig.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ struct BenchOptions {
   // The plan's timing (the suite's short rostests shorten it; the core report keeps the defaults):
   double settle = 2.0;          // each test's rest before the rig moves (fade-in, the q filter) [s], >= 0
   double release_record = 0.0;  // recorded after a free release [s]; 0: max(8, 5 periods), at most 60
+  // The suite's pair joined by the coupling's spring (coupling:=spring, the rig on the pilot's yoke, the copilot's
+  // hands off): the plan's rig path reaches the travel against the pair's static force
+  // (core/feel/coupled_feel_reference.h) [N.m/rad]; 0: a single yoke.
+  double spring_stiffness = 0.0;
 };
 
 struct TestItem {
@@ -112,8 +117,23 @@ enum class ForceSource {
 // `force_rec`: the force is taken from that recording (the rig's yoke) and the positions from `rec` (a yoke
 // coupled to it): the force the pilot applies against where the other yoke is. `reference_inertia` > 0 replaces
 // the profile's Ja in the ideal feel (the coupled pair's, see docs/force_feel.md).
+// The pair joined by the coupling's spring (coupling:=spring; both yokes on the same profile, the rig on the
+// pilot's, the copilot's hands off), the pilot's yoke analysed: the references are the pair's, the ideal feels
+// joined by the spring under the rig (RK4), the gradients the slopes of the derived static force
+// (core/feel/coupled_feel_reference.h). (The copilot's yoke does not reach the travel: not analysed.)
+struct SpringReference {
+  double Kc = 0.0;  // [N.m/rad] > 0
+  double Dc = 0.0;  // [N.m.s/rad] >= 0
+};
 Report analyseRecording(const FeelProfile& profile, const Plan& plan, const Recording& rec, ForceSource force,
-                        const Recording* force_rec = nullptr, double reference_inertia = 0.0);
+                        const Recording* force_rec = nullptr, double reference_inertia = 0.0,
+                        const SpringReference* spring = nullptr);
+
+// The plan flown by the pair joined by the coupling's spring on the core simulator: the pilot's yoke as
+// flyScenarioOnCore's, the copilot's hands off on the same profile, core/coupling's spring law with the coupling
+// node's one-cycle delay. [0] the pilot's recording, [1] the copilot's.
+std::array<Recording, 2> flySpringPairOnCore(const BenchOptions& options, const Plan& plan, const std::string& scenario,
+                                             double Kc, double Dc);
 
 }  // namespace feel_test
 }  // namespace active_yoke

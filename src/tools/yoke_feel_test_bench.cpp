@@ -10,6 +10,9 @@
 #include "active_yoke/core/config/factories.h"
 #include "active_yoke/core/config/scenario_config.h"
 #include "active_yoke/core/control/control_law.h"
+#include "active_yoke/core/coupling/coupling_law.h"
+#include "active_yoke/core/feel/coupled_feel_reference.h"
+#include "active_yoke/core/hardware/rate_estimator.h"
 #include "active_yoke/core/feel/feel_system.h"
 #include "active_yoke/core/sim/yoke_plant_sim.h"
 #include "yoke_feel_test.h"
@@ -177,6 +180,55 @@ Trace reference(const FeelProfile& p, double q, const Rig& rig, double duration)
   return tr;
 }
 
+// The ideal pair joined by the spring under the same rig: Ja theta1'' = C_rig - F(theta1, omega1) + tau,
+// Ja theta2'' = -F(theta2, omega2) - tau, tau = Kc (theta2 - theta1) + Dc (omega2 - omega1), RK4 at 0.1 ms, sampled
+// at 1 ms; the trace's angle is the pilot's yoke's, its force the rig's.
+Trace referencePair(const FeelProfile& p, double q, const Rig& rig, double duration, const SpringReference& sp) {
+  const FeelModulation m = referenceModulation(p, q);
+  const double h = 1e-4, J = p.inertia;
+  using State = std::array<double, 4>;  // theta1, omega1, theta2, omega2
+  auto deriv = [&](double s, const State& x) {
+    const double tau = sp.Kc * (x[2] - x[0]) + sp.Dc * (x[3] - x[1]);
+    return State{x[1], (rig.force(s, x[0], x[1]) - evaluateForceLaw(p.force, m, x[0], x[1]).force + tau) / J, x[3],
+                 (-evaluateForceLaw(p.force, m, x[2], x[3]).force - tau) / J};
+  };
+  auto axpy = [](const State& x, double a, const State& d) {
+    return State{x[0] + a * d[0], x[1] + a * d[1], x[2] + a * d[2], x[3] + a * d[3]};
+  };
+  Trace tr;
+  State x{0.0, 0.0, 0.0, 0.0};
+  double s = 0.0;
+  const long n = std::lround(duration / 1e-3);
+  for (long k = 0; k < n; ++k) {
+    tr.t.push_back(s);
+    tr.theta.push_back(x[0]);
+    tr.force.push_back(rig.force(s, x[0], x[1]));
+    for (int i = 0; i < 10; ++i) {
+      const State k1 = deriv(s, x), k2 = deriv(s + h / 2, axpy(x, h / 2, k1)), k3 = deriv(s + h / 2, axpy(x, h / 2, k2)),
+                  k4 = deriv(s + h, axpy(x, h, k3));
+      for (int j = 0; j < 4; ++j) x[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+      s = (k * 10 + i + 1) * h;
+    }
+  }
+  return tr;
+}
+
+// The least-squares slope of the pair's derived static force (no friction: the gradients are the mean of both
+// directions) against the pilot's yoke's angle over [x0, x1].
+double springSlope(const FeelProfile& p, double q, const SpringReference& sp, double x0, double x1) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (int i = 0; i <= 50; ++i) {
+    const double x = x0 + (x1 - x0) * i / 50.0;
+    const double y = springCoupledStatic(p, p, q, sp.Kc, x, 0.0).force;
+    n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
 // Static force of the ideal law at theta, moving away from the neutral (friction at its Coulomb level).
 double staticForce(const FeelProfile& p, double q, double theta) {
   const FeelModulation m = referenceModulation(p, q);
@@ -288,7 +340,10 @@ TrimSchedule trimOf(const Segment& seg) {
 using Measure = std::function<Trace(const Segment&)>;
 
 // Every test of the plan: `measure` flies a segment (from rest, its clock from 0) and returns its trace.
-Report analyse(const FeelProfile& p, const Plan& plan, const Measure& measure) {
+Report analyse(const FeelProfile& p, const Plan& plan, const Measure& measure, const SpringReference* spring = nullptr) {
+  const auto referenceOf = [&](const Rig& rig, double duration) {
+    return spring ? referencePair(p, plan.q, rig, duration, *spring) : reference(p, plan.q, rig, duration);
+  };
   Report rep;
   rep.profile = profileName(p);
   const double q = plan.q;
@@ -301,7 +356,7 @@ Report analyse(const FeelProfile& p, const Plan& plan, const Measure& measure) {
     const Rig rig = rigOf(plan, seg);
     if (seg.test == "static") {
       // ---- static: one slow uninterrupted sweep 0 -> +travel -> -travel -> 0 (Part 60 A 2.a.1) ----
-      const Trace mb = measure(seg), rb = reference(p, q, rig, seg.duration);
+      const Trace mb = measure(seg), rb = referenceOf(rig, seg.duration);
       rep.diverged = rep.diverged || mb.diverged;
       const std::size_t b0 = indexAt(mb, seg.t[1]), b1 = indexAt(mb, seg.t[2]),
                         b2 = indexAt(mb, 0.5 * (seg.t[2] + seg.t[3])), b3 = indexAt(mb, seg.t[3]),
@@ -336,7 +391,7 @@ Report analyse(const FeelProfile& p, const Plan& plan, const Measure& measure) {
           const double x0 = side == 0 ? lo : -hi, x1 = side == 0 ? hi : -lo;
           const double s_out = slope(mb, out_m.first, out_m.second, x0, x1),
                        s_ret = slope(mb, ret_m.first, ret_m.second, x0, x1);
-          const double ref = scale * gs.segments[i].slope;
+          const double ref = spring ? springSlope(p, q, *spring, x0, x1) : scale * gs.segments[i].slope;
           rep.tests.push_back(item(std::string("static.gradient_") + tag + "[" + std::to_string(i) + "]",
                                    0.5 * (s_out + s_ret), ref, 0.1 * ref, "N.m/rad"));
         }
@@ -355,7 +410,7 @@ Report analyse(const FeelProfile& p, const Plan& plan, const Measure& measure) {
       // ---- moderate and rapid sweeps (Part 60 A 2.a, "moderate and rapid sweeps"): the same stop-to-stop path
       // in less time; the yoke's inertia and damping now show in the force, so the reference is the ideal feel
       // under the same rig (dynamics included): the peak force each way, +-max(10 %, 5 lbf x lever arm) ----
-      const Trace ms = measure(seg), rs = reference(p, q, rig, seg.duration);
+      const Trace ms = measure(seg), rs = referenceOf(rig, seg.duration);
       rep.diverged = rep.diverged || ms.diverged;
       const std::size_t i0 = indexAt(ms, seg.t[1]), i1 = std::min(indexAt(ms, seg.t[4]), ms.t.size());
       const std::size_t j1 = std::min(indexAt(rs, seg.t[4]), rs.t.size());
@@ -372,7 +427,7 @@ Report analyse(const FeelProfile& p, const Plan& plan, const Measure& measure) {
     } else if (seg.test.rfind("release_", 0) == 0) {
       // ---- dynamic: free release from 40 % of travel (Part 60 A 2.b, Att. 2) ----
       const std::string tag = seg.test.substr(8);
-      const Trace md = measure(seg), rd = reference(p, q, rig, seg.duration);
+      const Trace md = measure(seg), rd = referenceOf(rig, seg.duration);
       rep.diverged = rep.diverged || md.diverged;
       const std::size_t ir = indexAt(md, seg.release);
       rep.curves.push_back(curve("release_" + tag + "_measured", md, ir, md.t.size(), false, seg.release));
@@ -432,7 +487,12 @@ Plan makePlan(const BenchOptions& o, const std::vector<std::string>& tests) {
   auto wanted = [&](const std::string& k) { return tests.empty() || std::find(tests.begin(), tests.end(), k) != tests.end(); };
   const double settle = o.settle;  // fade-in and the q filter
   const double A = p.travel;
-  const double Rp = A + staticForce(p, q, A) / Kr, Rn = -A + staticForce(p, q, -A) / Kr;
+  // The force the rig holds at theta (the pilot's yoke): the yoke's own, or the spring-coupled pair's.
+  const auto holding = [&](double th) {
+    return o.spring_stiffness > 0.0 ? springCoupledStatic(p, p, q, o.spring_stiffness, th, th >= 0 ? 1.0 : -1.0).force
+                                    : staticForce(p, q, th);
+  };
+  const double Rp = A + holding(A) / Kr, Rn = -A + holding(-A) / Kr;
   const double K1 = scheduleAt(p.schedule, q).gradient * p.force.gradient.positive.segments[0].slope;
   double at = 0.0;
   auto add = [&](Segment s) {
@@ -458,7 +518,7 @@ Plan makePlan(const BenchOptions& o, const std::vector<std::string>& tests) {
     const std::string name = side == 0 ? "release_positive" : "release_negative";
     if (!wanted(name)) continue;
     const double th0 = (side == 0 ? 1.0 : -1.0) * 0.4 * A;
-    const double R = th0 + staticForce(p, q, th0) / Kr;
+    const double R = th0 + holding(th0) / Kr;
     Segment s;
     s.test = name;
     s.t = {0.0, settle, settle + 1.5, settle + 3.5};
@@ -523,7 +583,10 @@ Recording readRecordingCsv(const std::string& path) {
 }
 
 Report analyseRecording(const FeelProfile& profile_in, const Plan& plan, const Recording& rec, ForceSource force,
-                        const Recording* force_rec, double reference_inertia) {
+                        const Recording* force_rec, double reference_inertia, const SpringReference* spring) {
+  if (spring && !(std::isfinite(spring->Kc) && spring->Kc > 0.0 && std::isfinite(spring->Dc) && spring->Dc >= 0.0))
+    throw std::invalid_argument("the spring coupling's Kc = " + std::to_string(spring->Kc) + " [N.m/rad] must be > 0, Dc = " +
+                                std::to_string(spring->Dc) + " [N.m.s/rad] >= 0");
   FeelProfile profile = profile_in;
   if (reference_inertia > 0.0) profile.inertia = reference_inertia;
   const Recording& frec = force_rec ? *force_rec : rec;
@@ -563,7 +626,7 @@ Report analyseRecording(const FeelProfile& profile_in, const Plan& plan, const R
     }
     return tr;
   };
-  return analyse(profile, plan, measure);
+  return analyse(profile, plan, measure, spring);
 }
 
 Recording flyScenarioOnCore(const BenchOptions& o, const Plan& plan, const std::string& scenario_file) {
@@ -610,6 +673,81 @@ Recording flyScenarioOnCore(const BenchOptions& o, const Plan& plan, const std::
     rec.torque.push_back(m.torque_measured);
     if (!std::isfinite(m.x_true(0)) || std::abs(m.x_true(0)) > 3.0) break;
     plant.advance();
+  }
+  return rec;
+}
+
+std::array<Recording, 2> flySpringPairOnCore(const BenchOptions& o, const Plan& plan, const std::string& scenario_file,
+                                             double Kc, double Dc) {
+  const ScenarioConfig scenario = loadScenarioConfig(scenario_file);
+  YokeConfig yoke = o.yoke;
+  if (o.compensation >= 0) yoke.compensate_yoke = o.compensation == 1;
+  PilotModel hands_off;
+  hands_off.impedance = PilotImpedanceProfile(PilotImpedance{0.0, 0.0, 0.0}, {});
+  YokePlantSim plants[2] = {YokePlantSim(makeScenarioPlantSimConfig(yoke, scenario), scenario.pilot),
+                            YokePlantSim(makeScenarioPlantSimConfig(yoke, scenario), hands_off)};
+  const double T = plants[0].samplePeriod();
+  const ForceLawParams& f = o.profile.force;
+  auto makeLaw = [&] {
+    return YokeControlLaw(makeController(o.controller, T),
+                          AdmittanceParams{o.profile.inertia, f.damping, f.gradient.positive.segments[0].slope},
+                          makeControlLawConfig(yoke));
+  };
+  YokeControlLaw laws[2] = {makeLaw(), makeLaw()};
+  FeelSystemConfig fc;
+  fc.sample_time = T;
+  fc.fallback_on_stale_link = false;
+  FeelSystem feels[2] = {FeelSystem(o.profile, o.profile, fc), FeelSystem(o.profile, o.profile, fc)};
+  for (int i = 0; i < 2; ++i) laws[i].setForceLaw(&feels[i]);
+  // The hardware node's rate estimate, as the coupling node reads hw/state.
+  YokeRateEstimator rates[2] = {YokeRateEstimator(T, 100.0), YokeRateEstimator(T, 100.0)};
+  CouplingLawConfig cc;
+  cc.sample_time = T;
+  cc.gains.Kc = Kc;
+  cc.gains.Dc = Dc;
+  CouplingLaw coupling(cc);
+  coupling.setMode(CouplingMode::kSpring);
+  FeelInputs in;
+  in.dynamic_pressure = plan.q;
+  in.on_ground = true;
+  std::array<Recording, 2> rec;
+  PlantMeasurement m[2];
+  double tau[2] = {0.0, 0.0};  // the coupling's answer to cycle k - 1, used at cycle k (lockstep)
+  const long n = std::lround(plan.end() / T) + 1;
+  for (long k = 0; k < n; ++k) {
+    CouplingYokeInput ci[2];
+    for (int i = 0; i < 2; ++i) {
+      m[i] = plants[i].measure();
+      if (k == 0) laws[i].start(m[i].theta_y, m[i].theta_m, m[i].torque_measured);
+      const double t = m[i].t;
+      in.flight_stamp = in.autopilot_stamp = in.trim_stamp = t;
+      in.trim = TrimInput{};
+      for (const Segment& sg : plan.segments) {
+        const double t0 = plan.lead + sg.start;
+        if (sg.trim != 0 && t >= t0 + sg.trim_on && t < t0 + sg.trim_off)
+          in.trim.command = sg.trim > 0 ? TrimCommand::kUp : TrimCommand::kDown;
+      }
+      feels[i].update(t, in, laws[i].admittance().theta(), m[i].torque_measured);
+      ControlLawInput li;
+      li.theta_y = m[i].theta_y;
+      li.theta_m = m[i].theta_m;
+      li.torque_measured = m[i].torque_measured;
+      li.external_torque = tau[i];
+      plants[i].command(laws[i].step(li).torque_command);
+      ci[i].theta_y = m[i].theta_y;
+      ci[i].omega_y = rates[i].update(m[i].theta_y);
+      ci[i].torque_measured = m[i].torque_measured;
+      ci[i].fresh = true;
+      rec[i].t.push_back(t);
+      rec[i].theta.push_back(m[i].x_true(0));
+      rec[i].omega.push_back(m[i].x_true(2));
+      rec[i].torque.push_back(m[i].torque_measured);
+    }
+    const CouplingOutput out = coupling.update(ci[0], ci[1]);
+    tau[0] = out.torque_pilot;
+    tau[1] = out.torque_copilot;
+    if (!std::isfinite(m[0].x_true(0)) || std::abs(m[0].x_true(0)) > 3.0 || std::abs(m[1].x_true(0)) > 3.0) break;
+    for (auto& pl : plants) pl.advance();
   }
   return rec;
 }

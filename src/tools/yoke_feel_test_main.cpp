@@ -14,10 +14,15 @@
 #include "active_yoke/core/config/config_error.h"
 #include "active_yoke/core/config/feel_profile_config.h"
 #include "active_yoke/core/config/package_root.h"
+#include "active_yoke/core/coupling/coupling_law.h"
 #include "active_yoke/core/robust/feel_profile_check.h"
 #include "yoke_feel_test.h"
 
 using namespace active_yoke;
+
+namespace {
+CouplingGains ay_default_gains() { return CouplingGains{}; }  // the coupling node's defaults (cfg/Coupling.cfg)
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Part 60 style control-feel tests of a feel profile on the simulated yoke (no ROS master)"};
@@ -35,8 +40,13 @@ int main(int argc, char** argv) {
   app.add_option("--force", force_source, "--recording: rig (the rig's spring on the plan's path) | sensor (the torque sensor)")
       ->check(CLI::IsMember({"rig", "sensor"}));
   app.add_option("--coupling", coupling,
-                 "--recording: the coupling in force: independent | rigid (the reference is the coupled pair's, Ja + Jy)")
-      ->check(CLI::IsMember({"independent", "rigid"}));
+                 "the coupling in force: independent | rigid (--recording: the reference is the coupled pair's, Ja + Jy) | "
+                 "spring (the pair joined by the coupling's spring, the copilot's hands off: the plan's path and the "
+                 "references are the pair's)")
+      ->check(CLI::IsMember({"independent", "rigid", "spring"}));
+  double spring_k = ay_default_gains().Kc, spring_d = ay_default_gains().Dc;
+  app.add_option("--spring-stiffness", spring_k, "--coupling spring: the coupling's Kc [N.m/rad] (default: the coupling node's)");
+  app.add_option("--spring-damping", spring_d, "--coupling spring: the coupling's Dc [N.m.s/rad] (default: the coupling node's)");
   double sweep_time = 24.0;
   app.add_option("--sweep-time", sweep_time, "the slow sweep's time, 0 -> +travel -> -travel -> 0 (at least 40 periods of the yoke on the rig) [s]");
   double sweep_periods = 40.0;
@@ -86,6 +96,13 @@ int main(int argc, char** argv) {
     if (!(std::isfinite(release_record) && release_record >= 0.0 && release_record <= 60.0))
       throw ConfigError("--release-record = " + std::to_string(release_record) + ": must be in [0, 60] [s] (0: automatic)");
     o.release_record = release_record;
+    if (coupling == "spring") {
+      if (!(std::isfinite(spring_k) && spring_k > 0.0 && spring_k <= 500.0))
+        throw ConfigError("--spring-stiffness = " + std::to_string(spring_k) + ": must be in (0, 500] [N.m/rad]");
+      if (!(std::isfinite(spring_d) && spring_d >= 0.0 && spring_d <= 20.0))
+        throw ConfigError("--spring-damping = " + std::to_string(spring_d) + ": must be in [0, 20] [N.m.s/rad]");
+      o.spring_stiffness = spring_k;
+    }
     std::vector<std::string> tests;
     for (std::size_t a = 0; !tests_csv.empty() && a <= tests_csv.size();) {
       const std::size_t b = std::min(tests_csv.find(',', a), tests_csv.size());
@@ -111,12 +128,17 @@ int main(int argc, char** argv) {
       std::ofstream pf(write_dir + "/feel_test_plan.yaml");
       pf.precision(12);
       pf << "# Written by yoke_feel_test --write-scenario: the plan the recorded session is analysed with.\n";
-      pf << "profile: " << profile << "\nend: " << plan.end() << "\ntool_args: [--controller, " << controller;
+      pf << "profile: " << profile << "\nend: " << plan.end();
+      // The rig's path is the spring-coupled pair's: the recorder refuses to analyse it under another coupling.
+      if (coupling == "spring") pf << "\ncoupling: spring";
+      pf << "\ntool_args: [--controller, " << controller;
       if (!tests_csv.empty()) pf << ", --tests, \"" << tests_csv << "\"";  // quoted: a comma list is one argument
       if (sweep_time != 24.0) pf << ", --sweep-time, " << sweep_time;
       if (sweep_periods != 40.0) pf << ", --sweep-periods, " << sweep_periods;
       if (settle != 2.0) pf << ", --settle, " << settle;
       if (release_record != 0.0) pf << ", --release-record, " << release_record;
+      if (coupling == "spring" && spring_k != CouplingGains{}.Kc) pf << ", --spring-stiffness, " << spring_k;
+      if (coupling == "spring" && spring_d != CouplingGains{}.Dc) pf << ", --spring-damping, " << spring_d;
       if (q >= 0.0) pf << ", --q, " << q;
       if (!yoke_file.empty()) pf << ", --yoke-config, " << yoke_file;
       pf << "]\ntests:";
@@ -138,9 +160,15 @@ int main(int argc, char** argv) {
       // yoke whose admittance (Ja - Jy with compensation) gets the pilot's torque minus both yokes' own inertia
       // reactions, Jy theta'' each; one of them is compensated, so the pilot feels Ja + Jy and the profile's force.
       if (coupling == "rigid") reference_inertia = o.profile.inertia + o.yoke.plant.Jy;
+      // Spring: each yoke renders its own profile (compensated, Ja); the pair's references (see the header).
+      if (coupling == "spring" && !force_recording.empty())
+        throw ConfigError("--coupling spring: only the rig's yoke is analysed (no --force-recording): the other one "
+                          "does not reach the travel");
+      feel_test::SpringReference spring{spring_k, spring_d};
       r = feel_test::analyseRecording(o.profile, plan, rec,
                                       force_source == "rig" ? feel_test::ForceSource::kRig : feel_test::ForceSource::kSensor,
-                                      force_recording.empty() ? nullptr : &frec, reference_inertia);
+                                      force_recording.empty() ? nullptr : &frec, reference_inertia,
+                                      coupling == "spring" ? &spring : nullptr);
     } else {
       r = feel_test::run(o);
     }
@@ -156,6 +184,7 @@ int main(int argc, char** argv) {
       j["force"] = force_source;
       if (!force_recording.empty()) j["force_recording"] = force_recording;
       j["coupling"] = coupling;
+      if (coupling == "spring") j["spring"] = {{"Kc", spring_k}, {"Dc", spring_d}};
       j["yoke"] = yoke_name;
     }
     j["reference_inertia"] = reference_inertia;

@@ -1,6 +1,7 @@
 // yoke_feel_test on the core simulator: every shipped profile passes its Part 60 style tests; a wrong bench
 // (a torque sensor reading 30 % high, or yoke compensation off) fails the tests it should; the tool's JSON
 // carries the interface other checks rely on (tests[] with name, measured, reference, tolerance, unit, pass).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -154,6 +155,46 @@ TEST(FeelTest, CompensationOffFailsTheDynamicTestsThroughTheSuitesPath) {
     if (t.name.find("static.") == 0) {
       EXPECT_TRUE(t.pass) << t.name;
     }
+}
+
+// The pair joined by the coupling's spring (coupling:=spring, the rig on the pilot's yoke, the copilot's hands off),
+// flown on the core simulator (two yokes, core/coupling's spring law with the node's one-cycle delay): the pilot's
+// yoke passes every test against the pair's references (the ideal pair under the rig; the gradients of the derived
+// static force, core/feel/coupled_feel_reference.h); against the single yoke's, its gradients fail, high (he
+// feels both feels, the copilot's in series with the spring).
+TEST(FeelTest, TheSpringCoupledPairPassesAgainstThePairsReference) {
+  feel_test::BenchOptions o = options("transport_pitch");
+  const double Kc = 20.0, Dc = 1.0;  // the coupling node's defaults
+  o.spring_stiffness = Kc;
+  const feel_test::Plan plan = feel_test::makePlan(o, {"static", "release_positive"});
+  const std::string path = std::string(::testing::TempDir()) + "/feel_test_spring.yaml";
+  feel_test::writeScenario(plan, "feel_test_transport", kRoot + "/config/controllers/pd.yaml", path);
+  const auto recs = feel_test::flySpringPairOnCore(o, plan, path, Kc, Dc);
+  ASSERT_NEAR(recs[0].t.back(), plan.end(), 2e-3);
+  const feel_test::SpringReference spring{Kc, Dc};
+  const feel_test::Report pair =
+      feel_test::analyseRecording(o.profile, plan, recs[0], feel_test::ForceSource::kRig, nullptr, 0.0, &spring);
+  for (const auto& t : pair.tests)
+    std::printf("spring pair %s: %.4g against %.4g +- %.3g %s %s\n", t.name.c_str(), t.measured, t.reference, t.tolerance,
+                t.unit.c_str(), t.pass ? "PASS" : "FAIL");
+  EXPECT_TRUE(pair.pass);
+  const feel_test::Report single = feel_test::analyseRecording(o.profile, plan, recs[0], feel_test::ForceSource::kRig);
+  int gradients = 0;
+  for (const auto& t : single.tests)
+    if (t.name.find("static.gradient") == 0) {
+      ++gradients;
+      EXPECT_FALSE(t.pass) << t.name << " " << t.measured << " against the single yoke's " << t.reference;
+      EXPECT_GT(t.measured, 1.3 * t.reference) << t.name;
+    }
+  EXPECT_EQ(gradients, 4);
+  // The copilot's yoke is pulled along, short of the pilot's.
+  double peak1 = 0.0, peak2 = 0.0;
+  for (std::size_t i = 0; i < recs[0].t.size(); ++i) {
+    peak1 = std::max(peak1, recs[0].theta[i]);
+    peak2 = std::max(peak2, recs[1].theta[i]);
+  }
+  EXPECT_GT(peak2, 0.3 * peak1);
+  EXPECT_LT(peak2, 0.9 * peak1);
 }
 
 TEST(FeelTest, AStifferTrueTorqueSensorIsNoWrongBench) {
