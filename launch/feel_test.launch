@@ -19,13 +19,15 @@
   <arg name="plan_dir" default="$(find active_yoke)/config/scenarios/feel_test/$(arg profile)"
        doc="the plan: feel_test.yaml (the rig as the pilot model), feel_test_inputs.yaml, feel_test_plan.yaml (yoke_feel_test --write-scenario)"/>
   <arg name="suite" default="sim" doc="sim: sim.launch in lockstep, the rig in the sim's pilot model | bench: bench.launch on the CAN bench"/>
-  <arg name="coupling" default="independent" doc="independent: the rig on both yokes, each analysed on its own | rigid: the rig on the pilot's yoke, the copilot's hands off, both analysed against the pilot's force"/>
+  <arg name="coupling" default="independent" doc="independent: the rig on both yokes, each analysed on its own | rigid: the rig on the pilot's yoke, the copilot's hands off, both analysed against the pilot's force | spring: the rig on the pilot's yoke, the copilot's hands off, the pilot's analysed against the spring-coupled pair (a plan written with the option coupling spring)"/>
   <arg name="out" default="/tmp/active_yoke_feel_test" doc="the directory of the recordings (CSV), the reports (JSON) and the figures (PNG)"/>
   <arg name="force" default="$(eval 'rig' if suite == 'sim' else 'sensor')" doc="rig: the rig's spring on the plan's path is the force gauge | sensor: the bench's torque sensor"/>
-  <arg name="copilot_scenario" default="$(eval '' if coupling == 'rigid' else plan_dir + '/feel_test.yaml')"
+  <arg name="copilot_scenario" default="$(eval '' if coupling in ('rigid', 'spring') else plan_dir + '/feel_test.yaml')"
        doc="suite:=sim: the copilot yoke's scenario (a wrong bench on purpose: a plan written with --true-sensor-stiffness); empty = hands off"/>
   <arg name="compensate_yoke" default="" doc="suite:=sim: overrides admittance.compensate_yoke (false: a wrong bench on purpose); empty = config value"/>
   <arg name="safe_impedance" default="true" doc="suite:=sim: false lets a profile the safety check refuses fly under the monitors (a wrong bench on purpose: compensation off)"/>
+  <arg name="copilot_compensate_yoke" default="" doc="suite:=sim: overrides admittance.compensate_yoke of the copilot's yoke only (false: a wrong bench on one yoke, the pilot's the right one in the same session); empty = as compensate_yoke"/>
+  <arg name="copilot_safe_impedance" default="$(arg safe_impedance)" doc="suite:=sim: the copilot controller's safe_impedance_check (false with copilot_compensate_yoke:=false: the safety check refuses that bench)"/>
   <arg name="controller" default="pd" doc="inner position controller (the plan's tool_args name the one it was written for)"/>
   <arg name="output" default="log" doc="roslaunch output of the suite nodes: screen | log"/>
   <arg name="exit" default="true" doc="true: the launch ends once the reports are written (the recorder is required)"/>
@@ -53,6 +55,10 @@
        (the defaults, 2 s and 0.5 s, let a stalled copilot drop the rigid coupling to independent for a moment). -->
   <param if="$(eval suite == 'sim')" name="/lockstep_clock/timeout" value="30.0"/>
   <param if="$(eval suite == 'sim')" name="/coupling/lockstep_timeout" value="10.0"/>
+  <!-- A wrong bench on the copilot's yoke only (set after sim.launch's values, which they override). -->
+  <param if="$(eval suite == 'sim' and copilot_compensate_yoke != '')" name="/copilot/yoke_config/admittance/compensate_yoke"
+         type="bool" value="$(arg copilot_compensate_yoke)"/>
+  <param if="$(eval suite == 'sim')" name="/copilot/controller/safe_impedance_check" type="bool" value="$(arg copilot_safe_impedance)"/>
   <node if="$(eval suite == 'sim')" pkg="active_yoke" type="feel_player.py" name="feel_player"
         args="$(arg plan_dir)/feel_test_inputs.yaml"/>
 
@@ -63,7 +69,7 @@
   </include>
 
   <arg name="_recorder_args" value="$(eval '--plan ' + plan_dir + '/feel_test_plan.yaml --out ' + out + ' --profile ' + profile
-      + ' --coupling ' + coupling + ' --force ' + force + (' --force-from pilot' if coupling == 'rigid' else '')
+      + ' --coupling ' + coupling + ' --force ' + force + (' --force-from pilot' if coupling in ('rigid', 'spring') else '')
       + (' --exit' if exit else '') + ('' if suite == 'sim' else ' --clock first'))"/>
   <node pkg="active_yoke" type="feel_test_recorder.py" name="feel_test_recorder" output="screen" required="$(arg exit)"
         args="$(arg _recorder_args)"/>
