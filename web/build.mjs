@@ -14,7 +14,7 @@ await build({
   format: "iife",
   target: ["chrome90", "firefox90"],
   outfile: join(here, "dist", "console.js"),
-  minify: true, // half the bytes to parse: a page loads and connects sooner on a loaded machine
+  minify: process.env.AY_WEB_MINIFY !== "0", // AY_WEB_MINIFY=0: names kept, for a CPU profile; minified: half the bytes to parse: a page loads and connects sooner on a loaded machine
   sourcemap: false,
   legalComments: "eof",
   logLevel: "warning",

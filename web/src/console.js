@@ -12,11 +12,14 @@ const WINDOW_S = 10; // scrolling window of the plots [s] (the ROS clock: sim ti
 // The plotted topics at 40 per second (maxRateHz): 40 plot updates per second where the page keeps up, a third less
 // of the page's work than the bridge's default 60 (docs/performance.md measures it on a loaded machine).
 const PLOT_RATE_HZ = 40;
-// The plots are redrawn on a 20 ms timer when new data came: a page that keeps up draws one update per message of
-// the plotted topics, PLOT_RATE_HZ (the first version's 33 ms timer could not reach 30 updates per second: its
-// ticks slip behind a busy main thread). Not requestAnimationFrame: headless chromium on a starved machine
-// delivered 1-2 animation frames per second while the page received 50 messages per second (docs/performance.md).
+// The plots are redrawn every 20 ms when new data came: a page that keeps up draws one update per message of the
+// plotted topics, PLOT_RATE_HZ. The redraw is a task of priority "user-blocking" (the Prioritized Task Scheduling
+// API, scheduler.postTask; a setInterval where it is missing), run before the WebSocket messages that wait: a page
+// short of CPU received and decoded every message but its 20 ms setInterval ran every 4-5 s behind them, 0.2 plot
+// updates per second (docs/performance.md, "Why the pages plotted less than they received").
 const DRAW_PERIOD_MS = 20;
+// The text of the plotted topics (drive state, fault bits, cycle, clock, impedance in force) is refreshed at 5 Hz.
+const TEXT_PERIOD_MS = 200;
 const DRIVE_STATES = ["DISABLED", "ENABLED", "FAULT"];
 const FAULT_BITS = [
   [1, "command timeout"], [2, "non-finite command"], [4, "unauthorized command"], [8, "torque clamped"],
@@ -45,6 +48,9 @@ const el = (tag, attrs = {}, ...children) => {
 const setText = (e, t) => {
   if (e && e.textContent !== t) e.textContent = t;
 };
+const setClass = (e, c) => {
+  if (e.className !== c) e.className = c;
+};
 const fmt = (v, digits = 3) => (typeof v === "number" && Number.isFinite(v) ? v.toFixed(digits) : "–");
 const seconds = (stamp) => stamp.sec + stamp.nsec * 1e-9;
 
@@ -54,7 +60,7 @@ const ay = {
   parameters: new Map(), refusals: new Map(), received: {}, log: [], recording: null, time: 0,
   // The plot update rate, for the benchmark and the tests: frames that drew new data, and the milliseconds the
   // page spent drawing them (performance.now() clock).
-  frames: 0, drawMs: 0,
+  frames: 0, drawMs: 0, ticks: 0, presented: 0, drawScheduler: null,
 };
 window.ayConsole = ay;
 
@@ -228,46 +234,82 @@ function showRefusal(name, text) {
 // ------------------------------------------------------------------------------------------ plots
 
 class Scope {
-  // One uPlot over a scrolling window; `series` are [label, colour]; limits are drawn as constant series.
-  constructor(parent, title, unit, series, limitLabels = []) {
-    this.columns = [[], ...series.map(() => []), ...limitLabels.map(() => [])];
-    this.limits = limitLabels.map(() => null);
+  // One uPlot over a scrolling window of WINDOW_S; `series` are [label, colour]. The monitor's limits are dashed
+  // horizontal lines drawn by a draw hook (two points each, not a constant series of the window's every point) and
+  // the y range includes them. What one redraw costs decides how many a loaded machine draws per second
+  // (docs/performance.md): the points older than the window are dropped a second at a time, not per message, and
+  // the x range is the window, so uPlot draws only the points in it.
+  constructor(parent, title, unit, series, limits = []) {
+    this.columns = [[], ...series.map(() => [])];
+    this.limitStyles = limits; // [label, colour] of each limit line, in the order setLimits gives the values
+    this.limits = [];
     this.dirty = false;
     const opts = {
-      title, width: 400, height: 170,
-      // uPlot spans 0..100 for a constant series: keep a small span around a yoke at rest instead.
-      scales: { x: { time: false }, y: { range: (u, min, max) => (max - min < 1e-3 ? [min - 0.05, max + 0.05] : [min, max]) } },
+      title: limits.length ? `${title} (dashed: ${limits.map(([l]) => l).filter(Boolean).join(", ")})` : title,
+      width: 400, height: 170,
+      scales: {
+        x: { time: false, range: (u, min, max) => [max - WINDOW_S, max] },
+        y: { range: (u, min, max) => this.yRange(min, max) },
+      },
       axes: [{ label: "t [s]" }, { label: unit }],
       legend: { live: false },
-      series: [
-        {},
-        ...series.map(([label, stroke]) => ({ label, stroke, width: 1.5 })),
-        ...limitLabels.map((label) => ({ label, stroke: "#c0392b", dash: [6, 4], width: 1 })),
-      ],
+      series: [{}, ...series.map(([label, stroke]) => ({ label, stroke, width: 1.5 }))],
+      hooks: { draw: [(u) => this.drawLimits(u)] },
     };
     this.plot = new uPlot(opts, this.columns, parent);
   }
-  push(t, ...values) {
-    const x = this.columns[0];
+  yRange(min, max) {
+    let lo = min;
+    let hi = max;
+    for (const v of this.limits) {
+      if (Number.isFinite(v)) {
+        lo = lo == null ? v : Math.min(lo, v);
+        hi = hi == null ? v : Math.max(hi, v);
+      }
+    }
+    if (lo == null) return [-0.05, 0.05];
+    // uPlot spans 0..100 for a constant series: keep a small span around a yoke at rest instead.
+    return hi - lo < 1e-3 ? [lo - 0.05, hi + 0.05] : [lo, hi];
+  }
+  drawLimits(u) {
+    const { ctx } = u;
+    const { left, width } = u.bbox;
+    ctx.save();
+    ctx.lineWidth = 1;
+    ctx.setLineDash([6, 4]);
+    this.limits.forEach((v, i) => {
+      if (!Number.isFinite(v)) return;
+      const y = Math.round(u.valToPos(v, "y", true)) + 0.5;
+      ctx.strokeStyle = this.limitStyles[i][1];
+      ctx.beginPath();
+      ctx.moveTo(left, y);
+      ctx.lineTo(left + width, y);
+      ctx.stroke();
+    });
+    ctx.restore();
+  }
+  push(t, a, b) {
+    const [x, ca, cb] = this.columns;
     if (x.length && t < x[x.length - 1]) this.columns.forEach((c) => (c.length = 0)); // the clock restarted
     x.push(t);
-    values.forEach((v, i) => this.columns[i + 1].push(v));
-    const off = 1 + values.length;
-    this.limits.forEach((v, i) => this.columns[off + i].push(v));
-    let drop = 0;
-    while (drop < x.length && x[drop] < t - WINDOW_S) drop++;
-    if (drop) this.columns.forEach((c) => c.splice(0, drop));
+    ca.push(a);
+    cb.push(b);
+    if (x[0] < t - WINDOW_S - 1) {
+      let drop = 0;
+      while (drop < x.length && x[drop] < t - WINDOW_S) drop++;
+      for (const c of this.columns) c.splice(0, drop);
+    }
     this.dirty = true;
   }
   setLimits(values) {
     this.limits = values;
-    const off = this.columns.length - values.length;
-    values.forEach((v, i) => this.columns[off + i].fill(v));
+    this.dirty = true;
   }
   draw() {
     if (!this.dirty) return false;
     this.dirty = false;
-    this.plot.setData(this.columns);
+    // batch: uPlot draws now, not in a microtask after this task (which the page's drawing time would not count)
+    this.plot.batch(() => this.plot.setData(this.columns));
     return true;
   }
 }
@@ -293,11 +335,12 @@ function makeYoke(name) {
     name,
     position: new Scope(plots, "θref and θy", "rad", [["θref", "#2471a3"], ["θy", "#e67e22"]]),
     torque: new Scope(plots, "torque", "N·m", [["applied", "#2471a3"], ["measured C_mes", "#27ae60"]],
-      ["+clamp", "−clamp"]),
+      [["±clamp", "#c0392b"], ["", "#c0392b"]]),
     current: new Scope(plots, "motor current", "A", [["i", "#8e44ad"], ["rms", "#7f8c8d"]],
-      ["+peak", "−peak", "+continuous", "−continuous"]),
-    limits: null, safety: null, current_rms: null,
+      [["±peak", "#c0392b"], ["", "#c0392b"], ["±continuous", "#e67e22"], ["", "#e67e22"]]),
+    limits: null, safety: null, current_rms: null, hw: null, controller: null,
   };
+  y.scopes = [y.position, y.torque, y.current];
   const status = el("div", { class: "row" });
   const field = (label, key) => {
     const b = el("b", { "data-field": `${ns}/${key}` }, "–");
@@ -340,28 +383,39 @@ function makeYoke(name) {
   panel.append(y.feel);
   $("yokes").append(panel);
 
+  // The plotted topics: a message is only pushed to its plots and kept; its text (drive state, fault bits, cycle,
+  // the impedance in force) is shown by showText, every TEXT_PERIOD_MS: a text that changes at 40 Hz per topic made
+  // the browser lay the page out and paint it again 80 times a second (docs/performance.md).
   subscribe(`${ns}/hw/state`, (m) => {
     const t = seconds(m.header.stamp);
     ay.time = t;
     y.torque.push(t, m.torque_applied, m.torque_measured);
     y.current.push(t, m.motor_current, y.current_rms);
-    setText(y.drive, DRIVE_STATES[m.drive_state] ?? String(m.drive_state));
-    y.drive.className = m.drive_state === 1 ? "ok" : m.drive_state === 2 ? "bad" : "warn";
-    const bits = FAULT_BITS.filter(([b]) => m.fault_bits & b).map(([, n]) => n);
-    setText(y.faults, bits.length ? bits.join(", ") : "none");
-    setText(y.cycle, String(m.cycle));
+    y.hw = m;
   }, PLOT_RATE_HZ);
   const inForce = ["Ja", "Da", "Ka"].map((p) => panel.querySelector(`[data-inforce="${CSS.escape(`${ns}/controller/${p}`)}"]`));
   subscribe(`${ns}/controller/state`, (m) => {
     const t = seconds(m.header.stamp);
     y.position.push(t, m.theta_ref, m.theta_ref - m.tracking_error); // θy = θref − (θref − θy), same sample
-    [m.Ja, m.Da, m.Ka].forEach((v, i) => setText(inForce[i], fmt(v, 4)));
+    y.controller = m;
   }, PLOT_RATE_HZ);
+  y.showText = () => {
+    const m = y.hw;
+    if (m) {
+      setText(y.drive, DRIVE_STATES[m.drive_state] ?? String(m.drive_state));
+      setClass(y.drive, m.drive_state === 1 ? "ok" : m.drive_state === 2 ? "bad" : "warn");
+      const bits = FAULT_BITS.filter(([b]) => m.fault_bits & b).map(([, n]) => n);
+      setText(y.faults, bits.length ? bits.join(", ") : "none");
+      setText(y.cycle, String(m.cycle));
+    }
+    const c = y.controller;
+    if (c) [c.Ja, c.Da, c.Ka].forEach((v, i) => setText(inForce[i], fmt(v, 4)));
+  };
   subscribe(`${ns}/safety/state`, (m) => {
     y.safety = m;
     y.current_rms = m.current_rms;
     setText(y.monitor, m.tripped ? "TRIPPED" : "ok");
-    y.monitor.className = m.tripped ? "bad" : "ok";
+    setClass(y.monitor, m.tripped ? "bad" : "ok");
     setText(y.trip, m.tripped
       ? `trip: ${REASONS[m.reason] ?? m.reason} at t = ${fmt(seconds(m.header.stamp), 3)} s (cycle ${m.cycle}), ` +
         `latency ${m.latency_cycles} cycles: ${m.detail}`
@@ -466,18 +520,43 @@ for (const [id, on] of [["record-start", true], ["record-stop", false]]) {
   }));
 }
 
+// The redraw: the plots that got data since the last one are redrawn (uPlot draws them at once: batch), the text
+// of the plotted topics every TEXT_PERIOD_MS. ay.frames counts the redraws that drew new data, ay.presented the
+// animation frames that followed one (what reached the screen), ay.ticks the redraw loop's turns.
+let lastText = 0;
+let framePending = false;
 function frame() {
+  ay.ticks += 1;
   const t0 = performance.now();
   let drew = false;
-  for (const y of ay.yokes.values()) {
-    drew = y.position.draw() || drew;
-    drew = y.torque.draw() || drew;
-    drew = y.current.draw() || drew;
-  }
+  // Not while the last redraw waits for its animation frame: a second one before it would never be seen (a page
+  // short of CPU drew 32 updates per second of which 26 reached the screen), the data it would draw waits for the
+  // next. A hidden page, whose animation frames stop, stops drawing until it is shown again.
+  if (!framePending) for (const y of ay.yokes.values()) for (const s of y.scopes) drew = s.draw() || drew;
   if (drew) {
     ay.frames += 1;
     ay.drawMs += performance.now() - t0;
-    setText($("clock"), `t = ${fmt(ay.time, 2)} s`);
+    if (!framePending) {
+      framePending = true;
+      requestAnimationFrame(() => {
+        framePending = false;
+        ay.presented += 1;
+      });
+    }
   }
+  if (t0 - lastText >= TEXT_PERIOD_MS) {
+    lastText = t0;
+    for (const y of ay.yokes.values()) y.showText();
+    setText($("clock"), `t = ${fmt(ay.time, 1)} s`);
+  }
+  return t0;
 }
-setInterval(frame, DRAW_PERIOD_MS);
+const postTask = globalThis.scheduler?.postTask?.bind(globalThis.scheduler);
+function drawLoop() {
+  const t0 = frame();
+  const delay = Math.max(0, DRAW_PERIOD_MS - (performance.now() - t0));
+  postTask(drawLoop, { priority: "user-blocking", delay }).catch((e) => logLine(`redraw: ${e}`, "error"));
+}
+ay.drawScheduler = postTask ? "scheduler.postTask user-blocking" : "setInterval";
+if (postTask) drawLoop();
+else setInterval(frame, DRAW_PERIOD_MS);
