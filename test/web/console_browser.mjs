@@ -13,6 +13,8 @@ const { chromium } = require("playwright-core");
 const args = Object.fromEntries(
   process.argv.slice(2).reduce((acc, a, i, all) => (a.startsWith("--") ? [...acc, [a.slice(2), all[i + 1]]] : acc), []));
 const STEP_TIMEOUT_MS = Number(args["step-timeout"] ?? 60000); // a bound on a wait, never a margin the test needs
+const MIN_UPDATES_PER_S = 10; // the plot rate a loaded CI machine keeps (docs/performance.md: 45 per second on a desk share)
+const RATE_WINDOW_S = 5; // [s wall] the shortest window it is measured over
 const checks = [];
 const save = () => writeFileSync(args.results, JSON.stringify(checks, null, 1));
 
@@ -92,6 +94,12 @@ try {
     return JSON.stringify(await plotted());
   });
 
+  // The plot rate, over the wall time of the steps below up to the Ja steps (no wait of its own unless they took
+  // less than RATE_WINDOW_S): animation frames that showed a redraw with new data (ayConsole.presented).
+  const rateFrom = { t: Date.now(), ...(await page.evaluate(() => ({
+    presented: window.ayConsole.presented, received: window.ayConsole.received["/pilot/hw/state"] ?? 0,
+    sim: window.ayConsole.time })))};
+
   await step("the injected fault shows the trip cause and its time", async () => {
     await waitText(page, '[data-field="/pilot/trip"]', (t) => t.includes("peak current"), "trip cause");
     await waitText(page, '[data-field="/pilot/monitor"]', (t) => t === "TRIPPED", "monitor state");
@@ -122,6 +130,29 @@ try {
     await waitText(page, '[data-field="/pilot/drive"]', (t) => t === "ENABLED", "drive after the enable");
     await waitText(page, '[data-field="/pilot/trip"]', (t) => t === "", "trip text after the reset");
     return await text(page, '[data-field="/pilot/action"]');
+  });
+
+  await step(`the page plots at least ${MIN_UPDATES_PER_S} updates per second`, async () => {
+    // At least MIN_UPDATES_PER_S plot updates per wall second, or a quarter of the pilot's hw/state messages the page
+    // received per wall second where the lockstep sim ran slower than that (the bridge decimates on the sim clock:
+    // 40 messages per sim second). A page that keeps up shows one update per message or more (the two yokes' and
+    // the two topics' messages come at different times); the console without its redraw fix drew 0.2 per second
+    // on a loaded machine while it received 40 messages per second (docs/performance.md).
+    const wait = RATE_WINDOW_S * 1000 - (Date.now() - rateFrom.t);
+    if (wait > 0) await new Promise((r) => setTimeout(r, wait));
+    const now = await page.evaluate(() => ({
+      presented: window.ayConsole.presented, received: window.ayConsole.received["/pilot/hw/state"] ?? 0,
+      sim: window.ayConsole.time, scheduler: window.ayConsole.drawScheduler }));
+    const wall = (Date.now() - rateFrom.t) / 1000;
+    const updates = (now.presented - rateFrom.presented) / wall;
+    const received = (now.received - rateFrom.received) / wall;
+    const needed = Math.min(MIN_UPDATES_PER_S, received / 4);
+    const figures = `${updates.toFixed(1)} plot updates per second over ${wall.toFixed(1)} s, ` +
+      `${received.toFixed(1)} /pilot/hw/state messages received per second, ` +
+      `the sim at ${((now.sim - rateFrom.sim) / wall).toFixed(2)} x real time, redraws by ${now.scheduler}`;
+    if (!(received > 0)) throw new Error(`no /pilot/hw/state message in the window: ${figures}`);
+    if (!(updates >= needed)) throw new Error(`${figures}: fewer than ${needed.toFixed(1)}`);
+    return figures;
   });
 
   await step("Ja 0.5 is requested and then in force after the smoothing", async () => {

@@ -195,6 +195,10 @@ class ConsoleBrowser(unittest.TestCase):
         self.assertIsNotNone(h, 'no /pilot/hw/state')
         self.assertEqual(h.drive_state, YokeState.DRIVE_ENABLED, 'fault bits %d' % h.fault_bits)
 
+    def test_1c2_plot_rate(self):
+        c = self.check('the page plots at least 10 updates per second')
+        sys.stderr.write('plot rate: %s\n' % c['detail'])
+
     def test_1d_ja_in_force_and_refusal(self):
         self.check('Ja 0.5 is requested and then in force after the smoothing')
         c = self.check("an unsafe Ja shows the suite's refusal and leaves 0.5 in force")

@@ -10,11 +10,16 @@
 // one with the probe, in the same browser at the same time (what the browser gives a page that does nothing);
 // --browser-per-page starts a browser per page instead of a browser context per page.
 import { createRequire } from "node:module";
-import { readFileSync } from "node:fs";
+import { readFileSync, readdirSync, writeFileSync } from "node:fs";
 
 const require = createRequire(new URL("../../web/package.json", import.meta.url));
 const { chromium } = require("playwright-core");
 const flags = new Set(["probe", "empty-page", "browser-per-page"]);
+// Linux schedules a session's processes as one group (CFS autogroup, /proc/sys/kernel/sched_autogroup_enabled):
+// playwright starts chromium in a session of its own, so every process of a browser (its pages' renderers, GPU,
+// network) shares one group's CPU against each other session's group, however many pages it shows.
+// --autogroup-nice N sets that group's nice (-20..19; below 0 needs root): what the browser of an operator's desk
+// machine, not one session among a loaded build machine's, would get. The report gives each browser's group.
 const args = {};
 for (let i = 2; i < process.argv.length; i++) {
   const a = process.argv[i];
@@ -25,7 +30,29 @@ for (let i = 2; i < process.argv.length; i++) {
 const n = Number(args.pages ?? 1);
 const probe = args.probe ? readFileSync(new URL("./page_probe.js", import.meta.url), "utf8") : null;
 
-const launch = () => chromium.launch({
+const childPids = () => readdirSync(`/proc/${process.pid}/task`).flatMap((t) => {
+  try {
+    return readFileSync(`/proc/${process.pid}/task/${t}/children`, "utf8").trim().split(/\s+/).filter(Boolean).map(Number);
+  } catch (e) {
+    return [];
+  }
+});
+const autogroups = [];
+async function launch() {
+  const before = new Set(childPids());
+  const b = await launchBrowser();
+  const pid = childPids().find((p) => !before.has(p));
+  let group = "unknown";
+  try {
+    if (pid && args["autogroup-nice"] !== undefined) writeFileSync(`/proc/${pid}/autogroup`, String(Number(args["autogroup-nice"])));
+    if (pid) group = readFileSync(`/proc/${pid}/autogroup`, "utf8").trim();
+  } catch (e) {
+    group = `${group} (${e.message})`;
+  }
+  autogroups.push(group);
+  return b;
+}
+const launchBrowser = () => chromium.launch({
   executablePath: args.chromium ?? "/usr/bin/chromium",
   args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", ...(args["chromium-args"] ?? "").split(" ").filter(Boolean)],
   // SIGTERM is this script's cue to report: playwright must not close the browser on it first.
@@ -227,7 +254,7 @@ async function end() {
   console.log(JSON.stringify({ pages: n, ...(profile ? { profile } : {}), ...(trace ? { trace } : {}), ready, window_s: Math.round(wall * 10) / 10, received_per_s: rates,
     plot_updates_per_s: frames, presented_per_s: presented, timer_ticks_per_s: ticks, draw_ms_per_update: drawMs,
     ...(probed ? { probe: probed.slice(0, n), ...(empty ? { empty_page_probe: probed[n] } : {}) } : {}),
-    browsers: browsers.length, ...(cpu ? { browser_cpu_percent_by_process_type: cpu } : {}) }));
+    browsers: browsers.length, autogroups, ...(cpu ? { browser_cpu_percent_by_process_type: cpu } : {}) }));
   await Promise.all(browsers.map((b) => b.close()));
   process.exit(0);
 }
