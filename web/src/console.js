@@ -248,7 +248,7 @@ class Scope {
       title: limits.length ? `${title} (dashed: ${limits.map(([l]) => l).filter(Boolean).join(", ")})` : title,
       width: 400, height: 170,
       scales: {
-        x: { time: false, range: (u, min, max) => [max - WINDOW_S, max] },
+        x: { time: false, range: (u, min, max) => (max == null ? [0, WINDOW_S] : [max - WINDOW_S, max]) },
         y: { range: (u, min, max) => this.yRange(min, max) },
       },
       axes: [{ label: "t [s]" }, { label: unit }],
@@ -553,9 +553,13 @@ function frame() {
 }
 const postTask = globalThis.scheduler?.postTask?.bind(globalThis.scheduler);
 function drawLoop() {
-  const t0 = frame();
-  const delay = Math.max(0, DRAW_PERIOD_MS - (performance.now() - t0));
-  postTask(drawLoop, { priority: "user-blocking", delay }).catch((e) => logLine(`redraw: ${e}`, "error"));
+  let t0 = performance.now();
+  try {
+    t0 = frame();
+  } finally { // the next turn whatever this one threw, as setInterval would
+    const delay = Math.max(0, DRAW_PERIOD_MS - (performance.now() - t0));
+    postTask(drawLoop, { priority: "user-blocking", delay }).catch((e) => logLine(`redraw: ${e}`, "error"));
+  }
 }
 ay.drawScheduler = postTask ? "scheduler.postTask user-blocking" : "setInterval";
 if (postTask) drawLoop();
