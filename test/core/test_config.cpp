@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "active_yoke/core/config/config.h"
+#include "active_yoke/core/config/package_root.h"
 #include "active_yoke/core/config/server_tree_check.h"
 
 namespace ay = active_yoke;
@@ -329,6 +330,25 @@ TEST(ConfigScenario, BadControllerReferenceListsWhereItLooked) {
   const std::string e = scenarioError("name: t\nduration: 1\ncontroller: controllers/nope.yaml\n");
   EXPECT_CONTAINS(e, "s.yaml: controller = controllers/nope.yaml: must be an existing controller YAML file");
   EXPECT_CONTAINS(e, "looked for: controllers/nope.yaml");
+}
+
+TEST(ConfigScenario, AScenarioOutsideThePackageFindsTheControllerInTheProgramsPackage) {
+  // A plan written to /tmp (yoke_feel_test --write-scenario /tmp/plan) names config/controllers/pd.yaml: neither
+  // its directory nor any directory above it holds it, the package of the program reading it does.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "active_yoke_scenario_outside";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "plan.yaml").string();
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(kScenarioHead.c_str(), f);
+    std::fclose(f);
+  }
+  const auto root = ay::findPackageRootOfThisProgram();
+  ASSERT_TRUE(root.has_value()) << "this test runs from the build tree or an install space";
+  const ay::ScenarioConfig c = ay::loadScenarioConfig(path);
+  EXPECT_EQ(c.controller_file, (std::filesystem::path(*root) / kPdController).lexically_normal().string());
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ConfigScenario, ErrorInsideTheReferencedControllerNamesThatFile) {

@@ -22,4 +22,11 @@ std::optional<std::string> findPackageRoot(const std::string& start) {
   }
 }
 
+std::optional<std::string> findPackageRootOfThisProgram() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec || exe.empty()) return std::nullopt;
+  return findPackageRoot(exe.parent_path().string());
+}
+
 }  // namespace active_yoke

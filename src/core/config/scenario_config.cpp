@@ -2,6 +2,7 @@
 // yoke and controller schemas.
 #include "active_yoke/core/config/scenario_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -105,7 +106,8 @@ PilotModel readPilot(const Section& top) {
   return pilot;
 }
 
-// Scenario `controller`: relative to the scenario file's directory, then to the package root.
+// Scenario `controller`: relative to the scenario file's directory, then to the package root above it, then to
+// the running program's (a scenario written outside the package, e.g. yoke_feel_test --write-scenario /tmp/plan).
 std::string resolveControllerFile(const Section& top) {
   const std::string ref = top.requiredString("controller");
   const fs::path p(ref);
@@ -117,6 +119,10 @@ std::string resolveControllerFile(const Section& top) {
     if (dir.empty()) dir = ".";
     candidates.push_back(dir / p);
     if (const auto root = findPackageRoot(dir.string())) candidates.push_back(fs::path(*root) / p);
+    if (const auto own = findPackageRootOfThisProgram()) {
+      const fs::path c = fs::path(*own) / p;
+      if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) candidates.push_back(c);
+    }
   }
   std::string looked;
   for (const fs::path& c : candidates) {
