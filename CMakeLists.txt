@@ -37,7 +37,7 @@ add_message_files(FILES
   YokeState.msg MotorCommand.msg ControllerState.msg CouplingTorque.msg CouplingState.msg SafetyState.msg
   SafetyVerdict.msg
   FeelFlightState.msg FeelAutopilot.msg FeelTrim.msg FeelState.msg)
-add_service_files(FILES SetPriority.srv SetFeelProfile.srv)
+add_service_files(FILES SetPriority.srv SetFeelProfile.srv CommandSource.srv)
 generate_messages(DEPENDENCIES std_msgs)
 # A .cfg file is named after the class it generates (ControllerReconfigureConfig.h): dynamic_reconfigure installs
 # the header by the file's name.

@@ -11,5 +11,10 @@ endif()
 # The identification's cost (issue 19, docs/performance.md).
 if(benchmark_FOUND)
   add_executable(bench_identify ${PROJECT_SOURCE_DIR}/test/benchmark/bench_identify.cpp)
-  target_link_libraries(bench_identify active_yoke_identify_sim benchmark::benchmark)
+  # with the verdict (issue 19 item "the verdict's cost"): the box re-checks of src/tools/yoke_identify_verdict.cpp
+  target_sources(bench_identify PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/yoke_identify_verdict.cpp)
+  target_link_libraries(bench_identify active_yoke_identify_sim active_yoke_robust active_yoke_scenario
+                        active_yoke_plant_overlay benchmark::benchmark ${YAML_CPP_LIBRARIES})
+  target_include_directories(bench_identify PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_compile_definitions(bench_identify PRIVATE ACTIVE_YOKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

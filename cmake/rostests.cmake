@@ -142,3 +142,9 @@ target_include_directories(rostest_identify_sim PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(rostest_identify_sim ${YAML_CPP_LIBRARIES})
 roslaunch_add_file_check(launch/identify.launch DEPENDENCIES identify ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 active_yoke_add_rostest_gtest(identify_overlay)  # plant_overlay:= in force in the nodes, said in the configuration and the refusals
+# Issue 19: identify.launch suite:=running on sim.launch's running suite (the hand-over of the pilot's commands,
+# the copilot undisturbed, the controller back in charge, hw/command_source's refusals, the owner's reclaim).
+active_yoke_add_rostest_gtest(identify_running)
+add_dependencies(rostest_identify_running identify)
+target_include_directories(rostest_identify_running PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(rostest_identify_running ${YAML_CPP_LIBRARIES})

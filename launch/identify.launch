@@ -9,8 +9,13 @@
        roslaunch active_yoke identify.launch true_plant:=$(rospack find active_yoke)/config/identify/true_plant_example.yaml
        roslaunch active_yoke identify.launch backend:=can                                       # virtual CAN bench
        roslaunch active_yoke identify.launch backend:=can virtual_bench:=false fixture:=operator  # a real bench
+       roslaunch active_yoke identify.launch suite:=running yoke:=pilot setups:=free              # on a running suite
+     suite:=running attaches to a suite already running (sim.launch, bench.launch): only the identify node starts;
+     it takes the yoke's drive commands from its controller (hw/command_source, the drive disabled first), the
+     controller pauses, the monitor judges the identify node's commands, and at the end the commands go back.
      Stop it at any time with Ctrl-C or `rosservice call /pilot/identify/stop`. Contract: docs/interfaces.md. -->
 <launch>
+  <arg name="suite" default="own" doc="own: start the yoke's hardware node and monitor (and the clock, the virtual bench) for the identification; running: attach to a suite already running (its lockstep or real-time mode, backend and plant are the suite's; the backend, true_plant, scenario_file, faults_file, lockstep, realtime_priority and cpu arguments do not apply)"/>
   <arg name="yoke" default="pilot" doc="the yoke identified: pilot | copilot (its namespace and bench.yaml entry)"/>
   <arg name="output" default="$(env PWD)/output/identify/$(arg yoke)" doc="directory of plant.yaml, the report and the session bag"/>
   <arg name="backend" default="sim" doc="sim: the hardware node's simulated yoke; can: the CAN backend (with virtual_bench, over the virtual CAN bench)"/>
@@ -40,16 +45,20 @@
        doc="real time: SCHED_FIFO priority of the hardware loop and the monitor (yoke.launch), and of the identify node's process at one below (chrt: needs the right to it, else set 0); on a busy machine normal scheduling delays the loop's answers past the monitor's deadline (10 cycles) and it trips, which stops the experiment"/>
   <arg name="cpu" default="0" doc="with realtime_priority &gt; 0: the CPU of the yoke's real-time threads and of the identify node (-1 = any)"/>
 
+  <arg name="_running" value="$(eval suite == 'running')"/>
+  <arg name="_own" value="$(eval suite == 'own')"/>
   <arg name="_can" value="$(eval backend == 'can')"/>
-  <arg name="_virtual" value="$(eval backend == 'can' and virtual_bench)"/>
+  <arg name="_virtual" value="$(eval backend == 'can' and virtual_bench and suite == 'own')"/>
   <arg name="_true_plant_args" value="$(eval '' if true_plant == '' else '--true-plant ' + true_plant)"/>
   <arg name="_bench_fixture_args" value="$(eval '--fixture-file ' + fixture[5:] if fixture.startswith('file:') else '')"/>
 
+  <group if="$(arg _own)">
   <param name="/use_sim_time" value="$(arg lockstep)"/>
   <param name="/active_yoke/lockstep" value="$(arg lockstep)"/>
   <rosparam command="load" file="$(arg config_file)" ns="yoke_config"/>
+  </group>
 
-  <node if="$(arg lockstep)" pkg="active_yoke" type="lockstep_clock" name="lockstep_clock" required="true" output="$(arg output_mode)">
+  <node if="$(eval lockstep and _own)" pkg="active_yoke" type="lockstep_clock" name="lockstep_clock" required="true" output="$(arg output_mode)">
     <rosparam param="yokes" subst_value="true">[$(arg yoke)]</rosparam>
     <param if="$(arg record)" name="wait_for_subscriber" value="/record"/>
     <param if="$(arg record)" name="recorder_ack" value="/record/ack"/>
@@ -61,7 +70,7 @@
           args="$(arg can_interface) --yoke $(arg yoke) --bench-config $(arg bench_config_file) --yoke-config $(arg config_file) --scenario $(arg scenario_file) $(arg _true_plant_args) $(arg _bench_fixture_args)"/>
   </group>
 
-  <include file="$(find active_yoke)/launch/yoke.launch">
+  <include if="$(arg _own)" file="$(find active_yoke)/launch/yoke.launch">
     <arg name="yoke" value="$(arg yoke)"/>
     <arg name="config_file" value="$(arg config_file)"/>
     <arg name="hardware" value="$(eval 'can' if _can else 'mock')"/>
@@ -75,6 +84,7 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="run_controller" value="false"/>
     <arg name="authorized_publisher" value="identify"/>
+    <arg name="handover_publisher" value=""/>  <!-- the identify node is the owner here -->
     <!-- the identify node calls hw/enable (refused while the yoke is held or the monitor tripped) -->
     <arg name="auto_enable" value="false"/>
     <arg name="use_nodelets" value="true"/>
@@ -86,7 +96,8 @@
   </include>
 
   <node ns="$(arg yoke)" pkg="active_yoke" type="identify" name="identify" required="$(arg required)" output="$(arg output_mode)"
-        launch-prefix="$(eval '' if int(realtime_priority) == 0 else 'chrt -f ' + str(int(realtime_priority) - 1))">
+        launch-prefix="$(eval '' if int(realtime_priority) == 0 or suite == 'running' else 'chrt -f ' + str(int(realtime_priority) - 1))">
+    <param name="suite" value="$(arg suite)"/>
     <param name="output" value="$(arg output)"/>
     <param name="plant_overlay" value="$(arg plant_overlay)"/>
     <param name="fixture" value="$(arg fixture)"/>
@@ -100,13 +111,17 @@
     <param if="$(arg record)" name="bag" value="$(arg bag)"/>
   </node>
 
-  <node if="$(eval record and lockstep)" pkg="active_yoke" type="lockstep_recorder" name="record" output="$(arg output_mode)">
+  <!-- a running suite: its own recording (sim.launch record:=true) is the lossless one; this bag is the yoke's
+       topics as rosbag record gets them -->
+  <node if="$(eval record and _running)" pkg="rosbag" type="record" name="record" output="$(arg output_mode)"
+        args="-O $(arg bag) /$(arg yoke)/hw/state /$(arg yoke)/hw/command /$(arg yoke)/safety/state /$(arg yoke)/hw/configuration /$(arg yoke)/controller/state /$(arg yoke)/identify/status /rosout"/>
+  <node if="$(eval record and lockstep and _own)" pkg="active_yoke" type="lockstep_recorder" name="record" output="$(arg output_mode)">
     <param name="bag" value="$(arg bag)"/>
     <param name="topics" value="/$(arg yoke)/hw/state /$(arg yoke)/hw/command /$(arg yoke)/safety/state /$(arg yoke)/hw/configuration /$(arg yoke)/identify/status /diagnostics /rosout /clock"/>
     <rosparam param="yokes" subst_value="true">[$(arg yoke)]</rosparam>
   </node>
   <!-- real time: the in-process recorder in the yoke's manager (no TCP link per topic; the hardware waits for it) -->
-  <node if="$(eval record and not lockstep)" pkg="nodelet" type="nodelet" name="record" output="$(arg output_mode)"
+  <node if="$(eval record and not lockstep and _own)" pkg="nodelet" type="nodelet" name="record" output="$(arg output_mode)"
         clear_params="true" args="load active_yoke/Recorder /$(arg yoke)/manager">
     <param name="bag" value="$(arg bag)"/>
     <param name="topics" value="/$(arg yoke)/hw/state /$(arg yoke)/hw/command /$(arg yoke)/safety/state /$(arg yoke)/hw/configuration /$(arg yoke)/identify/status /diagnostics /rosout"/>

@@ -17,6 +17,7 @@
   <arg name="safe_impedance" default="true" doc="check start-up and live (Ja, Da, Ka) against the pilot envelope (unsafe start-up fatal); false: only the monitor guards, e.g. a scenario beyond the safe limit on purpose"/>
   <arg name="coupling" default="independent" doc="pilot/copilot coupling: independent | rigid | spring | priority"/>
   <arg name="scenario" default="" doc="pilot scenario for the pilot yoke: file name under config/scenarios (e.g. fig7_clench_pd.yaml) or an absolute path, empty = free yoke"/>
+  <arg name="pilot_true_plant" default="" doc="sim backend only: a YAML with a plant: section that the simulated pilot yoke IS, without changing what the nodes are configured with (issue 19, e.g. to identify it with identify.launch suite:=running); empty = the configured plant"/>
   <arg name="copilot_scenario" default="" doc="scenario for the copilot yoke (same form), empty = free yoke"/>
   <arg name="lockstep" default="false" doc="true: deterministic lockstep on /clock from /lockstep_clock (use_sim_time); false: real time"/>
   <arg name="gate_coupling" default="$(eval lockstep and coupling != 'independent')"
@@ -92,6 +93,7 @@
     <arg name="profile" value="$(arg profile)"/>
     <arg name="safe_profile" value="$(arg safe_profile)"/>
     <arg name="scenario_file" value="$(arg _pilot_scenario_file)"/>
+    <arg name="true_plant_file" value="$(arg pilot_true_plant)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="wait_for_coupling" value="$(arg _wait_for_coupling)"/>
     <arg name="safe_impedance" value="$(arg safe_impedance)"/>

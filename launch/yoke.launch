@@ -38,6 +38,8 @@
   <arg name="can_interface" default="" doc="hardware:=can: overrides bench.yaml's can_interface (can0, or unix:PATH of a can_hub); empty = bench.yaml's"/>
   <arg name="authorized_publisher" default="controller"
        doc="the only controller whose hw/command the hardware (and the monitor's deadline check) accept: its nodelet or node name, relative to the yoke's namespace; another nodelet in the same manager is refused too (docs/safety.md)"/>
+  <arg name="handover_publisher" default="identify"
+       doc="the one node that may take the drive's commands from the controller through hw/command_source while the drive is disabled (issue 19: identify.launch suite:=running), relative to the yoke's namespace; the monitor judges its commands while it holds them; empty = no node may"/>
   <arg name="monitor_publisher" default="monitor"
        doc="the only monitor whose safety/verdict the hardware and the controller accept: its nodelet or node name, relative to the yoke's namespace (so it holds inside an outer group ns too)"/>
   <arg name="coupling_publisher" default="coupling"
@@ -89,6 +91,7 @@
       <param name="scenario_file" value="$(arg scenario_file)"/>
       <param name="authorized_publisher" value="$(arg authorized_publisher)"/>
       <param name="monitor_publisher" value="$(arg monitor_publisher)"/>
+      <param name="handover_publisher" value="$(arg handover_publisher)"/>
       <param name="auto_enable" value="$(arg auto_enable)"/>
       <param name="yoke" value="$(arg yoke)"/>
       <param name="wait_for_subscriber" value="$(arg wait_for_subscriber)"/>
@@ -127,6 +130,7 @@
           type="$(eval 'nodelet' if use_nodelets else 'monitor')"
           args="$(eval 'load active_yoke/Monitor ' + _manager if use_nodelets else '')">
       <param name="controller_publisher" value="$(arg authorized_publisher)"/>
+      <param name="handover_publisher" value="$(arg handover_publisher)"/>
       <param name="realtime_priority" value="$(arg realtime_priority)"/>
       <param name="cpu" value="$(arg cpu)"/>
       <!-- while the hardware waits for the recorder, a never-seen hardware is not yet stale -->

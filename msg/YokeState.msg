@@ -31,3 +31,10 @@ uint32 fault_bits
 uint64 verdict_cycle     # the cycle judged by the newest monitor verdict in force (its age is cycle - verdict_cycle)
 int64 trip_latency_cycles  # newest trip: cycles from the sample that violated a limit to the cycle the hardware zeroed
                           # the torque in because of it (-1: no trip applied yet); copied into safety/state
+# Who holds the drive's commands this cycle (issue 19, core/hardware/command_authorization.h, hw/command_source):
+# the hardware and the monitor take the command answering this state only from that node, and the suite's
+# controller pauses (no command, its law stopped) while it does not hold them. Changes only while the drive is
+# disabled with no enable pending.
+uint8 COMMANDS_OWNER = 0      # the suite's controller (~authorized_publisher)
+uint8 COMMANDS_STAND_IN = 1   # the stand-in (~handover_publisher, e.g. the identify node of a running suite)
+uint8 command_holder

@@ -344,6 +344,16 @@ void ControllerNodelet::process(const YokeState& s, double coupling_torque) {
   have_state_cycle_ = true;
   last_state_cycle_ = s.cycle;
   state_run_ = s.run_id;
+  // Issue 19: while a stand-in (the identify node of a running suite) holds the drive's commands, pause: the law
+  // stopped (no wind-up; it starts again from the measured position when the drive is enabled for it) and no
+  // command (the hardware and the monitor take the stand-in's).
+  if (s.command_holder != YokeState::COMMANDS_OWNER) {
+    if (law_->active()) law_->stop();
+    last_command_.reset();
+    active_.store(false, std::memory_order_relaxed);
+    paused_cycles_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   // The hardware's rule, applied here too: no command without a fresh verdict of the monitor on this run.
   const bool verdict_fresh = verdict_run_ == s.run_id && verdictFresh(verdict_cycle_, s.cycle, verdict_max_age_);
   if (!verdict_fresh) stale_verdict_cycles_.fetch_add(1, std::memory_order_relaxed);
@@ -492,6 +502,7 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   status.add("safe impedance check", safe_impedance_check_enabled_);
   status.add("last start", startResultText(last_start_));
   status.add("gaps in the received states", state_gaps_.load());
+  status.add("cycles paused (a stand-in held the commands)", paused_cycles_.load());
   status.add("cycles without a fresh monitor verdict", stale_verdict_cycles_.load());
   status.add("refused verdicts (not the monitor)", refused_verdicts_.load());
   if (feel_) feel_->diagnose(status);

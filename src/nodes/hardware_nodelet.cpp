@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 
 #include <boost/make_shared.hpp>
 #include <pluginlib/class_list_macros.hpp>
@@ -196,6 +197,12 @@ void HardwareNodelet::setup() {
   // Who may speak (core/safety/sender_identity.h): the controller's and the monitor's own names, not their
   // manager's, so another nodelet in the same manager cannot command or clear the drive.
   SenderIdentity authorized = params::senderIdentityParam(pnh, nh.getNamespace(), "authorized_publisher");
+  // Issue 19: the one node that may take the drive's commands from the controller (hw/command_source), e.g. the
+  // identify node of a running suite; "" = none may.
+  SenderIdentity stand_in = params::senderIdentityParam(pnh, nh.getNamespace(), "handover_publisher");
+  handover_timeout_ = params::getDouble(pnh, "handover_timeout", 1.0, 0.05, 60.0,
+                                        "s, wall: a stand-in holding a disabled drive without a command for this long "
+                                        "gives the commands back to the owner");
   monitor_ = std::make_unique<SenderIdentity>(params::senderIdentityParam(pnh, nh.getNamespace(), "monitor_publisher"));
   backend_kind_ = params::getString(pnh, "backend", "sim");
   backend_ = makeBackend(backend_kind_);
@@ -209,7 +216,7 @@ void HardwareNodelet::setup() {
   gc.hard_torque_clamp = config_.safety.hard_torque_clamp;
   gc.watchdog_cycles = config_.safety.watchdog_cycles;
   try {
-    guard_ = std::make_unique<HardwareGuard>(gc, authorized);
+    guard_ = std::make_unique<HardwareGuard>(gc, authorized, stand_in);
   } catch (const std::exception& e) {
     throw params::ParamError(source.where + ": safety: " + e.what());
   }
@@ -219,6 +226,8 @@ void HardwareNodelet::setup() {
   // A real drive is enabled explicitly by default (issue 18 item 9); the simulated yoke starts enabled.
   const bool auto_enable = params::getBool(pnh, "auto_enable", backend_kind_ != "can");
   supervisor_ = DriveSupervisor(auto_enable);
+  auto_enable_pending_.store(supervisor_.autoEnablePending());
+  authorization_ = std::make_unique<CommandAuthorization>(authorized.allowed(), stand_in.allowed());
   run_id_ = makeRunId();
 
   if (lockstep_) {
@@ -258,6 +267,10 @@ void HardwareNodelet::setup() {
   verdict_sub_ = control_nh.subscribe("safety/verdict", kCycleTopicQueue, &HardwareNodelet::onVerdict, this, hints);
 
   enable_srv_ = nh.advertiseService("hw/enable", &HardwareNodelet::onEnable, this);
+  command_source_srv_ = nh.advertiseService("hw/command_source", &HardwareNodelet::onCommandSource, this);
+  if (!stand_in.open())
+    handover_timer_ = nh.createWallTimer(ros::WallDuration(std::min(0.1, handover_timeout_ / 4.0)),
+                                         &HardwareNodelet::onHandoverTimer, this);
   if (sim_backend_) {
     // The simulated bench's identification fixture (issue 19): mounted or removed between two cycles.
     fixture_srv_ = nh.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
@@ -281,9 +294,9 @@ void HardwareNodelet::setup() {
       });
 
   NODELET_INFO("%s: hardware for '%s' on backend '%s', %s mode, %.1f Hz, rate filter %.1f Hz, configuration %s, "
-               "authorized publisher '%s'", getName().c_str(), yoke_.c_str(), backend_->name(),
+               "authorized publisher '%s', stand-in '%s'", getName().c_str(), yoke_.c_str(), backend_->name(),
                lockstep_ ? "lockstep" : "realtime", 1.0 / period_, rate_filter_hz, source.where.c_str(),
-               authorized.allowed().c_str());
+               authorized.allowed().c_str(), stand_in.open() ? "(none)" : stand_in.allowed().c_str());
 
   if (lockstep_) {
     clock_sub_ = control_nh.subscribe("/clock", 4, &HardwareNodelet::onClock, this, hints);
@@ -302,6 +315,8 @@ void HardwareNodelet::setup() {
 // ---- cycle -------------------------------------------------------------------------------------------
 
 DriveDecision HardwareNodelet::decideDrive() {
+  // From taking a request to publishing its decision, a hand-over must wait (driveView): seq_cst on purpose.
+  deciding_.store(true);
   DriveCycleInput in;
   const bool tripped_now = tripped_.load(std::memory_order_acquire);
   const bool trip_latched = trip_seen_.exchange(false, std::memory_order_acq_rel);
@@ -333,7 +348,9 @@ DriveDecision HardwareNodelet::decideDrive() {
     trip_applied_ = false;
   }
   if (d.armed_now) guard_->arm(cycle_);
-  drive_state_shared_.store(static_cast<std::uint8_t>(d.state), std::memory_order_relaxed);
+  drive_state_shared_.store(static_cast<std::uint8_t>(d.state));
+  auto_enable_pending_.store(supervisor_.autoEnablePending());
+  deciding_.store(false);
   return d;
 }
 
@@ -381,13 +398,15 @@ void HardwareNodelet::publishCurrent(const ros::Time& stamp) {
   msg->fault_bits = bits;
   msg->verdict_cycle = static_cast<std::uint64_t>(std::max<std::int64_t>(0, verdict_cycle_.load(std::memory_order_relaxed)));
   msg->trip_latency_cycles = last_trip_latency_.load(std::memory_order_relaxed);
+  const std::uint8_t holder = holder_.load(std::memory_order_acquire);
+  msg->command_holder = holder;
 
   published_current_ = s.publish;
   last_state_ = msg;
   drive_fault_shared_.store((s.fault_bits & fault::kDrive) != 0, std::memory_order_release);
   torque_measured_shared_.store(s.torque_measured, std::memory_order_relaxed);
   last_cycle_shared_.store(s.cycle, std::memory_order_release);
-  guard_->setProduced(s.cycle);  // before the state goes out: its answer may come at once
+  guard_->setProduced(s.cycle, holder);  // before the state goes out: its answer may come at once
   if (!published_current_) return;
   if (!lockstep_) {
     // The command's arrival is its receipt time (roscpp stamps it when it reaches this node's queue), on the
@@ -599,6 +618,8 @@ void HardwareNodelet::onVerdict(const ros::MessageEvent<const SafetyVerdict>& ev
 }
 
 bool HardwareNodelet::onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  // Serialized with the hand-over: no enable request is stored while one is decided (hw/command_source).
+  std::lock_guard<std::mutex> lock(handover_mutex_);
   const bool drive_fault = drive_fault_shared_.load(std::memory_order_acquire);
   const bool held = !(std::abs(torque_measured_shared_.load(std::memory_order_relaxed)) <= config_.enable_torque_max);
   const std::int64_t judged = verdict_cycle_.load(std::memory_order_acquire);
@@ -614,6 +635,71 @@ bool HardwareNodelet::onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBoo
   res.success = true;
   res.message = req.data ? "drive enable requested (takes effect next cycle)" : "drive disable requested";
   return true;
+}
+
+DriveView HardwareNodelet::driveView() const {
+  // The order matters (seq_cst): with no enable request left to take (none can come: handover_mutex_), a cycle
+  // that took one before this read is either still deciding, or has published its decision before deciding_
+  // went false. A cycle deciding now is waited for (microseconds), never guessed.
+  DriveView v;
+  const int request = enable_request_.load();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+  bool deciding = deciding_.load();
+  while (deciding && std::chrono::steady_clock::now() < until) {
+    std::this_thread::yield();
+    deciding = deciding_.load();
+  }
+  v.state = static_cast<DriveState>(drive_state_shared_.load());
+  v.enable_pending = request == static_cast<int>(EnableRequest::kEnable) || deciding || auto_enable_pending_.load();
+  return v;
+}
+
+bool HardwareNodelet::onCommandSource(ros::ServiceEvent<CommandSource::Request, CommandSource::Response>& event) {
+  const CommandSource::Request& req = event.getRequest();
+  CommandSource::Response& res = event.getResponse();
+  std::string requester = req.requester;
+  if (!requester.empty() && requester.front() != '/')
+    requester = ros::names::append(getNodeHandle().getNamespace(), requester);
+  std::lock_guard<std::mutex> lock(handover_mutex_);
+  const DriveView drive = driveView();
+  const std::optional<std::string> refusal =
+      req.stand_in ? authorization_->handOver(requester, drive) : authorization_->handBack(requester, drive);
+  const bool was = holder_.load() == YokeState::COMMANDS_STAND_IN;
+  if (!refusal) {
+    const bool now = authorization_->standInHolds();
+    if (now && !was) handover_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::steady_clock::now().time_since_epoch()).count();
+    holder_.store(now ? YokeState::COMMANDS_STAND_IN : YokeState::COMMANDS_OWNER, std::memory_order_release);
+    res.success = true;
+    res.message = "the drive's commands are held by '" + authorization_->holder() + "' from the next state (asked by " +
+                  event.getCallerName() + ")";
+    if (now != was) NODELET_WARN("%s: %s", yoke_.c_str(), res.message.c_str());
+  } else {
+    res.success = false;
+    res.message = *refusal;
+    NODELET_WARN("%s: hw/command_source from %s: %s", yoke_.c_str(), event.getCallerName().c_str(), refusal->c_str());
+  }
+  res.holder = authorization_->holder();
+  return true;
+}
+
+void HardwareNodelet::onHandoverTimer(const ros::WallTimerEvent&) {
+  // The owner reclaims the commands from a stand-in that went silent (died, hung, or never started), once no
+  // torque can flow: while the drive was enabled, the monitor's deadline (and the command watchdog) already
+  // stopped it. The drive stays disabled: an explicit hw/enable puts the controller back in charge.
+  if (holder_.load(std::memory_order_acquire) != YokeState::COMMANDS_STAND_IN) return;
+  std::lock_guard<std::mutex> lock(handover_mutex_);
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::steady_clock::now().time_since_epoch()).count();
+  const std::int64_t last = std::max(handover_ns_, guard_->lastStandInCommandNs());
+  if (static_cast<double>(now - last) * 1e-9 < handover_timeout_) return;
+  const DriveView drive = driveView();
+  if (authorization_->handBack(authorization_->owner(), drive)) return;  // enabled: not yet (a trip will come)
+  holder_.store(YokeState::COMMANDS_OWNER, std::memory_order_release);
+  reclaims_.fetch_add(1, std::memory_order_relaxed);
+  NODELET_WARN("%s: the stand-in '%s' sent no command for %.2f s (wall): the drive's commands are back with '%s'; "
+               "the drive stays disabled (hw/enable true to resume)", yoke_.c_str(),
+               authorization_->standIn().c_str(), handover_timeout_, authorization_->owner().c_str());
 }
 
 void HardwareNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
@@ -646,6 +732,10 @@ void HardwareNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("watchdog timeout cycles", guard_->timeoutCycles());
   status.add("clamped cycles", guard_->clampedCycles());
   status.add("unauthorized commands", guard_->unauthorizedCount());
+  status.add("command holder", holder_.load() == YokeState::COMMANDS_STAND_IN ? guard_->standInPublisher()
+                                                                               : guard_->authorizedPublisher());
+  status.add("commands refused from the hand-over's other party (not the holder)", guard_->notHolderCount());
+  status.add("commands reclaimed from a silent stand-in", reclaims_.load());
   if (!lockstep_) {
     status.add("command latency p99 [us] (state sampled -> command here)", command_latency_.percentileUs(0.99));
     status.add("command latency max [us]", command_latency_.maxUs());

@@ -7,6 +7,11 @@
 // stop (~stop, Ctrl-C), then identifyPlant, the robustness verdict and DIR/plant.yaml + the report. It ends by
 // itself: exit status 0 when the shipped limits hold, 2 when the verdict names what no longer holds, 1 when the
 // experiment stopped (the reason in DIR/report.txt and the log) or failed.
+// ~suite running (identify.launch suite:=running): on a running suite the yoke's controller holds the drive's commands;
+// the node disables the drive (hw/enable false), takes the commands (hw/command_source, granted only while the
+// drive is disabled), runs the experiment on the states that name it as the holder, and at the end or any stop
+// disables the drive and gives the commands back; after a completed experiment it re-enables the drive for the
+// controller if it found it enabled (the usual hw/enable, refused while held or tripped).
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -24,6 +29,7 @@
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 
+#include "active_yoke/CommandSource.h"
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyState.h"
 #include "active_yoke/YokeState.h"
@@ -103,6 +109,13 @@ class IdentifyNode {
                                    "': must be operator, sim_service or file:PATH");
     }
     request_enable_ = ay::params::getBool(pnh, "request_enable", true);
+    const std::string suite = ay::params::getString(pnh, "suite", "own");
+    if (suite != "own" && suite != "running")
+      throw ay::params::ParamError(pnh.resolveName("suite") + " = '" + suite + "': must be one of own, running");
+    attach_ = suite == "running";
+    attach_delay_ = ay::params::getDouble(pnh, "attach_delay", 0.5, 0.0, 60.0,
+                                          "s of the suite's cycles after the first state seen before the hand-over "
+                                          "(a suite starting up takes its start-up enable meanwhile)");
     try {
       experiment_ = std::make_unique<ay::IdentifyExperiment>(spec, opt);
     } catch (const std::invalid_argument& e) {
@@ -127,6 +140,10 @@ class IdentifyNode {
 
   // The main thread: services the node calls (never from the state callback in real time), the end.
   int run() {
+    if (attach_) {
+      const std::string why = attach();
+      if (!why.empty()) return reportAttachFailure(why);
+    }
     while (ros::ok()) {
       if (g_sigint.exchange(false)) requestStop("operator stop (Ctrl-C)");
       if (enable_wanted_.exchange(false)) enableDrive(true);
@@ -142,6 +159,7 @@ class IdentifyNode {
     }
     enableDrive(false);  // an orderly end: the drive off before the analysis (the state callback sends zero)
     removeFixtureFile();
+    if (attach_) release();
     if (!finished_.load(std::memory_order_acquire) || experiment_->stopped()) return reportStop();
     return analyse();
   }
@@ -180,8 +198,118 @@ class IdentifyNode {
     if (m->tripped) trip_detail_ = m->detail;
   }
 
-  // One command per state, answering its cycle (the hardware and the lockstep clock wait for it).
+  // ---- a running suite (~suite running): the hand-over of the drive's commands ----
+
+  // Waits for a state that satisfies `ok` (arrived after the call), at most `seconds` of wall time.
+  template <class Pred>
+  bool waitForState(Pred ok, double seconds) {
+    const std::uint64_t after = states_seen_.load(std::memory_order_acquire);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (ros::ok() && std::chrono::steady_clock::now() < end) {
+      if (states_seen_.load(std::memory_order_acquire) > after && ok()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return false;
+  }
+
+  // hw/command_source; "" when granted, else the reason.
+  std::string commandSource(bool stand_in) {
+    const std::string service = nh_.resolveName("hw/command_source");
+    ay::CommandSource srv;
+    srv.request.requester = ros::this_node::getName();
+    srv.request.stand_in = stand_in;
+    if (!ros::service::waitForService(service, ros::Duration(2.0)) || !ros::service::call(service, srv))
+      return service + " could not be called (a hardware node without the hand-over?)";
+    return srv.response.success ? std::string() : srv.response.message;
+  }
+
+  // Takes the drive's commands from the running suite's controller: the drive disabled first (torque never
+  // changes hands while it can flow). "" on success, else why not.
+  std::string attach() {
+    publishStatus("attaching to the running suite");
+    if (!waitForState([] { return true; }, 60.0)) return "no hw/state from the running suite within 60 s (wall)";
+    const std::uint64_t first = newest_cycle_.load(std::memory_order_acquire);
+    const auto delay = static_cast<std::uint64_t>(std::llround(attach_delay_ * yoke_config_.rate_hz));
+    if (!waitForState([&] { return newest_cycle_.load(std::memory_order_acquire) >= first + delay; },
+                      60.0 + 10.0 * attach_delay_))
+      return "the running suite's cycles did not advance";
+    if (named_.load(std::memory_order_acquire)) return "";  // already ours (an earlier hand-over)
+    enabled_at_attach_ = state_enabled_.load(std::memory_order_acquire);
+    if (enabled_at_attach_) {
+      ROS_INFO("identify: disabling the %s drive to take its commands from the controller", yoke_.c_str());
+      if (!callEnable(false).empty() ||
+          !waitForState([this] { return !state_enabled_.load(std::memory_order_acquire); }, 5.0))
+        return "the drive could not be disabled for the hand-over";
+    }
+    const std::string refusal = commandSource(true);
+    if (!refusal.empty()) return "the hand-over of the drive's commands was refused: " + refusal;
+    holding_.store(true, std::memory_order_release);
+    ROS_INFO("identify: the %s drive's commands are ours; the controller pauses", yoke_.c_str());
+    publishStatus("holding the drive's commands");
+    return "";
+  }
+
+  // At the end or a stop: the drive disabled (run() asked it), the commands back to the controller, and after a
+  // completed experiment the drive enabled again for it if it was enabled when we came.
+  void release() {
+    if (!holding_.load(std::memory_order_acquire)) return;
+    waitForState([this] { return !state_enabled_.load(std::memory_order_acquire); }, 5.0);
+    std::string refusal;
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      refusal = commandSource(false);
+      if (refusal.empty()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    if (!refusal.empty()) {
+      ROS_ERROR("identify: the drive's commands could not be given back: %s (the hardware gives them back by itself "
+                "after ~handover_timeout without a command from this node)", refusal.c_str());
+      return;
+    }
+    holding_.store(false, std::memory_order_release);
+    const bool completed = finished_.load(std::memory_order_acquire) && !experiment_->stopped();
+    if (enabled_at_attach_ && completed) {
+      const std::string why = callEnable(true);
+      if (why.empty())
+        ROS_INFO("identify: the commands are back with the %s controller, its drive enabled again", yoke_.c_str());
+      else
+        ROS_WARN("identify: the commands are back with the %s controller; enabling its drive was refused: %s",
+                 yoke_.c_str(), why.c_str());
+    } else {
+      ROS_WARN("identify: the commands are back with the %s controller, its drive left disabled%s (call "
+               "hw/enable true to resume)", yoke_.c_str(), completed ? "" : " after the stop");
+    }
+  }
+
+  int reportAttachFailure(const std::string& why) {
+    if (enabled_at_attach_ && !holding_.load()) callEnable(true);  // leave the suite as we found it
+    publishStatus("stopped: " + why);
+    fs::create_directories(output_);
+    std::ofstream o(output_ + "/report.txt");
+    o << "identify: " << yoke_ << ": STOPPED, no plant identified\n" << why << "\n";
+    ROS_ERROR("identify: %s (nothing identified; %s/report.txt)", why.c_str(), output_.c_str());
+    return 1;
+  }
+
+  // hw/enable; "" when taken, else the refusal.
+  std::string callEnable(bool on) {
+    const std::string service = nh_.resolveName("hw/enable");
+    std_srvs::SetBool srv;
+    srv.request.data = on;
+    if (!ros::service::waitForService(service, ros::Duration(2.0)) || !ros::service::call(service, srv))
+      return service + " could not be called";
+    return srv.response.success ? std::string() : srv.response.message;
+  }
+
+  // One command per state, answering its cycle (the hardware and the lockstep clock wait for it). On a running
+  // suite only the states that name this node as the commands' holder are answered (the controller answers the
+  // others), and only they drive the experiment.
   void onState(const ay::YokeState::ConstPtr& m) {
+    const bool named = m->command_holder == ay::YokeState::COMMANDS_STAND_IN;
+    named_.store(named, std::memory_order_release);
+    state_enabled_.store(m->drive_state == ay::YokeState::DRIVE_ENABLED, std::memory_order_release);
+    newest_cycle_.store(m->cycle, std::memory_order_release);
+    states_seen_.fetch_add(1, std::memory_order_acq_rel);
+    if (attach_ && !named) return;
     ay::IdentifySample s;
     s.cycle = m->cycle;
     s.theta_y = m->theta_y;
@@ -331,7 +459,11 @@ class IdentifyNode {
   ros::NodeHandle nh_;
   ay::YokeConfig yoke_config_;
   std::string config_where_, yoke_, output_, controllers_dir_, bag_, fixture_file_;
-  bool lockstep_ = false, request_enable_ = true;
+  bool lockstep_ = false, request_enable_ = true, attach_ = false;
+  bool enabled_at_attach_ = false;  // ~suite running: the drive was enabled when the node came (main thread)
+  std::atomic<bool> named_{false}, state_enabled_{false}, holding_{false};  // the newest state; the hand-over done
+  std::atomic<std::uint64_t> states_seen_{0}, newest_cycle_{0};
+  double attach_delay_ = 0.5;  // [s]
   FixtureMount fixture_mount_ = FixtureMount::kOperator;
   std::unique_ptr<ay::IdentifyExperiment> experiment_;  // the state callback's only (one spinner thread)
   std::uint32_t sender_ = 0;

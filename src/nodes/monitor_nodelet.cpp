@@ -69,6 +69,8 @@ void MonitorNodelet::onInit() {
     // A stray hw/command publisher must not answer for a dead controller (its deadline trip).
     controller_ = std::make_unique<SenderIdentity>(
         params::senderIdentityParam(pnh, nh.getNamespace(), "controller_publisher"));
+    stand_in_ = std::make_unique<SenderIdentity>(
+        params::senderIdentityParam(pnh, nh.getNamespace(), "handover_publisher"));
     verdict_msg_.sender = senderId(getName());
     verdict_msg_.monitor_run = makeRunId();
     verdict_msg_.resets = 0;
@@ -149,11 +151,18 @@ double MonitorNodelet::now() const {
 }
 
 void MonitorNodelet::onCommand(const ros::MessageEvent<const MotorCommand>& event) {
-  if (!controller_->accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
+  const bool stand_in = stand_in_holds_ && !stand_in_->open();
+  const SenderIdentity& holder = stand_in ? *stand_in_ : *controller_;
+  if (!holder.accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
+    const SenderIdentity& other = stand_in ? *controller_ : *stand_in_;
+    if (!other.open() && other.accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
+      ++not_holder_commands_;  // the party of the hand-over that does not hold the commands now
+      return;
+    }
     ++refused_commands_;
     NODELET_WARN_THROTTLE(1.0, "%s: hw/command from '%s' not counted (only '%s' answers for the controller); "
                           "%llu so far", getName().c_str(), event.getPublisherName().c_str(),
-                          controller_->allowed().c_str(), static_cast<unsigned long long>(refused_commands_));
+                          holder.allowed().c_str(), static_cast<unsigned long long>(refused_commands_));
     return;
   }
   deadline_->onCommand(event.getConstMessage()->cycle);
@@ -172,6 +181,9 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
     }
     hw_run_ = state->run_id;
   }
+  // The commands answering this state (and, in real time, the ones taken at the next) are judged against the
+  // holder it names: the holder changes only while the drive is disabled, when a missing command is no hazard.
+  stand_in_holds_ = state->command_holder == YokeState::COMMANDS_STAND_IN;
   const double t = lockstep_ ? state->header.stamp.toSec() : now();
   const DeadlineJudge::Verdict verdict = deadline_->onState(state->cycle, t);
   if (verdict == DeadlineJudge::Verdict::kRepeated) {  // a re-sent state (lockstep t_0): answered, not re-judged
@@ -325,6 +337,8 @@ void MonitorNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& statu
   status.add("missed commands (total)", deadline_->missedTotal());
   status.add("states received", states_);
   status.add("refused commands (not the controller)", refused_commands_);
+  status.add("commands holder", stand_in_holds_ ? stand_in_->allowed() : controller_->allowed());
+  status.add("commands of the hand-over's other party (not counted)", not_holder_commands_);
   status.add("clock", lockstep_ ? "sim time (/clock)" : "CLOCK_MONOTONIC");
 }
 

@@ -1,8 +1,13 @@
 // The identification's cost (issue 19: a 30 s experiment identified in under 2 s): identifyPlant on a recorded
 // free-yoke (30 s) and blocked-yoke (30 s + the 12 s ramp) experiment, against the baseline of simulating the free
-// 30 s experiment itself in the same run (docs/performance.md).
+// 30 s experiment itself in the same run (docs/performance.md). And the verdict after it: the robustness re-checks
+// on the identified plant and the 16 corners of its 95 % box (checkIdentifiedPlant, the shipped controllers of
+// config/controllers and the coupled pair), as the identify node and yoke_identify run it.
 #include <benchmark/benchmark.h>
 
+#include "../../src/tools/yoke_identify_verdict.h"
+#include "active_yoke/core/config/controller_config.h"
+#include "active_yoke/core/config/yoke_config.h"
 #include "active_yoke/core/identify/sim_experiment.h"
 
 namespace ay = active_yoke;
@@ -36,8 +41,38 @@ void BM_IdentifyFreeAndBlocked(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(ay::identifyPlant(recs, ay::TwoMassParams{}, {}));
 }
 
+// The issue's truth identified once (outside the timing), the verdict timed.
+const ay::IdentifiedPlant& identified() {
+  static const ay::IdentifiedPlant id = [] {
+    const ay::IdentExperimentSpec spec;
+    std::vector<ay::SetupRecording> recs;
+    recs.push_back(ay::runSimExperiment(truth(), ay::IdentSetup::kFree, spec));
+    recs.push_back(ay::runSimExperiment(ay::withBlockedFixture(truth()), ay::IdentSetup::kBlocked, spec));
+    return ay::identifyPlant(recs, ay::TwoMassParams{}, {});
+  }();
+  return id;
+}
+
+std::vector<std::pair<std::string, ay::ControllerConfig>> shippedControllers() {
+  std::vector<std::pair<std::string, ay::ControllerConfig>> c;
+  for (const char* f : {"hinf.yaml", "hinf_mixsens.yaml", "hinf_paper.yaml", "pd.yaml"})
+    c.emplace_back(f, ay::loadControllerConfig(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/config/controllers/" + f));
+  return c;
+}
+
+// range(0): 1 = with the coupled pair (the whole verdict), 0 = the per-controller checks alone.
+void BM_VerdictOnTheBox(benchmark::State& state) {
+  const ay::YokeConfig yoke = ay::loadYokeConfig(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/config/yoke.yaml");
+  const auto controllers = shippedControllers();
+  const ay::IdentifiedPlant& id = identified();
+  ay::VerdictOptions vo;
+  vo.check_pair = state.range(0) != 0;
+  for (auto _ : state) benchmark::DoNotOptimize(ay::checkIdentifiedPlant(yoke, id, controllers, vo));
+}
+
 }  // namespace
 
+BENCHMARK(BM_VerdictOnTheBox)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_SimulateFreeExperiment30s)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_IdentifyFreeAndBlocked)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_MAIN();

@@ -101,6 +101,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::uint64_t last_state_cycle_ = 0;
   StartResult last_start_ = StartResult::kStarted;
   std::atomic<std::uint64_t> state_gaps_{0}, stale_verdict_cycles_{0}, refused_verdicts_{0};
+  std::atomic<std::uint64_t> paused_cycles_{0};  // states naming a stand-in as the commands' holder (issue 19)
   ControllerState state_msg_;  // pre-built, handed to state_telemetry_
   TelemetryPublisher<ControllerState> state_telemetry_;  // controller/state off the control thread (real time)
   MessagePool<MotorCommand> command_pool_{1100};  // hw/command without an allocation per cycle

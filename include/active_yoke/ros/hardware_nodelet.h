@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -28,11 +29,13 @@
 #include <rosgraph_msgs/Clock.h>
 #include <std_srvs/SetBool.h>
 
+#include "active_yoke/CommandSource.h"
 #include "active_yoke/MotorCommand.h"
 #include "active_yoke/SafetyVerdict.h"
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/can_hardware/can_drive_backend.h"
 #include "active_yoke/core/config/yoke_config.h"
+#include "active_yoke/core/hardware/command_authorization.h"
 #include "active_yoke/core/hardware/drive_supervisor.h"
 #include "active_yoke/core/safety/trip_latch.h"
 #include "active_yoke/core/safety/verdict_heartbeat.h"
@@ -79,6 +82,11 @@ class HardwareNodelet : public nodelet::Nodelet {
   void onVerdict(const ros::MessageEvent<const SafetyVerdict>& event);
   // Normal queue.
   bool onEnable(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  // Issue 19: hw/command_source, the hand-over of the drive's commands to the stand-in and back
+  // (core/hardware/command_authorization.h), and the owner's reclaim after a silent stand-in (onHandoverTimer).
+  bool onCommandSource(ros::ServiceEvent<CommandSource::Request, CommandSource::Response>& event);
+  void onHandoverTimer(const ros::WallTimerEvent&);
+  DriveView driveView() const;  // for a hand-over decision; handover_mutex_ held (no enable request can come)
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
   void diagnoseCan(diagnostic_updater::DiagnosticStatusWrapper& status);
 
@@ -131,6 +139,16 @@ class HardwareNodelet : public nodelet::Nodelet {
   std::atomic<bool> trip_seen_{false};   // a trip was read since the last cycle (latched: a trip and a reset both
                                          // read within one cycle still disable the drive)
   std::atomic<int> enable_request_{-1};  // EnableRequest
+  // Issue 19: who holds the drive's commands (YokeState.command_holder; written under handover_mutex_, read by the
+  // cycle at each publication), the rule that changes it, and the state of decideDrive for a hand-over decision.
+  std::atomic<std::uint8_t> holder_{0};
+  std::unique_ptr<CommandAuthorization> authorization_;  // handover_mutex_
+  std::mutex handover_mutex_;  // hw/enable, hw/command_source and the reclaim timer (never the cycle)
+  std::atomic<bool> deciding_{false};             // decideDrive between taking a request and publishing the state
+  std::atomic<bool> auto_enable_pending_{false};  // the start-up enable not yet taken
+  double handover_timeout_ = 1.0;                 // [s] wall: a silent stand-in's commands go back to the owner
+  std::int64_t handover_ns_ = 0;                  // steady [ns] of the last hand-over (handover_mutex_)
+  std::atomic<std::uint64_t> reclaims_{0};
   std::atomic<std::uint8_t> drive_state_shared_{0};
   std::atomic<bool> drive_fault_shared_{false};
   std::atomic<double> torque_measured_shared_{0.0};
@@ -166,7 +184,8 @@ class HardwareNodelet : public nodelet::Nodelet {
   sensor_msgs::JointState joint_msg_;
   geometry_msgs::WrenchStamped wrench_msg_;
   ros::Subscriber command_sub_, verdict_sub_, clock_sub_;
-  ros::ServiceServer enable_srv_;
+  ros::ServiceServer enable_srv_, command_source_srv_;
+  ros::WallTimer handover_timer_;
   ros::ServiceServer fixture_srv_;  // sim backend only: the identification fixture (issue 19)
   ros::WallTimer lockstep_timer_, diagnostics_timer_;
   std::uint64_t warned_unauthorized_ = 0, warned_nonfinite_ = 0, warned_verdicts_ = 0, warned_held_ = 0;  // diagnostics timer only

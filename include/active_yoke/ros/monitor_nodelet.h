@@ -74,6 +74,11 @@ class MonitorNodelet : public nodelet::Nodelet {
   std::uint64_t states_ = 0;
   bool last_state_enabled_ = false;  // the newest state showed the drive enabled
   std::unique_ptr<SenderIdentity> controller_;  // the only controller whose hw/command counts (open = any)
+  // Issue 19: while the newest state names the stand-in (YokeState.command_holder), its commands count instead,
+  // so the deadline and every limit stay in force during a hand-over (e.g. the identify node of a running suite).
+  std::unique_ptr<SenderIdentity> stand_in_;  // ~handover_publisher (allowed() empty: none)
+  bool stand_in_holds_ = false;               // the newest state's command_holder
+  std::uint64_t not_holder_commands_ = 0;     // the hand-over's other party, refused silently
   std::uint64_t refused_commands_ = 0;
 
   std::uint64_t verdict_every_ = 1;  // [cycles] an unchanged verdict is published for every this many states

@@ -1,5 +1,6 @@
 #include "active_yoke/ros/hardware_guard.h"
 
+#include <chrono>
 #include <utility>
 
 #include "active_yoke/YokeState.h"
@@ -15,16 +16,34 @@ static_assert(fault::kSensor == YokeState::FAULT_SENSOR, "fault bit mismatch");
 static_assert(fault::kDrive == YokeState::FAULT_DRIVE, "fault bit mismatch");
 
 HardwareGuard::HardwareGuard(const CommandGuardConfig& config, SenderIdentity authorized)
-    : guard_(config), authorized_(std::move(authorized)) {}
+    : HardwareGuard(config, std::move(authorized), SenderIdentity("", "")) {}
+
+HardwareGuard::HardwareGuard(const CommandGuardConfig& config, SenderIdentity authorized, SenderIdentity stand_in)
+    : guard_(config), authorized_(std::move(authorized)), stand_in_(std::move(stand_in)) {}
 
 bool HardwareGuard::onCommand(const ros::MessageEvent<const MotorCommand>& event) {
-  if (!authorized_.accepts(event.getPublisherName(), event.getConstMessage()->sender)) {
+  const MotorCommand& msg = *event.getConstMessage();
+  const std::uint64_t produced = produced_.load(std::memory_order_acquire);
+  // The holder named by the state this command answers (a command for a state not produced yet, refused below,
+  // is judged against the newest one).
+  const std::uint64_t answered = msg.cycle <= produced ? msg.cycle : produced;
+  const bool stand_in_holds = !stand_in_.open() && produced - answered < kHolderRing &&
+                              holders_[answered % kHolderRing].load(std::memory_order_relaxed) == YokeState::COMMANDS_STAND_IN;
+  const SenderIdentity& holder = stand_in_holds ? stand_in_ : authorized_;
+  if (!holder.accepts(event.getPublisherName(), msg.sender)) {
+    const SenderIdentity& other = stand_in_holds ? authorized_ : stand_in_;
+    if (!other.open() && other.accepts(event.getPublisherName(), msg.sender)) {
+      not_holder_.fetch_add(1, std::memory_order_relaxed);  // the hand-over's other party: not an intruder
+      return false;
+    }
     unauthorized_.fetch_add(1, std::memory_order_relaxed);
     pending_faults_.fetch_or(fault::kUnauthorizedCommand, std::memory_order_relaxed);
     return false;
   }
-  const MotorCommand& msg = *event.getConstMessage();
-  const std::uint64_t produced = produced_.load(std::memory_order_acquire);
+  if (stand_in_holds)
+    stand_in_last_ns_.store(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::steady_clock::now().time_since_epoch()).count(),
+                            std::memory_order_relaxed);
   if (msg.cycle > produced) {
     future_.fetch_add(1, std::memory_order_relaxed);  // never the newest: it would silence the real ones
     return true;

@@ -42,6 +42,8 @@ class DriveSupervisor {
   DriveDecision update(const DriveCycleInput& in);
 
   DriveState state() const { return state_; }
+  // The start-up enable not taken yet (a pending enable for the hand-over rule, command_authorization.h).
+  bool autoEnablePending() const { return auto_enable_pending_; }
   // Why an enable request would be refused now ("" = it would be taken). `torque_held`: |C_mes| is above
   // enable_torque_max, someone holds the yoke (the controller would tare that torque and the yoke would run away
   // toward -tare on release).
