@@ -12,6 +12,7 @@
 // drive is disabled), runs the experiment on the states that name it as the holder, and at the end or any stop
 // disables the drive and gives the commands back; after a completed experiment it re-enables the drive for the
 // controller if it found it enabled (the usual hw/enable, refused while held or tripped).
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -268,6 +269,18 @@ class IdentifyNode {
     holding_.store(false, std::memory_order_release);
     const bool completed = finished_.load(std::memory_order_acquire) && !experiment_->stopped();
     if (enabled_at_attach_ && completed) {
+      // The controller tares C_mes when its law starts: right after the excitation the sensor still rings (the
+      // free resonance decays within ~0.1 s, the coasting yoke within ~(Jm + Jy) / f ~ 0.1 s), and a tare of that
+      // transient is a torque the admittance then integrates (identify_running.test saw a 0.85 N.m tare walk the
+      // yoke to -1.1 rad at Ka = 1). So the drive is re-enabled on a yoke at rest: kResumeSettle of cycles, then
+      // |omega_y| below kResumeOmega.
+      constexpr double kResumeSettle = 0.5, kResumeOmega = 0.05;  // [s], [rad/s]
+      const std::uint64_t from = newest_cycle_.load(std::memory_order_acquire);
+      const auto settle = static_cast<std::uint64_t>(std::llround(kResumeSettle * yoke_config_.rate_hz));
+      waitForState([&] { return newest_cycle_.load(std::memory_order_acquire) >= from + settle; }, 60.0);
+      if (!waitForState([&] { return std::abs(omega_y_.load(std::memory_order_acquire)) < kResumeOmega; }, 10.0))
+        ROS_WARN("identify: the %s yoke is not at rest (|omega_y| >= %.2f rad/s) %.1f s after the experiment: "
+                 "enabling it for the controller anyway", yoke_.c_str(), kResumeOmega, kResumeSettle);
       const std::string why = callEnable(true);
       if (why.empty())
         ROS_INFO("identify: the commands are back with the %s controller, its drive enabled again", yoke_.c_str());
@@ -308,6 +321,7 @@ class IdentifyNode {
     named_.store(named, std::memory_order_release);
     state_enabled_.store(m->drive_state == ay::YokeState::DRIVE_ENABLED, std::memory_order_release);
     newest_cycle_.store(m->cycle, std::memory_order_release);
+    omega_y_.store(m->omega_y, std::memory_order_release);
     states_seen_.fetch_add(1, std::memory_order_acq_rel);
     if (attach_ && !named) return;
     ay::IdentifySample s;
@@ -464,6 +478,7 @@ class IdentifyNode {
   std::atomic<bool> named_{false}, state_enabled_{false}, holding_{false};  // the newest state; the hand-over done
   std::atomic<std::uint64_t> states_seen_{0}, newest_cycle_{0};
   double attach_delay_ = 0.5;  // [s]
+  std::atomic<double> omega_y_{0.0};  // [rad/s] of the newest state
   FixtureMount fixture_mount_ = FixtureMount::kOperator;
   std::unique_ptr<ay::IdentifyExperiment> experiment_;  // the state callback's only (one spinner thread)
   std::uint32_t sender_ = 0;

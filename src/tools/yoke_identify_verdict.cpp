@@ -325,6 +325,15 @@ RobustnessVerdict checkIdentifiedPlant(const YokeConfig& configured, const Ident
     v.lines.push_back("the shipped limits do not all hold on this yoke:");
     for (const std::string& f : findings) v.lines.push_back(f);
   }
+  // Without the blocked set-up (setups:=free) the motor side is seen only through the free yoke's resonance and
+  // level, where Jm and the torque gain trade against each other, and no second set-up measures the model error
+  // (identify_running.test: Jm and motor_kt both +7.5 %, their ratio right, their intervals missing the truth).
+  bool blocked = false;
+  for (const auto& setup : id.setups) blocked = blocked || setup.setup == IdentSetup::kBlocked;
+  if (!blocked)
+    v.lines.push_back("note: the free yoke only (no blocked set-up): k, f and Jy are measured; Jm and motor_kt are "
+                      "seen only together (their ratio), with intervals that hold no model error: run setups:=both "
+                      "(the fixture and the ramp) before acting on a line about Jm or motor_kt");
   return v;
 }
 

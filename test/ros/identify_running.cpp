@@ -1,8 +1,9 @@
 // Issue 19: identify.launch suite:=running on sim.launch's running suite (both yokes, lockstep). Judged:
 //   - hw/command_source refuses a hand-over while the drive is enabled, and one to a node that is not the
 //     configured stand-in, each with its reason (on the copilot, whose drive is enabled all along);
-//   - the identification through the running suite finds the pilot's simulated truth (the free yoke only: k, Jm,
-//     Jy within 4 %, f within 15 %, each 95 % interval holding the truth);
+//   - the identification through the running suite finds the pilot's simulated truth (the free yoke only, 4
+//     realizations of 2 periods: k and Jy within 3 %, f within 10 %, each 95 % interval holding the truth; Jm and
+//     motor_kt, which the free yoke sees only together, within 10 % each and their ratio within 2 %);
 //   - the pilot: the commands changed hands only while its drive was disabled; while the identify node held them
 //     the controller was paused (no controller/state, no command of its own) and the monitor counted the identify
 //     node's commands (no trip: a monitor judging the silent controller would trip on its deadline); afterwards the
@@ -107,7 +108,7 @@ TEST(IdentifyRunning, HandOverIdentifyHandBack) {
   ASSERT_TRUE(starts(last, "done:")) << last;
   const YAML::Node id = YAML::LoadFile(output + "/plant.yaml");
   const YAML::Node truth = YAML::LoadFile(truth_file)["plant"];
-  const std::pair<const char*, double> keys[] = {{"k", 0.04}, {"Jm", 0.04}, {"Jy", 0.04}, {"f", 0.15}};
+  const std::pair<const char*, double> keys[] = {{"k", 0.03}, {"Jy", 0.03}, {"f", 0.10}};
   for (const auto& [name, rel] : keys) {
     const double t = truth[name].as<double>(), v = id["plant"][name].as<double>();
     const double lo = id["intervals"][name][0].as<double>(), hi = id["intervals"][name][1].as<double>();
@@ -118,13 +119,32 @@ TEST(IdentifyRunning, HandOverIdentifyHandBack) {
     EXPECT_GE(hi, t) << name << ": the 95 % interval misses the truth";
   }
 
-  // The pilot's controller back in charge: its drive enabled again by the identify node after the hand-back.
+  // Free yoke only: Jm and the torque gain are seen together (the blocked set-up's ramp pins the gain), so each is
+  // judged within 10 % and their ratio within 2 % (the intervals of those two are not judged: docs/identification.md).
+  {
+    const double jm = id["plant"]["Jm"].as<double>(), kt = id["plant"]["motor_kt"].as<double>();
+    const double jm_t = truth["Jm"].as<double>(), kt_t = truth["motor_kt"].as<double>();
+    std::printf("Jm %.5f (%+.2f %%), motor_kt %.5f (%+.2f %%), Jm / motor_kt %+.2f %% off the truth's\n", jm,
+                100.0 * (jm / jm_t - 1.0), kt, 100.0 * (kt / kt_t - 1.0), 100.0 * ((jm / kt) / (jm_t / kt_t) - 1.0));
+    EXPECT_NEAR(jm, jm_t, 0.10 * jm_t);
+    EXPECT_NEAR(kt, kt_t, 0.10 * kt_t);
+    EXPECT_NEAR(jm / kt, jm_t / kt_t, 0.02 * jm_t / kt_t);
+    EXPECT_NE(id["verdict"].as<std::string>().find("note: the free yoke only"), std::string::npos);
+  }
+
+  // The pilot's controller back in charge: its drive enabled again by the identify node after the hand-back (the
+  // first state after the stand-in's that names the controller with the drive enabled).
   std::uint64_t resumed = 0;
   ASSERT_TRUE(waitUntil([&] {
-    const auto s = pilot.last();
-    if (!s || s->command_holder != YokeState::COMMANDS_OWNER || s->drive_state != YokeState::DRIVE_ENABLED) return false;
-    resumed = s->cycle;
-    return true;
+    bool held = false;
+    for (const auto& s : pilot.snapshot()) {
+      if (s->command_holder == YokeState::COMMANDS_STAND_IN) held = true;
+      if (held && s->command_holder == YokeState::COMMANDS_OWNER && s->drive_state == YokeState::DRIVE_ENABLED) {
+        resumed = s->cycle;
+        return true;
+      }
+    }
+    return false;
   }, 60.0)) << "the pilot's drive was not enabled again for its controller";
   ASSERT_TRUE(waitCycle(pilot, resumed + 1000, 120.0)) << "the suite did not run on for 1 s";
   ASSERT_TRUE(waitCycle(pilot_ctrl, resumed + 999, 30.0));
@@ -180,6 +200,14 @@ TEST(IdentifyRunning, HandOverIdentifyHandBack) {
     double max_torque = 0.0, max_theta = 0.0;
     std::uint64_t active = 0;
     for (const auto& s : states) {
+      if (s->cycle + 20 >= resumed && s->cycle <= resumed + 1000 && (s->cycle < resumed + 5 || s->cycle % 100 == 0)) {
+        const auto c = ctrl.find(s->cycle);
+        std::printf("  cycle %llu: holder %u drive %u theta_y %+.4f rad omega_y %+.4f rad/s C_mes %+.4f N.m applied "
+                    "%+.4f N.m%s\n", static_cast<unsigned long long>(s->cycle), s->command_holder, s->drive_state,
+                    s->theta_y, s->omega_y, s->torque_measured, s->torque_applied,
+                    c == ctrl.end() ? "" : (" | controller theta_ref " + std::to_string(c->second->theta_ref) +
+                                            " torque_input " + std::to_string(c->second->torque_input)).c_str());
+      }
       if (s->cycle < resumed || s->cycle > resumed + 1000) continue;
       EXPECT_EQ(s->command_holder, YokeState::COMMANDS_OWNER) << "cycle " << s->cycle;
       EXPECT_EQ(s->drive_state, YokeState::DRIVE_ENABLED) << "cycle " << s->cycle;
@@ -218,7 +246,9 @@ TEST(IdentifyRunning, HandOverIdentifyHandBack) {
       EXPECT_EQ(s->drive_state, YokeState::DRIVE_ENABLED) << "copilot cycle " << s->cycle;
       EXPECT_EQ(s->fault_bits & YokeState::FAULT_COMMAND_TIMEOUT, 0u) << "copilot cycle " << s->cycle;
       const auto c = ctrl.find(s->cycle);
-      if (c != ctrl.end()) EXPECT_TRUE(c->second->enabled) << "copilot cycle " << s->cycle;
+      if (c != ctrl.end()) {
+        EXPECT_TRUE(c->second->enabled) << "copilot cycle " << s->cycle;
+      }
       EXPECT_LT(std::fabs(s->theta_y), 0.05) << "copilot cycle " << s->cycle;
     }
     std::printf("copilot: %llu cycles judged, enabled from cycle %llu\n", static_cast<unsigned long long>(judged),
