@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <future>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -18,9 +19,9 @@
 namespace active_yoke {
 namespace {
 
-double cpuSeconds() {
+double cpuSeconds(clockid_t clock = CLOCK_PROCESS_CPUTIME_ID) {
   timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
@@ -77,6 +78,88 @@ RobustnessVerdict checkIdentifiedPlant(const YokeConfig& configured, const Ident
   const std::vector<YokePlantParams> box = identifiedBoxPlants(configured.plant, id);
   const YokePlantParams& nominal = box.front();
   const double Da = configured.admittance.Da, Ka = configured.admittance.Ka;
+  // The coupled pair (below) shares nothing with the per-controller checks: with options.parallel it runs on a
+  // second thread meanwhile (the two take ~1.6 s and ~2.2 s CPU on this machine: docs/performance.md).
+  auto checkPair = [&]() {
+    std::vector<CouplingVerdict> couplings;
+    // The coupled pair, the identified yoke on the pilot's side, the configured one on the copilot's, both with the
+    // pair controller at the start-up impedance. The largest safe gain of each mode by bisection (as the coupling
+    // guard searches it) on the configured pair, on the identified plant, then only on the corners where that one is
+    // not safe (the smallest over the box is the identified plant's unless a corner refuses it).
+    const ControllerConfig* pair_controller = nullptr;
+    ControllerConfig loaded_pair;
+    if (options.check_pair) {
+      if (!options.pair_controller_file.empty()) {
+        loaded_pair = loadControllerConfig(options.pair_controller_file);
+        pair_controller = &loaded_pair;
+      } else {
+        for (const auto& fc : controllers)
+          if (fc.second.name == "pd") pair_controller = &fc.second;
+      }
+    }
+    if (pair_controller) {
+      CoupledPairSpec spec;
+      spec.pilot = safeImpedanceLoop(configured, *pair_controller);  // the yoke config's start-up Ja, Da, Ka
+      spec.copilot = spec.pilot;
+      spec.rate_filter_hz = options.pair_rate_filter_hz;
+      spec.max_coupling_delay = options.max_coupling_delay;
+      CoupledPairStability on_configured(spec, configured.pilot_envelope);
+      std::vector<CoupledPairStability> on_box;
+      for (const YokePlantParams& p : box) {
+        CoupledPairSpec s = spec;
+        s.pilot.plant = p;
+        on_box.emplace_back(s, configured.pilot_envelope);
+      }
+      const CouplingGains& g = options.coupling_gains;
+      const auto& ranges = couplingGainRanges();
+      using Family = std::function<LinearCoupling(double)>;
+      struct Mode {
+        const char* mode;
+        const char* gain;
+        double value, s_max;
+        std::vector<Family> directions;  // every one must be safe (priority: either yoke may follow)
+      };
+      const std::vector<Mode> modes{
+          {"rigid", "sync_stiffness", g.sync_stiffness, ranges[0].max,
+           {[&](double x) { return rigidLinearCoupling(x, g.sync_damping); }}},
+          {"spring", "Kc", g.Kc, ranges[2].max, {[&](double x) { return springLinearCoupling(x, g.Dc); }}},
+          {"priority", "follow_stiffness", g.follow_stiffness, ranges[4].max,
+           {[](double x) { return followerLinearCoupling(true, x); },
+            [](double x) { return followerLinearCoupling(false, x); }}}};
+      for (const Mode& m : modes) {
+        auto safeAt = [&](CoupledPairStability& c, double x) {
+          for (const Family& f : m.directions)
+            if (!c.safe(f(x))) return false;
+          return true;
+        };
+        auto largest = [&](CoupledPairStability& c, double hi) {  // as CoupledPairStability::largestSafe
+          if (!safeAt(c, 0.0)) return -1.0;
+          if (safeAt(c, hi)) return hi;
+          double lo = 0.0;
+          while (hi - lo > 2e-3 * std::max(hi, 1e-6)) {
+            const double mid = 0.5 * (lo + hi);
+            (safeAt(c, mid) ? lo : hi) = mid;
+          }
+          return lo;
+        };
+        CouplingVerdict cv;
+        cv.mode = m.mode;
+        cv.gain = m.gain;
+        cv.value = m.value;
+        cv.largest_configured = largest(on_configured, m.s_max);
+        cv.largest_worst = largest(on_box.front(), m.s_max);
+        for (std::size_t i = 1; i < on_box.size() && cv.largest_worst >= 0.0; ++i)
+          if (!safeAt(on_box[i], cv.largest_worst)) cv.largest_worst = largest(on_box[i], cv.largest_worst);
+        cv.value_safe = cv.largest_worst >= 0.0 && m.value <= cv.largest_worst;
+        cv.limit_holds = cv.largest_configured < 0.0 || cv.largest_worst >= cv.largest_configured / 1.02;
+        couplings.push_back(cv);
+      }
+    }
+    return couplings;
+  };
+  std::future<std::vector<CouplingVerdict>> pair_result;
+  if (options.parallel) pair_result = std::async(std::launch::async, checkPair);
+  const double c0_thread = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
   for (const auto& [file, controller] : controllers) {
     ControllerVerdict cv;
     cv.controller = controller.name;
@@ -146,80 +229,8 @@ RobustnessVerdict checkIdentifiedPlant(const YokeConfig& configured, const Ident
     v.controllers.push_back(cv);
   }
 
-  // The coupled pair, the identified yoke on the pilot's side, the configured one on the copilot's, both with the
-  // pair controller at the start-up impedance. The largest safe gain of each mode by bisection (as the coupling
-  // guard searches it) on the configured pair, on the identified plant, then only on the corners where that one is
-  // not safe (the smallest over the box is the identified plant's unless a corner refuses it).
-  const ControllerConfig* pair_controller = nullptr;
-  ControllerConfig loaded_pair;
-  if (options.check_pair) {
-    if (!options.pair_controller_file.empty()) {
-      loaded_pair = loadControllerConfig(options.pair_controller_file);
-      pair_controller = &loaded_pair;
-    } else {
-      for (const auto& fc : controllers)
-        if (fc.second.name == "pd") pair_controller = &fc.second;
-    }
-  }
-  v.cpu_seconds_controllers = cpuSeconds() - c0;
-  if (pair_controller) {
-    CoupledPairSpec spec;
-    spec.pilot = safeImpedanceLoop(configured, *pair_controller);  // the yoke config's start-up Ja, Da, Ka
-    spec.copilot = spec.pilot;
-    spec.rate_filter_hz = options.pair_rate_filter_hz;
-    spec.max_coupling_delay = options.max_coupling_delay;
-    CoupledPairStability on_configured(spec, configured.pilot_envelope);
-    std::vector<CoupledPairStability> on_box;
-    for (const YokePlantParams& p : box) {
-      CoupledPairSpec s = spec;
-      s.pilot.plant = p;
-      on_box.emplace_back(s, configured.pilot_envelope);
-    }
-    const CouplingGains& g = options.coupling_gains;
-    const auto& ranges = couplingGainRanges();
-    using Family = std::function<LinearCoupling(double)>;
-    struct Mode {
-      const char* mode;
-      const char* gain;
-      double value, s_max;
-      std::vector<Family> directions;  // every one must be safe (priority: either yoke may follow)
-    };
-    const std::vector<Mode> modes{
-        {"rigid", "sync_stiffness", g.sync_stiffness, ranges[0].max,
-         {[&](double x) { return rigidLinearCoupling(x, g.sync_damping); }}},
-        {"spring", "Kc", g.Kc, ranges[2].max, {[&](double x) { return springLinearCoupling(x, g.Dc); }}},
-        {"priority", "follow_stiffness", g.follow_stiffness, ranges[4].max,
-         {[](double x) { return followerLinearCoupling(true, x); },
-          [](double x) { return followerLinearCoupling(false, x); }}}};
-    for (const Mode& m : modes) {
-      auto safeAt = [&](CoupledPairStability& c, double x) {
-        for (const Family& f : m.directions)
-          if (!c.safe(f(x))) return false;
-        return true;
-      };
-      auto largest = [&](CoupledPairStability& c, double hi) {  // as CoupledPairStability::largestSafe
-        if (!safeAt(c, 0.0)) return -1.0;
-        if (safeAt(c, hi)) return hi;
-        double lo = 0.0;
-        while (hi - lo > 2e-3 * std::max(hi, 1e-6)) {
-          const double mid = 0.5 * (lo + hi);
-          (safeAt(c, mid) ? lo : hi) = mid;
-        }
-        return lo;
-      };
-      CouplingVerdict cv;
-      cv.mode = m.mode;
-      cv.gain = m.gain;
-      cv.value = m.value;
-      cv.largest_configured = largest(on_configured, m.s_max);
-      cv.largest_worst = largest(on_box.front(), m.s_max);
-      for (std::size_t i = 1; i < on_box.size() && cv.largest_worst >= 0.0; ++i)
-        if (!safeAt(on_box[i], cv.largest_worst)) cv.largest_worst = largest(on_box[i], cv.largest_worst);
-      cv.value_safe = cv.largest_worst >= 0.0 && m.value <= cv.largest_worst;
-      cv.limit_holds = cv.largest_configured < 0.0 || cv.largest_worst >= cv.largest_configured / 1.02;
-      v.couplings.push_back(cv);
-    }
-  }
+  v.cpu_seconds_controllers = cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - c0_thread;
+  v.couplings = options.parallel ? pair_result.get() : checkPair();
 
   // The felt inertia: with compensation the loop removes the configured Jy, the yoke has the true one.
   if (configured.compensate_yoke) {

@@ -74,6 +74,9 @@ struct VerdictOptions {
   // The coupling delays accepted (CoupledPairSpec::max_coupling_delay): 3 = real time (a bench), 1 = lockstep.
   int max_coupling_delay = 3;
   double pair_rate_filter_hz = 100.0;  // the hardware's ~rate_filter_hz [Hz]
+  // The coupled pair's checks on a second thread while the per-controller checks run (the same results; the wall
+  // time about the larger of the two instead of their sum on two free cores).
+  bool parallel = true;
 };
 
 // The identified plant and the 16 corners of its 95 % box of (k, f, Jm, Jy) (clipped to physical values), or with

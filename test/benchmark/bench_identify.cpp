@@ -60,19 +60,21 @@ std::vector<std::pair<std::string, ay::ControllerConfig>> shippedControllers() {
   return c;
 }
 
-// range(0): 1 = with the coupled pair (the whole verdict), 0 = the per-controller checks alone.
+// range(0): 1 = with the coupled pair (the whole verdict), 0 = the per-controller checks alone; range(1): 1 = the
+// coupled pair on a second thread meanwhile (VerdictOptions::parallel), 0 = one after the other.
 void BM_VerdictOnTheBox(benchmark::State& state) {
   const ay::YokeConfig yoke = ay::loadYokeConfig(std::string(ACTIVE_YOKE_SOURCE_DIR) + "/config/yoke.yaml");
   const auto controllers = shippedControllers();
   const ay::IdentifiedPlant& id = identified();
   ay::VerdictOptions vo;
   vo.check_pair = state.range(0) != 0;
+  vo.parallel = state.range(1) != 0;
   for (auto _ : state) benchmark::DoNotOptimize(ay::checkIdentifiedPlant(yoke, id, controllers, vo));
 }
 
 }  // namespace
 
-BENCHMARK(BM_VerdictOnTheBox)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_VerdictOnTheBox)->Args({0, 0})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 BENCHMARK(BM_SimulateFreeExperiment30s)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_IdentifyFreeAndBlocked)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_MAIN();
