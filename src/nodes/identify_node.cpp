@@ -234,7 +234,10 @@ class IdentifyNode {
     if (!waitForState([&] { return newest_cycle_.load(std::memory_order_acquire) >= first + delay; },
                       60.0 + 10.0 * attach_delay_))
       return "the running suite's cycles did not advance";
-    if (named_.load(std::memory_order_acquire)) return "";  // already ours (an earlier hand-over)
+    if (named_.load(std::memory_order_acquire)) {  // already ours (an earlier run's, not given back)
+      holding_.store(true, std::memory_order_release);
+      return "";
+    }
     enabled_at_attach_ = state_enabled_.load(std::memory_order_acquire);
     if (enabled_at_attach_) {
       ROS_INFO("identify: disabling the %s drive to take its commands from the controller", yoke_.c_str());

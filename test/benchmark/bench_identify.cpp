@@ -74,7 +74,7 @@ void BM_VerdictOnTheBox(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_VerdictOnTheBox)->Args({0, 0})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_VerdictOnTheBox)->Args({0, 0})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_SimulateFreeExperiment30s)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_IdentifyFreeAndBlocked)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_MAIN();
