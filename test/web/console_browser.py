@@ -33,7 +33,7 @@ WEB = os.path.join(ROOT, 'web')
 NODE_TIMEOUT = 200.0  # [s] wall bound of the browser run (its own steps wait at most 60 s each)
 CHROMIUM = os.environ.get('AY_CHROMIUM', '/usr/bin/chromium')
 YOKE_FIELDS = ['cycle', 'run_id', 'theta_y', 'theta_m', 'omega_y', 'omega_m', 'torque_measured', 'torque_applied',
-               'motor_current', 'drive_state', 'fault_bits', 'verdict_cycle', 'trip_latency_cycles']
+               'motor_current', 'drive_state', 'fault_bits', 'verdict_cycle', 'trip_latency_cycles', 'command_holder']
 
 
 def bound_port(node):
