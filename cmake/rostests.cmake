@@ -148,3 +148,20 @@ target_include_directories(rostest_identify_sim PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(rostest_identify_sim ${YAML_CPP_LIBRARIES})
 roslaunch_add_file_check(launch/identify.launch DEPENDENCIES identify ${ACTIVE_YOKE_ROSTEST_RUNTIME})
 active_yoke_add_rostest_gtest(identify_overlay)  # plant_overlay:= in force in the nodes, said in the configuration and the refusals
+# Issue 19: identify.launch suite:=running on sim.launch's running suite (the hand-over of the pilot's commands,
+# the copilot undisturbed, the controller back in charge, hw/command_source's refusals, the owner's reclaim).
+active_yoke_add_rostest_gtest(identify_running)
+add_dependencies(rostest_identify_running identify)
+target_include_directories(rostest_identify_running PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(rostest_identify_running ${YAML_CPP_LIBRARIES})
+# Issue 19: HardwareGuard follows the holder of the drive's commands (no master: MessageEvents fed by hand).
+catkin_add_gtest(test_hardware_guard_holder test/ros/test_hardware_guard_holder.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+target_include_directories(test_hardware_guard_holder PRIVATE ${PROJECT_SOURCE_DIR}/include ${CATKIN_DEVEL_PREFIX}/include
+                           ${catkin_INCLUDE_DIRS})
+target_link_libraries(test_hardware_guard_holder active_yoke_nodelets ${catkin_LIBRARIES})
+if(TARGET GTest::gtest_main)
+  target_link_libraries(test_hardware_guard_holder GTest::gtest_main)
+else()
+  target_link_libraries(test_hardware_guard_holder gtest_main)
+endif()
+add_dependencies(test_hardware_guard_holder ${PROJECT_NAME}_generate_messages_cpp)
