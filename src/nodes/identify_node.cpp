@@ -12,6 +12,7 @@
 // drive is disabled), runs the experiment on the states that name it as the holder, and at the end or any stop
 // disables the drive and gives the commands back; after a completed experiment it re-enables the drive for the
 // controller if it found it enabled (the usual hw/enable, refused while held or tripped).
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -36,6 +37,7 @@
 #include "active_yoke/YokeState.h"
 #include "active_yoke/core/identify/experiment.h"
 #include "active_yoke/core/safety/sender_identity.h"
+#include "active_yoke/core/util/realtime_priority.h"
 #include "active_yoke/ros/config_params.h"
 #include "active_yoke/ros/param_helpers.h"
 #include "../tools/yoke_identify_report.h"
@@ -497,9 +499,37 @@ class IdentifyNode {
 
 }  // namespace
 
+// ~suite running in real time: this process answers every hw/state within the monitor's deadline, as the yoke's
+// own controller does, so it runs as the yoke's nodes do: one below the hardware's SCHED_FIFO priority, on its CPU.
+// identify.launch cannot know the running suite's mode; its parameters say it (/active_yoke/lockstep, the
+// hardware's ~realtime_priority and ~cpu). Before the first NodeHandle, so roscpp's threads inherit it. Nothing in
+// lockstep or at normal scheduling (own mode: identify.launch's chrt/taskset prefix).
+static void followTheRunningSuitesScheduling() {
+  std::string suite;
+  if (!ros::param::get("~suite", suite) || suite != "running") return;
+  bool lockstep = false;
+  ros::param::get("/active_yoke/lockstep", lockstep);
+  const std::string hw = ros::names::resolve("hardware");
+  int priority = 0, cpu = -1;
+  ros::param::get(hw + "/realtime_priority", priority);
+  ros::param::get(hw + "/cpu", cpu);
+  if (lockstep || priority <= 1) return;
+  std::string refused = ay::setRealtimePriority(std::min(99, priority) - 1);
+  if (refused.empty()) refused = ay::pinThisThread(cpu);
+  if (!refused.empty()) {
+    ROS_WARN("identify: the running suite is real time (%s SCHED_FIFO %d), this process cannot follow it: %s "
+             "(normal scheduling: on a busy machine its answers may miss the monitor's deadline)",
+             hw.c_str(), priority, refused.c_str());
+  } else {
+    ROS_INFO("identify: following the running suite: SCHED_FIFO %d on CPU %d (%s at %d)", priority - 1, cpu,
+             hw.c_str(), priority);
+  }
+}
+
 int main(int argc, char** argv) {
   ros::init(argc, argv, "identify", ros::init_options::NoSigintHandler);
   std::signal(SIGINT, onSigint);
+  followTheRunningSuitesScheduling();
   ros::NodeHandle nh, pnh("~");
   int rc = 1;
   try {

@@ -115,8 +115,10 @@ TEST(IdentifyRunning, HandOverIdentifyHandBack) {
     std::printf("%-3s truth %9.5f identified %9.5f [%9.5f, %9.5f] error %+6.2f %%\n", name, t, v, lo, hi,
                 100.0 * (v - t) / t);
     EXPECT_NEAR(v, t, rel * t) << name;
-    EXPECT_LE(lo, t) << name << ": the 95 % interval misses the truth";
-    EXPECT_GE(hi, t) << name << ": the 95 % interval misses the truth";
+    // The intervals are printed, not judged: one short free-yoke run's 95 % interval misses the truth in some runs
+    // by design (and the hand-over cycle can differ by one between lockstep runs, so this run is not one fixed
+    // draw): coverage is a property over seeds, judged where it is claimed (test_identify_sim, 9 of 10 seeds).
+    EXPECT_LT(lo, hi) << name;
   }
 
   // Free yoke only: Jm and the torque gain are seen together (the blocked set-up's ramp pins the gain), so each is
