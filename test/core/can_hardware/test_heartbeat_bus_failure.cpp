@@ -305,6 +305,11 @@ double failureTakesTheTorqueOff(CanDriveBackend& b, Bench& bench, const char* ex
     EXPECT_EQ(bench.applied.load(), kTorquePm) << "the torque went off without a fault, cycle " << n;
   }
   EXPECT_LT(n, 2000) << "no FAULT_DRIVE 2000 cycles after the heartbeat connection failed";
+  // A closed connection may first show as the send that failed ("could not send"), the heartbeat thread seeing
+  // the close a few ms later ("lost its connection"): both true (a fresh-clone CI run met the first). The
+  // failure's own text within 20 cycles, then kept (below).
+  EXPECT_TRUE(heartbeatText(s)) << s.fault_text;
+  for (int i = 0; i < 20 && std::strstr(s.fault_text, expected_text) == nullptr; ++i) s = cycle(b, 1.0, true);
   EXPECT_NE(std::strstr(s.fault_text, expected_text), nullptr) << s.fault_text;
   EXPECT_NE(std::strstr(s.fault_text, bench.iface().c_str()), nullptr) << "the bus is named: " << s.fault_text;
   EXPECT_NE(std::strstr(b.diagnostics().fault_text, expected_text), nullptr) << "loud on /diagnostics too";
