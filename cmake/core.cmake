@@ -53,6 +53,7 @@ ay_core_library(active_yoke_safety
           ${AY_CORE_SRC}/safety/command_guard.cpp ${AY_CORE_SRC}/safety/deadline_judge.cpp
           ${AY_CORE_SRC}/safety/sender_identity.cpp
           ${AY_CORE_SRC}/safety/sensor_plausibility.cpp ${AY_CORE_SRC}/safety/verdict_heartbeat.cpp
+          ${AY_CORE_SRC}/safety/awake_silence.cpp
   LINK active_yoke_util)
 
 ay_core_library(active_yoke_coupling

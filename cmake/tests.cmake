@@ -35,6 +35,7 @@ if(CATKIN_ENABLE_TESTING)
   ay_core_gtest(test_safety_monitor active_yoke_safety active_yoke_config)
   ay_core_gtest(test_safety_plausibility active_yoke_scenario)
   ay_core_gtest(test_safety_verdict active_yoke_safety)
+  ay_core_gtest(test_awake_silence active_yoke_safety)  # the lockstep monitor does not blame its own stop on the hardware
   ay_core_gtest(test_coupling_law active_yoke_coupling)
   ay_core_gtest(test_state_pairing active_yoke_coupling)
   ay_core_gtest(test_hardware active_yoke_sim)

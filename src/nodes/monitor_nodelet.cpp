@@ -24,6 +24,11 @@ namespace active_yoke {
 namespace {
 constexpr double kHeartbeatPeriod = 0.1;  // [s], ~10 Hz
 constexpr double kThermalPersistPeriod = 1.0;  // [s] between writes of ~thermal_state
+constexpr double kAwakeTickPeriod = 0.02;  // [s] wall, lockstep: awake_silence_'s ticks (5 in its 0.1 s max tick)
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 }
 
 MonitorNodelet::~MonitorNodelet() {
@@ -34,6 +39,7 @@ MonitorNodelet::~MonitorNodelet() {
   stale_timer_.stop();
   heartbeat_timer_.stop();
   stale_steady_timer_.stop();
+  awake_timer_.stop();
   diagnostics_timer_.stop();
   thermal_timer_.stop();
 }
@@ -119,6 +125,10 @@ void MonitorNodelet::onInit() {
     });
   }
   heartbeat_timer_ = nh.createTimer(ros::Duration(kHeartbeatPeriod), &MonitorNodelet::onHeartbeat, this);
+  if (lockstep_) {
+    awake_timer_ = nh.createSteadyTimer(ros::WallDuration(kAwakeTickPeriod),
+                                        [this](const ros::SteadyTimerEvent&) { awake_silence_.tick(steadySeconds()); });
+  }
 
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   updater_->setHardwareID(nh.getNamespace() + " yoke");
@@ -210,7 +220,7 @@ void MonitorNodelet::onState(const YokeState::ConstPtr& state) {
   // A missing command of a disabled drive is no hazard (no torque): only an enabled drive's controller must keep
   // its deadline. So a suite shut down in order (drives disabled first, then the nodes) does not trip.
   s.command_received = verdict == DeadlineJudge::Verdict::kOnTime || state->drive_state != YokeState::DRIVE_ENABLED;
-  last_state_wall_ = std::chrono::steady_clock::now();
+  awake_silence_.heard(steadySeconds());
   last_state_enabled_ = state->drive_state == YokeState::DRIVE_ENABLED;
   ++states_;
 
@@ -234,12 +244,13 @@ void MonitorNodelet::onStaleTimer(double due) {
     grace_over_ = true;
   }
   // Lockstep: /clock reaches this node over its own connection and may run ahead of hw/state still in flight
-  // (always so with plain nodes under load). A state is only missing once none has come for a while in wall time
-  // too; a stale hardware in lockstep costs the clock a timeout per cycle, so it still trips.
-  if (lockstep_ && monitor_->hasSample() &&
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_state_wall_).count() <
-          lockstep_stale_wall_)
-    return;
+  // (always so with plain nodes under load). A state is only missing once none has come while this monitor was
+  // awake for a while in wall time too (AwakeSilence: not while it was itself stopped); a stale hardware in
+  // lockstep costs the clock a timeout per cycle, so it still trips.
+  if (lockstep_ && monitor_->hasSample()) {
+    awake_silence_.tick(steadySeconds());
+    if (awake_silence_.silence() < lockstep_stale_wall_) return;
+  }
   // The same rule as for commands: a hardware whose last state showed its drive disabled holds no torque, and
   // it cannot be enabled again without states this monitor judges (the verdict's freshness); in real time its
   // silence is a node shut down in order, not a hazard.

@@ -7,11 +7,15 @@
 //   controller_kill   the controller's process SIGKILLed, then started again by this test;
 //   controller_hang   the controller's process SIGSTOPped, continued (SIGCONT) 45 cycles later;
 //   monitor_kill      the monitor's process SIGKILLed, then started again by this test;
-//   monitor_hang      the monitor's process SIGSTOPped, continued 40 cycles after its last verdict.
+//   monitor_hang      the monitor's process SIGSTOPped, continued 40 cycles after its last verdict and 1 s (wall) after
+//                     the stop (longer than its lockstep_stale_wall: its own stop is not the hardware's silence).
 // "At the drive", the cycle counting and the rows: campaign_chain.cpp's file comment (the same fixture). A cut is
 // measured from the last good cycle of what failed: the last state relayed, the last command (taken while the
 // lockstep clock waits for this test, so the command was delivered everywhere before the signal), the monitor's
 // last verdict in force at the hardware (hw/state verdict_cycle, which must then stay frozen).
+#include <chrono>
+#include <thread>
+
 #include "campaign_chain_fixture.h"
 
 namespace {
@@ -155,9 +159,23 @@ TEST(CampaignNodes, TheFaultsOfSeparateProcessesOneAfterTheOther) {
     const std::string id = kill ? "monitor_kill" : "monitor_hang";
     const int pid = pidOf(kMonitor);
     ASSERT_GT(pid, 0);
-    ASSERT_EQ(::kill(pid, sig), 0);
+    // Signalled while the clock waits for this test at a cycle whose verdict was delivered: the monitor is idle,
+    // not between its publications to the hardware and to the controller (a controller one verdict behind the
+    // hardware cuts a cycle earlier: 21 cycles instead of 22 in about one run of eight before this).
+    const std::uint32_t run = c.monitorRun();
+    const auto stopped = std::chrono::steady_clock::now();
+    const auto held_at = c.held(id, [&] { return ::kill(pid, sig) == 0; },
+                                [&](std::uint64_t k) { return c.lastVerdict(run) >= k; });
     const std::uint64_t ref = c.frozenVerdict(40), until = ref + 40;
-    if (!kill) ::kill(pid, SIGCONT);
+    if (held_at && ref != *held_at)
+      std::printf("campaign: %s: the hardware's verdict in force %llu, the held cycle %llu\n", id.c_str(),
+                  static_cast<unsigned long long>(ref), static_cast<unsigned long long>(*held_at));
+    if (!kill) {
+      // Stopped longer than the monitor's lockstep_stale_wall (0.5 s): after SIGCONT its stale check may run before
+      // the states of the stop are read from its socket, and it must not blame its own stop on the hardware.
+      std::this_thread::sleep_until(stopped + std::chrono::seconds(1));
+      ::kill(pid, SIGCONT);
+    }
     ASSERT_GT(ref, 0u) << id << ": the hardware's verdict in force kept moving without the monitor";
     c.expectVerdictFrozen(ref, until, id);
     const auto cut = c.cyclesToZero(ref, until);
@@ -180,7 +198,8 @@ TEST(CampaignNodes, TheFaultsOfSeparateProcessesOneAfterTheOther) {
     ASSERT_TRUE(err.empty()) << err << " (" << det << ")";
     c.expectBack(enabling, id);
     c.write({id, kill ? "the monitor's process killed (SIGKILL)"
-                      : "the monitor's process stopped (SIGSTOP), continued (SIGCONT) 40 cycles after its last verdict",
+                      : "the monitor's process stopped (SIGSTOP), continued (SIGCONT) 40 cycles after its last verdict "
+                        "and 1 s (wall) after the stop",
              "", "", "the monitor node /pilot/monitor (its own process)",
              "VerdictHeartbeat (safety.verdict_timeout 20 cycles; " + det + ")", cut,
              static_cast<std::int64_t>(kVerdictTimeoutCycles + 2), true, latched,

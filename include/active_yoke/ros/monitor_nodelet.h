@@ -23,6 +23,7 @@
 #include "active_yoke/core/safety/sender_identity.h"
 #include "active_yoke/core/util/message_pool.h"
 #include "active_yoke/ros/realtime_queue_thread.h"
+#include "active_yoke/core/safety/awake_silence.h"
 
 namespace active_yoke {
 
@@ -69,8 +70,11 @@ class MonitorNodelet : public nodelet::Nodelet {
 
   std::unique_ptr<DeadlineJudge> deadline_;
   bool lockstep_ = false;
-  double lockstep_stale_wall_ = 0.5;  // [s] wall: lockstep staleness also needs this long without a state
-  std::chrono::steady_clock::time_point last_state_wall_;
+  double lockstep_stale_wall_ = 0.5;  // [s] wall: lockstep staleness also needs this long awake without a state
+  // Lockstep: the wall time this monitor was awake without a state. Ticked by awake_timer_ and each stale check;
+  // a tick counts at most 0.1 s, so the monitor's own stop (SIGSTOP, starvation) is not the hardware's
+  // silence: after SIGCONT its stale check may run before the states of the stop are read from the socket.
+  AwakeSilence awake_silence_{0.1};
   std::uint64_t states_ = 0;
   bool last_state_enabled_ = false;  // the newest state showed the drive enabled
   std::unique_ptr<SenderIdentity> controller_;  // the only controller whose hw/command counts (open = any)
@@ -97,6 +101,7 @@ class MonitorNodelet : public nodelet::Nodelet {
   ros::ServiceServer reset_srv_;
   ros::Timer stale_timer_, heartbeat_timer_;
   ros::SteadyTimer stale_steady_timer_;  // real time: the stale check on CLOCK_MONOTONIC
+  ros::SteadyTimer awake_timer_;         // lockstep: awake_silence_'s ticks
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::WallTimer diagnostics_timer_;
   // The I2t state on the parameter server (~thermal_state/energy [A^2.s], ~thermal_state/wall_time [s since the
