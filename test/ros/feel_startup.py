@@ -8,28 +8,20 @@ required: its death ends the launch) and reads what the launch printed:
   - an unknown name, as a plain node (use_nodelets:=false): the shipped profiles named.
 The good path (a profile in force from start-up) is feel_inputs.test and feel_switch.test."""
 import os
-import signal
-import socket
 import subprocess
 import unittest
+
+import launch_process
 
 PKG = 'active_yoke'
 WALL_LIMIT = 120.0  # [s] per launch
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def free_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(('localhost', 0))
-        return s.getsockname()[1]
-
-
 def launch(*args):
     """roslaunch yoke.launch `args` under its own master; returns (exit code or None on timeout, output)."""
-    port = free_port()
-    env = dict(os.environ)
-    env['ROS_MASTER_URI'] = 'http://localhost:%d' % port
-    env.pop('ROS_NAMESPACE', None)
+    port = launch_process.free_port()
+    env = launch_process.master_env(port)
     cmd = ['roslaunch', '-p', str(port), PKG, 'yoke.launch', 'yoke:=pilot', 'output:=screen'] + list(args)
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
@@ -37,13 +29,12 @@ def launch(*args):
         out, _ = proc.communicate(timeout=WALL_LIMIT)
         return proc.returncode, out
     except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGINT)
-        try:
-            out, _ = proc.communicate(timeout=30)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            out, _ = proc.communicate()
+        launch_process.stop(proc, port)
+        out, _ = proc.communicate()
         return None, out
+    finally:
+        # The required controller dies while roslaunch may still be launching: its master must not outlive it.
+        launch_process.stop(proc, port)
 
 
 class FeelStartup(unittest.TestCase):

@@ -9,8 +9,6 @@ deterministic, so A and B give identical /pilot/hw/state and /copilot/hw/state s
 the cycles both recorded (the simulation is causal: B is a prefix of A)."""
 import os
 import shutil
-import signal
-import socket
 import subprocess
 import sys
 import tempfile
@@ -21,6 +19,8 @@ import yaml
 
 import rosbag
 
+import launch_process
+
 PKG = 'active_yoke'
 YOKE_TOPICS = ['/pilot/hw/state', '/copilot/hw/state']
 FIELDS = ['cycle', 'theta_y', 'theta_m', 'omega_y', 'omega_m', 'torque_measured', 'torque_applied',
@@ -28,18 +28,10 @@ FIELDS = ['cycle', 'theta_y', 'theta_m', 'omega_y', 'omega_m', 'torque_measured'
 WALL_LIMIT = 300.0  # [s] per session; lockstep on a loaded 2-core machine may run well below real time
 
 
-def free_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(('localhost', 0))
-        return s.getsockname()[1]
-
-
 def run_session(bag, duration, log):
     """One sim.launch under its own master on a free port; returns roslaunch's exit code."""
-    port = free_port()
-    env = dict(os.environ)
-    env['ROS_MASTER_URI'] = 'http://localhost:%d' % port
-    env.pop('ROS_NAMESPACE', None)
+    port = launch_process.free_port()
+    env = launch_process.master_env(port)
     cmd = ['roslaunch', '-p', str(port), PKG, 'sim.launch', 'lockstep:=true', 'coupling:=spring',
            'scenario:=fig15_pilot_session.yaml', 'record:=true', 'bag:=' + bag, 'duration:=%g' % duration,
            'output:=log']
@@ -48,21 +40,16 @@ def run_session(bag, duration, log):
         try:
             return proc.wait(timeout=WALL_LIMIT)
         except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGINT)
-            try:
-                proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
             return None
+        finally:
+            launch_process.stop(proc, port)
 
 
 def rosparam_while_running(args, keys, log, wait_key='/pilot/controller/Ja', limit=120.0):
     """Starts sim.launch `args` under its own master, waits until `wait_key` is on the server (the controller's
     reconfigure server is up), reads `keys` with `rosparam get`, stops the launch. Returns {key: value}."""
-    port = free_port()
-    env = dict(os.environ)
-    env['ROS_MASTER_URI'] = 'http://localhost:%d' % port
-    env.pop('ROS_NAMESPACE', None)
+    port = launch_process.free_port()
+    env = launch_process.master_env(port)
     cmd = ['roslaunch', '-p', str(port), PKG, 'sim.launch', 'output:=log'] + args
     values = {}
     with open(log, 'w') as out:
@@ -78,11 +65,8 @@ def rosparam_while_running(args, keys, log, wait_key='/pilot/controller/Ja', lim
                 r = subprocess.run(['rosparam', 'get', k], env=env, capture_output=True, text=True)
                 values[k] = yaml.safe_load(r.stdout) if r.returncode == 0 else None
         finally:
-            os.killpg(proc.pid, signal.SIGINT)
-            try:
-                proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
+            values['reaped'] = launch_process.stop(proc, port)
+            values['left'] = launch_process.core_pids(port)
     return values
 
 
@@ -179,6 +163,32 @@ class Sessions(unittest.TestCase):
         self.assertEqual(v['/pilot/controller/position_controller/pd/Kp'], 150, 'log: ' + log)
         self.assertAlmostEqual(v['/pilot/controller/Ja'], 0.6, msg='the launch override Ja:=0.6 in force; log: ' + log)
         self.assertAlmostEqual(v['/copilot/controller/Da'], 0.44, msg='log: ' + log)
+        # Stopped while roslaunch may still be launching nodes: nothing of it answers on its port afterwards.
+        self.assertEqual(v['left'], [], 'the stopped launch left its master or rosout running; log: ' + log)
+        if v['reaped']:
+            print('sessions: the stopped launch left pids %s on its master port (reaped); log: %s' % (v['reaped'], log))
+
+    def test_a_launch_stopped_while_launching_leaves_no_master(self):
+        # SIGINT 0.3 s after the master answers, while roslaunch still starts the plain nodes: roslaunch itself
+        # then left its master and rosout running in 2 of 3 tries (launch_process.py); stop() must end them.
+        port = launch_process.free_port()
+        cmd = ['roslaunch', '-p', str(port), PKG, 'sim.launch', 'output:=log', 'lockstep:=false',
+               'use_nodelets:=false', 'realtime_priority:=0']
+        proc = subprocess.Popen(cmd, env=launch_process.master_env(port), stdout=subprocess.DEVNULL,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            deadline = time.time() + 60.0
+            while not launch_process.core_pids(port) and time.time() < deadline:
+                time.sleep(0.05)
+            self.assertTrue(launch_process.core_pids(port), 'no master on port %d within 60 s' % port)
+            time.sleep(0.3)
+        finally:
+            reaped = launch_process.stop(proc, port)
+        self.assertEqual(launch_process.core_pids(port), [], 'a master or rosout still answers on port %d' % port)
+        for pid in reaped:
+            self.assertFalse(os.path.exists('/proc/%d' % pid) and open('/proc/%d/stat' % pid).read().split()[2] != 'Z',
+                             'pid %d, left by roslaunch, still runs' % pid)
+        print('sessions: roslaunch left %s on its port (reaped)' % (reaped or 'nothing'))
 
     def test_parameters_lockstep_nodelets(self):
         self.check_parameters(['lockstep:=true', 'Ja:=0.6', 'duration:=1000'], 'lockstep')
