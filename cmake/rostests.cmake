@@ -85,6 +85,8 @@ add_rostest(test/ros/feel_scenarios.test DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNT
 # plans (9 s of session each); their verdicts (OUT/verdict.json) join the CI's feel report (scripts/feel_report.sh).
 add_rostest(test/ros/feel_test_rigid.test  # both yokes, rigid coupling, transport_pitch: pass against Ja + Jy
   DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} yoke_feel_test ${PROJECT_NAME}_generate_messages_py)
+add_rostest(test/ros/feel_test_spring.test  # the spring coupling, transport_pitch: the pilot's release passes against the pair's reference
+  DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} yoke_feel_test ${PROJECT_NAME}_generate_messages_py)
 add_rostest(test/ros/feel_test_wrong_bench.test  # both yokes, independent, light: the pilot's passes, the copilot's (compensation off) fails P0
   DEPENDENCIES ${ACTIVE_YOKE_ROSTEST_RUNTIME} yoke_feel_test ${PROJECT_NAME}_generate_messages_py)
 # The lockstep clock's wait for its recorder, whatever the interleaving of its onInit and its check timer (the race

@@ -4,7 +4,7 @@
 #   scripts/feel_report.sh [OUT_DIR] [extra yoke_feel_test options, e.g. --torque-sensor-gain 1.3]
 # FEEL_REPORT_JUNIT=FILE also writes the verdicts as JUnit XML, a test case per profile (scripts/test.sh puts it
 # in the test results, so that a failing profile fails the README's test command), and a test case per yoke of
-# the suite's feel tests (the rostests feel_test_rigid, feel_test_wrong_bench; FEEL_SUITE_DIRS: their OUT
+# the suite's feel tests (the rostests feel_test_rigid, feel_test_spring, feel_test_wrong_bench; FEEL_SUITE_DIRS: their OUT
 # directories) with the reports copied to OUT_DIR/suite/.
 set -eo pipefail
 # Installed (rosrun active_yoke feel_report.sh): the tool and the plot script beside it, the profiles in the share
@@ -37,11 +37,11 @@ for f in "$root"/config/profiles/*.yaml; do
   echo "$name: $(tail -1 "$out/$name.txt" | sed 's/.*: //')  ($out/$name.json, ${name}_{sweep,release,table}.png)"
   cases+=("$name" "$rc" "$start" "$(date +%s.%N)" "$out/$name.txt")
 done
-# The feel test through the suite (both yokes, the coupling independent and rigid, a wrong bench): the rostests
-# feel_test_rigid and feel_test_wrong_bench (run before this by scripts/test.sh) leave OUT/verdict.json (each
+# The feel test through the suite (both yokes, the coupling independent, rigid and spring, a wrong bench): the
+# rostests feel_test_rigid, feel_test_spring and feel_test_wrong_bench (run before this by scripts/test.sh) leave OUT/verdict.json (each
 # yoke's expectation and whether its report met it) and the reports; they are copied to OUT_DIR/suite/<test>/ and
 # become test cases "suite.<test>.<yoke>" (skipped when the rostest did not run).
-suite_dirs="${FEEL_SUITE_DIRS:-/tmp/active_yoke_feel_test_rigid /tmp/active_yoke_feel_test_wrong_bench}"
+suite_dirs="${FEEL_SUITE_DIRS:-/tmp/active_yoke_feel_test_rigid /tmp/active_yoke_feel_test_spring /tmp/active_yoke_feel_test_wrong_bench}"
 suite=()
 for d in $suite_dirs; do
   test_name="$(basename "$d" | sed 's/^active_yoke_//')"

@@ -3,7 +3,11 @@
 lockstep, both yokes) and analysed from the recording by yoke_feel_test --recording. Params: ~out (the launch's out
 directory), ~expect: pass (the yoke passes every test) | compensation_off (the yoke fails its free-release
 periods, P0 long: the felt inertia Ja + Jy), for every yoke or as a mapping yoke -> expectation,
-~reference_inertia [kg.m^2] (the reports' reference Ja), ~tests (the test names every report must hold).
+~reference_inertia [kg.m^2] (the reports' reference Ja), ~tests (the test names every report must hold),
+~yokes (the yokes analysed, default both; another is only checked to be recorded and not analysed: the spring
+coupling's copilot), ~independent_reference (optional, [[test name, reference, tolerance], ...] of the single yoke's
+report: the report's reference must differ from it by more than the tolerance, and so must the measurement: the
+coupling is felt and its reference used, feel_test_spring.test).
 Writes OUT/verdict.json (each yoke's expectation and whether its report met it), which scripts/feel_report.sh
 puts in the CI's feel report."""
 import json
@@ -22,7 +26,9 @@ class FeelTestSuite(unittest.TestCase):
         expect = rospy.get_param('~expect')
         names = rospy.get_param('~tests')
         ref_ja = float(rospy.get_param('~reference_inertia'))
-        expects = expect if isinstance(expect, dict) else {y: expect for y in YOKES}
+        yokes = rospy.get_param('~yokes', YOKES)
+        independent = rospy.get_param('~independent_reference', [])
+        expects = expect if isinstance(expect, dict) else {y: expect for y in yokes}
         verdict = {'test': rospy.get_param('~test_name', os.path.basename(out.rstrip('/'))), 'out': out, 'yokes': {}}
         verdict_path = os.path.join(out, 'verdict.json')
         if os.path.exists(verdict_path):
@@ -35,6 +41,11 @@ class FeelTestSuite(unittest.TestCase):
         with open(summary) as f:
             s = json.load(f)
         for y in YOKES:
+            if y not in yokes:
+                self.assertFalse(s['yokes'][y].get('analysed', True), '%s: analysed, not expected to be' % y)
+                self.assertGreaterEqual(s['yokes'][y]['samples'], int(1000 * (s['end'] - s['yokes'][y]['first'])) - 2,
+                                        '%s: cycles lost' % y)
+                continue
             expect = expects[y]
             verdict['yokes'][y] = {'expect': expect, 'met': False, 'json': s['yokes'][y]['json']}
             with open(verdict_path, 'w') as f:
@@ -54,6 +65,13 @@ class FeelTestSuite(unittest.TestCase):
                                     '%s: cycles lost' % y)
             for n in names:
                 self.assertIn(n, tests, '%s: %s missing' % (y, n))
+            for n, ref, tol in independent:
+                t = tests[n]
+                self.assertGreater(abs(t['reference'] - ref), tol,
+                                   '%s: %s reference %.4g is the single yoke\'s (%.4g +- %.4g)' % (y, n, t['reference'], ref, tol))
+                self.assertGreater(abs(t['measured'] - ref), tol,
+                                   '%s: %s measured %.4g would pass the single yoke\'s reference too (%.4g +- %.4g)'
+                                   % (y, n, t['measured'], ref, tol))
             if expect == 'pass':
                 self.assertTrue(r['pass'], '%s: %s' % (y, [n for n, t in tests.items() if not t['pass']]))
                 self.assertEqual(s['yokes'][y]['exit'], 0, y)
